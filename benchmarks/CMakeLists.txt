@@ -1,0 +1,12 @@
+# Google Benchmark programs: speed and memory are measured here, never asserted in tests.
+# graspctl_benchmark(NAME SOURCES... DEPENDS targets...)
+function(graspctl_benchmark name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} graspctl_options benchmark::benchmark
+    benchmark::benchmark_main)
+endfunction()
+
+graspctl_benchmark(bench_hand_model
+  SOURCES hand_model_bench.cpp
+  DEPENDS graspctl::controller)

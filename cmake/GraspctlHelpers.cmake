@@ -1,0 +1,52 @@
+# Compiler flags shared by every graspctl target, and the helpers that declare libraries and tests.
+
+add_library(graspctl_options INTERFACE)
+target_compile_options(graspctl_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
+  -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+if(GRASPCTL_WERROR)
+  target_compile_options(graspctl_options INTERFACE -Werror)
+endif()
+if(GRASPCTL_SANITIZE)
+  target_compile_options(graspctl_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(graspctl_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# graspctl_library(NAME SOURCES... DEPENDS targets...): the library of one top-level folder, with
+# the alias graspctl::NAME; its headers are included as "NAME/header.hpp".
+function(graspctl_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPENDS;PRIVATE_DEPENDS" ${ARGN})
+  if(NOT ARG_SOURCES)
+    # a folder whose parts have not landed yet: headers only, same name and dependencies
+    add_library(graspctl_${name} INTERFACE)
+    target_include_directories(graspctl_${name} INTERFACE "${PROJECT_SOURCE_DIR}")
+    target_link_libraries(graspctl_${name} INTERFACE ${ARG_DEPENDS})
+    add_library(graspctl::${name} ALIAS graspctl_${name})
+    return()
+  endif()
+  add_library(graspctl_${name} STATIC ${ARG_SOURCES})
+  target_include_directories(graspctl_${name} PUBLIC "${PROJECT_SOURCE_DIR}")
+  target_link_libraries(graspctl_${name} PUBLIC ${ARG_DEPENDS}
+    PRIVATE graspctl_options ${ARG_PRIVATE_DEPENDS})
+  add_library(graspctl::${name} ALIAS graspctl_${name})
+endfunction()
+
+# graspctl_test(NAME SOURCES... DEPENDS targets... [LABELS labels...]): one GoogleTest program,
+# registered with ctest test by test.
+function(graspctl_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} graspctl_options GTest::gtest GTest::gtest_main
+    GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    GRASPCTL_DATA_DIR="${GRASPCTL_DATA_DIR}")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS unit)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+endfunction()

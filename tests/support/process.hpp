@@ -1,0 +1,45 @@
+#pragma once
+// Runs a program the way a user does, for integration tests: real binary, real exit status,
+// stdout and stderr kept apart.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace graspctl::test {
+
+struct ProcessResult {
+  int status = -1;     // exit status, or 128 + signal number when killed by a signal
+  std::string out;     // everything written to stdout
+  std::string err;     // everything written to stderr
+};
+
+// Runs argv[0] with the arguments, in the working directory cwd (empty: the current one), with
+// extra environment entries ("NAME=value") added.
+ProcessResult run_process(const std::vector<std::string>& argv,
+                          const std::filesystem::path& cwd = {},
+                          const std::vector<std::string>& env = {});
+
+// Runs the graspctl binary under test with the arguments.
+ProcessResult run_graspctl(const std::vector<std::string>& args,
+                           const std::filesystem::path& cwd = {},
+                           const std::vector<std::string>& env = {});
+
+// A fresh temporary directory, removed with everything in it when the object goes.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Reads a whole file ("" when it does not exist).
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace graspctl::test

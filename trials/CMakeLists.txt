@@ -1,0 +1,3 @@
+# Campaigns, the trial runner and the statistics of the summaries.
+graspctl_library(trials
+  DEPENDS graspctl::controller graspctl::sim graspctl::drivers graspctl::storage)
