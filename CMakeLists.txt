@@ -28,6 +28,7 @@ add_subdirectory(controller)
 add_subdirectory(sim)
 add_subdirectory(drivers)
 add_subdirectory(storage)
+add_subdirectory(render)
 add_subdirectory(trials)
 add_subdirectory(console)
 

@@ -7,6 +7,8 @@ function(graspctl_benchmark name)
     benchmark::benchmark_main)
 endfunction()
 
-graspctl_benchmark(bench_hand_model
-  SOURCES hand_model_bench.cpp
-  DEPENDS graspctl::controller)
+foreach(folder controller sim drivers storage render trials console)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
+    add_subdirectory(${folder})
+  endif()
+endforeach()

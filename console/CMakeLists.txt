@@ -1,6 +1,9 @@
-# The top: the command line (subcommands) and the ncurses operator console, and the executable.
+# The top: the command line (one console/cmd_*.cpp per command group) and the ncurses operator
+# console, and the graspctl executable.
+file(GLOB GRASPCTL_CONSOLE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*.cpp")
+list(REMOVE_ITEM GRASPCTL_CONSOLE_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 graspctl_library(console
-  SOURCES cli.cpp "${GRASPCTL_VERSION_CPP}"
+  SOURCES ${GRASPCTL_CONSOLE_SOURCES} "${GRASPCTL_VERSION_CPP}"
   DEPENDS graspctl::trials CLI11::CLI11 fmt::fmt)
 add_dependencies(graspctl_console graspctl_version_file)
 

@@ -1,4 +1,5 @@
-# Tests mirror the source tree: tests/<folder>/<unit>_test.cpp, one program per folder.
+# Tests mirror the source tree: tests/<folder>/ holds the tests of <folder>/, one GoogleTest
+# program per folder, registered through graspctl_test() (cmake/GraspctlHelpers.cmake).
 include(GoogleTest)
 
 # running real programs (the graspctl binary, git, tmux, qemu) from tests
@@ -7,13 +8,10 @@ target_include_directories(graspctl_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(graspctl_test_support PUBLIC
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(graspctl_test_support PRIVATE graspctl_options)
+add_dependencies(graspctl_test_support graspctl)
 
-graspctl_test(controller_tests
-  SOURCES controller/hand_model_test.cpp
-  DEPENDS graspctl::controller fmt::fmt)
-
-graspctl_test(console_tests
-  SOURCES console/cli_test.cpp
-  DEPENDS graspctl_test_support
-  LABELS integration)
-add_dependencies(console_tests graspctl)
+foreach(folder controller sim drivers storage render trials console)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
+    add_subdirectory(${folder})
+  endif()
+endforeach()

@@ -1,0 +1,3 @@
+graspctl_benchmark(bench_controller
+  SOURCES hand_model_bench.cpp
+  DEPENDS graspctl::controller)

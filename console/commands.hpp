@@ -1,0 +1,23 @@
+#pragma once
+//! The subcommands of graspctl. Each group of commands lives in its own console/cmd_*.cpp and
+//! registers itself on the CLI11 app through one add_*_commands function, listed in cli.cpp.
+//! A command's callback does the work, writes to ctx.out, and sets ctx.status; errors a user can
+//! fix are thrown as graspctl::Error (exit status 2), anything else is an internal error (1).
+
+#include <CLI/CLI.hpp>
+
+#include <iosfwd>
+
+namespace graspctl {
+
+//! What every command needs from the command line around it.
+struct CliContext {
+  std::ostream& out;  //!< normal output (results, tables, JSON)
+  std::ostream& err;  //!< diagnostics and progress
+  int status = 0;     //!< exit status the command sets
+};
+
+//! graspctl hand-model: shows the hand model a trial would use.
+void add_hand_model_commands(CLI::App& app, CliContext& ctx);
+
+}  // namespace graspctl
