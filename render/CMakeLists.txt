@@ -1,3 +1,5 @@
 # Off-screen rendering with OSMesa to PNG: success-region maps, trace plots, 3D snapshots.
 graspctl_library(render
-  DEPENDS graspctl::controller)
+  SOURCES image.cpp osmesa_target.cpp font.cpp canvas.cpp
+  DEPENDS graspctl::controller
+  PRIVATE_DEPENDS PkgConfig::OSMESA PNG::PNG Freetype::Freetype fmt::fmt)

@@ -1,0 +1,3 @@
+graspctl_test(render_tests
+  SOURCES image_test.cpp canvas_test.cpp
+  DEPENDS graspctl::render fmt::fmt)
