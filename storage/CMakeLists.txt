@@ -1,3 +1,5 @@
 # The SQLite trial database: schema, migrations, writers and readers.
 graspctl_library(storage
-  DEPENDS graspctl::controller SQLite::SQLite3)
+  SOURCES database.cpp schema.cpp trial_store.cpp
+  DEPENDS graspctl::controller SQLite::SQLite3
+  PRIVATE_DEPENDS fmt::fmt)

@@ -1,0 +1,323 @@
+#include "storage/database.hpp"
+
+#include <fmt/format.h>
+#include <sqlite3.h>
+
+#include <cmath>
+#include <system_error>
+#include <utility>
+
+#include "storage/schema.hpp"
+
+namespace graspctl {
+namespace {
+
+std::string errmsg(sqlite3* db) {
+  return db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Statement
+
+Statement::Statement(sqlite3* db, sqlite3_stmt* stmt, std::string source) noexcept
+    : db_(db), stmt_(stmt), source_(std::move(source)) {}
+
+Statement::Statement(Statement&& other) noexcept
+    : db_(std::exchange(other.db_, nullptr)),
+      stmt_(std::exchange(other.stmt_, nullptr)),
+      source_(std::move(other.source_)) {}
+
+Statement& Statement::operator=(Statement&& other) noexcept {
+  if (this != &other) {
+    sqlite3_finalize(stmt_);
+    db_ = std::exchange(other.db_, nullptr);
+    stmt_ = std::exchange(other.stmt_, nullptr);
+    source_ = std::move(other.source_);
+  }
+  return *this;
+}
+
+Statement::~Statement() {
+  sqlite3_finalize(stmt_);
+}
+
+void Statement::fail(std::string_view what) const {
+  throw StorageError(fmt::format("database {}: {}: {}", source_, what, errmsg(db_)));
+}
+
+Statement& Statement::bind(int index, std::int64_t value) {
+  if (sqlite3_bind_int64(stmt_, index, value) != SQLITE_OK) fail("cannot bind a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, double value) {
+  if (!std::isfinite(value)) return bind(index, nullptr);
+  if (sqlite3_bind_double(stmt_, index, value) != SQLITE_OK) fail("cannot bind a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::string_view value) {
+  if (sqlite3_bind_text(stmt_, index, value.data(), static_cast<int>(value.size()),
+                        SQLITE_TRANSIENT) != SQLITE_OK)
+    fail("cannot bind a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::nullptr_t) {
+  if (sqlite3_bind_null(stmt_, index) != SQLITE_OK) fail("cannot bind a value");
+  return *this;
+}
+
+Statement& Statement::bind(int index, const SqlValue& value) {
+  std::visit([&](const auto& v) { bind(index, v); }, value);
+  return *this;
+}
+
+bool Statement::step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  // the statement must be reset before it can run again; keep the error text first
+  const std::string text = errmsg(db_);
+  sqlite3_reset(stmt_);
+  throw StorageError(fmt::format("database {}: {}", source_, text));
+}
+
+void Statement::run() {
+  while (step()) {
+  }
+  reset();
+}
+
+void Statement::reset() noexcept {
+  sqlite3_reset(stmt_);
+}
+
+int Statement::column_count() const noexcept {
+  return sqlite3_column_count(stmt_);
+}
+
+std::string Statement::column_name(int i) const {
+  const char* name = sqlite3_column_name(stmt_, i);
+  return name != nullptr ? name : "";
+}
+
+bool Statement::is_null(int i) const noexcept {
+  return sqlite3_column_type(stmt_, i) == SQLITE_NULL;
+}
+
+std::int64_t Statement::column_int(int i) const noexcept {
+  return sqlite3_column_int64(stmt_, i);
+}
+
+double Statement::column_double(int i) const noexcept {
+  return is_null(i) ? std::nan("") : sqlite3_column_double(stmt_, i);
+}
+
+std::string Statement::column_text(int i) const {
+  const auto* text = sqlite3_column_text(stmt_, i);
+  if (text == nullptr) return {};
+  return {reinterpret_cast<const char*>(text),
+          static_cast<std::size_t>(sqlite3_column_bytes(stmt_, i))};
+}
+
+std::optional<std::int64_t> Statement::column_optional_int(int i) const noexcept {
+  if (is_null(i)) return std::nullopt;
+  return column_int(i);
+}
+
+SqlValue Statement::column_value(int i) const {
+  switch (sqlite3_column_type(stmt_, i)) {
+    case SQLITE_INTEGER:
+      return column_int(i);
+    case SQLITE_FLOAT:
+      return sqlite3_column_double(stmt_, i);
+    case SQLITE_NULL:
+      return nullptr;
+    default:
+      return column_text(i);
+  }
+}
+
+bool Statement::is_readonly() const noexcept {
+  return sqlite3_stmt_readonly(stmt_) != 0;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Database
+
+Database::Database(sqlite3* db, std::string path, bool read_only) noexcept
+    : db_(db), path_(std::move(path)), read_only_(read_only) {}
+
+Database::Database(Database&& other) noexcept
+    : db_(std::exchange(other.db_, nullptr)),
+      path_(std::move(other.path_)),
+      read_only_(other.read_only_) {}
+
+Database& Database::operator=(Database&& other) noexcept {
+  if (this != &other) {
+    sqlite3_close_v2(db_);
+    db_ = std::exchange(other.db_, nullptr);
+    path_ = std::move(other.path_);
+    read_only_ = other.read_only_;
+  }
+  return *this;
+}
+
+Database::~Database() {
+  sqlite3_close_v2(db_);
+}
+
+Database Database::open(const std::filesystem::path& path, Mode mode) {
+  const std::string name = path.string();
+  const bool memory = name == ":memory:";
+  if (!memory && mode != Mode::kCreate) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path, ec))
+      throw StorageError(fmt::format(
+          "database {}: no such file (run 'graspctl campaign run' to create one, or name another "
+          "with --db)",
+          name));
+    if (std::filesystem::is_directory(path, ec))
+      throw StorageError(fmt::format("database {}: is a directory, not a database file", name));
+  }
+  int flags = SQLITE_OPEN_NOMUTEX;
+  switch (mode) {
+    case Mode::kReadOnly:
+      flags |= SQLITE_OPEN_READONLY;
+      break;
+    case Mode::kReadWrite:
+      flags |= SQLITE_OPEN_READWRITE;
+      break;
+    case Mode::kCreate:
+      flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+      break;
+  }
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(name.c_str(), &raw, flags, nullptr);
+  Database db(raw, name, mode == Mode::kReadOnly);
+  if (rc != SQLITE_OK)
+    throw StorageError(fmt::format("database {}: cannot open it: {}", name, errmsg(raw)));
+  sqlite3_extended_result_codes(raw, 1);
+  db.configure(mode);
+  return db;
+}
+
+void Database::configure(Mode mode) {
+  sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  // the first read tells whether this is an SQLite file at all
+  std::int64_t app_id = 0;
+  std::int64_t version = 0;
+  std::int64_t objects = 0;
+  try {
+    app_id = scalar_int("PRAGMA application_id").value_or(0);
+    version = scalar_int("PRAGMA user_version").value_or(0);
+    objects = scalar_int("SELECT count(*) FROM sqlite_schema").value_or(0);
+  } catch (const StorageError&) {
+    throw StorageError(fmt::format(
+        "database {}: not a graspctl database (not an SQLite database file at all)", path_));
+  }
+  const bool empty = objects == 0 && version == 0 && app_id == 0;
+  if (!empty && app_id != kApplicationId)
+    throw StorageError(fmt::format(
+        "database {}: not a graspctl database (an SQLite file with application id {:#x}, "
+        "expected {:#x})",
+        path_, app_id, kApplicationId));
+  if (version > kSchemaVersion)
+    throw StorageError(fmt::format(
+        "database {}: schema version {} is newer than this graspctl knows ({}); use a newer "
+        "graspctl",
+        path_, version, kSchemaVersion));
+  if (!empty) {
+    Statement check = prepare("PRAGMA quick_check");
+    std::string problems;
+    while (check.step()) {
+      const std::string line = check.column_text(0);
+      if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
+    }
+    if (!problems.empty())
+      throw StorageError(fmt::format("database {}: damaged (quick_check: {})", path_, problems));
+  }
+  if (mode == Mode::kReadOnly) {
+    if (empty)
+      throw StorageError(fmt::format("database {}: not a graspctl database (empty file)", path_));
+    if (version < kSchemaVersion)
+      throw StorageError(fmt::format(
+          "database {}: schema version {} is older than {}; run a command that writes (for "
+          "example 'graspctl campaign run') to migrate it first",
+          path_, version, kSchemaVersion));
+    exec("PRAGMA foreign_keys = ON");
+    return;
+  }
+  if (empty && mode != Mode::kCreate)
+    throw StorageError(fmt::format("database {}: not a graspctl database (empty file)", path_));
+  // WAL: readers go on while a campaign writes; NORMAL keeps every commit across a crash
+  if (path_ != ":memory:") {
+    Statement wal = prepare("PRAGMA journal_mode = WAL");
+    if (wal.step() && wal.column_text(0) != "wal")
+      throw StorageError(fmt::format("database {}: cannot switch to WAL mode", path_));
+  }
+  exec("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON");
+  if (version < kSchemaVersion) migrate();
+}
+
+void Database::migrate() {
+  Transaction tx(*this);
+  // re-read inside the write lock: another process may have migrated in the meantime
+  const int from = static_cast<int>(scalar_int("PRAGMA user_version").value_or(0));
+  for (int v = from; v < kSchemaVersion; ++v)
+    exec(schema::migration(v + 1));
+  exec(fmt::format("PRAGMA application_id = {}; PRAGMA user_version = {}", kApplicationId,
+                   kSchemaVersion));
+  tx.commit();
+}
+
+int Database::schema_version() const {
+  return static_cast<int>(scalar_int("PRAGMA user_version").value_or(0));
+}
+
+void Database::exec(std::string_view sql) {
+  const std::string text(sql);
+  char* message = nullptr;
+  if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string what = message != nullptr ? message : errmsg(db_);
+    sqlite3_free(message);
+    throw StorageError(fmt::format("database {}: {}", path_, what));
+  }
+}
+
+Statement Database::prepare(std::string_view sql) const {
+  sqlite3_stmt* stmt = nullptr;
+  const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
+  Statement owner(db_, stmt, path_);
+  if (rc != SQLITE_OK) throw StorageError(fmt::format("database {}: {}", path_, errmsg(db_)));
+  if (stmt == nullptr)
+    throw StorageError(fmt::format("database {}: the SQL text holds no statement", path_));
+  return owner;
+}
+
+std::optional<std::int64_t> Database::scalar_int(std::string_view sql) const {
+  Statement s = prepare(sql);
+  if (!s.step()) return std::nullopt;
+  return s.column_optional_int(0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Transaction
+
+Transaction::Transaction(Database& db) : db_(db) {
+  db_.exec("BEGIN IMMEDIATE");
+}
+
+Transaction::~Transaction() {
+  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void Transaction::commit() {
+  db_.exec("COMMIT");
+  done_ = true;
+}
+
+}  // namespace graspctl

@@ -1,0 +1,94 @@
+#include "storage/schema.hpp"
+
+#include <fmt/format.h>
+
+#include "storage/database.hpp"
+
+namespace graspctl::schema {
+namespace {
+
+// version 1: campaigns (one row per revision of a plan), their planned trials, and one result
+// row per finished trial; the primary key of results is the trial, so no trial is stored twice
+constexpr std::string_view kVersion1 = R"sql(
+CREATE TABLE campaigns (
+  id           INTEGER PRIMARY KEY,
+  name         TEXT NOT NULL CHECK (length(name) > 0),
+  revision     INTEGER NOT NULL CHECK (revision >= 1),
+  label        TEXT NOT NULL DEFAULT '',
+  description  TEXT NOT NULL DEFAULT '',
+  operator     TEXT NOT NULL DEFAULT '',
+  backend      TEXT NOT NULL,
+  placement    TEXT NOT NULL CHECK (placement IN ('grid', 'random')),
+  grid_step_mm REAL CHECK (grid_step_mm IS NULL OR grid_step_mm > 0),
+  plan         TEXT NOT NULL,
+  created_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  UNIQUE (name, revision)
+);
+
+CREATE TABLE trials (
+  id          INTEGER PRIMARY KEY,
+  campaign_id INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  position    INTEGER NOT NULL CHECK (position >= 0),
+  object      TEXT NOT NULL,
+  form        INTEGER NOT NULL CHECK (form IN (2, 3, 5)),
+  approach    TEXT NOT NULL CHECK (approach IN ('top', 'side')),
+  strategy    TEXT NOT NULL CHECK (strategy IN ('adaptive', 'non_adaptive')),
+  offset_x_mm REAL NOT NULL,
+  offset_y_mm REAL NOT NULL,
+  repetition  INTEGER NOT NULL CHECK (repetition >= 0),
+  seed        INTEGER NOT NULL CHECK (seed >= 0),
+  UNIQUE (campaign_id, position)
+);
+CREATE INDEX trials_by_setting ON trials (campaign_id, object, form, approach, strategy);
+
+CREATE TABLE results (
+  trial_id                 INTEGER PRIMARY KEY REFERENCES trials (id) ON DELETE CASCADE,
+  outcome                  TEXT NOT NULL CHECK (outcome IN ('success', 'failure', 'error')),
+  failure_reason           TEXT,
+  finished_at              TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  wall_time_s              REAL,
+  approach_displacement_mm REAL,
+  approach_tilt_deg        REAL,
+  first_contact_finger     INTEGER,
+  first_contact_time_s     REAL,
+  contact_times_s          TEXT,
+  grasp_forces_n           TEXT,
+  lift_height_mm           REAL,
+  hold_slip_mm             REAL,
+  final_tilt_deg           REAL,
+  simulated_time_s         REAL,
+  solver_messages          INTEGER,
+  note                     TEXT
+);
+
+CREATE VIEW trial_results AS
+SELECT c.name AS campaign, c.revision AS revision, c.label AS label, c.operator AS operator,
+       c.backend AS backend, t.id AS trial_id, t.position AS position, t.object AS object,
+       t.form AS form, t.approach AS approach, t.strategy AS strategy,
+       t.offset_x_mm AS offset_x_mm, t.offset_y_mm AS offset_y_mm, t.repetition AS repetition,
+       t.seed AS seed, r.outcome AS outcome, r.failure_reason AS failure_reason,
+       r.finished_at AS finished_at, r.wall_time_s AS wall_time_s,
+       r.approach_displacement_mm AS approach_displacement_mm,
+       r.approach_tilt_deg AS approach_tilt_deg, r.first_contact_finger AS first_contact_finger,
+       r.first_contact_time_s AS first_contact_time_s, r.contact_times_s AS contact_times_s,
+       r.grasp_forces_n AS grasp_forces_n, r.lift_height_mm AS lift_height_mm,
+       r.hold_slip_mm AS hold_slip_mm, r.final_tilt_deg AS final_tilt_deg,
+       r.simulated_time_s AS simulated_time_s, r.solver_messages AS solver_messages,
+       r.note AS note
+FROM results r
+JOIN trials t ON t.id = r.trial_id
+JOIN campaigns c ON c.id = t.campaign_id;
+)sql";
+
+}  // namespace
+
+std::string_view migration(int to) {
+  switch (to) {
+    case 1:
+      return kVersion1;
+    default:
+      throw StorageError(fmt::format("no migration to schema version {} exists", to));
+  }
+}
+
+}  // namespace graspctl::schema

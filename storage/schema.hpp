@@ -1,0 +1,47 @@
+#pragma once
+//! The schema of the trial database, as the SQL of each migration step. docs/database.md
+//! describes every table, column and the view trial_results.
+
+#include <string_view>
+
+namespace graspctl::schema {
+
+//! The SQL that takes a database from schema version `to - 1` to version `to` (1 creates it).
+std::string_view migration(int to);
+
+//! The columns of the view trial_results, in order.
+inline constexpr std::string_view kTrialResultsColumns[] = {
+    "campaign",
+    "revision",
+    "label",
+    "operator",
+    "backend",
+    "trial_id",
+    "position",
+    "object",
+    "form",
+    "approach",
+    "strategy",
+    "offset_x_mm",
+    "offset_y_mm",
+    "repetition",
+    "seed",
+    "outcome",
+    "failure_reason",
+    "finished_at",
+    "wall_time_s",
+    "approach_displacement_mm",
+    "approach_tilt_deg",
+    "first_contact_finger",
+    "first_contact_time_s",
+    "contact_times_s",
+    "grasp_forces_n",
+    "lift_height_mm",
+    "hold_slip_mm",
+    "final_tilt_deg",
+    "simulated_time_s",
+    "solver_messages",
+    "note",
+};
+
+}  // namespace graspctl::schema

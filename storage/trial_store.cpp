@@ -1,0 +1,446 @@
+#include "storage/trial_store.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <tuple>
+
+#include "storage/schema.hpp"
+
+namespace graspctl {
+namespace {
+
+// offsets are multiples of the grid step; compare them with a tolerance well below a micrometre
+constexpr double kOffsetTolMm = 1e-6;
+
+constexpr std::string_view kCampaignColumns =
+    "id, name, revision, label, description, operator, backend, placement, grid_step_mm, plan, "
+    "created_at";
+
+CampaignInfo read_campaign(const Statement& s, int first = 0) {
+  CampaignInfo c;
+  c.id = s.column_int(first + 0);
+  c.name = s.column_text(first + 1);
+  c.revision = static_cast<int>(s.column_int(first + 2));
+  c.label = s.column_text(first + 3);
+  c.description = s.column_text(first + 4);
+  c.operator_name = s.column_text(first + 5);
+  c.backend = s.column_text(first + 6);
+  c.placement = s.column_text(first + 7);
+  if (!s.is_null(first + 8)) c.grid_step_mm = s.column_double(first + 8);
+  c.plan = s.column_text(first + 9);
+  c.created_at = s.column_text(first + 10);
+  return c;
+}
+
+constexpr std::string_view kTrialColumns =
+    "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed";
+
+PlannedTrial read_trial(const Statement& s, int first = 0) {
+  PlannedTrial t;
+  t.id = s.column_int(first + 0);
+  t.position = static_cast<int>(s.column_int(first + 1));
+  t.object = s.column_text(first + 2);
+  t.form = static_cast<int>(s.column_int(first + 3));
+  t.approach = s.column_text(first + 4);
+  t.strategy = s.column_text(first + 5);
+  t.offset_x_mm = s.column_double(first + 6);
+  t.offset_y_mm = s.column_double(first + 7);
+  t.repetition = static_cast<int>(s.column_int(first + 8));
+  t.seed = s.column_int(first + 9);
+  return t;
+}
+
+constexpr std::string_view kResultColumns =
+    "outcome, failure_reason, wall_time_s, approach_displacement_mm, approach_tilt_deg, "
+    "first_contact_finger, first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm, "
+    "hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages, note, finished_at";
+
+StoredResult read_result(const Statement& s, int first) {
+  StoredResult r;
+  r.outcome = s.column_text(first + 0);
+  r.failure_reason = s.column_text(first + 1);
+  r.wall_time_s = s.column_double(first + 2);
+  r.approach_displacement_mm = s.column_double(first + 3);
+  r.approach_tilt_deg = s.column_double(first + 4);
+  if (auto f = s.column_optional_int(first + 5)) r.first_contact_finger = static_cast<int>(*f);
+  r.first_contact_time_s = s.column_double(first + 6);
+  r.contact_times_s = s.column_text(first + 7);
+  r.grasp_forces_n = s.column_text(first + 8);
+  r.lift_height_mm = s.column_double(first + 9);
+  r.hold_slip_mm = s.column_double(first + 10);
+  r.final_tilt_deg = s.column_double(first + 11);
+  r.simulated_time_s = s.column_double(first + 12);
+  r.solver_messages = static_cast<int>(s.column_int(first + 13));
+  r.note = s.column_text(first + 14);
+  return r;
+}
+
+void count(StrategyTally& t, std::string_view outcome, int n) {
+  if (outcome == "success")
+    t.successes += n;
+  else if (outcome == "failure")
+    t.failures += n;
+  else if (outcome == "error")
+    t.errors += n;
+}
+
+QueryResult collect(Statement& s) {
+  QueryResult out;
+  for (int i = 0; i < s.column_count(); ++i)
+    out.columns.push_back(s.column_name(i));
+  while (s.step()) {
+    std::vector<SqlValue> row;
+    row.reserve(out.columns.size());
+    for (int i = 0; i < s.column_count(); ++i)
+      row.push_back(s.column_value(i));
+    out.rows.push_back(std::move(row));
+  }
+  return out;
+}
+
+// a filter value that reads as a number compares as one
+SqlValue filter_value(const std::string& text) {
+  std::int64_t i = 0;
+  auto [pi, ei] = std::from_chars(text.data(), text.data() + text.size(), i);
+  if (ei == std::errc() && pi == text.data() + text.size()) return i;
+  double d = 0.0;
+  auto [pd, ed] = std::from_chars(text.data(), text.data() + text.size(), d);
+  if (ed == std::errc() && pd == text.data() + text.size() && std::isfinite(d)) return d;
+  return text;
+}
+
+}  // namespace
+
+std::vector<std::string> trial_results_columns() {
+  return {std::begin(schema::kTrialResultsColumns), std::end(schema::kTrialResultsColumns)};
+}
+
+std::optional<CampaignInfo> TrialStore::find_campaign(std::string_view name,
+                                                      std::optional<int> revision) const {
+  Statement s = db_.prepare(
+      revision ? fmt::format("SELECT {} FROM campaigns WHERE name = ?1 AND revision = ?2",
+                             kCampaignColumns)
+               : fmt::format("SELECT {} FROM campaigns WHERE name = ?1 ORDER BY revision DESC "
+                             "LIMIT 1",
+                             kCampaignColumns));
+  s.bind(1, name);
+  if (revision) s.bind(2, *revision);
+  if (!s.step()) return std::nullopt;
+  return read_campaign(s);
+}
+
+CampaignInfo TrialStore::require_campaign(std::string_view name,
+                                          std::optional<int> revision) const {
+  if (auto c = find_campaign(name, revision)) return *c;
+  std::string names;
+  Statement s = db_.prepare("SELECT DISTINCT name FROM campaigns ORDER BY name");
+  while (s.step())
+    names += (names.empty() ? "" : ", ") + s.column_text(0);
+  const std::string which =
+      revision ? fmt::format("'{}' revision {}", name, *revision) : fmt::format("'{}'", name);
+  throw StorageError(fmt::format("database {}: no campaign {} (campaigns stored: {})", db_.path(),
+                                 which, names.empty() ? "none" : names));
+}
+
+CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
+                                         const std::vector<PlannedTrial>& trials) {
+  Transaction tx(db_);
+  if (find_campaign(info.name, info.revision))
+    throw StorageError(fmt::format("database {}: campaign '{}' revision {} exists already",
+                                   db_.path(), info.name, info.revision));
+  Statement c = db_.prepare(
+      "INSERT INTO campaigns (name, revision, label, description, operator, backend, placement, "
+      "grid_step_mm, plan) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  c.bind(1, info.name).bind(2, info.revision).bind(3, info.label).bind(4, info.description);
+  c.bind(5, info.operator_name).bind(6, info.backend).bind(7, info.placement);
+  c.bind(8, info.grid_step_mm).bind(9, info.plan);
+  c.run();
+  const std::int64_t id = db_.scalar_int("SELECT last_insert_rowid()").value_or(0);
+  Statement t = db_.prepare(
+      "INSERT INTO trials (campaign_id, position, object, form, approach, strategy, offset_x_mm, "
+      "offset_y_mm, repetition, seed) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+  for (const PlannedTrial& p : trials) {
+    t.bind(1, id).bind(2, p.position).bind(3, p.object).bind(4, p.form).bind(5, p.approach);
+    t.bind(6, p.strategy).bind(7, p.offset_x_mm).bind(8, p.offset_y_mm).bind(9, p.repetition);
+    t.bind(10, p.seed);
+    t.run();
+  }
+  tx.commit();
+  return require_campaign(info.name, info.revision);
+}
+
+std::vector<CampaignProgress> TrialStore::list_campaigns() const {
+  std::vector<CampaignProgress> out;
+  Statement s = db_.prepare(
+      fmt::format("SELECT {} FROM campaigns ORDER BY name, revision", kCampaignColumns));
+  std::vector<std::int64_t> ids;
+  while (s.step())
+    ids.push_back(s.column_int(0));
+  for (std::int64_t id : ids)
+    out.push_back(progress(id));
+  return out;
+}
+
+CampaignProgress TrialStore::progress(std::int64_t campaign_id) const {
+  CampaignProgress p;
+  Statement c =
+      db_.prepare(fmt::format("SELECT {} FROM campaigns WHERE id = ?1", kCampaignColumns));
+  c.bind(1, campaign_id);
+  if (!c.step())
+    throw StorageError(fmt::format("database {}: no campaign with id {}", db_.path(), campaign_id));
+  p.campaign = read_campaign(c);
+  // one read transaction, so the counts belong together while a campaign writes
+  Statement s = db_.prepare(
+      "SELECT t.strategy, r.outcome, count(*) FROM trials t LEFT JOIN results r ON r.trial_id = "
+      "t.id WHERE t.campaign_id = ?1 GROUP BY t.strategy, r.outcome");
+  s.bind(1, campaign_id);
+  StrategyTally adaptive{"adaptive"};
+  StrategyTally non_adaptive{"non_adaptive"};
+  while (s.step()) {
+    StrategyTally& t = s.column_text(0) == "adaptive" ? adaptive : non_adaptive;
+    const int n = static_cast<int>(s.column_int(2));
+    t.planned += n;
+    p.planned += n;
+    if (!s.is_null(1)) {
+      count(t, s.column_text(1), n);
+      p.done += n;
+    }
+  }
+  if (adaptive.planned > 0) p.strategies.push_back(adaptive);
+  if (non_adaptive.planned > 0) p.strategies.push_back(non_adaptive);
+  return p;
+}
+
+std::vector<PlannedTrial> TrialStore::planned_trials(std::int64_t campaign_id,
+                                                     bool pending_only) const {
+  Statement s = db_.prepare(fmt::format(
+      "SELECT {} FROM trials t WHERE campaign_id = ?1 {} ORDER BY position", kTrialColumns,
+      pending_only ? "AND NOT EXISTS (SELECT 1 FROM results r WHERE r.trial_id = t.id)" : ""));
+  s.bind(1, campaign_id);
+  std::vector<PlannedTrial> out;
+  while (s.step())
+    out.push_back(read_trial(s));
+  return out;
+}
+
+bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
+  Transaction tx(db_);
+  {
+    Statement exists = db_.prepare(
+        "SELECT (SELECT count(*) FROM trials WHERE id = ?1), "
+        "(SELECT count(*) FROM results WHERE trial_id = ?1)");
+    exists.bind(1, trial_id);
+    exists.step();
+    if (exists.column_int(0) == 0)
+      throw StorageError(
+          fmt::format("database {}: no planned trial with id {}", db_.path(), trial_id));
+    if (exists.column_int(1) != 0) return false;  // the transaction rolls back: nothing changed
+  }
+  Statement s = db_.prepare(
+      "INSERT INTO results (trial_id, outcome, failure_reason, wall_time_s, "
+      "approach_displacement_mm, approach_tilt_deg, first_contact_finger, first_contact_time_s, "
+      "contact_times_s, grasp_forces_n, lift_height_mm, hold_slip_mm, final_tilt_deg, "
+      "simulated_time_s, solver_messages, note) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+      "?11, ?12, ?13, ?14, ?15, ?16)");
+  s.bind(1, trial_id).bind(2, r.outcome);
+  if (r.failure_reason.empty())
+    s.bind(3, nullptr);
+  else
+    s.bind(3, r.failure_reason);
+  s.bind(4, r.wall_time_s).bind(5, r.approach_displacement_mm).bind(6, r.approach_tilt_deg);
+  s.bind(7, r.first_contact_finger).bind(8, r.first_contact_time_s);
+  if (r.contact_times_s.empty())
+    s.bind(9, nullptr);
+  else
+    s.bind(9, r.contact_times_s);
+  if (r.grasp_forces_n.empty())
+    s.bind(10, nullptr);
+  else
+    s.bind(10, r.grasp_forces_n);
+  s.bind(11, r.lift_height_mm).bind(12, r.hold_slip_mm).bind(13, r.final_tilt_deg);
+  s.bind(14, r.simulated_time_s).bind(15, r.solver_messages);
+  if (r.note.empty())
+    s.bind(16, nullptr);
+  else
+    s.bind(16, r.note);
+  s.run();
+  tx.commit();
+  return true;
+}
+
+std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
+                                                    const GraspSetting& setting, double offset_x_mm,
+                                                    double offset_y_mm) const {
+  Statement s = db_.prepare(fmt::format(
+      "SELECT t.id, t.position, t.object, t.form, t.approach, t.strategy, t.offset_x_mm, "
+      "t.offset_y_mm, t.repetition, t.seed, r.trial_id IS NOT NULL, {} FROM trials t LEFT JOIN "
+      "results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 AND t.object = ?2 AND t.form = ?3 "
+      "AND t.approach = ?4 AND abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 "
+      "ORDER BY t.position",
+      kResultColumns));
+  s.bind(1, campaign_id).bind(2, setting.object).bind(3, setting.form).bind(4, setting.approach);
+  s.bind(5, offset_x_mm).bind(6, offset_y_mm).bind(7, kOffsetTolMm);
+  std::vector<TrialRecord> out;
+  while (s.step()) {
+    TrialRecord rec;
+    rec.trial = read_trial(s);
+    if (s.column_int(10) != 0) {
+      rec.result = read_result(s, 11);
+      rec.finished_at = s.column_text(26);
+    }
+    out.push_back(std::move(rec));
+  }
+  return out;
+}
+
+std::vector<GraspSetting> TrialStore::settings(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(
+      "SELECT object, form, approach FROM trials WHERE campaign_id = ?1 GROUP BY object, form, "
+      "approach ORDER BY min(position)");
+  s.bind(1, campaign_id);
+  std::vector<GraspSetting> out;
+  while (s.step())
+    out.push_back({s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)});
+  return out;
+}
+
+std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
+                                             const std::optional<GraspSetting>& only) const {
+  const CampaignProgress p = progress(campaign_id);
+  const double step = p.campaign.grid_step_mm.value_or(0.0);
+  Statement s = db_.prepare(
+      "SELECT t.object, t.form, t.approach, t.offset_x_mm, t.offset_y_mm, t.strategy, r.outcome, "
+      "count(*) FROM trials t LEFT JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 "
+      "AND (?2 IS NULL OR (t.object = ?2 AND t.form = ?3 AND t.approach = ?4)) GROUP BY t.object, "
+      "t.form, t.approach, t.offset_x_mm, t.offset_y_mm, t.strategy, r.outcome ORDER BY "
+      "min(t.position)");
+  s.bind(1, campaign_id);
+  if (only)
+    s.bind(2, only->object).bind(3, only->form).bind(4, only->approach);
+  else
+    s.bind(2, nullptr);
+  // cells keyed by setting and offset, kept in plan order
+  std::vector<MapCell> out;
+  std::map<std::tuple<std::string, int, std::string, double, double>, std::size_t> index;
+  while (s.step()) {
+    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)};
+    const double x = s.column_double(3);
+    const double y = s.column_double(4);
+    auto key = std::make_tuple(g.object, g.form, g.approach, x, y);
+    auto it = index.find(key);
+    if (it == index.end()) {
+      MapCell cell;
+      cell.setting = g;
+      cell.offset_x_mm = x;
+      cell.offset_y_mm = y;
+      cell.step_mm = step;
+      it = index.emplace(key, out.size()).first;
+      out.push_back(std::move(cell));
+    }
+    MapCell& cell = out[it->second];
+    StrategyTally& t = s.column_text(5) == "adaptive" ? cell.adaptive : cell.non_adaptive;
+    const int n = static_cast<int>(s.column_int(7));
+    t.planned += n;
+    if (!s.is_null(6)) count(t, s.column_text(6), n);
+  }
+  return out;
+}
+
+std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
+    std::int64_t campaign_id) const {
+  Statement s = db_.prepare(
+      "SELECT t.object, t.form, t.approach, t.strategy, r.outcome, count(*) FROM trials t LEFT "
+      "JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 GROUP BY t.object, t.form, "
+      "t.approach, t.strategy, r.outcome ORDER BY min(t.position), t.strategy");
+  s.bind(1, campaign_id);
+  std::vector<std::pair<GraspSetting, StrategyTally>> out;
+  while (s.step()) {
+    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)};
+    const std::string strategy = s.column_text(3);
+    auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) {
+      return e.first == g && e.second.strategy == strategy;
+    });
+    if (it == out.end()) {
+      out.push_back({g, StrategyTally{strategy}});
+      it = out.end() - 1;
+    }
+    const int n = static_cast<int>(s.column_int(5));
+    it->second.planned += n;
+    if (!s.is_null(4)) count(it->second, s.column_text(4), n);
+  }
+  // settings in plan order, adaptive before non_adaptive within each
+  const std::vector<GraspSetting> order = settings(campaign_id);
+  auto rank = [&](const GraspSetting& g) {
+    return std::find(order.begin(), order.end(), g) - order.begin();
+  };
+  std::sort(out.begin(), out.end(), [&](const auto& a, const auto& b) {
+    return std::make_pair(rank(a.first), a.second.strategy) <
+           std::make_pair(rank(b.first), b.second.strategy);
+  });
+  return out;
+}
+
+std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(
+      "SELECT a.object, a.form, a.approach, ra.outcome = 'success', rb.outcome = 'success' "
+      "FROM trials a JOIN results ra ON ra.trial_id = a.id "
+      "JOIN trials b ON b.campaign_id = a.campaign_id AND b.object = a.object AND b.form = a.form "
+      "AND b.approach = a.approach AND b.offset_x_mm = a.offset_x_mm AND b.offset_y_mm = "
+      "a.offset_y_mm AND b.repetition = a.repetition AND b.strategy = 'non_adaptive' "
+      "JOIN results rb ON rb.trial_id = b.id "
+      "WHERE a.campaign_id = ?1 AND a.strategy = 'adaptive' AND ra.outcome != 'error' AND "
+      "rb.outcome != 'error' ORDER BY a.position");
+  s.bind(1, campaign_id);
+  std::vector<Pair> out;
+  while (s.step())
+    out.push_back({{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)},
+                   s.column_int(3) != 0,
+                   s.column_int(4) != 0});
+  return out;
+}
+
+QueryResult TrialStore::query(const std::optional<std::string>& campaign,
+                              const std::vector<ColumnFilter>& filters) const {
+  const std::vector<std::string> known = trial_results_columns();
+  std::string where;
+  std::vector<SqlValue> values;
+  if (campaign) {
+    const CampaignInfo c = require_campaign(*campaign);
+    where += "campaign = ? AND revision = ?";
+    values.emplace_back(c.name);
+    values.emplace_back(static_cast<std::int64_t>(c.revision));
+  }
+  for (const ColumnFilter& f : filters) {
+    if (std::find(known.begin(), known.end(), f.column) == known.end()) {
+      std::string list;
+      for (const std::string& k : known)
+        list += (list.empty() ? "" : ", ") + k;
+      throw StorageError(
+          fmt::format("query: no column '{}' in trial_results (columns: {})", f.column, list));
+    }
+    // the column name was checked against the fixed list above, so it is safe to splice
+    where += fmt::format("{}{} = ?", where.empty() ? "" : " AND ", f.column);
+    values.push_back(filter_value(f.value));
+  }
+  Statement s =
+      db_.prepare(fmt::format("SELECT * FROM trial_results{}{} ORDER BY campaign, "
+                              "revision, position",
+                              where.empty() ? "" : " WHERE ", where));
+  for (std::size_t i = 0; i < values.size(); ++i)
+    s.bind(static_cast<int>(i + 1), values[i]);
+  return collect(s);
+}
+
+QueryResult run_readonly_sql(const Database& db, std::string_view sql) {
+  Statement s = db.prepare(sql);
+  if (!s.is_readonly())
+    throw StorageError(fmt::format(
+        "query --sql: only statements that read are allowed (SELECT, WITH ...), not: {}", sql));
+  return collect(s);
+}
+
+}  // namespace graspctl

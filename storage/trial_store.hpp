@@ -1,0 +1,189 @@
+#pragma once
+//! The trial database's records and the operations on them: campaigns and their revisions, the
+//! planned trials, one result per finished trial, and the read API that the console, the
+//! summaries, the queries, the exports and the success maps use. Values are in the database's
+//! units (mm, degrees, s, N), as docs/database.md lists them; storage knows nothing of the
+//! simulation, the trials layer converts.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "storage/database.hpp"
+
+namespace graspctl {
+
+//! One revision of a campaign (a row of campaigns).
+struct CampaignInfo {
+  std::int64_t id = 0;
+  std::string name;
+  int revision = 1;
+  std::string label;
+  std::string description;
+  std::string operator_name;
+  std::string backend;                 //!< "sim" or "can:IFACE"
+  std::string placement;               //!< "grid" or "random"
+  std::optional<double> grid_step_mm;  //!< cell size of a grid campaign [mm]
+  std::string plan;                    //!< the plan as canonical JSON
+  std::string created_at;              //!< ISO 8601, UTC
+};
+
+//! One planned trial (a row of trials).
+struct PlannedTrial {
+  std::int64_t id = 0;  //!< 0 until stored
+  int position = 0;     //!< its place in the plan's order
+  std::string object;
+  int form = 2;
+  std::string approach;  //!< "top" or "side"
+  std::string strategy;  //!< "adaptive" or "non_adaptive"
+  double offset_x_mm = 0.0;
+  double offset_y_mm = 0.0;
+  int repetition = 0;
+  std::int64_t seed = 0;  //!< 0 .. 2^63-1
+};
+
+//! The result of one finished trial (a row of results). NaN numbers are stored as NULL.
+struct StoredResult {
+  std::string outcome;         //!< "success", "failure" or "error"
+  std::string failure_reason;  //!< empty on success (stored as NULL)
+  double wall_time_s = 0.0;
+  double approach_displacement_mm = 0.0;
+  double approach_tilt_deg = 0.0;
+  std::optional<int> first_contact_finger;
+  double first_contact_time_s = 0.0;
+  std::string contact_times_s;  //!< JSON array per finger [s], null where not seen
+  std::string grasp_forces_n;   //!< JSON array per finger [N], null where not in contact
+  double lift_height_mm = 0.0;
+  double hold_slip_mm = 0.0;
+  double final_tilt_deg = 0.0;
+  double simulated_time_s = 0.0;
+  int solver_messages = 0;
+  std::string note;  //!< the operator's note (real-hand trials), empty otherwise
+};
+
+//! Counts of one strategy in one campaign, or in one cell.
+struct StrategyTally {
+  std::string strategy;
+  int planned = 0;
+  int successes = 0;
+  int failures = 0;
+  int errors = 0;
+  int done() const noexcept { return successes + failures + errors; }
+  //! Grasp attempts: trials that ended in success or failure (errors are not attempts).
+  int attempts() const noexcept { return successes + failures; }
+};
+
+//! A campaign with its progress and results so far.
+struct CampaignProgress {
+  CampaignInfo campaign;
+  int planned = 0;
+  int done = 0;
+  std::vector<StrategyTally> strategies;  //!< in the order adaptive, non_adaptive
+};
+
+//! One setting of a campaign: an object, a form and an approach.
+struct GraspSetting {
+  std::string object;
+  int form = 2;
+  std::string approach;
+  friend bool operator==(const GraspSetting&, const GraspSetting&) = default;
+};
+
+//! One cell of a success map: a setting at one offset, with the tallies of both strategies.
+struct MapCell {
+  GraspSetting setting;
+  double offset_x_mm = 0.0;
+  double offset_y_mm = 0.0;
+  double step_mm = 0.0;  //!< cell edge length (the campaign's grid step) [mm]
+  StrategyTally adaptive{"adaptive"};
+  StrategyTally non_adaptive{"non_adaptive"};
+};
+
+//! A planned trial with its result, if it has finished.
+struct TrialRecord {
+  PlannedTrial trial;
+  std::optional<StoredResult> result;
+  std::string finished_at;  //!< empty while unfinished
+};
+
+//! A column = value condition on trial_results.
+struct ColumnFilter {
+  std::string column;
+  std::string value;
+};
+
+//! Rows of a query with their column names.
+struct QueryResult {
+  std::vector<std::string> columns;
+  std::vector<std::vector<SqlValue>> rows;
+};
+
+//! The operations on a trial database. Holds a reference to the connection; one TrialStore per
+//! connection and thread.
+class TrialStore {
+ public:
+  explicit TrialStore(Database& db) : db_(db) {}
+
+  // ---- campaigns
+  //! The latest revision of the campaign called name (or that revision), if it exists.
+  std::optional<CampaignInfo> find_campaign(std::string_view name,
+                                            std::optional<int> revision = {}) const;
+  //! Like find_campaign, but throws StorageError naming the campaigns that do exist.
+  CampaignInfo require_campaign(std::string_view name, std::optional<int> revision = {}) const;
+  //! Stores a new campaign revision and its planned trials in one transaction; returns it with
+  //! its id and creation time. Throws StorageError if that name and revision exist already.
+  CampaignInfo create_campaign(const CampaignInfo& info, const std::vector<PlannedTrial>& trials);
+  //! Every campaign revision with its progress, by name and revision.
+  std::vector<CampaignProgress> list_campaigns() const;
+  CampaignProgress progress(std::int64_t campaign_id) const;
+
+  // ---- trials
+  //! The planned trials of a campaign in plan order; only the unfinished ones if pending_only.
+  std::vector<PlannedTrial> planned_trials(std::int64_t campaign_id, bool pending_only) const;
+  //! Stores the result of one trial in its own BEGIN IMMEDIATE transaction. Returns false (and
+  //! changes nothing) if that trial already has a result; throws StorageError if there is no such
+  //! trial.
+  bool store_result(std::int64_t trial_id, const StoredResult& result);
+  //! The trials of one cell of a campaign (both strategies), with their results.
+  std::vector<TrialRecord> trials_of_cell(std::int64_t campaign_id, const GraspSetting& setting,
+                                          double offset_x_mm, double offset_y_mm) const;
+
+  // ---- read API for summaries and maps
+  //! The settings of a campaign in plan order.
+  std::vector<GraspSetting> settings(std::int64_t campaign_id) const;
+  //! Per setting and offset, the tallies of both strategies (a grid campaign's success map; a
+  //! random one gives one cell per placement, with step_mm 0).
+  std::vector<MapCell> success_map(std::int64_t campaign_id,
+                                   const std::optional<GraspSetting>& only = {}) const;
+  //! Per setting and strategy, the tallies.
+  std::vector<std::pair<GraspSetting, StrategyTally>> tallies(std::int64_t campaign_id) const;
+  //! The paired outcomes: for every finished pair of trials that differ only in strategy (same
+  //! setting, offset and repetition), both outcomes. setting filters by setting if given.
+  struct Pair {
+    GraspSetting setting;
+    bool adaptive_success = false;
+    bool non_adaptive_success = false;
+  };
+  std::vector<Pair> pairs(std::int64_t campaign_id) const;
+
+  // ---- queries
+  //! Rows of trial_results, for one campaign (its latest revision) or all, filtered by
+  //! column = value conditions on any column; throws StorageError for an unknown column.
+  QueryResult query(const std::optional<std::string>& campaign,
+                    const std::vector<ColumnFilter>& filters) const;
+
+ private:
+  Database& db_;
+};
+
+//! Runs one SQL statement that must only read (sqlite3_stmt_readonly); anything else is refused
+//! with StorageError before it runs. Use a Database opened in kReadOnly mode for user SQL.
+QueryResult run_readonly_sql(const Database& db, std::string_view sql);
+
+//! The columns of the view trial_results.
+std::vector<std::string> trial_results_columns();
+
+}  // namespace graspctl

@@ -1,0 +1,352 @@
+// The trial database: opening and refusing files, the schema, campaigns, results stored once,
+// the read API, and readers working while a writer writes.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <atomic>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "storage/database.hpp"
+#include "storage/trial_store.hpp"
+#include "tests/support/process.hpp"
+
+namespace graspctl {
+namespace {
+
+using test::TempDir;
+
+CampaignInfo campaign_info(const std::string& name, int revision = 1) {
+  CampaignInfo c;
+  c.name = name;
+  c.revision = revision;
+  c.label = "label of " + name;
+  c.backend = "sim";
+  c.placement = "grid";
+  c.grid_step_mm = 5.0;
+  c.plan = "{}";
+  return c;
+}
+
+// a small grid: offsets x in {-5, 0, 5}, y = 0, both strategies, two repetitions
+std::vector<PlannedTrial> small_plan() {
+  std::vector<PlannedTrial> out;
+  int pos = 0;
+  for (double x : {-5.0, 0.0, 5.0})
+    for (const char* strategy : {"adaptive", "non_adaptive"})
+      for (int rep = 0; rep < 2; ++rep) {
+        PlannedTrial t;
+        t.position = pos++;
+        t.object = "glue_stick";
+        t.form = 2;
+        t.approach = "top";
+        t.strategy = strategy;
+        t.offset_x_mm = x;
+        t.repetition = rep;
+        t.seed = 1000 + pos;
+        out.push_back(t);
+      }
+  return out;
+}
+
+StoredResult result(const std::string& outcome) {
+  StoredResult r;
+  r.outcome = outcome;
+  if (outcome != "success") r.failure_reason = "missed";
+  r.lift_height_mm = outcome == "success" ? 100.0 : 0.0;
+  r.contact_times_s = "[0.1,null,null,null,null]";
+  return r;
+}
+
+TEST(Database, InMemoryGetsTheSchema) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  EXPECT_EQ(db.schema_version(), kSchemaVersion);
+  EXPECT_EQ(db.scalar_int("PRAGMA application_id"), kApplicationId);
+  EXPECT_EQ(db.scalar_int("PRAGMA foreign_keys"), 1);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sqlite_schema WHERE name = 'trial_results'"), 1);
+}
+
+TEST(Database, FileIsInWalModeWithABusyTimeout) {
+  TempDir dir;
+  Database db = Database::open(dir / "t.db", Database::Mode::kCreate);
+  Statement s = db.prepare("PRAGMA journal_mode");
+  ASSERT_TRUE(s.step());
+  EXPECT_EQ(s.column_text(0), "wal");
+  EXPECT_EQ(db.scalar_int("PRAGMA busy_timeout"), kBusyTimeoutMs);
+}
+
+TEST(Database, MissingFileIsRefusedAndNotCreated) {
+  TempDir dir;
+  EXPECT_THROW(Database::open(dir / "none.db", Database::Mode::kReadOnly), StorageError);
+  EXPECT_THROW(Database::open(dir / "none.db", Database::Mode::kReadWrite), StorageError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
+  EXPECT_THROW(Database::open(dir.path(), Database::Mode::kReadOnly), StorageError);
+}
+
+TEST(Database, TextFileIsNotADatabaseAndStaysAsItWas) {
+  TempDir dir;
+  const auto path = dir / "notes.txt";
+  std::ofstream(path) << "these are my notes, not a database\n";
+  for (auto mode :
+       {Database::Mode::kReadOnly, Database::Mode::kReadWrite, Database::Mode::kCreate}) {
+    try {
+      Database::open(path, mode);
+      ADD_FAILURE() << "opened a text file";
+    } catch (const StorageError& e) {
+      EXPECT_NE(std::string(e.what()).find("not a graspctl database"), std::string::npos)
+          << e.what();
+    }
+  }
+  EXPECT_EQ(test::read_file(path), "these are my notes, not a database\n");
+}
+
+TEST(Database, ForeignSqliteDatabaseIsRefused) {
+  TempDir dir;
+  const auto path = dir / "other.db";
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  sqlite3_exec(raw, "CREATE TABLE x (a); INSERT INTO x VALUES (1);", nullptr, nullptr, nullptr);
+  sqlite3_close(raw);
+  EXPECT_THROW(Database::open(path, Database::Mode::kCreate), StorageError);
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+}
+
+TEST(Database, NewerSchemaIsRefused) {
+  TempDir dir;
+  const auto path = dir / "new.db";
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
+  }
+  try {
+    Database::open(path, Database::Mode::kReadWrite);
+    ADD_FAILURE() << "opened a newer schema";
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+}
+
+TEST(Database, ReadOnlyConnectionCannotWrite) {
+  TempDir dir;
+  const auto path = dir / "t.db";
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    TrialStore(db).create_campaign(campaign_info("a"), small_plan());
+  }
+  Database ro = Database::open(path, Database::Mode::kReadOnly);
+  EXPECT_TRUE(ro.read_only());
+  EXPECT_THROW(ro.exec("DELETE FROM trials"), StorageError);
+  EXPECT_EQ(ro.scalar_int("SELECT count(*) FROM trials"), 12);
+}
+
+TEST(Database, TransactionRollsBackUnlessCommitted) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  store.create_campaign(campaign_info("a"), small_plan());
+  {
+    Transaction tx(db);
+    db.exec("DELETE FROM trials");
+  }
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 12);
+  {
+    Transaction tx(db);
+    db.exec("DELETE FROM trials WHERE position = 0");
+    tx.commit();
+  }
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 11);
+}
+
+TEST(Database, BadSqlAndBadValuesThrow) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  EXPECT_THROW(db.prepare("SELEKT 1"), StorageError);
+  EXPECT_THROW(db.prepare("   "), StorageError);
+  EXPECT_THROW(db.exec("INSERT INTO trials (campaign_id) VALUES (99)"), StorageError);
+  TrialStore store(db);
+  auto plan = small_plan();
+  plan[0].form = 4;  // refused by the CHECK constraint, and the whole campaign with it
+  EXPECT_THROW(store.create_campaign(campaign_info("bad"), plan), StorageError);
+  EXPECT_FALSE(store.find_campaign("bad"));
+}
+
+TEST(TrialStore, CampaignsAndRevisions) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo a1 = store.create_campaign(campaign_info("a"), small_plan());
+  EXPECT_GT(a1.id, 0);
+  EXPECT_FALSE(a1.created_at.empty());
+  EXPECT_THROW(store.create_campaign(campaign_info("a"), small_plan()), StorageError);
+  const CampaignInfo a2 = store.create_campaign(campaign_info("a", 2), small_plan());
+  EXPECT_EQ(store.find_campaign("a")->revision, 2);
+  EXPECT_EQ(store.find_campaign("a", 1)->id, a1.id);
+  EXPECT_FALSE(store.find_campaign("b"));
+  try {
+    store.require_campaign("b");
+    ADD_FAILURE();
+  } catch (const StorageError& e) {
+    EXPECT_NE(std::string(e.what()).find("campaigns stored: a"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(store.list_campaigns().size(), 2u);
+  EXPECT_EQ(store.planned_trials(a2.id, false).size(), 12u);
+}
+
+TEST(TrialStore, EachTrialIsStoredOnce) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  auto pending = store.planned_trials(c.id, true);
+  ASSERT_EQ(pending.size(), 12u);
+  EXPECT_TRUE(store.store_result(pending[0].id, result("success")));
+  EXPECT_FALSE(store.store_result(pending[0].id, result("failure")));
+  EXPECT_THROW(store.store_result(987654, result("success")), StorageError);
+  EXPECT_THROW(store.store_result(pending[1].id, result("maybe")), StorageError);
+  EXPECT_EQ(store.planned_trials(c.id, true).size(), 11u);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM results"), 1);
+  Statement s = db.prepare("SELECT outcome, failure_reason, lift_height_mm FROM trial_results");
+  ASSERT_TRUE(s.step());
+  EXPECT_EQ(s.column_text(0), "success");  // the first result stands
+  EXPECT_TRUE(s.is_null(1));
+  EXPECT_DOUBLE_EQ(s.column_double(2), 100.0);
+}
+
+TEST(TrialStore, ProgressMapsPairsAndCells) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  // adaptive succeeds everywhere; non-adaptive only at x = 0; one non-adaptive trial errs
+  for (const PlannedTrial& t : store.planned_trials(c.id, true)) {
+    std::string outcome = "success";
+    if (t.strategy == "non_adaptive" && t.offset_x_mm != 0.0) outcome = "failure";
+    if (t.strategy == "non_adaptive" && t.offset_x_mm == 5.0 && t.repetition == 1)
+      outcome = "error";
+    store.store_result(t.id, result(outcome));
+  }
+  const CampaignProgress p = store.progress(c.id);
+  EXPECT_EQ(p.planned, 12);
+  EXPECT_EQ(p.done, 12);
+  ASSERT_EQ(p.strategies.size(), 2u);
+  EXPECT_EQ(p.strategies[0].strategy, "adaptive");
+  EXPECT_EQ(p.strategies[0].successes, 6);
+  EXPECT_EQ(p.strategies[1].successes, 2);
+  EXPECT_EQ(p.strategies[1].failures, 3);
+  EXPECT_EQ(p.strategies[1].errors, 1);
+  EXPECT_EQ(p.strategies[1].attempts(), 5);
+
+  const auto map = store.success_map(c.id);
+  ASSERT_EQ(map.size(), 3u);
+  EXPECT_DOUBLE_EQ(map[0].offset_x_mm, -5.0);
+  EXPECT_DOUBLE_EQ(map[0].step_mm, 5.0);
+  EXPECT_EQ(map[1].non_adaptive.successes, 2);
+  EXPECT_EQ(map[2].non_adaptive.errors, 1);
+  EXPECT_EQ(map[2].adaptive.attempts(), 2);
+  EXPECT_TRUE(store.success_map(c.id, GraspSetting{"bottle", 5, "top"}).empty());
+
+  const auto pairs = store.pairs(c.id);
+  EXPECT_EQ(pairs.size(), 5u);  // the pair with the error is left out
+  int both = 0;
+  for (const auto& pr : pairs)
+    both += pr.adaptive_success && pr.non_adaptive_success;
+  EXPECT_EQ(both, 2);
+
+  const auto cell = store.trials_of_cell(c.id, {"glue_stick", 2, "top"}, 5.0, 0.0);
+  ASSERT_EQ(cell.size(), 4u);
+  EXPECT_TRUE(cell[0].result.has_value());
+  EXPECT_FALSE(cell[0].finished_at.empty());
+
+  const auto tallies = store.tallies(c.id);
+  ASSERT_EQ(tallies.size(), 2u);
+  EXPECT_EQ(tallies[0].second.strategy, "adaptive");
+  EXPECT_EQ(tallies[1].second.failures, 3);
+}
+
+TEST(TrialStore, QueryFiltersOnColumnsAndRefusesUnknownOnes) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  for (const PlannedTrial& t : store.planned_trials(c.id, true))
+    store.store_result(t.id, result(t.offset_x_mm > 0 ? "failure" : "success"));
+  EXPECT_EQ(store.query(std::nullopt, {}).rows.size(), 12u);
+  EXPECT_EQ(store.query("a", {{"outcome", "failure"}}).rows.size(), 4u);
+  EXPECT_EQ(store.query("a", {{"offset_x_mm", "-5"}, {"strategy", "adaptive"}}).rows.size(), 2u);
+  EXPECT_EQ(store.query(std::nullopt, {{"form", "3"}}).rows.size(), 0u);
+  EXPECT_EQ(store.query("a", {}).columns, trial_results_columns());
+  EXPECT_THROW(store.query("a", {{"colour", "red"}}), StorageError);
+  EXPECT_THROW(store.query("a", {{"outcome; DROP TABLE trials", "x"}}), StorageError);
+  EXPECT_THROW(store.query("zzz", {}), StorageError);
+}
+
+TEST(TrialStore, ReadOnlySqlRefusesWrites) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore(db).create_campaign(campaign_info("a"), small_plan());
+  const QueryResult r = run_readonly_sql(db, "SELECT count(*) AS n FROM trials");
+  ASSERT_EQ(r.rows.size(), 1u);
+  EXPECT_EQ(r.columns[0], "n");
+  EXPECT_EQ(std::get<std::int64_t>(r.rows[0][0]), 12);
+  EXPECT_THROW(run_readonly_sql(db, "DELETE FROM trials"), StorageError);
+  EXPECT_THROW(run_readonly_sql(db, "DROP VIEW trial_results"), StorageError);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 12);
+}
+
+// property: whatever order and duplication results arrive in, each trial has exactly one result
+TEST(TrialStore, RandomDuplicatedStoresKeepOneResultPerTrial) {
+  std::mt19937 rng(20261213);
+  for (int round = 0; round < 20; ++round) {
+    Database db = Database::open(":memory:", Database::Mode::kCreate);
+    TrialStore store(db);
+    const CampaignInfo c = store.create_campaign(campaign_info("p"), small_plan());
+    auto trials = store.planned_trials(c.id, false);
+    std::vector<std::int64_t> ids;
+    for (const auto& t : trials)
+      for (int k = 0; k < 1 + static_cast<int>(rng() % 3); ++k)
+        ids.push_back(t.id);
+    std::shuffle(ids.begin(), ids.end(), rng);
+    int stored = 0;
+    for (std::int64_t id : ids)
+      stored += store.store_result(id, result("success"));
+    EXPECT_EQ(stored, 12);
+    EXPECT_EQ(db.scalar_int("SELECT count(*) FROM results"), 12);
+    EXPECT_TRUE(store.planned_trials(c.id, true).empty());
+  }
+}
+
+TEST(TrialStore, ReadersWorkWhileAWriterWrites) {
+  TempDir dir;
+  const auto path = dir / "busy.db";
+  std::vector<PlannedTrial> plan;
+  for (int i = 0; i < 400; ++i) {
+    PlannedTrial t = small_plan()[0];
+    t.position = i;
+    t.offset_x_mm = i;
+    plan.push_back(t);
+  }
+  std::int64_t id = 0;
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    id = TrialStore(db).create_campaign(campaign_info("busy"), plan).id;
+  }
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    TrialStore store(db);
+    for (const PlannedTrial& t : store.planned_trials(id, true))
+      store.store_result(t.id, result("success"));
+    done = true;
+  });
+  Database ro = Database::open(path, Database::Mode::kReadOnly);
+  TrialStore reader(ro);
+  int last = 0;
+  int reads = 0;
+  while (!done || reads < 3) {
+    const int now = reader.progress(id).done;  // would throw on "database is locked"
+    EXPECT_GE(now, last);
+    last = now;
+    ++reads;
+  }
+  writer.join();
+  EXPECT_EQ(reader.progress(id).done, 400);
+}
+
+}  // namespace
+}  // namespace graspctl
