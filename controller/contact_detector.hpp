@@ -1,0 +1,85 @@
+#pragma once
+//! Contact detection from the joint torque sensors.
+//!
+//! Sensor model (agreed with the simulation and the drivers): the reading of the torque sensor of
+//! joint j is
+//!     tau_meas(j) = tau_cmd(j) + tau_ext(j) + noise,
+//! where tau_cmd is the actuator torque commanded in the previous cycle (after clamping to the
+//! joint's torque limit, which is what the actuator applies until the next command), tau_ext is
+//! the torque that external contact forces exert on the joint (tau_ext = J_c^T F_c for a force F_c
+//! acting on the finger at a point with Jacobian J_c, in actuated coordinates), and the noise is
+//! Gaussian, sigma = 0.01 Nm (the paper). Gravity, inertia, joint friction and joint-limit stops do
+//! not appear in the reading. Sign convention: a positive tau_ext turns the joint in its positive
+//! direction, the same sign as a positive command.
+//!
+//! The detector estimates tau_ext = tau_meas - tau_cmd per joint, smooths it with a moving average
+//! of `window` cycles, and declares contact on a finger when the magnitude of any of its joints'
+//! smoothed estimates exceeds `threshold` for `debounce` consecutive cycles. Defaults (0.02 Nm,
+//! 8 cycles, 3 cycles): the smoothed noise has sigma 0.01/sqrt(8) = 0.0035 Nm, so the threshold is
+//! 5.7 sigma (no false contact in free motion), and a step of 0.03 Nm (three times the sensor
+//! noise) is declared within latency_bound_cycles() = window + debounce + 4 cycles (15 ms at 1 kHz;
+//! typically 8 to 10). A contact, once declared, is latched until reset.
+
+#include <Eigen/Core>
+#include <array>
+#include <limits>
+
+#include "controller/hand_model.hpp"
+#include "controller/hand_state.hpp"
+
+namespace graspctl {
+
+//! Longest moving-average window the detector accepts [cycles].
+inline constexpr int kMaxContactWindow = 64;
+
+//! Per-finger contact detection on the estimated external joint torques.
+class ContactDetector {
+ public:
+  //! threshold [Nm] > 0, 1 <= window <= kMaxContactWindow, debounce >= 1; throws ConfigError
+  //! naming the parameter otherwise.
+  ContactDetector(int finger_count, double threshold, int window, int debounce);
+
+  //! One cycle: measured sensor torques and the torques commanded in the previous cycle
+  //! (3 x kMaxFingers) [Nm], at time [s]. Non-finite readings are ignored for that cycle.
+  void update(const FingerMatrix& measured, const FingerMatrix& commanded, double time) noexcept;
+  //! Forgets every contact and every filter sample.
+  void reset() noexcept;
+
+  //! Whether finger f has been declared in contact.
+  bool in_contact(int f) const noexcept { return contact_[static_cast<std::size_t>(f)]; }
+  //! When finger f's contact was declared [s], NaN if it has not been.
+  double contact_time(int f) const noexcept { return contact_time_[static_cast<std::size_t>(f)]; }
+  //! When the run of above-threshold samples that led to the declaration began [s] (NaN if none).
+  double onset_time(int f) const noexcept { return onset_time_[static_cast<std::size_t>(f)]; }
+  //! Raw estimate tau_meas - tau_cmd of the latest cycle [Nm] (3 x kMaxFingers).
+  const FingerMatrix& external_torque() const noexcept { return raw_; }
+  //! Moving average of the estimate [Nm] (3 x kMaxFingers).
+  const FingerMatrix& filtered_torque() const noexcept { return filtered_; }
+  //! Number of fingers in contact.
+  int contact_count() const noexcept;
+  //! Cycles within which a step of external torque of at least 1.5 * threshold on one joint is
+  //! declared (with noise of sigma <= threshold / 2 over the window).
+  int latency_bound_cycles() const noexcept { return window_ + debounce_ + 4; }
+
+  double threshold() const noexcept { return threshold_; }
+  int window() const noexcept { return window_; }
+  int debounce() const noexcept { return debounce_; }
+
+ private:
+  int finger_count_;
+  double threshold_;
+  int window_;
+  int debounce_;
+  int head_ = 0;     // next slot of the ring buffer
+  int samples_ = 0;  // samples in the ring buffer (up to window_)
+  std::array<FingerMatrix, kMaxContactWindow> ring_{};
+  FingerMatrix sum_ = FingerMatrix::Zero();
+  FingerMatrix raw_ = FingerMatrix::Zero();
+  FingerMatrix filtered_ = FingerMatrix::Zero();
+  std::array<int, kMaxFingers> above_{};
+  std::array<bool, kMaxFingers> contact_{};
+  std::array<double, kMaxFingers> contact_time_{};
+  std::array<double, kMaxFingers> onset_time_{};
+};
+
+}  // namespace graspctl

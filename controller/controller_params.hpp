@@ -1,0 +1,84 @@
+#pragma once
+//! Every parameter of the grasp controller, with the paper's defaults, validation that names the
+//! offending parameter, and access by name for campaign files and `--param name=value`.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace graspctl {
+
+//! How the damping along each virtual spring is chosen.
+enum class DampingMode : std::uint8_t {
+  //! Double diagonalization (eq. 9): d = 2 xi sqrt(k m_u) from the mass projected on the spring.
+  kDoubleDiagonalization = 0,
+  //! Given directly in Ns/m (grasp_damping, collision_damping).
+  kGiven = 1,
+};
+
+//! The parameters of the grasp controller. All values are SI. By name, every field is reachable
+//! through set(), get() and names(); the names are the field names below.
+struct ControllerParams {
+  // grasp springs between the thumb and every other finger of the form (eq. 2, 4)
+  double grasp_stiffness = 220.0;    //!< K_1i [N/m] (the paper: 220 N/m)
+  double grasp_damping = 100.0;      //!< damping along a grasp spring in kGiven mode [Ns/m]
+  double grasp_damping_ratio = 0.7;  //!< xi_1i of double diagonalization (eq. 9) [-]
+
+  // collision springs between adjacent non-thumb fingers (eq. 15, 17)
+  double collision_stiffness = 160.0;    //!< K_i^c [N/m] (the paper: 160 N/m)
+  double collision_damping = 80.0;       //!< damping along a collision spring in kGiven mode [Ns/m]
+  double collision_damping_ratio = 0.7;  //!< xi of double diagonalization for collision springs [-]
+  double safe_distance = 0.03;           //!< l_safe: collision springs repel only below it [m]
+
+  //! Damping mode of every spring; by name "damping_mode": 0 double diagonalization, 1 given.
+  DampingMode damping_mode = DampingMode::kDoubleDiagonalization;
+
+  double cycle_period = 0.001;  //!< control cycle [s] (the paper: 1 kHz)
+
+  // contact detection from the joint torque sensors (noise 0.01 Nm, see contact_detector.hpp)
+  double contact_threshold = 0.02;  //!< |filtered external torque| that counts as contact [Nm]
+  int contact_window = 8;           //!< moving-average length of the external torque [cycles]
+  int contact_debounce = 3;         //!< consecutive filtered samples above threshold [cycles]
+
+  //! K_tau of eq. (14) and (18), the same on every joint, 1 <= K_tau < 2 [-].
+  double torque_feedback_gain = 1.0;
+
+  // approach: joint-torque based Cartesian impedance of each fingertip along its trajectory
+  double impedance_stiffness = 300.0;  //!< Cartesian stiffness of a fingertip [N/m]
+  double impedance_damping = 4.0;      //!< Cartesian damping of a fingertip [Ns/m]
+  double closing_speed = 0.05;         //!< speed of the desired point along a trajectory [m/s]
+  //! how far beyond the planned surface point the trajectory ends, so that a finger of the
+  //! non-adaptive strategy presses with impedance_stiffness * squeeze_depth [m]
+  double squeeze_depth = 0.01;
+
+  // joint impedance of the open posture (kOpen) and of the release
+  double joint_stiffness = 2.0;  //!< [Nm/rad]
+  double joint_damping = 0.01;   //!< [Nm s/rad]
+  //! joint damping of a finger in compliant contact (k_p = 0) [Nm s/rad]
+  double compliant_damping = 0.005;
+
+  // adaptive strategy: rest lengths of the grasp springs
+  //! while fingers are drawn to the object, the rest lengths are this much below the planned
+  //! inter-finger distances, so that a drawn finger meets the object with a detectable force [m]
+  double contact_preload = 0.01;
+  //! once every finger is in contact, the rest lengths ramp down by this much more [m]
+  double squeeze = 0.02;
+  double squeeze_time = 0.3;  //!< duration of that ramp [s]
+
+  //! Throws ConfigError naming the first invalid parameter, what was expected and what was found.
+  void validate() const;
+
+  //! Sets the parameter called name. Throws ConfigError listing the valid names for an unknown
+  //! name, or naming the parameter for a value of the wrong kind (a fraction for a count).
+  //! Does not validate ranges: call validate() after the last override.
+  void set(std::string_view name, double value);
+  //! The value of the parameter called name; throws ConfigError for an unknown name.
+  double get(std::string_view name) const;
+  //! Every parameter name, in declaration order.
+  static std::vector<std::string_view> names();
+  //! One line per parameter: name, unit and meaning (for --help and the docs).
+  static std::string describe();
+};
+
+}  // namespace graspctl

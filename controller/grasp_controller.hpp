@@ -1,0 +1,173 @@
+#pragma once
+//! The approach-to-grasp controller: one state machine per grasp with a state per finger, on one
+//! joint-torque based impedance controller, for both strategies.
+//!
+//! Phases. kOpen: every finger holds its planned open (or parked) posture by joint impedance while
+//! the arm moves. kClosing (from start_closing()): the fingers of the form approach along their
+//! planned trajectories; contacts are handled per strategy. kGrasped: every finger of the form is
+//! in contact and the grasp squeezes; the arm may lift. kReleased (from release()): every finger
+//! returns to its open posture by joint impedance.
+//!
+//! The rule for which fingers the springs act on (adaptive strategy):
+//!  - before any contact, each finger of the form follows its trajectory under the Cartesian
+//!    impedance; the grasp springs are evaluated (diagnostics) but drive no finger; the collision
+//!    springs drive every finger (they only repel inside l_safe);
+//!  - a finger whose contact is declared goes compliant (Section III: q_d = q(t_c), k_p = 0):
+//!    gravity compensation and joint damping only, no trajectory, no spring torque;
+//!  - from the first contact on, every finger not yet in contact leaves its trajectory and is
+//!    driven by the grasp and collision springs alone (their torques on the compliant fingers are
+//!    dropped), with rest lengths contact_preload below the planned inter-finger distances: the
+//!    springs draw it towards the compliant fingers, i.e. around the object where it really is,
+//!    and it meets the object with a force the detector sees;
+//!  - when every finger of the form is in contact, the springs drive every finger of the form and
+//!    their rest lengths ramp down by squeeze over squeeze_time, so that the grasp closes with a
+//!    force that can lift the object (kGrasped).
+//! Why: a touched finger must not push the misplaced object (that is what tips it over in the
+//! non-adaptive case), so it yields; the untouched fingers must reach the object where it is, not
+//! where it was expected, and the only information about that is where the touched fingers are,
+//! which is exactly what a spring from them encodes; and only when every finger holds the object
+//! may the network squeeze, because a squeeze with one finger free would push the object.
+//!
+//! Non-adaptive strategy (the paper's baseline): every finger of the form keeps its Cartesian
+//! impedance to its planned trajectory, which ends squeeze_depth beyond the planned surface point,
+//! through any contact; contacts are detected and reported but change nothing; collision springs
+//! stay on. kGrasped once every finger is in contact and every trajectory has ended.
+//!
+//! Every command is tau = K_tau tau_c + (1 - K_tau) tau_j (eq. 14, 18), where tau_c is the
+//! controller's torque including gravity compensation, and tau_j = tau_c - tau_ext is the
+//! transmitted joint torque, with tau_ext estimated by the contact detector; i.e. tau = tau_c +
+//! (K_tau - 1) tau_ext. Commands are clamped to the joint torque limits.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "controller/contact_detector.hpp"
+#include "controller/controller_params.hpp"
+#include "controller/dynamics.hpp"
+#include "controller/grasp_plan.hpp"
+#include "controller/grasp_types.hpp"
+#include "controller/hand_model.hpp"
+#include "controller/hand_state.hpp"
+#include "controller/virtual_springs.hpp"
+
+namespace graspctl {
+
+//! Phase of the whole grasp.
+enum class GraspPhase : std::uint8_t { kOpen = 0, kClosing = 1, kGrasped = 2, kReleased = 3 };
+
+//! What one finger is doing.
+enum class FingerMode : std::uint8_t {
+  kParked = 0,     //!< not in the form: holds its parked posture by joint impedance
+  kHoldOpen = 1,   //!< holds its open posture by joint impedance (kOpen, kReleased)
+  kApproach = 2,   //!< Cartesian impedance along its planned trajectory
+  kDrawn = 3,      //!< adaptive, after the first contact: driven by the springs only
+  kCompliant = 4,  //!< in contact: q_d = q(t_c), k_p = 0 (gravity compensation and damping)
+  kGrasp = 5,      //!< every finger in contact: the springs squeeze (adaptive) or the impedance
+                   //!< presses (non-adaptive)
+};
+
+//! Result of one control cycle. The command written is always finite.
+enum class StepStatus : std::uint8_t {
+  kOk = 0,
+  kBadMeasurement = 1,  //!< the state was not finite or had the wrong finger count: zero torque
+  kClamped = 2,         //!< at least one torque was clamped to its limit
+};
+
+//! "open", "closing", "grasped", "released".
+const char* to_string(GraspPhase phase) noexcept;
+//! "parked", "hold_open", "approach", "drawn", "compliant", "grasp".
+const char* to_string(FingerMode mode) noexcept;
+//! "ok", "bad_measurement", "clamped".
+const char* to_string(StepStatus status) noexcept;
+
+//! One finger's share of a cycle's diagnostics.
+struct FingerDiagnostics {
+  FingerMode mode = FingerMode::kParked;
+  bool in_contact = false;
+  double contact_time = std::numeric_limits<double>::quiet_NaN();  //!< declared at [s]
+  Eigen::Vector3d external_torque = Eigen::Vector3d::Zero();       //!< raw tau_meas - tau_cmd [Nm]
+  Eigen::Vector3d filtered_torque = Eigen::Vector3d::Zero();       //!< the detector's average [Nm]
+  Eigen::Vector3d tip = Eigen::Vector3d::Zero();          //!< fingertip centre, palm frame [m]
+  Eigen::Vector3d tip_desired = Eigen::Vector3d::Zero();  //!< desired point (kApproach) [m]
+  Eigen::Vector3d q_desired = Eigen::Vector3d::Zero();    //!< desired joints (joint impedance,
+                                                          //!< or q(t_c) when compliant) [rad]
+  Eigen::Vector3d command = Eigen::Vector3d::Zero();      //!< torque commanded [Nm]
+};
+
+//! Everything one cycle did, fixed size.
+struct Diagnostics {
+  double time = 0.0;        //!< time of the measurement [s]
+  std::uint32_t cycle = 0;  //!< cycles since construction
+  GraspPhase phase = GraspPhase::kOpen;
+  Strategy strategy = Strategy::kAdaptive;
+  int finger_count = 0;
+  std::array<FingerDiagnostics, kMaxFingers> fingers{};
+  int contacts = 0;            //!< fingers of the form in contact
+  int spring_count = 0;        //!< 2n - 3
+  SpringReadings springs{};    //!< every spring's endpoints, length, forces
+  double spring_energy = 0.0;  //!< V, eq. (12) plus eq. (15) [J]
+  double rest_offset = 0.0;    //!< current reduction of the grasp rest lengths [m]
+  double closing_time = std::numeric_limits<double>::quiet_NaN();  //!< start_closing() at [s]
+  double grasp_time = std::numeric_limits<double>::quiet_NaN();    //!< kGrasped at [s]
+  int clamped = 0;                                                 //!< torques clamped this cycle
+};
+
+//! The grasp controller for one grasp. Built at set-up (throws), stepped every cycle (never
+//! throws, never allocates).
+class GraspController {
+ public:
+  //! Checks that the plan fits the model, validates params (ConfigError naming the parameter) and
+  //! sizes every buffer. The model must outlive the controller; plan and params are copied.
+  GraspController(const HandModel& model, const GraspPlan& plan, Strategy strategy,
+                  const ControllerParams& params);
+
+  //! One control cycle: reads the measured state, writes joint torque commands [Nm] to out.
+  StepStatus step(const HandState& measured, TorqueCommand& out) noexcept;
+
+  //! Gravity expressed in the palm frame [m/s^2]; compensated from the next cycle on. Default:
+  //! zero (set it every cycle while the palm turns).
+  void set_gravity(const Eigen::Vector3d& palm_g) noexcept { palm_g_ = palm_g; }
+  //! Starts closing along the planned trajectories at time t [s] (kOpen -> kClosing).
+  void start_closing(double t) noexcept;
+  //! Opens the hand: every finger back to its open posture (-> kReleased).
+  void release(double t) noexcept;
+
+  GraspPhase phase() const noexcept { return phase_; }
+  Strategy strategy() const noexcept { return strategy_; }
+  const Diagnostics& diagnostics() const noexcept { return diag_; }
+  const GraspPlan& plan() const noexcept { return plan_; }
+  const ControllerParams& params() const noexcept { return params_; }
+  const SpringNetwork& springs() const noexcept { return network_; }
+  const ContactDetector& detector() const noexcept { return detector_; }
+
+ private:
+  void update_modes(const HandState& s) noexcept;
+  void joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd, const HandState& s,
+                       Eigen::Vector3d& tau) const noexcept;
+  void cartesian_impedance(int f, const Eigen::Vector3d& x_d, const HandState& s,
+                           Eigen::Vector3d& tau) const noexcept;
+  double progress(double t) const noexcept;
+
+  const HandModel* model_;
+  GraspPlan plan_;
+  Strategy strategy_;
+  ControllerParams params_;
+  SpringNetwork network_;
+  ContactDetector detector_;
+  std::uint32_t form_mask_ = 0;
+  GraspPhase phase_ = GraspPhase::kOpen;
+  std::array<FingerMode, kMaxFingers> mode_{};
+  std::array<Eigen::Vector3d, kMaxFingers> q_contact_{};       // q(t_c) per finger
+  std::array<Eigen::Vector3d, kMaxFingers> trajectory_end_{};  // planned end, beyond the surface
+  Eigen::Vector3d palm_g_ = Eigen::Vector3d::Zero();
+  double closing_time_ = 0.0;
+  double grasp_time_ = 0.0;
+  double release_time_ = 0.0;
+  FingerMatrix last_command_ = FingerMatrix::Zero();
+  HandKinematics kin_{};
+  Diagnostics diag_{};
+};
+
+}  // namespace graspctl
