@@ -127,7 +127,30 @@ void Canvas::fill_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double 
 
 void Canvas::stroke_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double angle,
                             Color color, double line_width) {
-  stroke_polygon(ellipse_points(centre, radii, angle), color, line_width);
+  // a ring of quads between an inner and an outer ellipse: even width, no overlapping line ends
+  const double half = line_width / 2;
+  const auto outer = ellipse_points(centre, radii + Eigen::Vector2d::Constant(half), angle);
+  const Eigen::Vector2d inner_r = (radii - Eigen::Vector2d::Constant(half)).cwiseMax(0.0);
+  // the same number of points on both ellipses
+  std::vector<Eigen::Vector2d> inner;
+  inner.reserve(outer.size());
+  const double ca = std::cos(angle);
+  const double sa = std::sin(angle);
+  for (std::size_t i = 0; i < outer.size(); ++i) {
+    const double t =
+        2 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(outer.size());
+    const double x = inner_r.x() * std::cos(t);
+    const double y = inner_r.y() * std::sin(t);
+    inner.emplace_back(centre.x() + ca * x - sa * y, centre.y() + sa * x + ca * y);
+  }
+  set_color(color);
+  glBegin(GL_TRIANGLE_STRIP);
+  for (std::size_t i = 0; i <= outer.size(); ++i) {
+    const std::size_t k = i % outer.size();
+    glVertex2d(outer[k].x(), outer[k].y());
+    glVertex2d(inner[k].x(), inner[k].y());
+  }
+  glEnd();
 }
 
 void Canvas::arrow(Eigen::Vector2d from, Eigen::Vector2d to, Color color, double line_width,

@@ -44,6 +44,8 @@ class Canvas {
   int width() const noexcept { return target_.width(); }
   int height() const noexcept { return target_.height(); }
   RenderTarget& target() noexcept { return target_; }
+  //! The regular font, for measuring text before drawing it.
+  const Font& regular_font() const noexcept { return regular_; }
 
   //! Fills the whole picture with an opaque colour.
   void clear(Color color);

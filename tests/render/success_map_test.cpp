@@ -1,0 +1,224 @@
+// Success maps from known cell data: the colour and opacity at known cell centres, text in the
+// title band, the covered areas, byte-identical PNGs for the same data, refusal of bad data.
+#include "render/success_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "render/plot.hpp"
+
+namespace graspctl::render {
+namespace {
+
+constexpr double kStep = 0.005;  // [m]
+
+// a grid of +-50 mm; the adaptive strategy succeeds within 45 mm, the non-adaptive within 15 mm
+// (the paper's 2-finger numbers), with some partial rates at known cells
+SuccessMap paper_like_map() {
+  SuccessMap map;
+  map.title = "glue stick, 2 fingers, top";
+  map.step = kStep;
+  for (int i = -10; i <= 10; ++i) {
+    for (int j = -10; j <= 10; ++j) {
+      MapCell c;
+      c.offset = {i * kStep, j * kStep};
+      c.adaptive_attempts = 10;
+      c.non_adaptive_attempts = 10;
+      const double r = c.offset.lpNorm<Eigen::Infinity>();
+      c.adaptive_successes = r <= 0.045 + 1e-9 ? 10 : 0;
+      c.non_adaptive_successes = r <= 0.015 + 1e-9 ? 10 : 0;
+      map.cells.push_back(c);
+    }
+  }
+  map.object = {true, {0.015, 0.015}};
+  // two fingertips 120 mm apart, closing along x onto the object's surface
+  map.footprints = {{{-0.060, 0.0}, {0.012, 0.008}, 0.0}, {{0.060, 0.0}, {0.012, 0.008}, 0.0}};
+  map.trajectories = {{{-0.060, 0.0}, {-0.015, 0.0}}, {{0.060, 0.0}, {0.015, 0.0}}};
+  return map;
+}
+
+MapCell& cell_at(SuccessMap& map, int i, int j) {
+  for (MapCell& c : map.cells) {
+    if (std::lround(c.offset.x() / kStep) == i && std::lround(c.offset.y() / kStep) == j) return c;
+  }
+  throw std::runtime_error("no such cell");
+}
+
+int over_white(float c, float a) {
+  return static_cast<int>(std::lround(255.0 * (c * a + 1 - a)));
+}
+
+// the pixel at a cell's centre compared with its class colour at its opacity over white
+void expect_cell(const Image& image, const SuccessMap& map, int i, int j, CellClass k,
+                 float opacity) {
+  const Eigen::Vector2d p = map_pixel(map, image.width(), image.height(), {i * kStep, j * kStep});
+  const Rgba8 px = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  const Color c = cell_color(k);
+  EXPECT_NEAR(px.r, over_white(c.r, opacity), 2) << "cell " << i << "," << j;
+  EXPECT_NEAR(px.g, over_white(c.g, opacity), 2) << "cell " << i << "," << j;
+  EXPECT_NEAR(px.b, over_white(c.b, opacity), 2) << "cell " << i << "," << j;
+}
+
+TEST(SuccessMap, ClassesAndOpacityFollowTheTallies) {
+  MapCell c;
+  c.adaptive_attempts = 10;
+  c.non_adaptive_attempts = 10;
+  EXPECT_EQ(classify(c), CellClass::kNeither);
+  EXPECT_EQ(cell_opacity(c), 0.0f);
+  c.adaptive_successes = 7;
+  EXPECT_EQ(classify(c), CellClass::kAdaptiveOnly);
+  EXPECT_FLOAT_EQ(cell_opacity(c), 0.7f);
+  c.non_adaptive_successes = 4;
+  EXPECT_EQ(classify(c), CellClass::kBoth);
+  EXPECT_FLOAT_EQ(cell_opacity(c), 0.4f);
+  c.adaptive_successes = 0;
+  EXPECT_EQ(classify(c), CellClass::kNonAdaptiveOnly);
+  EXPECT_FLOAT_EQ(cell_opacity(c), 0.4f);
+}
+
+TEST(SuccessMap, PixelsAtKnownCellCentres) {
+  SuccessMap map = paper_like_map();
+  // partial rates at cells away from the outline, the footprints and the arrows
+  cell_at(map, 6, 6).adaptive_successes = 7;       // only adaptive, 70%
+  cell_at(map, -2, 2).non_adaptive_successes = 3;  // both, min(100%, 30%)
+  cell_at(map, 2, -9).non_adaptive_successes = 4;  // only non-adaptive, 40%
+  cell_at(map, 2, -9).adaptive_successes = 0;
+  cell_at(map, 3, -3).adaptive_successes = 5;  // both, min(50%, 100%)
+  const Image image = render_success_map(map, 800, 800);
+  expect_cell(image, map, -2, -2, CellClass::kBoth, 1.0f);
+  expect_cell(image, map, 7, 6, CellClass::kAdaptiveOnly, 1.0f);
+  expect_cell(image, map, 6, 6, CellClass::kAdaptiveOnly, 0.7f);
+  expect_cell(image, map, -2, 2, CellClass::kBoth, 0.3f);
+  expect_cell(image, map, 2, -9, CellClass::kNonAdaptiveOnly, 0.4f);
+  expect_cell(image, map, 3, -3, CellClass::kBoth, 0.5f);
+  // outside 45 mm nothing succeeds: white
+  const Eigen::Vector2d p = map_pixel(map, 800, 800, {0.050, 0.050});
+  const Rgba8 w = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
+  EXPECT_EQ(w, (Rgba8{255, 255, 255, 255}));
+}
+
+TEST(SuccessMap, RandomTalliesLandAtTheirCells) {
+  // seeded random tallies on a small grid, checked cell by cell
+  std::mt19937 rng(2024);
+  std::uniform_int_distribution<int> successes(0, 10);
+  for (int round = 0; round < 3; ++round) {
+    SuccessMap map;
+    map.title = "random";
+    map.step = 0.01;
+    map.object = {true, {0.001, 0.001}};
+    for (int i = -3; i <= 3; ++i) {
+      for (int j = -3; j <= 3; ++j) {
+        MapCell c;
+        c.offset = {i * 0.01, j * 0.01};
+        c.adaptive_attempts = 10;
+        c.non_adaptive_attempts = 10;
+        c.adaptive_successes = successes(rng);
+        c.non_adaptive_successes = successes(rng);
+        map.cells.push_back(c);
+      }
+    }
+    const Image image = render_success_map(map, 600, 640);
+    for (const MapCell& c : map.cells) {
+      if (c.offset.norm() < 1e-9) continue;  // the object's outline sits at the centre
+      const Eigen::Vector2d p = map_pixel(map, 600, 640, c.offset);
+      const Rgba8 px = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
+      const Color k = cell_color(classify(c));
+      const float a = cell_opacity(c);
+      EXPECT_NEAR(px.r, over_white(k.r, a), 2);
+      EXPECT_NEAR(px.g, over_white(k.g, a), 2);
+      EXPECT_NEAR(px.b, over_white(k.b, a), 2);
+    }
+  }
+}
+
+TEST(SuccessMap, TitleBandHoldsText) {
+  const SuccessMap map = paper_like_map();
+  const Image image = render_success_map(map, 1024, 1024);
+  // the band spans the top rows; count pixels darker than the band's colour
+  int dark = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 1024; ++x)
+      dark += image.pixel(x, y).r < 128;
+  }
+  EXPECT_GT(dark, 300);
+  SuccessMap untitled = map;
+  untitled.title.clear();
+  const Image blank = render_success_map(untitled, 1024, 1024);
+  int blank_dark = 0;
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 1024; ++x)
+      blank_dark += blank.pixel(x, y).r < 128;
+  }
+  EXPECT_EQ(blank_dark, 0);
+}
+
+TEST(SuccessMap, CoveredAreasAndRatio) {
+  const SuccessMap map = paper_like_map();
+  const CoveredAreas a = covered_areas(map);
+  // 19 x 19 cells within 45 mm, 7 x 7 within 15 mm, 25 mm^2 each
+  EXPECT_NEAR(a.adaptive, 19 * 19 * kStep * kStep, 1e-12);
+  EXPECT_NEAR(a.non_adaptive, 7 * 7 * kStep * kStep, 1e-12);
+  EXPECT_NEAR(a.ratio(), 361.0 / 49.0, 1e-12);
+  SuccessMap none = map;
+  for (MapCell& c : none.cells)
+    c.non_adaptive_successes = 0;
+  EXPECT_TRUE(std::isnan(covered_areas(none).ratio()));
+}
+
+TEST(SuccessMap, SameDataSamePngBytes) {
+  const SuccessMap map = paper_like_map();
+  const auto a = encode_png(render_success_map(map, 512, 512));
+  const auto b = encode_png(render_success_map(map, 512, 512));
+  EXPECT_EQ(a, b);
+  SuccessMap other = map;
+  cell_at(other, 0, 0).non_adaptive_successes = 9;
+  EXPECT_NE(encode_png(render_success_map(other, 512, 512)), a);
+}
+
+TEST(SuccessMap, BadDataIsRefusedNamingTheField) {
+  SuccessMap map = paper_like_map();
+  map.cells.clear();
+  EXPECT_THROW(render_success_map(map, 400, 400), RenderError);
+  map = paper_like_map();
+  map.step = 0;
+  EXPECT_THROW(render_success_map(map, 400, 400), RenderError);
+  map = paper_like_map();
+  cell_at(map, 1, 1).adaptive_successes = 11;
+  try {
+    render_success_map(map, 400, 400);
+    FAIL() << "no error";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("(5.0, 5.0) mm"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(render_success_map(paper_like_map(), 40, 40), RenderError);  // too small
+  EXPECT_THROW(render_map_panel({}, "none", 400, 400), RenderError);
+}
+
+TEST(SuccessMap, PanelShowsEveryMapSideBySide) {
+  std::vector<SuccessMap> maps = {paper_like_map(), paper_like_map(), paper_like_map()};
+  maps[1].title = "3 fingers";
+  maps[2].title = "5 fingers";
+  // the third map has no non-adaptive success at all: no green there
+  for (MapCell& c : maps[2].cells)
+    c.non_adaptive_successes = 0;
+  const Image image = render_map_panel(maps, "paper-fig5", 1500, 600);
+  auto count = [&](int x0, int x1, auto pred) {
+    int n = 0;
+    for (int y = 0; y < image.height(); ++y) {
+      for (int x = x0; x < x1; ++x)
+        n += pred(image.pixel(x, y));
+    }
+    return n;
+  };
+  const auto green = [](Rgba8 p) { return p.g > 140 && p.r < 60 && p.b < 80; };
+  const auto red = [](Rgba8 p) { return p.r > 200 && p.g < 60 && p.b < 60; };
+  EXPECT_GT(count(0, 500, green), 1000);
+  EXPECT_GT(count(500, 1000, green), 1000);
+  EXPECT_EQ(count(1000, 1500, green), 0);
+  EXPECT_GT(count(1000, 1500, red), 5000);
+}
+
+}  // namespace
+}  // namespace graspctl::render
