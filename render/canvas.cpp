@@ -56,8 +56,7 @@ Canvas::Canvas(RenderTarget& target, const Font& regular, const Font& bold)
   glDisable(GL_CULL_FACE);
   glEnable(GL_BLEND);
   glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glEnable(GL_LINE_SMOOTH);
-  glHint(GL_LINE_SMOOTH_HINT, GL_NICEST);
+  glDisable(GL_LINE_SMOOTH);
 }
 
 void Canvas::set_color(Color c) {
@@ -93,10 +92,30 @@ void Canvas::line(Eigen::Vector2d a, Eigen::Vector2d b, Color color, double line
 void Canvas::polyline(std::span<const Eigen::Vector2d> points, Color color, double line_width) {
   if (points.size() < 2) return;
   set_color(color);
-  glLineWidth(static_cast<GLfloat>(line_width));
-  glBegin(GL_LINE_STRIP);
-  for (const auto& p : points)
-    glVertex2d(p.x(), p.y());
+  if (line_width < 1.5) {
+    glLineWidth(static_cast<GLfloat>(line_width));
+    glBegin(GL_LINE_STRIP);
+    for (const auto& p : points)
+      glVertex2d(p.x(), p.y());
+    glEnd();
+    return;
+  }
+  // wide lines as one quad per segment, slightly lengthened so that joints have no gaps
+  const double half = line_width / 2;
+  glBegin(GL_QUADS);
+  for (std::size_t i = 1; i < points.size(); ++i) {
+    const Eigen::Vector2d d = points[i] - points[i - 1];
+    const double len = d.norm();
+    if (len < 1e-9) continue;
+    const Eigen::Vector2d u = d / len;
+    const Eigen::Vector2d n(-u.y() * half, u.x() * half);
+    const Eigen::Vector2d a = points[i - 1] - u * (i > 1 ? half * 0.5 : 0.0);
+    const Eigen::Vector2d b = points[i] + u * (i + 1 < points.size() ? half * 0.5 : 0.0);
+    glVertex2d(a.x() + n.x(), a.y() + n.y());
+    glVertex2d(b.x() + n.x(), b.y() + n.y());
+    glVertex2d(b.x() - n.x(), b.y() - n.y());
+    glVertex2d(a.x() - n.x(), a.y() - n.y());
+  }
   glEnd();
 }
 
@@ -112,6 +131,13 @@ void Canvas::fill_polygon(std::span<const Eigen::Vector2d> points, Color color) 
 void Canvas::stroke_polygon(std::span<const Eigen::Vector2d> points, Color color,
                             double line_width) {
   if (points.size() < 2) return;
+  if (line_width >= 1.5) {
+    std::vector<Eigen::Vector2d> closed(points.begin(), points.end());
+    closed.push_back(points.front());
+    closed.push_back(points[1]);  // so that the first joint is overlapped too
+    polyline(closed, color, line_width);
+    return;
+  }
   set_color(color);
   glLineWidth(static_cast<GLfloat>(line_width));
   glBegin(GL_LINE_LOOP);

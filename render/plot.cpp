@@ -16,11 +16,14 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   target = std::max(target, 2);
   const double raw = (hi - lo) / target;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = 10 * mag;
+  // the round step whose tick count comes closest to the target
+  double step = mag;
+  double best = std::numeric_limits<double>::infinity();
   for (double m : {1.0, 2.0, 5.0, 10.0}) {
-    if (m * mag >= raw) {
+    const double miss = std::abs((hi - lo) / (m * mag) - target);
+    if (miss < best) {
+      best = miss;
       step = m * mag;
-      break;
     }
   }
   std::vector<double> ticks;
@@ -148,6 +151,12 @@ double draw_legend(Canvas& canvas, Eigen::Vector2d top_left, double width,
       case LegendEntry::Kind::kLine:
         canvas.line({box.x, box.centre().y()}, {box.right(), box.centre().y()}, e.color, 2.5);
         break;
+      case LegendEntry::Kind::kDashed:
+        canvas.line({box.x, box.centre().y()}, {box.x + swatch * 0.4, box.centre().y()}, e.color,
+                    2);
+        canvas.line({box.right() - swatch * 0.4, box.centre().y()}, {box.right(), box.centre().y()},
+                    e.color, 2);
+        break;
       case LegendEntry::Kind::kOutline:
         canvas.stroke_ellipse(box.centre(), {swatch / 2, swatch / 2}, 0, e.color, 2);
         break;
@@ -200,7 +209,8 @@ void draw_line_plot(Canvas& canvas, const Rect& area, const LinePlot& plot, int 
               palette::kText, HAlign::kCentre, VAlign::kTop, true);
   std::vector<LegendEntry> legend;
   for (const Series& s : plot.series)
-    legend.push_back({s.name, s.color, LegendEntry::Kind::kLine});
+    legend.push_back(
+        {s.name, s.color, s.dashed ? LegendEntry::Kind::kDashed : LegendEntry::Kind::kLine});
   const double left = px * 5.5;
   const double legend_h =
       draw_legend(canvas, {area.x + left, area.y + px * 1.6}, area.w - left - px, legend, px);

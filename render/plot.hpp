@@ -58,7 +58,7 @@ class Axes {
 
 //! One entry of a legend: a filled swatch, a line, an outline or an arrow, and its label.
 struct LegendEntry {
-  enum class Kind { kSwatch, kLine, kOutline, kArrow };
+  enum class Kind { kSwatch, kLine, kDashed, kOutline, kArrow };
   std::string label;
   Color color;
   Kind kind = Kind::kSwatch;
