@@ -224,6 +224,18 @@ Color cell_color(CellClass c) noexcept {
   return palette::kWhite;
 }
 
+void set_plan_geometry(SuccessMap& map, const GraspPlan& plan) {
+  map.object = {true, {plan.object.radius, plan.object.radius}};
+  map.footprints.clear();
+  map.trajectories.clear();
+  for (int f = 0; f < plan.finger_count && f < kMaxFingers; ++f) {
+    const TopViewFinger& v = plan.top_view[static_cast<std::size_t>(f)];
+    if (!v.in_form) continue;
+    map.footprints.push_back({v.footprint, {v.footprint_radius, v.footprint_radius}, 0.0});
+    map.trajectories.push_back({v.arrow_from, v.arrow_to});
+  }
+}
+
 double CoveredAreas::ratio() const noexcept {
   return non_adaptive > 0 ? adaptive / non_adaptive : std::numeric_limits<double>::quiet_NaN();
 }

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "controller/grasp_plan.hpp"
 #include "render/canvas.hpp"
 #include "render/image.hpp"
 
@@ -66,6 +67,11 @@ struct SuccessMap {
   //! its planned grasp point [m] (points x 2); drawn with an arrow head at the end.
   std::vector<std::vector<Eigen::Vector2d>> trajectories;
 };
+
+//! Takes the expected object's outline, the fingertips' initial footprints and their planned
+//! trajectories from a grasp plan (its top view, in the object frame, whose x and y are the
+//! map's offset axes). Only the fingers of the plan's form are drawn.
+void set_plan_geometry(SuccessMap& map, const GraspPlan& plan);
 
 //! The areas covered by each strategy: cells with a success rate of at least 50%, each worth
 //! step^2 (the summaries' definition).

@@ -196,6 +196,32 @@ TEST(SuccessMap, BadDataIsRefusedNamingTheField) {
   EXPECT_THROW(render_map_panel({}, "none", 400, 400), RenderError);
 }
 
+TEST(SuccessMap, GeometryComesFromThePlansTopView) {
+  GraspPlan plan;
+  plan.object.radius = 0.025;
+  plan.finger_count = 5;
+  // fingers 0 and 2 take part, the others are parked
+  plan.top_view[0] = {true, {-0.06, 0.01}, 0.009, {-0.06, 0.01}, {-0.034, 0.01}};
+  plan.top_view[1] = {false, {0.06, 0.03}, 0.009, {0.06, 0.03}, {0.03, 0.03}};
+  plan.top_view[2] = {true, {0.06, -0.01}, 0.009, {0.06, -0.01}, {0.034, -0.01}};
+  SuccessMap map = paper_like_map();
+  set_plan_geometry(map, plan);
+  EXPECT_TRUE(map.object.round);
+  EXPECT_DOUBLE_EQ(map.object.half_size.x(), 0.025);
+  ASSERT_EQ(map.footprints.size(), 2u);
+  ASSERT_EQ(map.trajectories.size(), 2u);
+  EXPECT_EQ(map.footprints[1].centre, Eigen::Vector2d(0.06, -0.01));
+  EXPECT_DOUBLE_EQ(map.footprints[1].half_size.x(), 0.009);
+  EXPECT_EQ(map.trajectories[0].back(), Eigen::Vector2d(-0.034, 0.01));
+  // the footprint is drawn grey at its centre, over the empty cells outside the grid
+  const Image image = render_success_map(map, 700, 700);
+  const Eigen::Vector2d p = map_pixel(map, 700, 700, {0.06, -0.01});
+  const Rgba8 px = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()) + 6);
+  EXPECT_NEAR(px.r, px.g, 3);
+  EXPECT_LT(px.r, 230);
+  EXPECT_GT(px.r, 120);
+}
+
 TEST(SuccessMap, PanelShowsEveryMapSideBySide) {
   std::vector<SuccessMap> maps = {paper_like_map(), paper_like_map(), paper_like_map()};
   maps[1].title = "3 fingers";
