@@ -1,0 +1,388 @@
+#include "controller/grasp_plan.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <vector>
+
+#include "controller/errors.hpp"
+#include "controller/kinematics.hpp"
+
+namespace graspctl {
+namespace {
+
+// a fingertip must reach its point closer than this [m]
+constexpr double kIkTolerance = 1e-7;
+// clearance kept between the open fingertips and the object, and between palm and object or
+// table [m]
+constexpr double kClearance = 0.005;
+// the non-thumb fingers of a top grasp fan out around the object with their fingertip centres
+// l_safe apart (the collision springs' safe distance), but never further round than this from
+// the closing direction, where the closing motion would only graze the surface [rad]
+constexpr double kMaxFanAngle = std::numbers::pi / 3.0;
+constexpr double kFanSpacing = 0.03;
+// candidate grasp depths searched [m]
+constexpr double kDepthMin = 0.02;
+constexpr double kDepthMax = 0.11;
+constexpr double kDepthStep = 0.001;
+// on a top grasp each finger may touch the upright object this far above or below the grasp
+// height, where it reaches best [m]
+constexpr double kMaxDepthSpread = 0.02;
+
+// damped least squares on the fingertip position within joint limits: the posture that brings
+// the fingertip nearest to target, and how near it got
+struct IkResult {
+  Eigen::Vector3d q;
+  double error;
+};
+
+// damped least squares from one start
+IkResult solve_ik_from(const FingerModel& f, const Eigen::Vector3d& target, Eigen::Vector3d q) {
+  double lambda = 1e-4;
+  double err = (target - fingertip_position(f, q)).norm();
+  for (int it = 0; it < 100 && err >= kIkTolerance; ++it) {
+    const Eigen::Vector3d e = target - fingertip_position(f, q);
+    const Eigen::Matrix3d j = fingertip_jacobian(f, q);
+    const Eigen::Matrix3d a = j.transpose() * j + lambda * Eigen::Matrix3d::Identity();
+    const Eigen::Vector3d next = clamp_to_joint_limits(f, q + a.ldlt().solve(j.transpose() * e));
+    const double next_err = (target - fingertip_position(f, next)).norm();
+    if (next_err < err) {
+      q = next;
+      err = next_err;
+      lambda = std::max(lambda * 0.3, 1e-9);
+    } else {
+      lambda *= 10.0;
+      if (lambda > 1e3) break;
+    }
+  }
+  return {q, err};
+}
+
+// the posture nearest to target from a warm start, else from a few starts across the range (the
+// medial limits rule out the elbow-back branch; the starts only make the search robust against
+// joint limits met on the way)
+IkResult solve_ik(const FingerModel& f, const Eigen::Vector3d& target,
+                  const Eigen::Vector3d* warm = nullptr) {
+  if (warm != nullptr) {
+    const IkResult r = solve_ik_from(f, target, *warm);
+    if (r.error < kIkTolerance * 10) return r;
+  }
+  IkResult best{Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity()};
+  for (double s1 : {0.15, 0.5}) {
+    for (double s2 : {0.15, 0.5}) {
+      Eigen::Vector3d q;
+      for (int j = 0; j < kDofPerFinger; ++j) {
+        const JointLimits& l = f.joints[static_cast<std::size_t>(j)];
+        const double s = j == 0 ? 0.5 : (j == 1 ? s1 : s2);
+        q(j) = l.lower + s * (l.upper - l.lower);
+      }
+      const IkResult r = solve_ik_from(f, target, q);
+      if (r.error < best.error) best = r;
+      if (best.error < kIkTolerance * 10) return best;
+    }
+  }
+  return best;
+}
+
+// every point of the straight segment is reachable within the limits
+bool segment_reachable(const FingerModel& f, const Eigen::Vector3d& from, const Eigen::Vector3d& to,
+                       Eigen::Vector3d& q_from, Eigen::Vector3d& q_to) {
+  constexpr int kSamples = 6;
+  Eigen::Vector3d q = Eigen::Vector3d::Zero();
+  for (int i = 0; i <= kSamples; ++i) {
+    const double s = static_cast<double>(i) / kSamples;
+    const IkResult r = solve_ik(f, from + s * (to - from), i == 0 ? nullptr : &q);
+    if (r.error > 1e-5) return false;
+    q = r.q;
+    if (i == 0) q_from = r.q;
+    if (i == kSamples) q_to = r.q;
+  }
+  return true;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+  throw ConfigError("grasp plan: " + what);
+}
+
+}  // namespace
+
+FingerMatrix GraspPlan::open_posture() const noexcept {
+  FingerMatrix q = FingerMatrix::Zero();
+  for (int f = 0; f < finger_count; ++f)
+    q.col(f) = fingers[static_cast<std::size_t>(f)].q_open;
+  return q;
+}
+
+Eigen::Vector3d GraspPlan::trajectory_point(int f, double s) const noexcept {
+  const FingerPlan& p = fingers[static_cast<std::size_t>(f)];
+  return p.open_point + s * (p.grasp_point - p.open_point);
+}
+
+Eigen::Vector3d GraspPlan::to_object(const Eigen::Vector3d& palm_p) const noexcept {
+  return object_T_palm * palm_p;
+}
+
+GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
+                     const ExpectedObject& object) {
+  const FingerForm& form = model.form(form_id);
+  if (!(object.radius > 0.0 && object.radius < 0.2))
+    fail(fmt::format("object radius: expected 0 < radius < 0.2 m, found {}", object.radius));
+  if (!(object.height > 0.0 && object.height < 2.0))
+    fail(fmt::format("object height: expected 0 < height < 2 m, found {}", object.height));
+  if (!(object.grasp_height > 0.0 && object.grasp_height <= object.height))
+    fail(fmt::format("object grasp_height: expected 0 < grasp_height <= height ({} m), found {}",
+                     object.height, object.grasp_height));
+
+  GraspPlan plan;
+  plan.form_id = form_id;
+  plan.approach = approach;
+  plan.object = object;
+  plan.finger_count = model.finger_count();
+  plan.form_size = static_cast<int>(form.fingers.size());
+  for (int k = 0; k < plan.form_size; ++k)
+    plan.form[static_cast<std::size_t>(k)] = form.fingers[static_cast<std::size_t>(k)];
+  const int thumb = form.fingers.front();
+  const auto& fm = model.fingers();
+  auto finger = [&](int f) -> const FingerModel& { return fm[static_cast<std::size_t>(f)]; };
+
+  // the object's centre sits between the thumb and the other fingers along x, and across
+  // (palm y) at the middle of the non-thumb fingers, which fan out around it
+  double x_fingers = 0.0;
+  double y_fingers = 0.0;
+  for (int k = 1; k < plan.form_size; ++k) {
+    x_fingers += finger(form.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().x();
+    y_fingers += finger(form.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().y();
+  }
+  x_fingers /= plan.form_size - 1;
+  y_fingers /= plan.form_size - 1;
+  const double x_c = 0.5 * (finger(thumb).palm_T_base.translation().x() + x_fingers);
+  const double y_c = y_fingers;
+  const double half_open = 0.5 * model.open_distance();
+
+  for (int f : form.fingers) {
+    const double reach = object.radius + finger(f).tip_radius;
+    if (half_open - reach < kClearance)
+      fail(
+          fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
+                      "(the open fingertips need {:.0f} mm of clearance)",
+                      object.radius * 1e3, model.open_distance() * 1e3, form_id, kClearance * 1e3));
+  }
+
+  // non-thumb fingers in the order of their base y, then their fan angles about the closing axis
+  std::vector<int> others(form.fingers.begin() + 1, form.fingers.end());
+  std::sort(others.begin(), others.end(), [&](int a, int b) {
+    return finger(a).palm_T_base.translation().y() < finger(b).palm_T_base.translation().y();
+  });
+  std::array<double, kMaxFingers> lateral{};  // palm y of each finger's trajectory [m]
+  const int m = static_cast<int>(others.size());
+  for (int i = 0; i < m; ++i) {
+    const int f = others[static_cast<std::size_t>(i)];
+    const double reach = object.radius + finger(f).tip_radius;
+    if (approach == Approach::kTop) {
+      const double step = 2.0 * std::asin(std::min(1.0, kFanSpacing / (2.0 * reach)));
+      const double phi = std::clamp((i - 0.5 * (m - 1)) * step, -kMaxFanAngle, kMaxFanAngle);
+      lateral[static_cast<std::size_t>(f)] = y_c + reach * std::sin(phi);
+    } else {
+      // side: each finger meets the upright object at its own height
+      lateral[static_cast<std::size_t>(f)] = finger(f).palm_T_base.translation().y();
+    }
+  }
+  lateral[static_cast<std::size_t>(thumb)] =
+      approach == Approach::kTop ? y_c : finger(thumb).palm_T_base.translation().y();
+
+  // top: the cross-section lies in the palm's x-y plane at depth d; side: the object's axis runs
+  // along palm y at depth d, the cross-section in the x-z plane
+  auto grasp_x = [&](int f, double lat) -> std::optional<double> {
+    const double reach = object.radius + finger(f).tip_radius;
+    const double off = approach == Approach::kTop ? lat - y_c : 0.0;
+    if (std::abs(off) > reach * std::sin(kMaxFanAngle) + 1e-9) return std::nullopt;
+    const double along = std::sqrt(reach * reach - off * off);
+    return f == thumb ? x_c - along : x_c + along;
+  };
+
+  // per finger: the line across that it closes along (the planned one, else the nearest towards
+  // its own base that it can reach) and every depth at which it reaches the whole trajectory
+  struct Option {
+    double depth;
+    Eigen::Vector3d open, grasp, q_open, q_grasp;
+  };
+  std::array<std::vector<Option>, kMaxFingers> options;
+  for (int f : form.fingers) {
+    const FingerModel& fin = finger(f);
+    const auto fs = static_cast<std::size_t>(f);
+    const double x_open = f == thumb ? x_c - half_open : x_c + half_open;
+    const double base_y = fin.palm_T_base.translation().y();
+    for (int t = 0; t <= 10 && options[fs].empty(); ++t) {
+      const double lat = lateral[fs] + 0.1 * t * (base_y - lateral[fs]);
+      const std::optional<double> gx = grasp_x(f, lat);
+      if (!gx) continue;
+      for (double d = kDepthMin; d <= kDepthMax + 1e-12; d += kDepthStep) {
+        Option o{d, Eigen::Vector3d(x_open, lat, d), Eigen::Vector3d(*gx, lat, d), {}, {}};
+        // the open point is the hardest to reach (the finger nearly straight): try it alone first
+        if (solve_ik(fin, o.open).error > 1e-5) continue;
+        if (segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) options[fs].push_back(o);
+      }
+    }
+    if (options[fs].empty())
+      fail(
+          fmt::format("form {}, {} grasp: finger {} cannot reach any trajectory from the open "
+                      "posture to the object's surface within its joint limits",
+                      form_id, to_string(approach), fin.name));
+  }
+
+  // top: the object is upright, so each finger may touch it at its own depth near a common
+  // reference (the middle of the fingers' reachable depths, kept below the object's top); side:
+  // every finger must meet the cross-section at the same depth from the palm
+  std::array<const Option*, kMaxFingers> chosen{};
+  // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
+  const double min_depth = approach == Approach::kTop
+                               ? object.height - object.grasp_height + kClearance
+                               : object.radius + kClearance;
+  double depth = 0.0;
+  if (approach == Approach::kTop) {
+    std::vector<double> middles;
+    for (int f : form.fingers) {
+      const auto& o = options[static_cast<std::size_t>(f)];
+      middles.push_back(0.5 * (o.front().depth + o.back().depth));
+    }
+    std::sort(middles.begin(), middles.end());
+    depth = std::max(middles[middles.size() / 2], min_depth);
+    for (int f : form.fingers) {
+      const auto& o = options[static_cast<std::size_t>(f)];
+      chosen[static_cast<std::size_t>(f)] =
+          &*std::min_element(o.begin(), o.end(), [&](const Option& a, const Option& b) {
+            return std::abs(a.depth - depth) < std::abs(b.depth - depth);
+          });
+    }
+  } else {
+    std::vector<double> common;
+    for (const Option& o : options[static_cast<std::size_t>(thumb)]) {
+      bool everyone = o.depth >= min_depth - 1e-12;
+      for (int f : form.fingers) {
+        const auto& of = options[static_cast<std::size_t>(f)];
+        everyone = everyone && std::any_of(of.begin(), of.end(), [&](const Option& x) {
+                     return std::abs(x.depth - o.depth) < 1e-9;
+                   });
+      }
+      if (everyone) common.push_back(o.depth);
+    }
+    if (common.empty())
+      fail(
+          fmt::format("object radius: {:.1f} mm cannot be grasped from the side with form {}: no "
+                      "depth from the palm (at least {:.1f} mm) is reachable by every finger",
+                      object.radius * 1e3, form_id, min_depth * 1e3));
+    depth = common[common.size() / 2];
+    for (int f : form.fingers) {
+      const auto& o = options[static_cast<std::size_t>(f)];
+      chosen[static_cast<std::size_t>(f)] = &*std::find_if(
+          o.begin(), o.end(), [&](const Option& x) { return std::abs(x.depth - depth) < 1e-9; });
+    }
+  }
+  plan.grasp_depth = depth;
+  for (int f : form.fingers) {
+    if (std::abs(chosen[static_cast<std::size_t>(f)]->depth - depth) > kMaxDepthSpread + 1e-9)
+      fail(
+          fmt::format("object grasp_height: finger {} reaches the object only from {:.1f} to "
+                      "{:.1f} mm below the palm, and the palm must stay {:.1f} mm or more above "
+                      "the grasp height ({:.1f} mm) to clear the object's top ({:.1f} mm): "
+                      "grasp it higher",
+                      finger(f).name, options[static_cast<std::size_t>(f)].front().depth * 1e3,
+                      options[static_cast<std::size_t>(f)].back().depth * 1e3, min_depth * 1e3,
+                      object.grasp_height * 1e3, object.height * 1e3));
+  }
+
+  for (int f = 0; f < plan.finger_count; ++f) {
+    FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
+    p.in_form = std::find(form.fingers.begin(), form.fingers.end(), f) != form.fingers.end();
+    if (p.in_form) {
+      const auto fs = static_cast<std::size_t>(f);
+      const Option& o = *chosen[fs];
+      p.q_open = o.q_open;
+      p.q_grasp = o.q_grasp;
+      p.open_point = fingertip_position(finger(f), p.q_open);
+      p.grasp_point = o.grasp;
+      p.trajectory_length = (p.grasp_point - p.open_point).norm();
+      p.closing_direction = (p.grasp_point - p.open_point).normalized();
+    } else {
+      // parked: straight, abducted to the side away from the form's fingers
+      const FingerModel& fin = finger(f);
+      Eigen::Vector3d lo(fin.joints[0].lower, 0.0, 0.0);
+      Eigen::Vector3d hi(fin.joints[0].upper, 0.0, 0.0);
+      const double y_lo = fingertip_position(fin, lo).y();
+      const double y_hi = fingertip_position(fin, hi).y();
+      p.q_open = std::abs(y_lo - y_c) > std::abs(y_hi - y_c) ? lo : hi;
+      p.q_grasp = p.q_open;
+      p.open_point = fingertip_position(fin, p.q_open);
+      p.grasp_point = p.open_point;
+    }
+  }
+  for (int k = 1; k < plan.form_size; ++k) {
+    const int f = form.fingers[static_cast<std::size_t>(k)];
+    plan.rest_lengths[static_cast<std::size_t>(k - 1)] =
+        (plan.fingers[static_cast<std::size_t>(thumb)].grasp_point -
+         plan.fingers[static_cast<std::size_t>(f)].grasp_point)
+            .norm();
+  }
+
+  // the palm's pose in the object frame (origin at the base centre, z up, x the closing axis)
+  plan.palm_p_object = Eigen::Vector3d(x_c, y_c, depth);
+  Eigen::Matrix3d r;
+  if (approach == Approach::kTop) {
+    r.col(0) = Eigen::Vector3d::UnitX();
+    r.col(1) = -Eigen::Vector3d::UnitY();
+    r.col(2) = -Eigen::Vector3d::UnitZ();
+  } else {
+    r.col(0) = Eigen::Vector3d::UnitX();
+    r.col(1) = -Eigen::Vector3d::UnitZ();
+    r.col(2) = Eigen::Vector3d::UnitY();
+  }
+  plan.object_T_palm = Eigen::Isometry3d::Identity();
+  plan.object_T_palm.linear() = r;
+  plan.object_T_palm.translation() =
+      Eigen::Vector3d(0.0, 0.0, object.grasp_height) - r * plan.palm_p_object;
+
+  // nothing of the hand may start below the table, and on a side grasp every finger of the form
+  // must meet the object between its base and its top
+  for (int f : form.fingers) {
+    const FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
+    const double tip_r = finger(f).tip_radius;
+    for (const Eigen::Vector3d& pt : {p.open_point, p.grasp_point}) {
+      const double z = plan.to_object(pt).z();
+      if (z - tip_r < kClearance)
+        fail(fmt::format("object grasp_height: {:.1f} mm puts finger {} into the table",
+                         object.grasp_height * 1e3, finger(f).name));
+      if (approach == Approach::kSide && z > object.height)
+        fail(
+            fmt::format("object grasp_height: {:.1f} mm puts finger {} above the object's top "
+                        "({:.1f} mm)",
+                        object.grasp_height * 1e3, finger(f).name, object.height * 1e3));
+    }
+  }
+  const Eigen::Vector3d half = 0.5 * model.palm().size;
+  for (int sx : {-1, 1}) {
+    for (int sy : {-1, 1}) {
+      const Eigen::Vector3d corner(sx * half.x(), sy * half.y(), 0.0);
+      if (plan.to_object(corner).z() < kClearance)
+        fail(fmt::format("object grasp_height: {:.1f} mm puts the palm into the table",
+                         object.grasp_height * 1e3));
+    }
+  }
+
+  for (int f = 0; f < plan.finger_count; ++f) {
+    const FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
+    TopViewFinger& v = plan.top_view[static_cast<std::size_t>(f)];
+    v.in_form = p.in_form;
+    v.footprint = plan.to_object(p.open_point).head<2>();
+    v.footprint_radius = finger(f).tip_radius;
+    v.arrow_from = v.footprint;
+    v.arrow_to = plan.to_object(p.grasp_point).head<2>();
+  }
+  return plan;
+}
+
+}  // namespace graspctl
