@@ -1,0 +1,169 @@
+#pragma once
+//! The simulated world of one trial: a table, one object and the hand, in an ODE world stepped
+//! with dWorldStep. The hand is built from the HandModel: each link is a capsule, the distal link
+//! carries the fingertip sphere rigidly, abduction and base flexion form a universal joint (two
+//! hinges about perpendicular axes through one point), medial and distal flexion are hinges, all
+//! with the model's limits. The distal joint follows the medial one through a stiff tendon: the
+//! distal hinge's motor holds distal = coupling * medial as a velocity constraint solved with the
+//! other constraints (stiff and stable at any load), and the torque it took, read back from the
+//! joint's feedback, acts on the medial joint in the next step, scaled by the coupling ratio and
+//! opposite, so that the medial actuator carries what loads the distal link, as through a real
+//! tendon. The palm is a kinematic body that follows the scripted arm pose exactly.
+//!
+//! The scene is the simulation's ground truth (contacts, the object's pose); SimBackend shows the
+//! controller only what a real hand reports.
+
+#include <Eigen/Geometry>
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller/hand_model.hpp"
+#include "controller/hand_state.hpp"
+#include "sim/object_catalogue.hpp"
+
+namespace graspctl::sim {
+
+//! Physical parameters of the simulation that are not part of the hand or the object.
+struct PhysicsParams {
+  double step = 0.0005;                     //!< physics step [s]; a control cycle is several steps
+  double gravity = 9.81;                    //!< [m/s^2], along -z of the world
+  double table_friction = 0.5;              //!< table surface Coulomb coefficient [-]
+  double finger_contact_stiffness = 3.0e4;  //!< soft fingertip skin [N/m]
+  double finger_contact_damping = 30.0;     //!< [N s/m]
+  double rigid_contact_stiffness = 2.0e5;   //!< object on table [N/m]
+  double rigid_contact_damping = 300.0;     //!< [N s/m]
+  //! fraction of the distal coupling error the tendon corrects per step [-]
+  double tendon_correction = 0.2;
+  double tendon_max_torque = 5.0;  //!< strongest pull of the tendon [Nm]
+  double max_speed = 30.0;         //!< a body faster than this has blown up [m/s]
+  double max_distance = 5.0;       //!< a body farther from the origin has blown up [m]
+  double max_joint_error = 0.005;  //!< a joint torn apart by more than this blew up [m]
+};
+
+//! What a scene is built from.
+struct SceneSetup {
+  const HandModel* hand = nullptr;  //!< required; must outlive the scene
+  //! fingers mounted on the palm (modular hand: a form's fingers), by model index; empty: all
+  std::vector<int> fingers;
+  Eigen::Isometry3d world_T_palm = Eigen::Isometry3d::Identity();  //!< initial palm pose
+  FingerMatrix q_initial = FingerMatrix::Zero();  //!< initial actuated joint positions [rad]
+  const ObjectModel* object = nullptr;            //!< optional; must outlive the scene
+  //! where the object's base frame (centre of its footprint) stands on the table
+  Eigen::Isometry3d world_T_object = Eigen::Isometry3d::Identity();
+  double object_friction = -1.0;  //!< overrides the catalogue's friction when > 0 [-]
+};
+
+//! The simulation's ground truth about one finger's contact with the object in the last step.
+struct FingerContact {
+  bool touching = false;      //!< any link of the finger touches the object
+  double normal_force = 0.0;  //!< sum of the normal forces on the object [N]
+};
+
+//! A shape to draw: one primitive of a body at one moment. No ODE types, for renderers.
+struct ShapeSnapshot {
+  std::string body;  //!< "table", "palm", "object", "index.distal", ...
+  Shape shape = Shape::kBox;
+  //! Box: edge lengths; sphere: (r, r, r); cylinder and capsule: (r, r, straight length) [m]
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Isometry3d world_T_shape = Eigen::Isometry3d::Identity();
+  std::array<float, 4> colour{0.7F, 0.7F, 0.7F, 1.0F};  //!< RGBA in 0..1
+};
+
+//! Every shape of the scene at one moment.
+struct SceneSnapshot {
+  double time = 0.0;  //!< [s]
+  std::vector<ShapeSnapshot> shapes;
+};
+
+//! Result of one physics step (real-time: a code, never an exception).
+enum class PhysicsStatus : std::uint8_t { kOk = 0, kBlowUp = 1 };
+
+//! The ODE world of one trial. Not copyable; one per thread at a time (it is not shared).
+class Scene {
+ public:
+  //! Builds the world; throws ConfigError if the setup is incomplete or out of the joint limits.
+  explicit Scene(const SceneSetup& setup, const PhysicsParams& physics = {});
+  ~Scene();
+  Scene(const Scene&) = delete;
+  Scene& operator=(const Scene&) = delete;
+
+  const HandModel& hand() const noexcept { return *hand_; }
+  const PhysicsParams& physics() const noexcept { return physics_; }
+  //! Whether finger f is mounted on the palm.
+  bool mounted(int f) const noexcept;
+  //! Simulated time [s].
+  double time() const noexcept { return time_; }
+
+  //! Sets the palm pose to reach, moving at constant velocity over the next step() calls until
+  //! it is reached after steps more steps (at least 1).
+  void move_palm_to(const Eigen::Isometry3d& world_T_palm, int steps) noexcept;
+  //! One physics step with these actuator torques held on the actuated joints [Nm].
+  PhysicsStatus step(const FingerMatrix& tau) noexcept;
+  //! True once a step blew up (NaN, a body too fast or too far, a joint torn apart).
+  bool blown_up() const noexcept { return blown_up_; }
+
+  //! Actuated joint positions [rad] and velocities [rad/s]; unmounted fingers read q_initial, 0.
+  void joint_state(FingerMatrix& q, FingerMatrix& dq) const noexcept;
+  //! Torque that the contacts of the last step exerted on each actuated joint [Nm]: the contact
+  //! forces on the finger's links mapped through the joint axes (the distal joint's share goes
+  //! to the medial joint through the coupling ratio).
+  const FingerMatrix& contact_torque() const noexcept { return contact_torque_; }
+  //! Distal-joint coupling error (distal - coupling * medial) of finger f [rad].
+  double coupling_error(int f) const noexcept;
+
+  Eigen::Isometry3d palm_pose() const noexcept;
+  //! Pose of the object's base frame (centre of its footprint) [m]; identity if there is none.
+  Eigen::Isometry3d object_pose() const noexcept;
+  //! Object's linear and angular velocity [m/s], [rad/s].
+  Eigen::Vector3d object_velocity() const noexcept;
+  Eigen::Vector3d object_angular_velocity() const noexcept;
+  bool has_object() const noexcept;
+  //! Whether the object touches the table in the last step.
+  bool object_on_table() const noexcept { return object_on_table_; }
+  //! Ground truth contacts of each finger with the object in the last step.
+  const std::array<FingerContact, kMaxFingers>& finger_contacts() const noexcept {
+    return finger_contacts_;
+  }
+  //! Fingertip centre of finger f in the world [m].
+  Eigen::Vector3d fingertip(int f) const noexcept;
+  //! Every shape with its pose and colour (allocates: not for the control cycle).
+  SceneSnapshot snapshot() const;
+
+  //! Number of contact joints created in the last step.
+  int contact_count() const noexcept { return contact_count_; }
+
+  struct Impl;
+
+ private:
+  void build_hand(const SceneSetup& setup);
+  void build_object(const SceneSetup& setup);
+  void place_fingers(const FingerMatrix& q);
+  void drive_palm() noexcept;
+  void collide() noexcept;
+  void measure_contacts() noexcept;
+  void read_tendons() noexcept;
+  bool check_sane() const noexcept;
+
+  const HandModel* hand_;
+  PhysicsParams physics_;
+  std::unique_ptr<Impl> impl_;
+  double time_ = 0.0;
+  bool blown_up_ = false;
+  bool object_on_table_ = false;
+  int contact_count_ = 0;
+  FingerMatrix q_initial_ = FingerMatrix::Zero();
+  FingerMatrix contact_torque_ = FingerMatrix::Zero();
+  std::array<FingerContact, kMaxFingers> finger_contacts_{};
+};
+
+//! Pose of each link frame of finger f (proximal, medial, distal, fingertip centre) in the world
+//! for actuated joint positions q (3) [rad], with the distal joint at coupling * medial. A link
+//! frame has its origin on the link's joint and z along the link.
+std::array<Eigen::Isometry3d, 4> finger_frames(const HandModel& hand, int f,
+                                               const Eigen::Isometry3d& world_T_palm,
+                                               const Eigen::Vector3d& q);
+
+}  // namespace graspctl::sim

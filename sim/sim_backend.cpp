@@ -1,0 +1,85 @@
+#include "sim/sim_backend.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "controller/errors.hpp"
+
+namespace graspctl::sim {
+
+SimBackend::SimBackend(Scene& scene, double cycle, const SensorParams& sensors)
+    : scene_(scene), cycle_(cycle), sensors_(sensors), rng_(sensors.seed) {
+  const double ratio = cycle / scene.physics().step;
+  steps_ = static_cast<int>(std::lround(ratio));
+  if (!(cycle > 0.0) || steps_ < 1 || std::abs(ratio - steps_) > 1e-6)
+    throw ConfigError(
+        fmt::format("simulation: the control cycle {} s is not a whole multiple of "
+                    "the physics step {} s",
+                    cycle, scene.physics().step));
+  if (!(sensors.torque_noise >= 0.0))
+    throw ConfigError("simulation: the torque sensor noise must not be negative");
+  state_.finger_count = scene.hand().finger_count();
+  measure();
+}
+
+void SimBackend::set_fault(FaultCode code, const char* message) noexcept {
+  fault_.code = code;
+  fault_.time = scene_.time();
+  std::snprintf(fault_.message.data(), fault_.message.size(), "%s", message);
+}
+
+BackendStatus SimBackend::read(HandState& out) noexcept {
+  if (stopped_) return BackendStatus::kStopped;
+  if (scene_.blown_up()) return BackendStatus::kFault;
+  out = state_;
+  return BackendStatus::kOk;
+}
+
+BackendStatus SimBackend::write(const TorqueCommand& command) noexcept {
+  if (stopped_) return BackendStatus::kStopped;
+  if (scene_.blown_up()) return BackendStatus::kFault;
+  TorqueCommand clamped = command;
+  clamped.finger_count = scene_.hand().finger_count();
+  if (clamp_to_limits(scene_.hand(), clamped) > 0) ++clamped_;
+  enabled_ = command.enabled;
+  applied_.setZero();
+  const int n = std::min(command.finger_count, scene_.hand().finger_count());
+  if (enabled_) applied_.leftCols(n) = clamped.tau.leftCols(n);
+  return BackendStatus::kOk;
+}
+
+BackendStatus SimBackend::wait_next_cycle() noexcept {
+  if (stopped_) return BackendStatus::kStopped;
+  if (scene_.blown_up()) return BackendStatus::kFault;
+  contact_sum_.setZero();
+  for (int i = 0; i < steps_; ++i) {
+    if (scene_.step(applied_) != PhysicsStatus::kOk) {
+      set_fault(FaultCode::kNumerical,
+                "the simulation blew up (NaN, a runaway body or a torn joint)");
+      return BackendStatus::kFault;
+    }
+    contact_sum_ += scene_.contact_torque();
+  }
+  ++sequence_;
+  measure();
+  return BackendStatus::kOk;
+}
+
+void SimBackend::measure() noexcept {
+  state_.time = scene_.time();
+  state_.sequence = sequence_;
+  scene_.joint_state(state_.q, state_.dq);
+  // eq. (14)'s tau: what the joint torque sensor reads, actuator plus contact load plus noise
+  const int n = scene_.hand().finger_count();
+  for (int f = 0; f < n; ++f) {
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const double contact = scene_.mounted(f) ? contact_sum_(j, f) / steps_ : 0.0;
+      state_.tau(j, f) = applied_(j, f) + contact + sensors_.torque_noise * noise_(rng_);
+    }
+  }
+}
+
+}  // namespace graspctl::sim

@@ -1,0 +1,391 @@
+// The simulated world and SimBackend: the hand is built where its model says, the joints keep
+// their limits and the tendon its coupling, objects stand on the table, the torque sensors read
+// command plus contact load plus noise, and the same inputs replay exactly, also in threads.
+// Fingers are driven here by a joint-space PD written in the test (the controller is not used).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <thread>
+
+#include "controller/errors.hpp"
+#include "sim/object_catalogue.hpp"
+#include "sim/scene.hpp"
+#include "sim/sim_backend.hpp"
+
+namespace graspctl::sim {
+namespace {
+
+const HandModel& hand() {
+  return HandModel::default_model();
+}
+
+// palm facing down at height z above the table origin (the top approach)
+Eigen::Isometry3d palm_down(double z, double x = 0.0) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  t.translation() = Eigen::Vector3d(x, 0, z);
+  return t;
+}
+
+FingerMatrix posture(double abduction, double base, double medial) {
+  FingerMatrix q = FingerMatrix::Zero();
+  for (int f = 0; f < hand().finger_count(); ++f)
+    q.col(f) << abduction, base, medial;
+  return q;
+}
+
+// joint-space PD towards q_d [Nm]
+FingerMatrix pd(const FingerMatrix& q, const FingerMatrix& dq, const FingerMatrix& q_d,
+                double kp = 2.0, double kd = 0.02) {
+  return kp * (q_d - q) - kd * dq;
+}
+
+double tilt_of(const Eigen::Isometry3d& t) {
+  return std::acos(std::clamp(t.linear()(2, 2), -1.0, 1.0));
+}
+
+TEST(Scene, HandIsBuiltWhereItsModelSays) {
+  std::mt19937_64 rng(42);
+  for (int trial = 0; trial < 40; ++trial) {
+    FingerMatrix q = FingerMatrix::Zero();
+    for (int f = 0; f < hand().finger_count(); ++f) {
+      for (int j = 0; j < kDofPerFinger; ++j) {
+        const JointLimits& lim = hand().finger(f).joints[static_cast<std::size_t>(j)];
+        q(j, f) = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
+      }
+    }
+    SceneSetup setup;
+    setup.hand = &hand();
+    setup.world_T_palm = palm_down(0.3 + 0.1 * trial / 40.0, 0.01 * trial);
+    setup.q_initial = q;
+    const Scene scene(setup);
+    FingerMatrix q_read, dq_read;
+    scene.joint_state(q_read, dq_read);
+    EXPECT_LT((q_read - q).cwiseAbs().maxCoeff(), 1e-9) << trial;
+    EXPECT_EQ(dq_read.cwiseAbs().maxCoeff(), 0.0);
+    for (int f = 0; f < hand().finger_count(); ++f) {
+      const auto frames = finger_frames(hand(), f, setup.world_T_palm, q.col(f));
+      EXPECT_LT((scene.fingertip(f) - frames[3].translation()).norm(), 1e-9);
+      EXPECT_LT(std::abs(scene.coupling_error(f)), 1e-9);
+    }
+    EXPECT_LT((scene.palm_pose().matrix() - setup.world_T_palm.matrix()).cwiseAbs().maxCoeff(),
+              1e-12);
+  }
+}
+
+TEST(Scene, PalmFollowsTheScriptedPathExactly) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  Scene scene(setup);
+  Eigen::Isometry3d target = palm_down(0.25, 0.02);
+  target.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  scene.move_palm_to(target, 200);
+  FingerMatrix q, dq;
+  for (int i = 0; i < 199; ++i) {
+    scene.joint_state(q, dq);
+    ASSERT_EQ(scene.step(pd(q, dq, setup.q_initial)), PhysicsStatus::kOk);
+  }
+  EXPECT_GT((scene.palm_pose().translation() - target.translation()).norm(), 1e-5);
+  scene.joint_state(q, dq);
+  scene.step(pd(q, dq, setup.q_initial));
+  EXPECT_LT((scene.palm_pose().translation() - target.translation()).norm(), 1e-6);
+  EXPECT_LT((scene.palm_pose().linear() - target.linear()).norm(), 1e-6);
+  // it stays there
+  for (int i = 0; i < 100; ++i) {
+    scene.joint_state(q, dq);
+    scene.step(pd(q, dq, setup.q_initial));
+  }
+  EXPECT_LT((scene.palm_pose().translation() - target.translation()).norm(), 1e-6);
+}
+
+TEST(Scene, EveryCatalogueObjectStandsStillOnTheTable) {
+  for (const ObjectModel& o : ObjectCatalogue::default_catalogue().objects()) {
+    SceneSetup setup;
+    setup.hand = &hand();
+    setup.world_T_palm = palm_down(0.6);
+    setup.q_initial = posture(0.0, 0.3, 0.3);
+    setup.object = &o;
+    Scene scene(setup);
+    FingerMatrix q, dq;
+    for (int i = 0; i < 1000; ++i) {
+      scene.joint_state(q, dq);
+      ASSERT_EQ(scene.step(pd(q, dq, setup.q_initial)), PhysicsStatus::kOk) << o.id;
+    }
+    const Eigen::Isometry3d pose = scene.object_pose();
+    EXPECT_LT(pose.translation().norm(), 0.002) << o.id;
+    EXPECT_LT(tilt_of(pose), 0.02) << o.id;
+    EXPECT_TRUE(scene.object_on_table()) << o.id;
+    EXPECT_LT(scene.object_velocity().norm(), 0.01) << o.id;
+  }
+}
+
+TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  // one finger, so that no other finger is in its way
+  const int index = hand().finger_index("index");
+  setup.fingers = {index};
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  Scene scene(setup);
+  FingerMatrix q, dq;
+  // full torque beyond every upper limit
+  FingerMatrix tau = FingerMatrix::Zero();
+  for (int j = 0; j < kDofPerFinger; ++j)
+    tau(j, index) = hand().finger(index).joints[static_cast<std::size_t>(j)].max_torque;
+  double worst_coupling = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    scene.step(tau);
+    worst_coupling = std::max(worst_coupling, std::abs(scene.coupling_error(index)));
+  }
+  scene.joint_state(q, dq);
+  for (int f : {index}) {
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const JointLimits& lim = hand().finger(f).joints[static_cast<std::size_t>(j)];
+      EXPECT_LT(q(j, f), lim.upper + 0.03) << f << " " << j;
+      EXPECT_GT(q(j, f), lim.upper - 0.03) << f << " " << j;
+    }
+  }
+  // the tendon: under a full medial torque the distal joint lags by at most 0.1 rad
+  // (0.6 Nm over 6 Nm/rad) while it accelerates, and follows once at the stop
+  EXPECT_LT(worst_coupling, 0.11);
+  EXPECT_LT(std::abs(scene.coupling_error(index)), 0.01);
+  // a PD holds a posture, the distal joint follows the medial one
+  const FingerMatrix target = posture(0.1, 0.5, 0.6);
+  for (int i = 0; i < 2000; ++i) {
+    scene.joint_state(q, dq);
+    scene.step(pd(q, dq, target, 3.0, 0.03));
+  }
+  scene.joint_state(q, dq);
+  EXPECT_LT((q.col(index) - target.col(index)).cwiseAbs().maxCoeff(), 0.03);
+  EXPECT_LT(std::abs(scene.coupling_error(index)), 0.01);
+}
+
+// a heavy block beside the index fingertip, on the thumb's side: flexing the index presses its
+// fingertip against the block's face; the palm faces down, the index alone is mounted
+struct PressFixture {
+  ObjectModel block;
+  SceneSetup setup;
+  int index = hand().finger_index("index");
+  PressFixture() {
+    setup.hand = &hand();
+    setup.fingers = {index};
+    setup.q_initial = posture(0.0, 0.3, 0.3);
+    setup.world_T_palm = palm_down(0.2);
+    const auto frames =
+        finger_frames(hand(), index, setup.world_T_palm, setup.q_initial.col(index));
+    const Eigen::Vector3d tip = frames[3].translation();
+    // the block's +x face 3 mm from the fingertip sphere
+    const double face = tip.x() - hand().finger(index).tip_radius - 0.003;
+    block.id = "block";
+    block.mass = 5.0;
+    block.friction = 1.0;
+    ObjectPart p;
+    p.shape = Shape::kBox;
+    p.size = {0.1, 0.2, 0.15};
+    p.base_T_part.translation() = Eigen::Vector3d(0, 0, 0.075);
+    block.parts = {p};
+    block.height = 0.15;
+    setup.object = &block;
+    setup.world_T_object = Eigen::Translation3d(face - 0.05, 0, 0) * Eigen::Isometry3d::Identity();
+  }
+};
+
+TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
+  PressFixture fx;
+  Scene scene(fx.setup);
+  SimBackend backend(scene, 0.001, SensorParams{0.01, 7});
+  const int index = fx.index;
+  HandState s;
+  TorqueCommand cmd;
+  cmd.finger_count = hand().finger_count();
+  // free motion first: the reading minus the command is the sensor noise
+  double sum = 0.0, sum2 = 0.0;
+  int n = 0;
+  for (int i = 0; i < 300; ++i) {
+    ASSERT_EQ(backend.read(s), BackendStatus::kOk);
+    cmd.tau = pd(s.q, s.dq, fx.setup.q_initial);
+    backend.write(cmd);
+    ASSERT_EQ(backend.wait_next_cycle(), BackendStatus::kOk);
+    backend.read(s);
+    if (i > 50) {
+      const double e = s.tau(1, index) - backend.applied_torque()(1, index);
+      sum += e;
+      sum2 += e * e;
+      ++n;
+    }
+  }
+  const double mean = sum / n;
+  const double sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_LT(std::abs(mean), 0.003);
+  EXPECT_GT(sd, 0.008);
+  EXPECT_LT(sd, 0.012);
+  EXPECT_FALSE(scene.finger_contacts()[static_cast<std::size_t>(index)].touching);
+  // then the index presses with 0.25 Nm on its base flexion: once it rests on the block, the
+  // contact load balances the actuator (less the gravity load of a nearly hanging finger)
+  double contact_avg = 0.0;
+  int m = 0;
+  for (int i = 0; i < 800; ++i) {
+    backend.read(s);
+    cmd.tau = pd(s.q, s.dq, fx.setup.q_initial);
+    cmd.tau(1, index) = 0.25;
+    backend.write(cmd);
+    backend.wait_next_cycle();
+    backend.read(s);
+    if (i >= 600) {
+      contact_avg += s.tau(1, index) - backend.applied_torque()(1, index);
+      ++m;
+    }
+  }
+  contact_avg /= m;
+  EXPECT_TRUE(scene.finger_contacts()[static_cast<std::size_t>(index)].touching);
+  EXPECT_GT(scene.finger_contacts()[static_cast<std::size_t>(index)].normal_force, 0.5);
+  EXPECT_NEAR(contact_avg, -0.25, 0.05);
+  EXPECT_LT(std::abs(s.dq(1, index)), 0.2);
+}
+
+// runs one pressing scene for a while and returns its final joint state and object pose
+std::pair<FingerMatrix, Eigen::Matrix4d> run_press(std::uint64_t seed) {
+  PressFixture fx;
+  fx.block.mass = 0.05;  // light enough to be pushed around
+  Scene scene(fx.setup);
+  SimBackend backend(scene, 0.001, SensorParams{0.01, seed});
+  HandState s;
+  TorqueCommand cmd;
+  cmd.finger_count = hand().finger_count();
+  for (int i = 0; i < 600; ++i) {
+    backend.read(s);
+    cmd.tau = pd(s.q, s.dq, posture(0.0, 0.9, 0.8), 2.0, 0.02);
+    // the sensor readings feed back into the command, so noise changes the path
+    cmd.tau += 0.5 * (s.tau - backend.applied_torque());
+    backend.write(cmd);
+    backend.wait_next_cycle();
+  }
+  backend.read(s);
+  return {s.q, scene.object_pose().matrix()};
+}
+
+TEST(SimBackend, SameInputsReplayExactlyAlsoInThreads) {
+  const auto a = run_press(3);
+  const auto b = run_press(3);
+  EXPECT_EQ(a.first, b.first);
+  EXPECT_EQ(a.second, b.second);
+  const auto c = run_press(4);
+  EXPECT_NE(a.first, c.first);
+  std::pair<FingerMatrix, Eigen::Matrix4d> t1, t2;
+  std::thread th1([&] { t1 = run_press(3); });
+  std::thread th2([&] { t2 = run_press(3); });
+  th1.join();
+  th2.join();
+  EXPECT_EQ(t1.first, a.first);
+  EXPECT_EQ(t2.first, a.first);
+  EXPECT_EQ(t1.second, a.second);
+  EXPECT_EQ(t2.second, a.second);
+}
+
+TEST(SimBackend, BlowUpIsAFaultNotACrash) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  Scene scene(setup);
+  FingerMatrix tau = FingerMatrix::Zero();
+  tau(1, 0) = std::nan("");
+  EXPECT_EQ(scene.step(tau), PhysicsStatus::kBlowUp);
+  EXPECT_TRUE(scene.blown_up());
+  EXPECT_EQ(scene.step(FingerMatrix::Zero()), PhysicsStatus::kBlowUp);
+  // through the backend: a body that runs away
+  PhysicsParams strict;
+  strict.max_speed = 1e-3;  // a finger falling under gravity exceeds this within a few steps
+  Scene scene2(setup, strict);
+  SimBackend backend(scene2);
+  TorqueCommand cmd;
+  cmd.finger_count = hand().finger_count();
+  BackendStatus st = BackendStatus::kOk;
+  for (int i = 0; i < 100 && st == BackendStatus::kOk; ++i) {
+    backend.write(cmd);
+    st = backend.wait_next_cycle();
+  }
+  EXPECT_EQ(st, BackendStatus::kFault);
+  EXPECT_EQ(backend.fault().code, FaultCode::kNumerical);
+  HandState s;
+  EXPECT_EQ(backend.read(s), BackendStatus::kFault);
+  EXPECT_EQ(backend.write(cmd), BackendStatus::kFault);
+}
+
+TEST(SimBackend, CommandsAreClampedAndStopStops) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  Scene scene(setup);
+  SimBackend backend(scene);
+  EXPECT_EQ(backend.steps_per_cycle(), 2);
+  EXPECT_DOUBLE_EQ(backend.cycle_period(), 0.001);
+  TorqueCommand cmd;
+  cmd.finger_count = hand().finger_count();
+  cmd.tau(1, 0) = 50.0;
+  EXPECT_EQ(backend.write(cmd), BackendStatus::kOk);
+  EXPECT_DOUBLE_EQ(backend.applied_torque()(1, 0), hand().finger(0).joints[1].max_torque);
+  EXPECT_EQ(backend.clamped_commands(), 1);
+  cmd.enabled = false;
+  backend.write(cmd);
+  EXPECT_EQ(backend.applied_torque().cwiseAbs().maxCoeff(), 0.0);
+  backend.stop();
+  HandState s;
+  EXPECT_EQ(backend.read(s), BackendStatus::kStopped);
+  EXPECT_EQ(backend.wait_next_cycle(), BackendStatus::kStopped);
+}
+
+TEST(Scene, MisuseIsRefused) {
+  SceneSetup setup;
+  EXPECT_THROW(Scene{setup}, ConfigError);  // no hand
+  setup.hand = &hand();
+  setup.q_initial = posture(0.0, 2.0, 0.3);  // beyond the base flexion limit
+  EXPECT_THROW(Scene{setup}, ConfigError);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  setup.fingers = {7};
+  EXPECT_THROW(Scene{setup}, ConfigError);
+  setup.fingers = {};
+  PhysicsParams p;
+  p.step = 0.01;
+  EXPECT_THROW(Scene(setup, p), ConfigError);
+  Scene scene(setup);
+  EXPECT_THROW(SimBackend(scene, 0.00075), ConfigError);
+  EXPECT_THROW(SimBackend(scene, 0.001, SensorParams{-1.0, 1}), ConfigError);
+}
+
+TEST(Scene, SnapshotHasEveryShape) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  setup.object = &ObjectCatalogue::default_catalogue().get("mug");
+  Scene scene(setup);
+  const SceneSnapshot snap = scene.snapshot();
+  // table, palm, 5 x (3 capsules + 1 tip sphere), mug body and handle
+  EXPECT_EQ(snap.shapes.size(), 1U + 1U + 20U + 2U);
+  int objects = 0;
+  for (const ShapeSnapshot& s : snap.shapes) {
+    if (s.body == "object") ++objects;
+    EXPECT_TRUE(s.world_T_shape.matrix().allFinite());
+    EXPECT_GT(s.size.minCoeff(), 0.0) << s.body;
+  }
+  EXPECT_EQ(objects, 2);
+  const int index = hand().finger_index("index");
+  bool tip_found = false;
+  for (const ShapeSnapshot& s : snap.shapes) {
+    if (s.body != "index.tip") continue;
+    tip_found = true;
+    EXPECT_EQ(s.shape, Shape::kSphere);
+    EXPECT_LT((s.world_T_shape.translation() - scene.fingertip(index)).norm(), 1e-9);
+  }
+  EXPECT_TRUE(tip_found);
+}
+
+}  // namespace
+}  // namespace graspctl::sim
