@@ -1,0 +1,3 @@
+graspctl_benchmark(bench_render
+  SOURCES render_bench.cpp
+  DEPENDS graspctl::render)
