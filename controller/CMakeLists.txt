@@ -2,7 +2,7 @@
 # detection, the virtual spring framework and the grasp state machine. Knows nothing of ODE or CAN.
 graspctl_library(controller
   SOURCES hand_model.cpp hand_state.cpp grasp_types.cpp kinematics.cpp dynamics.cpp grasp_plan.cpp
-    controller_params.cpp contact_detector.cpp virtual_springs.cpp
+    controller_params.cpp contact_detector.cpp virtual_springs.cpp grasp_controller.cpp
   DEPENDS Eigen3::Eigen
   PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS)
 target_compile_definitions(graspctl_controller PRIVATE

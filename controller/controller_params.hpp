@@ -63,7 +63,7 @@ struct ControllerParams {
   //! inter-finger distances, so that a drawn finger meets the object with a detectable force [m]
   double contact_preload = 0.01;
   //! once every finger is in contact, the rest lengths ramp down by this much more [m]
-  double squeeze = 0.02;
+  double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]
 
   //! Throws ConfigError naming the first invalid parameter, what was expected and what was found.

@@ -146,8 +146,8 @@ class GraspController {
   void update_modes(const HandState& s) noexcept;
   void joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd, const HandState& s,
                        Eigen::Vector3d& tau) const noexcept;
-  void cartesian_impedance(int f, const Eigen::Vector3d& x_d, const HandState& s,
-                           Eigen::Vector3d& tau) const noexcept;
+  void cartesian_impedance(int f, const Eigen::Vector3d& x_d, const Eigen::Vector3d& v_d,
+                           const HandState& s, Eigen::Vector3d& tau) const noexcept;
   double progress(double t) const noexcept;
 
   const HandModel* model_;
@@ -162,8 +162,9 @@ class GraspController {
   std::array<Eigen::Vector3d, kMaxFingers> q_contact_{};       // q(t_c) per finger
   std::array<Eigen::Vector3d, kMaxFingers> trajectory_end_{};  // planned end, beyond the surface
   Eigen::Vector3d palm_g_ = Eigen::Vector3d::Zero();
-  double closing_time_ = 0.0;
-  double grasp_time_ = 0.0;
+  double closing_time_ = std::numeric_limits<double>::quiet_NaN();
+  double grasp_time_ = std::numeric_limits<double>::quiet_NaN();
+  double longest_ = 0.0;  // longest trajectory of the form [m]
   double release_time_ = 0.0;
   FingerMatrix last_command_ = FingerMatrix::Zero();
   HandKinematics kin_{};

@@ -1,0 +1,321 @@
+#include "controller/grasp_controller.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <span>
+
+#include "controller/errors.hpp"
+#include "controller/kinematics.hpp"
+
+namespace graspctl {
+namespace {
+
+// bound on d * cycle / m_u for the spring damping: beyond it a sampled loop with one cycle of
+// delay rings instead of damping (see SpringNetwork::evaluate)
+constexpr double kMaxDampingStep = 1.0;
+
+const ControllerParams& validated(const ControllerParams& p) {
+  p.validate();
+  return p;
+}
+
+bool in_mask(std::uint32_t mask, int f) noexcept {
+  return ((mask >> f) & 1u) != 0;
+}
+
+}  // namespace
+
+const char* to_string(GraspPhase phase) noexcept {
+  switch (phase) {
+    case GraspPhase::kOpen:
+      return "open";
+    case GraspPhase::kClosing:
+      return "closing";
+    case GraspPhase::kGrasped:
+      return "grasped";
+    case GraspPhase::kReleased:
+      return "released";
+  }
+  return "unknown";
+}
+
+const char* to_string(FingerMode mode) noexcept {
+  switch (mode) {
+    case FingerMode::kParked:
+      return "parked";
+    case FingerMode::kHoldOpen:
+      return "hold_open";
+    case FingerMode::kApproach:
+      return "approach";
+    case FingerMode::kDrawn:
+      return "drawn";
+    case FingerMode::kCompliant:
+      return "compliant";
+    case FingerMode::kGrasp:
+      return "grasp";
+  }
+  return "unknown";
+}
+
+const char* to_string(StepStatus status) noexcept {
+  switch (status) {
+    case StepStatus::kOk:
+      return "ok";
+    case StepStatus::kBadMeasurement:
+      return "bad_measurement";
+    case StepStatus::kClamped:
+      return "clamped";
+  }
+  return "unknown";
+}
+
+GraspController::GraspController(const HandModel& model, const GraspPlan& plan, Strategy strategy,
+                                 const ControllerParams& params)
+    : model_(&model),
+      plan_(plan),
+      strategy_(strategy),
+      params_(validated(params)),
+      detector_(model.finger_count(), params.contact_threshold, params.contact_window,
+                params.contact_debounce) {
+  auto fail = [](const std::string& what) { throw ConfigError("grasp controller: " + what); };
+  if (plan.finger_count != model.finger_count())
+    fail(fmt::format("the plan is for a hand of {} fingers, the model has {}", plan.finger_count,
+                     model.finger_count()));
+  if (!model.has_form(plan.form_id))
+    fail(fmt::format("the plan's form {} is not a form of hand {}", plan.form_id, model.name()));
+  const FingerForm& form = model.form(plan.form_id);
+  if (static_cast<int>(form.fingers.size()) != plan.form_size ||
+      !std::equal(form.fingers.begin(), form.fingers.end(), plan.form.begin()))
+    fail(fmt::format("the plan's fingers do not match form {} of hand {}", plan.form_id,
+                     model.name()));
+  for (int f = 0; f < plan.finger_count; ++f) {
+    const FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
+    if (!p.q_open.allFinite() || !p.open_point.allFinite() || !p.grasp_point.allFinite())
+      fail(fmt::format("the plan of finger {} is not finite",
+                       model.fingers()[static_cast<std::size_t>(f)].name));
+    if (p.in_form && !(p.trajectory_length > 1e-4))
+      fail(fmt::format("the trajectory of finger {} is shorter than 0.1 mm",
+                       model.fingers()[static_cast<std::size_t>(f)].name));
+  }
+  network_ = SpringNetwork(
+      std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)),
+      std::span<const double>(plan.rest_lengths.data(),
+                              static_cast<std::size_t>(plan.form_size - 1)),
+      params_);
+  form_mask_ =
+      finger_mask(std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)));
+  for (int f = 0; f < model.finger_count(); ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    const FingerPlan& p = plan.fingers[fs];
+    mode_[fs] = in_mask(form_mask_, f) ? FingerMode::kHoldOpen : FingerMode::kParked;
+    q_contact_[fs] = p.q_open;
+    trajectory_end_[fs] = p.grasp_point + params_.squeeze_depth * p.closing_direction;
+    if (in_mask(form_mask_, f)) longest_ = std::max(longest_, p.trajectory_length);
+  }
+  diag_.strategy = strategy;
+  diag_.finger_count = model.finger_count();
+  diag_.spring_count = network_.size();
+}
+
+void GraspController::start_closing(double t) noexcept {
+  if (phase_ != GraspPhase::kOpen) return;
+  phase_ = GraspPhase::kClosing;
+  closing_time_ = t;
+  // contacts felt while the arm moved do not count: the approach starts afresh
+  detector_.reset();
+  for (int f = 0; f < model_->finger_count(); ++f)
+    if (in_mask(form_mask_, f)) mode_[static_cast<std::size_t>(f)] = FingerMode::kApproach;
+}
+
+void GraspController::release(double t) noexcept {
+  phase_ = GraspPhase::kReleased;
+  release_time_ = t;
+  for (int f = 0; f < model_->finger_count(); ++f)
+    if (in_mask(form_mask_, f)) mode_[static_cast<std::size_t>(f)] = FingerMode::kHoldOpen;
+}
+
+double GraspController::progress(double t) const noexcept {
+  // the longest trajectory advances at closing_speed, the others proportionally, so that every
+  // finger reaches its planned point at the same time
+  if (phase_ == GraspPhase::kOpen) return 0.0;
+  return std::max(0.0, params_.closing_speed * (t - closing_time_) / longest_);
+}
+
+void GraspController::update_modes(const HandState& s) noexcept {
+  if (phase_ != GraspPhase::kClosing) return;
+  int contacts = 0;
+  bool any = false;
+  bool trajectories_done = true;
+  for (int k = 0; k < plan_.form_size; ++k) {
+    const int f = plan_.form[static_cast<std::size_t>(k)];
+    const auto fs = static_cast<std::size_t>(f);
+    const bool touch = detector_.in_contact(f);
+    contacts += touch ? 1 : 0;
+    any = any || touch;
+    // Section III: from the contact instant, q_d = q(t_c) and k_p = 0
+    if (strategy_ == Strategy::kAdaptive && touch && mode_[fs] != FingerMode::kCompliant) {
+      mode_[fs] = FingerMode::kCompliant;
+      q_contact_[fs] = s.q.col(f);
+    }
+    const FingerPlan& p = plan_.fingers[fs];
+    const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
+    if (progress(s.time) * longest_ / p.trajectory_length < s_end) trajectories_done = false;
+  }
+  if (strategy_ == Strategy::kAdaptive && any) {
+    // the fingers still free leave their trajectories: the springs draw them to the object
+    for (int k = 0; k < plan_.form_size; ++k) {
+      const auto fs = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
+      if (mode_[fs] == FingerMode::kApproach) mode_[fs] = FingerMode::kDrawn;
+    }
+  }
+  const bool all = contacts == plan_.form_size;
+  if (all && (strategy_ == Strategy::kAdaptive || trajectories_done)) {
+    phase_ = GraspPhase::kGrasped;
+    grasp_time_ = s.time;
+    for (int k = 0; k < plan_.form_size; ++k)
+      mode_[static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)])] = FingerMode::kGrasp;
+  }
+}
+
+void GraspController::joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd,
+                                      const HandState& s, Eigen::Vector3d& tau) const noexcept {
+  tau.noalias() += kp * (q_d - s.q.col(f)) - kd * s.dq.col(f);
+}
+
+void GraspController::cartesian_impedance(int f, const Eigen::Vector3d& x_d,
+                                          const Eigen::Vector3d& v_d, const HandState& s,
+                                          Eigen::Vector3d& tau) const noexcept {
+  // joint-torque based Cartesian impedance: tau = J^T (K (x_d - x) + D (v_d - v))
+  const FingerKinematics& k = kin_[static_cast<std::size_t>(f)];
+  const Eigen::Vector3d force = params_.impedance_stiffness * (x_d - k.tip) +
+                                params_.impedance_damping * (v_d - k.tip_velocity);
+  tau.noalias() += k.jacobian.transpose() * force;
+  // the Cartesian damping leaves joint motion along a singular direction undamped
+  tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+}
+
+StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcept {
+  const int n = model_->finger_count();
+  out.time = s.time;
+  out.sequence = s.sequence;
+  out.finger_count = n;
+  out.enabled = true;
+  ++diag_.cycle;
+  diag_.time = s.time;
+  if (s.finger_count != n || !all_finite(s)) {
+    // nothing can be computed from a broken measurement: command no torque at all
+    out.tau.setZero();
+    last_command_.setZero();
+    diag_.phase = phase_;
+    diag_.clamped = 0;
+    return StepStatus::kBadMeasurement;
+  }
+
+  detector_.update(s.tau, last_command_, s.time);
+  compute_hand_kinematics(*model_, s.q, s.dq, kin_);
+  update_modes(s);
+
+  const double prog = progress(s.time);
+  FingerMatrix tau_c = FingerMatrix::Zero();
+  std::uint32_t grasp_mask = 0;
+  std::uint32_t collision_mask = 0;
+  for (int f = 0; f < n; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    const FingerModel& finger = model_->fingers()[fs];
+    const FingerPlan& p = plan_.fingers[fs];
+    FingerDiagnostics& d = diag_.fingers[fs];
+    Eigen::Vector3d tau = gravity_torque(finger, s.q.col(f), palm_g_);
+    d.tip_desired = kin_[fs].tip;
+    d.q_desired = s.q.col(f);
+    switch (mode_[fs]) {
+      case FingerMode::kParked:
+      case FingerMode::kHoldOpen:
+        joint_impedance(f, p.q_open, params_.joint_stiffness, params_.joint_damping, s, tau);
+        d.q_desired = p.q_open;
+        break;
+      case FingerMode::kApproach: {
+        // the desired point runs along the planned line and stops squeeze_depth past the surface
+        const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
+        const double s_f = prog * longest_ / p.trajectory_length;
+        const bool moving = s_f < s_end;
+        const Eigen::Vector3d x_d = moving ? plan_.trajectory_point(f, s_f) : trajectory_end_[fs];
+        const Eigen::Vector3d v_d =
+            moving ? Eigen::Vector3d(p.closing_direction *
+                                     (params_.closing_speed * p.trajectory_length / longest_))
+                   : Eigen::Vector3d::Zero();
+        cartesian_impedance(f, x_d, v_d, s, tau);
+        d.tip_desired = x_d;
+        collision_mask |= 1u << f;
+        break;
+      }
+      case FingerMode::kDrawn:
+        tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+        grasp_mask |= 1u << f;
+        collision_mask |= 1u << f;
+        break;
+      case FingerMode::kCompliant:
+        // k_p = 0: the desired posture q(t_c) is kept for the record; only damping acts
+        joint_impedance(f, q_contact_[fs], 0.0, params_.compliant_damping, s, tau);
+        d.q_desired = q_contact_[fs];
+        break;
+      case FingerMode::kGrasp:
+        if (strategy_ == Strategy::kAdaptive) {
+          tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+          grasp_mask |= 1u << f;
+        } else {
+          cartesian_impedance(f, trajectory_end_[fs], Eigen::Vector3d::Zero(), s, tau);
+          d.tip_desired = trajectory_end_[fs];
+        }
+        collision_mask |= 1u << f;
+        break;
+    }
+    tau_c.col(f) = tau;
+  }
+
+  // grasp rest lengths: planned distances while closing, minus the preload once fingers are
+  // drawn, minus the squeeze ramp once every finger holds the object
+  double rest_offset = 0.0;
+  if (strategy_ == Strategy::kAdaptive && grasp_mask != 0) {
+    rest_offset = params_.contact_preload;
+    if (phase_ == GraspPhase::kGrasped) {
+      const double ramp = params_.squeeze_time > 0.0
+                              ? std::clamp((s.time - grasp_time_) / params_.squeeze_time, 0.0, 1.0)
+                              : 1.0;
+      rest_offset += params_.squeeze * ramp;
+    }
+  }
+  diag_.spring_energy =
+      network_.evaluate(kin_, grasp_mask, collision_mask, rest_offset, params_.cycle_period,
+                        kMaxDampingStep, tau_c, diag_.springs);
+  diag_.rest_offset = rest_offset;
+
+  // eq. (14), (18): tau = K_tau tau_c + (1 - K_tau) tau_j with tau_j = tau_c - tau_ext
+  const double k_tau = params_.torque_feedback_gain;
+  out.tau.setZero();
+  out.tau.leftCols(n) = tau_c.leftCols(n) + (k_tau - 1.0) * detector_.external_torque().leftCols(n);
+  const int clamped = clamp_to_limits(*model_, out);
+  last_command_ = out.tau;
+
+  diag_.phase = phase_;
+  diag_.contacts = 0;
+  for (int f = 0; f < n; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    FingerDiagnostics& d = diag_.fingers[fs];
+    d.mode = mode_[fs];
+    d.in_contact = detector_.in_contact(f);
+    d.contact_time = detector_.contact_time(f);
+    d.external_torque = detector_.external_torque().col(f);
+    d.filtered_torque = detector_.filtered_torque().col(f);
+    d.tip = kin_[fs].tip;
+    d.command = out.tau.col(f);
+    if (in_mask(form_mask_, f) && d.in_contact) ++diag_.contacts;
+  }
+  diag_.closing_time = closing_time_;
+  diag_.grasp_time = grasp_time_;
+  diag_.clamped = clamped;
+  return clamped > 0 ? StepStatus::kClamped : StepStatus::kOk;
+}
+
+}  // namespace graspctl
