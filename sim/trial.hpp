@@ -4,27 +4,33 @@
 //! geometric shortcut.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
+#include "controller/hand_state.hpp"
+#include "sim/object_catalogue.hpp"
+#include "sim/scene.hpp"
 
 namespace graspctl {
 
 //! The inputs of one trial.
 struct TrialSpec {
-  std::string object = "glue_stick";         //!< object catalogue id
-  int form = 2;                              //!< finger form: 2, 3 or 5
+  std::string object = "glue_stick";  //!< object catalogue id
+  int form = 2;                       //!< finger form: 2, 3 or 5
   Approach approach = Approach::kTop;
   Strategy strategy = Strategy::kAdaptive;
-  double offset_x = 0.0;                     //!< object's actual offset from its expected position
-  double offset_y = 0.0;                     //!<   along the table's x and y axes [m]
-  std::uint64_t seed = 1;                    //!< seeds placement jitter, friction spread, noise
+  double offset_x = 0.0;   //!< object's actual offset from its expected position
+  double offset_y = 0.0;   //!<   along the table's x and y axes [m]
+  std::uint64_t seed = 1;  //!< seeds placement jitter, friction spread, noise
   //! controller parameter overrides, by name (see ControllerParams), in SI units
   std::vector<std::pair<std::string, double>> params;
 };
@@ -46,11 +52,19 @@ struct TrialMetrics {
   double first_contact_time = kNotSeen;
   std::array<double, kMaxFingers> contact_time{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
   std::array<double, kMaxFingers> grasp_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
-  double lift_height = 0.0;            //!< object's height gained by the end of the hold
-  double hold_slip = 0.0;              //!< object's motion relative to the palm during the hold
-  double final_tilt = 0.0;             //!< object's tilt at the end of the trial
-  double simulated_time = 0.0;         //!< [s]
-  int solver_messages = 0;             //!< ODE messages (LCP warnings) during the trial
+  double lift_height = 0.0;     //!< object's height gained by the end of the hold
+  double hold_slip = 0.0;       //!< object's motion relative to the palm during the hold
+  double final_tilt = 0.0;      //!< object's tilt at the end of the trial
+  double simulated_time = 0.0;  //!< [s]
+  int solver_messages = 0;      //!< ODE messages (LCP warnings) during the trial
+};
+
+//! Wall-clock time a trial took, split by what it did [s]. Not part of the outcome: it differs
+//! from run to run (everything else in a TrialResult replays exactly).
+struct TrialTiming {
+  double physics = 0.0;     //!< stepping the ODE world (SimBackend::wait_next_cycle)
+  double controller = 0.0;  //!< the grasp controller's cycles
+  double total = 0.0;       //!< the whole trial, set-up and trace included
 };
 
 //! The result of one trial.
@@ -58,9 +72,77 @@ struct TrialResult {
   TrialSpec spec;
   Outcome outcome = Outcome::kError;
   //! why it failed or erred: "tipped", "slid_out", "missed", "dropped", "not_lifted",
-  //! "blow_up", ...; empty on success
+  //! "tilted", "slipping", "pushed_away", "blow_up", "stopped"; empty on success
   std::string failure_reason;
   TrialMetrics metrics;
+  TrialTiming timing;
 };
+
+struct Diagnostics;
+
+//! Stage of the trial script.
+enum class TrialStage : std::uint8_t {
+  kSettle = 0,    //!< fingers open, arm at the start pose
+  kApproach = 1,  //!< the arm moves to the pre-grasp pose, fingers open
+  kClose = 2,     //!< the controller closes the fingers
+  kSqueeze = 3,   //!< grasped: the springs squeeze before the lift
+  kLift = 4,      //!< the arm lifts
+  kHold = 5,      //!< the arm holds still
+};
+
+//! "settle", "approach", "close", "squeeze", "lift", "hold".
+const char* to_string(TrialStage stage) noexcept;
+
+//! What an observer sees after every control cycle (for a live view). The references are valid
+//! during the call only. The scene gives every body's shape and pose (Scene::snapshot()).
+struct TrialCycle {
+  double time = 0.0;  //!< since the start of the trial [s]
+  TrialStage stage = TrialStage::kSettle;
+  const HandState* state = nullptr;          //!< what the controller measured
+  const Diagnostics* diagnostics = nullptr;  //!< what the controller did
+  const sim::Scene* scene = nullptr;         //!< the simulated world (ground truth)
+};
+
+//! How to run a trial: the hand, the objects, the script's timing, the stability criterion, and
+//! optional outputs. Every default is documented in docs/simulation.md.
+struct TrialOptions {
+  const HandModel* hand = nullptr;                  //!< null: HandModel::default_model()
+  const sim::ObjectCatalogue* objects = nullptr;    //!< null: the shipped catalogue
+  std::filesystem::path trace_csv;                  //!< every cycle as CSV; empty: no trace
+  std::function<void(const TrialCycle&)> observer;  //!< called after every cycle; may be empty
+  const std::atomic<bool>* stop = nullptr;  //!< when it turns true the trial ends ("stopped")
+  sim::PhysicsParams physics;               //!< the world's parameters
+
+  // the script
+  double settle_time = 0.2;         //!< fingers settle open before the arm moves [s]
+  double approach_distance = 0.08;  //!< the arm starts this far back from the pre-grasp pose [m]
+  double approach_time = 1.0;       //!< [s]
+  double closing_timeout = 4.0;     //!< the arm lifts anyway after this long [s]
+  double squeeze_wait = 0.4;        //!< kGrasped to lift [s]
+  double lift_height = 0.1;         //!< [m]
+  double lift_time = 1.0;           //!< [s]
+  double hold_time = 1.0;           //!< [s]
+
+  // variability from the seed
+  double placement_jitter = 0.0007;  //!< standard deviation per axis of the placement [m]
+  double friction_spread = 0.05;     //!< relative standard deviation of the frictions [-]
+  double torque_noise = 0.01;        //!< joint torque sensor noise [Nm]
+
+  // the stability criterion at the end of the hold
+  double min_lift_fraction = 0.8;  //!< the object rose at least this share of the lift [-]
+  //! the object turned at most this much relative to the palm since the closing began [rad]
+  double max_tilt = 15.0 * std::numbers::pi / 180.0;
+  double max_hold_slip = 0.005;  //!< it moved at most this much relative to the palm [m]
+};
+
+//! Runs one grasp trial in a fresh world and returns its outcome and metrics. Thread-safe: each
+//! call has its own world; the same spec and options give the same result to the last digit.
+//! Throws ConfigError for bad input only (an unknown object, a form the hand does not have, an
+//! offset beyond the hand's reach, a bad controller parameter, an unwritable trace file); the
+//! physics never throws: a blow-up is Outcome::kError with reason "blow_up".
+TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options = {});
+
+//! The largest offset along either table axis that the hand can reach: half the opening [m].
+double max_offset(const HandModel& hand) noexcept;
 
 }  // namespace graspctl
