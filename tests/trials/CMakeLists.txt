@@ -1,0 +1,3 @@
+graspctl_test(trials_tests
+  SOURCES campaign_test.cpp runner_test.cpp statistics_test.cpp
+  DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json)

@@ -1,0 +1,202 @@
+// The statistics of the summaries against values computed independently: published Wilson
+// intervals, the exact McNemar test from binomial sums, and areas and tolerated offsets on a small
+// grid whose outcomes the test chooses.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "controller/errors.hpp"
+#include "storage/trial_store.hpp"
+#include "trials/campaign.hpp"
+#include "trials/statistics.hpp"
+
+namespace graspctl {
+namespace {
+
+TEST(Wilson, MatchesPublishedValues) {
+  // Newcombe (1998), Statistics in Medicine 17:857-872, Table I, method 3 (score, no correction)
+  struct Case {
+    int k, n;
+    double lo, hi;
+  };
+  for (const Case& c : {Case{81, 263, 0.2553, 0.3662}, Case{15, 148, 0.0624, 0.1605},
+                        Case{0, 20, 0.0, 0.1611}, Case{1, 29, 0.0061, 0.1718}}) {
+    const Interval i = wilson_interval(c.k, c.n);
+    EXPECT_NEAR(i.lower, c.lo, 5e-5) << c.k << "/" << c.n;
+    EXPECT_NEAR(i.upper, c.hi, 5e-5) << c.k << "/" << c.n;
+  }
+}
+
+TEST(Wilson, PropertiesOnRandomCases) {
+  std::mt19937 rng(5);
+  for (int i = 0; i < 2000; ++i) {
+    const int n = 1 + static_cast<int>(rng() % 500);
+    const int k = static_cast<int>(rng() % (n + 1));
+    const Interval w = wilson_interval(k, n);
+    const double p = static_cast<double>(k) / n;
+    EXPECT_LE(0.0, w.lower);
+    EXPECT_LE(w.lower, p + 1e-12);
+    EXPECT_LE(p - 1e-12, w.upper);
+    EXPECT_LE(w.upper, 1.0);
+    // symmetric in successes and failures
+    const Interval m = wilson_interval(n - k, n);
+    EXPECT_NEAR(w.lower, 1.0 - m.upper, 1e-12);
+    // four times the data, a narrower interval
+    const Interval more = wilson_interval(4 * k, 4 * n);
+    EXPECT_LT(more.upper - more.lower, w.upper - w.lower);
+  }
+  EXPECT_THROW(wilson_interval(5, 4), ConfigError);
+  EXPECT_THROW(wilson_interval(-1, 4), ConfigError);
+  EXPECT_DOUBLE_EQ(wilson_interval(0, 0).upper, 1.0);
+}
+
+// sum_{i <= k} C(n, i) / 2^n by exact integer binomials (n <= 60)
+double binomial_tail(int n, int k) {
+  long double sum = 0;
+  unsigned long long c = 1;
+  for (int i = 0; i <= k; ++i) {
+    sum += c;
+    c = c * static_cast<unsigned long long>(n - i) / static_cast<unsigned long long>(i + 1);
+  }
+  return static_cast<double>(sum / std::pow(2.0L, n));
+}
+
+TEST(McNemar, ExactPValues) {
+  EXPECT_NEAR(mcnemar_exact_p(1, 9), 22.0 / 1024.0, 1e-15);
+  EXPECT_NEAR(mcnemar_exact_p(0, 5), 2.0 / 32.0, 1e-15);
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(3, 3), 1.0);
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(0, 0), 1.0);
+  EXPECT_DOUBLE_EQ(mcnemar_exact_p(2, 7), mcnemar_exact_p(7, 2));
+  std::mt19937 rng(11);
+  for (int i = 0; i < 500; ++i) {
+    const int b = static_cast<int>(rng() % 30);
+    const int c = static_cast<int>(rng() % 30);
+    if (b + c == 0) continue;
+    const double expect = std::min(1.0, 2.0 * binomial_tail(b + c, std::min(b, c)));
+    EXPECT_NEAR(mcnemar_exact_p(b, c), expect, 1e-12 * std::max(1.0, expect)) << b << "," << c;
+  }
+  // large counts neither overflow nor give NaN
+  const double p = mcnemar_exact_p(10, 400);  // about 1e-104
+  EXPECT_TRUE(std::isfinite(p));
+  EXPECT_GT(p, 0.0);
+  EXPECT_LT(p, 1e-90);
+  EXPECT_THROW(mcnemar_exact_p(-1, 2), ConfigError);
+}
+
+// the known grid: x in {-10..10}, y in {-5, 0, 5}, step 5 mm, two repetitions
+bool adaptive_succeeds(double x, double y, int rep) {
+  if (x == 5 && y == 5) return rep == 0;  // exactly 50%: still covered
+  return x != 10;
+}
+bool non_adaptive_succeeds(double x, double y, int rep) {
+  if (x == 0 && y == 5) return rep == 0;
+  return y == 0 && (x == 0 || x == -5);
+}
+
+class KnownGrid : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const Campaign c = Campaign::from_toml(R"(name = "known"
+objects = ["glue_stick"]
+forms = [2]
+approaches = ["top"]
+repetitions = 2
+[grid]
+x_mm = [-10, 10]
+y_mm = [-5, 5]
+step_mm = 5
+)",
+                                           "known.toml");
+    info_ = store_.create_campaign(c.info(1), c.expand());
+    for (const PlannedTrial& t : store_.planned_trials(info_.id, true)) {
+      const bool ok = t.strategy == "adaptive"
+                          ? adaptive_succeeds(t.offset_x_mm, t.offset_y_mm, t.repetition)
+                          : non_adaptive_succeeds(t.offset_x_mm, t.offset_y_mm, t.repetition);
+      StoredResult r;
+      r.outcome = ok ? "success" : "failure";
+      if (!ok) r.failure_reason = "missed";
+      store_.store_result(t.id, r);
+      // the expected pair counts, straight from the rules
+      if (t.strategy == "adaptive") {
+        const bool other = non_adaptive_succeeds(t.offset_x_mm, t.offset_y_mm, t.repetition);
+        b_ += ok && !other;
+        c_ += !ok && other;
+        successes_ += ok;
+      }
+    }
+  }
+  Database db_ = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store_{db_};
+  CampaignInfo info_;
+  int b_ = 0, c_ = 0, successes_ = 0;
+};
+
+TEST_F(KnownGrid, AreasRatioAndIncrease) {
+  const CampaignSummary s = summarize(store_, info_);
+  ASSERT_EQ(s.settings.size(), 1u);
+  ASSERT_TRUE(s.settings[0].area);
+  const AreaComparison& a = *s.settings[0].area;
+  EXPECT_DOUBLE_EQ(a.adaptive_mm2, 12 * 25.0);     // every column but x = 10
+  EXPECT_DOUBLE_EQ(a.non_adaptive_mm2, 3 * 25.0);  // (0,0), (-5,0), (0,5)
+  EXPECT_DOUBLE_EQ(*a.ratio(), 4.0);
+  EXPECT_DOUBLE_EQ(*a.increase_percent(), 300.0);
+}
+
+TEST_F(KnownGrid, ToleratedOffsets) {
+  const CampaignSummary s = summarize(store_, info_);
+  const ToleratedOffsets& ad = *s.settings[0].adaptive_tolerated;
+  EXPECT_EQ(ad.plus_x, 5.0);
+  EXPECT_EQ(ad.minus_x, 10.0);
+  EXPECT_EQ(ad.plus_y, 5.0);
+  EXPECT_EQ(ad.minus_y, 5.0);
+  const ToleratedOffsets& na = *s.settings[0].non_adaptive_tolerated;
+  EXPECT_EQ(na.plus_x, 0.0);
+  EXPECT_EQ(na.minus_x, 5.0);
+  EXPECT_EQ(na.plus_y, 5.0);
+  EXPECT_EQ(na.minus_y, 0.0);
+}
+
+TEST_F(KnownGrid, RatesIntervalsAndPairedTest) {
+  const CampaignSummary s = summarize(store_, info_);
+  ASSERT_EQ(s.rows.size(), 2u);
+  EXPECT_EQ(s.adaptive.successes, successes_);
+  EXPECT_EQ(s.adaptive.attempts(), 30);
+  EXPECT_EQ(s.non_adaptive.successes, 2 * 2 + 1);
+  EXPECT_EQ(s.paired.pairs(), 30);
+  EXPECT_EQ(s.paired.adaptive_only, b_);
+  EXPECT_EQ(s.paired.non_adaptive_only, c_);
+  EXPECT_NEAR(s.paired.p_value(), std::min(1.0, 2.0 * binomial_tail(b_ + c_, std::min(b_, c_))),
+              1e-12);
+  // Wilson from the textbook formula, computed here
+  const double n = 30, p = successes_ / n, z = 1.959963984540054;
+  const double lo = (p + z * z / (2 * n) - z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n))) /
+                    (1 + z * z / n);
+  EXPECT_NEAR(s.adaptive_ci.lower, lo, 1e-12);
+  const std::string sentence = paired_sentence(s);
+  EXPECT_NE(sentence.find(fmt::format("adaptive {}/30", successes_)), std::string::npos)
+      << sentence;
+  EXPECT_NE(sentence.find("versus non-adaptive 5/30 (16.7%"), std::string::npos) << sentence;
+  EXPECT_NE(sentence.find("exact McNemar p = "), std::string::npos) << sentence;
+}
+
+TEST_F(KnownGrid, TextJsonAndCsvAgree) {
+  const std::vector<CampaignSummary> all{summarize(store_, info_)};
+  const std::string text = summary_text(all);
+  EXPECT_NE(text.find("adaptive 300 mm^2, non-adaptive 75 mm^2, ratio 4.00 (+300%)"),
+            std::string::npos)
+      << text;
+  const auto j = nlohmann::json::parse(summary_json(all));
+  EXPECT_EQ(j[0]["settings"][0]["area"]["ratio"], 4.0);
+  EXPECT_EQ(j[0]["settings"][0]["tolerated_adaptive"]["minus_x_mm"], 10.0);
+  EXPECT_EQ(j[0]["paired"]["adaptive_only"], b_);
+  const std::string csv = summary_csv(all);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
+  EXPECT_NE(csv.find("known,1,glue_stick,2,top,non_adaptive,5,30,0,30,"), std::string::npos) << csv;
+}
+
+}  // namespace
+}  // namespace graspctl

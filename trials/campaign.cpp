@@ -1,0 +1,484 @@
+#include "trials/campaign.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "controller/errors.hpp"
+#include "controller/hand_model.hpp"
+
+namespace graspctl {
+namespace {
+
+constexpr std::uint64_t kMaxSeed = (std::uint64_t{1} << 63) - 1;
+
+// splitmix64: a stable mixing function, the same on every platform and library
+constexpr std::uint64_t mix(std::uint64_t x) noexcept {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+std::uint64_t hash_text(std::string_view text) noexcept {
+  std::uint64_t h = 0xCBF29CE484222325ULL;  // FNV-1a
+  for (unsigned char c : text)
+    h = (h ^ c) * 0x100000001B3ULL;
+  return h;
+}
+
+// a number in [0, 1) from a 64-bit value
+double unit(std::uint64_t x) noexcept {
+  return static_cast<double>(x >> 11) * 0x1.0p-53;
+}
+
+std::string where(std::string_view source, const toml::source_region& region) {
+  return fmt::format("{}:{}:{}", source, std::max<std::uint32_t>(region.begin.line, 1),
+                     std::max<std::uint32_t>(region.begin.column, 1));
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
+  }
+}
+
+// reads typed fields of one table, naming file:line:column and the field in every error
+class Reader {
+ public:
+  Reader(std::string_view source, const toml::table& table, std::string path)
+      : source_(source), table_(table), path_(std::move(path)) {}
+
+  [[noreturn]] void fail_at(const toml::source_region& region, std::string_view key,
+                            const std::string& what) const {
+    throw ConfigError(fmt::format("campaign {}: {}: {}", where(source_, region), field(key), what));
+  }
+  [[noreturn]] void fail(std::string_view key, const std::string& what) const {
+    const toml::node* node = table_.get(key);
+    fail_at(node != nullptr ? node->source() : table_.source(), key, what);
+  }
+  std::string field(std::string_view key) const {
+    return path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
+  }
+  bool has(std::string_view key) const { return table_.contains(key); }
+  const toml::node* node(std::string_view key) const { return table_.get(key); }
+
+  void only(std::initializer_list<std::string_view> known) const {
+    for (const auto& [key, value] : table_) {
+      if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
+        std::string list;
+        for (auto k : known)
+          list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
+        fail_at(key.source().begin.line > 0 ? key.source() : value.source(), key.str(),
+                fmt::format("unknown key (expected one of: {})", list));
+      }
+    }
+  }
+
+  std::string string_or(std::string_view key, std::string fallback) const {
+    const toml::node* n = node(key);
+    if (n == nullptr) return fallback;
+    if (auto v = n->value_exact<std::string>()) return *v;
+    fail(key, fmt::format("expected a string, found {}", type_name(*n)));
+  }
+  std::string string(std::string_view key) const {
+    if (!has(key)) fail(key, "missing (expected a string)");
+    return string_or(key, "");
+  }
+  std::int64_t integer(std::string_view key, std::int64_t lo, std::int64_t hi) const {
+    const toml::node* n = node(key);
+    if (n == nullptr) fail(key, fmt::format("missing (expected an integer from {} to {})", lo, hi));
+    auto v = n->value_exact<std::int64_t>();
+    if (!v) fail(key, fmt::format("expected an integer, found {}", type_name(*n)));
+    if (*v < lo || *v > hi)
+      fail(key, fmt::format("expected an integer from {} to {}, found {}", lo, hi, *v));
+    return *v;
+  }
+  double number(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (n == nullptr) fail(key, "missing (expected a number)");
+    return number_of(*n, key);
+  }
+  double number_of(const toml::node& n, std::string_view key) const {
+    if (!n.is_number())
+      fail_at(n.source(), key, fmt::format("expected a number, found {}", type_name(n)));
+    const double v = *n.value<double>();
+    if (!std::isfinite(v)) fail_at(n.source(), key, "expected a finite number");
+    return v;
+  }
+  const toml::array& array(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (n == nullptr) fail(key, "missing (expected an array)");
+    if (!n->is_array()) fail(key, fmt::format("expected an array, found {}", type_name(*n)));
+    if (n->as_array()->empty()) fail(key, "the array is empty (expected at least one entry)");
+    return *n->as_array();
+  }
+  Reader sub(std::string_view key) const {
+    const toml::node* n = node(key);
+    if (n == nullptr || !n->is_table())
+      fail(key, fmt::format("expected a table, found {}", n ? type_name(*n) : "nothing"));
+    return Reader(source_, *n->as_table(), field(key));
+  }
+  const toml::table& raw() const { return table_; }
+  std::string_view source() const { return source_; }
+
+ private:
+  std::string_view source_;
+  const toml::table& table_;
+  std::string path_;
+};
+
+std::vector<std::string> read_strings(const Reader& r, std::string_view key) {
+  std::vector<std::string> out;
+  for (const toml::node& n : r.array(key)) {
+    auto v = n.value_exact<std::string>();
+    if (!v) r.fail_at(n.source(), key, fmt::format("expected strings, found {}", type_name(n)));
+    out.push_back(*v);
+  }
+  return out;
+}
+
+std::vector<std::pair<int, toml::source_region>> read_forms(const Reader& r) {
+  std::vector<std::pair<int, toml::source_region>> out;
+  for (const toml::node& n : r.array("forms")) {
+    auto v = n.value_exact<std::int64_t>();
+    if (!v || (*v != 2 && *v != 3 && *v != 5))
+      r.fail_at(n.source(), "forms", "expected finger forms 2, 3 or 5");
+    out.emplace_back(static_cast<int>(*v), n.source());
+  }
+  return out;
+}
+
+std::vector<Approach> read_approaches(const Reader& r) {
+  std::vector<Approach> out;
+  for (const toml::node& n : r.array("approaches")) {
+    auto v = n.value_exact<std::string>();
+    auto a = v ? parse_approach(*v) : std::nullopt;
+    if (!a) r.fail_at(n.source(), "approaches", "expected \"top\" or \"side\"");
+    out.push_back(*a);
+  }
+  return out;
+}
+
+void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
+  const auto objects_node = r.node("objects");
+  std::vector<std::string> objects =
+      objects_node ? read_strings(r, "objects") : std::vector<std::string>{r.string("object")};
+  const auto forms = read_forms(r);
+  const auto approaches = read_approaches(r);
+  static const std::regex kId("[a-z0-9_]+");
+  for (const std::string& object : objects) {
+    if (!std::regex_match(object, kId))
+      r.fail(objects_node ? "objects" : "object",
+             fmt::format("'{}' is not an object id (lowercase letters, digits, _)", object));
+    for (const auto& [form, region] : forms)
+      for (Approach a : approaches) {
+        CampaignGrasp g{object, form, a};
+        for (const CampaignGrasp& other : out)
+          if (other.object == g.object && other.form == g.form && other.approach == g.approach)
+            r.fail_at(region, "forms",
+                      fmt::format("{} with {} fingers from the {} is listed twice", object, form,
+                                  to_string(a)));
+        out.push_back(g);
+      }
+  }
+}
+
+std::pair<double, double> read_range(const Reader& r, std::string_view key) {
+  const toml::array& a = r.array(key);
+  if (a.size() != 2) r.fail(key, "expected [min, max] in mm");
+  const double lo = r.number_of(a[0], key);
+  const double hi = r.number_of(a[1], key);
+  if (lo > hi) r.fail(key, fmt::format("the grid is empty: min {} is above max {}", lo, hi));
+  if (std::abs(lo) > kMaxOffsetMm || std::abs(hi) > kMaxOffsetMm)
+    r.fail(key,
+           fmt::format("expected offsets within +-{} mm, found [{}, {}]", kMaxOffsetMm, lo, hi));
+  return {lo, hi};
+}
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    throw ConfigError(
+        fmt::format("campaign {}: cannot read the file (does it exist?)", path.string()));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+std::vector<double> GridPlacement::axis(double min_mm, double max_mm, double step_mm) {
+  std::vector<double> out;
+  const auto n = static_cast<long>(std::floor((max_mm - min_mm) / step_mm + 1e-9));
+  for (long i = 0; i <= n; ++i) {
+    // round to a micrometre so that 0.1-mm steps give clean values
+    out.push_back(std::round((min_mm + static_cast<double>(i) * step_mm) * 1e3) / 1e3);
+  }
+  return out;
+}
+
+Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("campaign {}: {}", where(source, e.source()), e.description()));
+  }
+  Reader r(source, root, "");
+  r.only({"name", "label", "description", "operator", "backend", "seed", "repetitions",
+          "strategies", "objects", "forms", "approaches", "grasps", "grid", "random",
+          "controller"});
+  Campaign c;
+  c.name = r.string("name");
+  static const std::regex kName("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
+  if (!std::regex_match(c.name, kName))
+    r.fail("name", fmt::format("'{}' is not a campaign name (1 to 64 letters, digits, '_', '.', "
+                               "'-', starting with a letter or digit)",
+                               c.name));
+  c.label = r.string_or("label", "");
+  c.description = r.string_or("description", "");
+  c.operator_name = r.string_or("operator", "");
+  c.backend = r.string_or("backend", "sim");
+  static const std::regex kBackend("sim|can:[A-Za-z0-9_.-]{1,15}");
+  if (!std::regex_match(c.backend, kBackend))
+    r.fail("backend", fmt::format("expected \"sim\" or \"can:IFACE\" (a CAN interface name), "
+                                  "found \"{}\"",
+                                  c.backend));
+  if (r.has("seed")) c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
+  if (r.has("repetitions")) c.repetitions = static_cast<int>(r.integer("repetitions", 1, 1000));
+
+  if (r.has("strategies")) {
+    c.strategies.clear();
+    for (const toml::node& n : r.array("strategies")) {
+      auto v = n.value_exact<std::string>();
+      auto s = v ? parse_strategy(*v) : std::nullopt;
+      if (!s) r.fail_at(n.source(), "strategies", "expected \"adaptive\" or \"non_adaptive\"");
+      if (std::find(c.strategies.begin(), c.strategies.end(), *s) != c.strategies.end())
+        r.fail_at(n.source(), "strategies", fmt::format("\"{}\" is listed twice", *v));
+      c.strategies.push_back(*s);
+    }
+    std::sort(c.strategies.begin(), c.strategies.end());
+  }
+
+  // grasps: either the cross product of objects, forms and approaches, or [[grasps]] tables
+  const bool flat = r.has("objects") || r.has("forms") || r.has("approaches");
+  if (flat && r.has("grasps"))
+    r.fail("grasps", "give either objects/forms/approaches or [[grasps]] tables, not both");
+  if (flat) {
+    add_grasps(r, c.grasps);
+  } else {
+    const toml::node* g = r.node("grasps");
+    if (g == nullptr)
+      r.fail("grasps", "missing (expected objects, forms and approaches, or [[grasps]] tables)");
+    if (!g->is_array_of_tables() || g->as_array()->empty())
+      r.fail("grasps", "expected [[grasps]] tables with object, forms and approaches");
+    std::size_t i = 0;
+    for (const toml::node& n : *g->as_array()) {
+      Reader gr(source, *n.as_table(), fmt::format("grasps[{}]", i++));
+      gr.only({"object", "objects", "forms", "approaches"});
+      add_grasps(gr, c.grasps);
+    }
+  }
+
+  // placement: a grid of offsets or random placements, exactly one
+  if (r.has("grid") == r.has("random"))
+    r.fail(r.has("grid") ? "random" : "grid",
+           "give exactly one of [grid] (x_mm, y_mm, step_mm) and [random] (count, radius_mm)");
+  if (r.has("grid")) {
+    Reader gr = r.sub("grid");
+    gr.only({"x_mm", "y_mm", "step_mm"});
+    GridPlacement p;
+    std::tie(p.x_min_mm, p.x_max_mm) = read_range(gr, "x_mm");
+    std::tie(p.y_min_mm, p.y_max_mm) = read_range(gr, "y_mm");
+    p.step_mm = gr.number("step_mm");
+    if (p.step_mm < 0.1 || p.step_mm > 2 * kMaxOffsetMm)
+      gr.fail("step_mm", fmt::format("expected a step from 0.1 to {} mm, found {}",
+                                     2 * kMaxOffsetMm, p.step_mm));
+    c.placement = p;
+  } else {
+    Reader rr = r.sub("random");
+    rr.only({"count", "radius_mm"});
+    RandomPlacement p;
+    p.count = static_cast<int>(rr.integer("count", 1, 100000));
+    p.radius_mm = rr.number("radius_mm");
+    if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
+      rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
+                                       kMaxOffsetMm, p.radius_mm));
+    c.placement = p;
+  }
+
+  if (r.has("controller")) {
+    Reader cr = r.sub("controller");
+    for (const auto& [key, value] : cr.raw()) {
+      static const std::regex kParam("[a-z][a-z0-9_]*");
+      if (!std::regex_match(std::string(key.str()), kParam))
+        cr.fail(key.str(), "expected a controller parameter name");
+      c.controller.emplace_back(std::string(key.str()), cr.number_of(value, key.str()));
+    }
+    std::sort(c.controller.begin(), c.controller.end());
+  }
+
+  const std::size_t n = c.trial_count();
+  if (n == 0) r.fail("grid", "the plan has no trials");
+  if (n > kMaxTrials)
+    r.fail(
+        r.has("grid") ? "grid" : "random",
+        fmt::format("the plan has {} trials, more than the {} a campaign may have", n, kMaxTrials));
+  return c;
+}
+
+Campaign Campaign::from_file(const std::filesystem::path& path) {
+  return from_toml(read_text(path), path.string());
+}
+
+std::vector<std::string> Campaign::preset_names() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(data_dir() / "presets", ec))
+    if (e.path().extension() == ".toml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+Campaign Campaign::preset(std::string_view name) {
+  const auto names = preset_names();
+  if (std::find(names.begin(), names.end(), name) == names.end()) {
+    std::string list;
+    for (const auto& n : names)
+      list += (list.empty() ? "" : ", ") + n;
+    throw ConfigError(fmt::format("no preset called '{}' (presets: {})", name,
+                                  list.empty() ? "none found" : list));
+  }
+  return from_file(data_dir() / "presets" / (std::string(name) + ".toml"));
+}
+
+std::string Campaign::plan_json() const {
+  nlohmann::json j;
+  j["format"] = 1;
+  j["name"] = name;
+  j["label"] = label;
+  j["description"] = description;
+  j["operator"] = operator_name;
+  j["backend"] = backend;
+  j["seed"] = seed;
+  j["repetitions"] = repetitions;
+  for (Strategy s : strategies)
+    j["strategies"].push_back(to_string(s));
+  for (const CampaignGrasp& g : grasps)
+    j["grasps"].push_back(
+        {{"object", g.object}, {"form", g.form}, {"approach", to_string(g.approach)}});
+  if (const auto* g = std::get_if<GridPlacement>(&placement)) {
+    j["grid"] = {{"x_mm", {g->x_min_mm, g->x_max_mm}},
+                 {"y_mm", {g->y_min_mm, g->y_max_mm}},
+                 {"step_mm", g->step_mm}};
+  } else {
+    const auto& p = std::get<RandomPlacement>(placement);
+    j["random"] = {{"count", p.count}, {"radius_mm", p.radius_mm}};
+  }
+  j["controller"] = nlohmann::json::object();
+  for (const auto& [k, v] : controller)
+    j["controller"][k] = v;
+  return j.dump();
+}
+
+CampaignInfo Campaign::info(int revision) const {
+  CampaignInfo i;
+  i.name = name;
+  i.revision = revision;
+  i.label = label;
+  i.description = description;
+  i.operator_name = operator_name;
+  i.backend = backend;
+  i.placement = is_grid() ? "grid" : "random";
+  if (const auto* g = std::get_if<GridPlacement>(&placement)) i.grid_step_mm = g->step_mm;
+  i.plan = plan_json();
+  return i;
+}
+
+std::size_t Campaign::trial_count() const {
+  std::size_t cells = 0;
+  if (const auto* g = std::get_if<GridPlacement>(&placement)) {
+    cells = GridPlacement::axis(g->x_min_mm, g->x_max_mm, g->step_mm).size() *
+            GridPlacement::axis(g->y_min_mm, g->y_max_mm, g->step_mm).size();
+  } else {
+    cells = static_cast<std::size_t>(std::get<RandomPlacement>(placement).count);
+  }
+  return grasps.size() * static_cast<std::size_t>(repetitions) * cells * strategies.size();
+}
+
+std::uint64_t trial_seed(std::uint64_t base, const CampaignGrasp& grasp, std::int64_t cell,
+                         int repetition) noexcept {
+  std::uint64_t h = mix(base);
+  h = mix(h ^ hash_text(grasp.object));
+  h = mix(h ^ static_cast<std::uint64_t>(grasp.form));
+  h = mix(h ^ static_cast<std::uint64_t>(grasp.approach));
+  h = mix(h ^ static_cast<std::uint64_t>(cell));
+  h = mix(h ^ static_cast<std::uint64_t>(repetition));
+  return h & kMaxSeed;
+}
+
+std::vector<PlannedTrial> Campaign::expand() const {
+  std::vector<PlannedTrial> out;
+  out.reserve(trial_count());
+  int position = 0;
+  for (const CampaignGrasp& g : grasps) {
+    // the offsets of this grasp: the grid's cells, or this grasp's random placements
+    std::vector<std::pair<double, double>> offsets;
+    if (const auto* grid = std::get_if<GridPlacement>(&placement)) {
+      for (double y : GridPlacement::axis(grid->y_min_mm, grid->y_max_mm, grid->step_mm))
+        for (double x : GridPlacement::axis(grid->x_min_mm, grid->x_max_mm, grid->step_mm))
+          offsets.emplace_back(x, y);
+    } else {
+      const auto& p = std::get<RandomPlacement>(placement);
+      for (int i = 0; i < p.count; ++i) {
+        // uniform in the disk: r = R sqrt(u), theta = 2 pi v; rounded to 0.01 mm
+        const std::uint64_t h = trial_seed(seed ^ 0x5EEDULL, g, i, -1);
+        const double r = p.radius_mm * std::sqrt(unit(mix(h)));
+        const double theta = 2.0 * std::numbers::pi * unit(mix(h + 1));
+        offsets.emplace_back(std::round(r * std::cos(theta) * 100.0) / 100.0,
+                             std::round(r * std::sin(theta) * 100.0) / 100.0);
+      }
+    }
+    for (int rep = 0; rep < repetitions; ++rep)
+      for (std::size_t cell = 0; cell < offsets.size(); ++cell)
+        for (Strategy s : strategies) {
+          PlannedTrial t;
+          t.position = position++;
+          t.object = g.object;
+          t.form = g.form;
+          t.approach = to_string(g.approach);
+          t.strategy = to_string(s);
+          t.offset_x_mm = offsets[cell].first;
+          t.offset_y_mm = offsets[cell].second;
+          t.repetition = rep;
+          t.seed =
+              static_cast<std::int64_t>(trial_seed(seed, g, static_cast<std::int64_t>(cell), rep));
+          out.push_back(std::move(t));
+        }
+  }
+  return out;
+}
+
+}  // namespace graspctl

@@ -1,0 +1,90 @@
+#pragma once
+//! A campaign: a labelled plan of grasp trials, written in a TOML file (docs/campaigns.md) or
+//! shipped as a preset (data/presets/NAME.toml). Loading checks every key and value and names the
+//! file, line and column of any error; expand() turns the plan into its trials, each with its own
+//! seed, in a fixed order.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <variant>
+#include <vector>
+
+#include "controller/grasp_types.hpp"
+#include "storage/trial_store.hpp"
+
+namespace graspctl {
+
+//! A grid of object offsets, in the campaign file's millimetres.
+struct GridPlacement {
+  double x_min_mm = 0.0;
+  double x_max_mm = 0.0;
+  double y_min_mm = 0.0;
+  double y_max_mm = 0.0;
+  double step_mm = 5.0;  //!< spacing of the grid and edge length of a cell [mm]
+  //! The offsets along one axis, from min to max in steps [mm].
+  static std::vector<double> axis(double min_mm, double max_mm, double step_mm);
+};
+
+//! Random object offsets, uniform within a disk around the expected position.
+struct RandomPlacement {
+  int count = 20;           //!< placements per setting
+  double radius_mm = 30.0;  //!< [mm]
+};
+
+//! One object, form and approach of a campaign.
+struct CampaignGrasp {
+  std::string object;
+  int form = 2;
+  Approach approach = Approach::kTop;
+};
+
+//! Largest offset magnitude a campaign may ask for along an axis [mm].
+inline constexpr double kMaxOffsetMm = 100.0;
+//! Most trials one campaign may plan.
+inline constexpr std::size_t kMaxTrials = 2'000'000;
+
+//! A parsed, checked campaign.
+struct Campaign {
+  std::string name;
+  std::string label;
+  std::string description;
+  std::string operator_name;
+  std::string backend = "sim";  //!< "sim" or "can:IFACE"
+  std::vector<CampaignGrasp> grasps;
+  std::vector<Strategy> strategies{Strategy::kAdaptive, Strategy::kNonAdaptive};
+  std::variant<GridPlacement, RandomPlacement> placement;
+  int repetitions = 1;
+  std::uint64_t seed = 1;  //!< base seed, 0 .. 2^63-1
+  //! controller parameter overrides by name, in SI units, sorted by name
+  std::vector<std::pair<std::string, double>> controller;
+
+  //! Loads a campaign file; throws ConfigError naming the file, line and column.
+  static Campaign from_file(const std::filesystem::path& path);
+  //! Parses campaign text; source names it in error messages.
+  static Campaign from_toml(std::string_view text, std::string_view source);
+  //! A shipped preset by name; throws ConfigError listing the presets for an unknown name.
+  static Campaign preset(std::string_view name);
+  //! The names of the shipped presets, sorted.
+  static std::vector<std::string> preset_names();
+
+  bool is_grid() const noexcept { return std::holds_alternative<GridPlacement>(placement); }
+  //! The plan as canonical JSON: equal plans give equal text.
+  std::string plan_json() const;
+  //! The campaign's row (without id), for storage.
+  CampaignInfo info(int revision) const;
+  //! Every trial of the plan, in order: per grasp, repetition, offset, then strategy (so the two
+  //! trials of a pair are neighbours). Paired trials share their seed.
+  std::vector<PlannedTrial> expand() const;
+  //! Number of trials expand() gives, without expanding.
+  std::size_t trial_count() const;
+};
+
+//! The seed of one trial from the base seed and what identifies its setting (not the strategy,
+//! so that both strategies meet the same placement jitter, friction and noise).
+std::uint64_t trial_seed(std::uint64_t base, const CampaignGrasp& grasp, std::int64_t cell,
+                         int repetition) noexcept;
+
+}  // namespace graspctl

@@ -1,0 +1,84 @@
+#pragma once
+//! The campaign runner: stores a campaign's plan, then runs its unfinished trials on N worker
+//! threads through an injected trial function, storing each finished trial in its own
+//! transaction. It can be stopped at any moment (a stop flag: the trials in progress finish and
+//! are stored, no new one starts) or killed (only the trials in progress are lost); running it
+//! again resumes. A trial is never stored twice (the database refuses a second result).
+
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "sim/trial.hpp"
+#include "storage/trial_store.hpp"
+#include "trials/campaign.hpp"
+
+namespace graspctl {
+
+//! Runs one trial and returns its result. Called from several worker threads at once, so it must
+//! be thread-safe. A graspctl::Error it throws stops the campaign (bad input that every further
+//! trial would meet too); the trial is then not stored.
+using TrialFunction = std::function<TrialResult(const TrialSpec&)>;
+
+//! How far a run has come. Counts are of the whole campaign unless said otherwise.
+struct RunProgress {
+  int planned = 0;           //!< trials in the plan
+  int done = 0;              //!< trials stored, by this run or an earlier one
+  int done_this_run = 0;     //!< trials this run has stored
+  int pending_at_start = 0;  //!< trials this run set out to do
+  int in_progress = 0;       //!< trials running now
+  int successes = 0;         //!< successes among the trials this run stored
+  double elapsed = 0.0;      //!< wall time since the run started [s]
+  double rate = 0.0;         //!< trials stored per second in this run [1/s]
+  double remaining = 0.0;    //!< estimated time left at that rate [s] (NaN before the first trial)
+  TrialRecord last;          //!< the trial stored last, with its result
+};
+
+//! How a run goes.
+struct RunOptions {
+  int jobs = 0;  //!< worker threads; 0: one per core
+  //! set it from any thread (or a signal handler) to stop after the trials in progress
+  const std::atomic<bool>* stop = nullptr;
+  //! called after every stored trial, from the worker thread that stored it, one call at a time
+  std::function<void(const RunProgress&)> on_progress;
+};
+
+//! What a run did.
+struct RunSummary {
+  int planned = 0;
+  int ran = 0;        //!< trials run and stored by this run
+  int remaining = 0;  //!< trials still unfinished after it
+  bool stopped = false;
+  double elapsed = 0.0;  //!< [s]
+};
+
+//! What happened when a campaign's plan met the database.
+struct PreparedCampaign {
+  CampaignInfo info;
+  bool created = false;  //!< a new campaign or a new revision was stored
+};
+
+//! Stores the campaign's plan, or finds it stored already. The same plan under the same name
+//! resumes; a different plan under a stored name is refused with ConfigError unless
+//! new_revision is set, which stores it as the next revision.
+PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, bool new_revision);
+
+//! The controller parameter overrides of a stored campaign (from its plan), by name, SI units.
+std::vector<std::pair<std::string, double>> controller_overrides(const CampaignInfo& campaign);
+//! The trial inputs of a planned trial (millimetres to metres), with controller overrides.
+TrialSpec to_trial_spec(const PlannedTrial& trial,
+                        const std::vector<std::pair<std::string, double>>& params);
+//! A trial's result in the database's units (metres to millimetres, radians to degrees).
+StoredResult to_stored_result(const TrialResult& result, double wall_time_s);
+
+//! Runs every unfinished trial of a stored campaign through run_trial on options.jobs workers,
+//! writing through its own connection to the database file at db_path. Everything it needs
+//! (the trials, the controller overrides) comes from the database, so a campaign can be resumed
+//! without its file. Throws StorageError if the database cannot be opened or written, and
+//! rethrows the first exception of a trial function after the other workers have stopped.
+RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campaign_id,
+                        const TrialFunction& run_trial, const RunOptions& options);
+
+}  // namespace graspctl

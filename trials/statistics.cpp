@@ -1,0 +1,346 @@
+#include "trials/statistics.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "controller/errors.hpp"
+
+namespace graspctl {
+namespace {
+
+constexpr double kHalf = 0.5;  // a cell counts as covered at a success rate of at least 50%
+
+bool covered(const StrategyTally& t) {
+  return t.attempts() > 0 && success_rate(t) >= kHalf;
+}
+
+const StrategyTally& of(const MapCell& c, bool adaptive) {
+  return adaptive ? c.adaptive : c.non_adaptive;
+}
+
+// walk out from the centre along one direction of one axis
+std::optional<double> walk(const std::vector<MapCell>& cells, bool adaptive, bool along_x,
+                           int sign) {
+  if (cells.empty()) return std::nullopt;
+  auto across = [&](const MapCell& c) { return along_x ? c.offset_y_mm : c.offset_x_mm; };
+  auto along = [&](const MapCell& c) { return along_x ? c.offset_x_mm : c.offset_y_mm; };
+  // the row (or column) nearest to the axis
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const MapCell& c : cells)
+    nearest = std::min(nearest, std::abs(across(c)));
+  std::vector<const MapCell*> line;
+  for (const MapCell& c : cells)
+    if (std::abs(std::abs(across(c)) - nearest) < 1e-9 && across(c) <= nearest + 1e-9 &&
+        sign * along(c) >= -1e-9)
+      line.push_back(&c);
+  // with cells at +d and -d equally near the axis, take the one on the positive side
+  std::sort(line.begin(), line.end(), [&](const MapCell* a, const MapCell* b) {
+    if (std::abs(along(*a) - along(*b)) > 1e-9) return sign * along(*a) < sign * along(*b);
+    return across(*a) > across(*b);
+  });
+  std::optional<double> reached;
+  double last_along = std::numeric_limits<double>::quiet_NaN();
+  for (const MapCell* c : line) {
+    if (std::abs(along(*c) - last_along) < 1e-9) continue;  // the twin row's cell
+    last_along = along(*c);
+    if (!covered(of(*c, adaptive))) break;
+    reached = std::abs(along(*c));
+  }
+  return reached;
+}
+
+std::string percent(double rate) {
+  return std::isfinite(rate) ? fmt::format("{:.1f}%", rate * 100.0) : "-";
+}
+
+std::string p_text(double p) {
+  return p < 1e-4 ? fmt::format("{:.2e}", p) : fmt::format("{:.4f}", p);
+}
+
+std::string tally_text(std::string_view name, const StrategyTally& t, const Interval& ci) {
+  if (t.attempts() == 0) return fmt::format("{} 0/0", name);
+  return fmt::format("{} {}/{} ({}, 95% CI {:.1f}-{:.1f}%)", name, t.successes, t.attempts(),
+                     percent(success_rate(t)), ci.lower * 100.0, ci.upper * 100.0);
+}
+
+std::string mm_or_none(const std::optional<double>& v) {
+  return v ? fmt::format("{:g}", *v) : "none";
+}
+
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json tolerated_json(const ToleratedOffsets& t) {
+  return {{"plus_x_mm", opt(t.plus_x)},
+          {"minus_x_mm", opt(t.minus_x)},
+          {"plus_y_mm", opt(t.plus_y)},
+          {"minus_y_mm", opt(t.minus_y)}};
+}
+
+nlohmann::json tally_json(const StrategyTally& t, const Interval& ci) {
+  const double rate = success_rate(t);
+  return {{"successes", t.successes},
+          {"attempts", t.attempts()},
+          {"failures", t.failures},
+          {"errors", t.errors},
+          {"planned", t.planned},
+          {"rate", std::isfinite(rate) ? nlohmann::json(rate) : nlohmann::json(nullptr)},
+          {"ci95", {ci.lower, ci.upper}}};
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s)
+    out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+}  // namespace
+
+Interval wilson_interval(int successes, int attempts, double z) {
+  if (successes < 0 || attempts < 0 || successes > attempts)
+    throw ConfigError(fmt::format("wilson_interval: {} successes of {} attempts is impossible",
+                                  successes, attempts));
+  if (attempts == 0) return {0.0, 1.0};
+  const double n = attempts;
+  const double p = successes / n;
+  const double z2 = z * z;
+  const double centre = p + z2 / (2.0 * n);
+  const double half = z * std::sqrt(p * (1.0 - p) / n + z2 / (4.0 * n * n));
+  const double denom = 1.0 + z2 / n;
+  return {std::max(0.0, (centre - half) / denom), std::min(1.0, (centre + half) / denom)};
+}
+
+double mcnemar_exact_p(int b, int c) {
+  if (b < 0 || c < 0) throw ConfigError("mcnemar_exact_p: negative counts");
+  const int n = b + c;
+  if (n == 0) return 1.0;
+  const int k = std::min(b, c);
+  // sum of binomial(n, i) / 2^n for i <= k, in logs so that large n neither overflows nor
+  // underflows
+  const double log_half_n = n * std::log(0.5);
+  double sum = 0.0;
+  for (int i = 0; i <= k; ++i) {
+    const double log_c = std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0);
+    sum += std::exp(log_c + log_half_n);
+  }
+  return std::min(1.0, 2.0 * sum);
+}
+
+std::optional<double> AreaComparison::ratio() const noexcept {
+  if (non_adaptive_mm2 <= 0.0) return std::nullopt;
+  return adaptive_mm2 / non_adaptive_mm2;
+}
+
+std::optional<double> AreaComparison::increase_percent() const noexcept {
+  if (auto r = ratio()) return (*r - 1.0) * 100.0;
+  return std::nullopt;
+}
+
+double success_rate(const StrategyTally& t) noexcept {
+  return t.attempts() > 0 ? static_cast<double>(t.successes) / t.attempts()
+                          : std::numeric_limits<double>::quiet_NaN();
+}
+
+double covered_area_mm2(const std::vector<MapCell>& cells, bool adaptive) {
+  double area = 0.0;
+  for (const MapCell& c : cells)
+    if (covered(of(c, adaptive))) area += c.step_mm * c.step_mm;
+  return area;
+}
+
+ToleratedOffsets tolerated_offsets(const std::vector<MapCell>& cells, bool adaptive) {
+  return {walk(cells, adaptive, true, +1), walk(cells, adaptive, true, -1),
+          walk(cells, adaptive, false, +1), walk(cells, adaptive, false, -1)};
+}
+
+CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign) {
+  CampaignSummary s;
+  s.progress = store.progress(campaign.id);
+  for (const auto& [setting, tally] : store.tallies(campaign.id)) {
+    s.rows.push_back({setting, tally, wilson_interval(tally.successes, tally.attempts())});
+    StrategyTally& total = tally.strategy == "adaptive" ? s.adaptive : s.non_adaptive;
+    total.planned += tally.planned;
+    total.successes += tally.successes;
+    total.failures += tally.failures;
+    total.errors += tally.errors;
+  }
+  s.adaptive_ci = wilson_interval(s.adaptive.successes, s.adaptive.attempts());
+  s.non_adaptive_ci = wilson_interval(s.non_adaptive.successes, s.non_adaptive.attempts());
+
+  const auto pairs = store.pairs(campaign.id);
+  const bool grid = campaign.placement == "grid";
+  const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
+  for (const GraspSetting& g : store.settings(campaign.id)) {
+    SettingSummary ss;
+    ss.setting = g;
+    for (const auto& p : pairs) {
+      if (!(p.setting == g)) continue;
+      PairedCounts* targets[] = {&ss.paired, &s.paired};
+      for (PairedCounts* t : targets) {
+        if (p.adaptive_success && p.non_adaptive_success)
+          ++t->both;
+        else if (p.adaptive_success)
+          ++t->adaptive_only;
+        else if (p.non_adaptive_success)
+          ++t->non_adaptive_only;
+        else
+          ++t->neither;
+      }
+    }
+    if (grid) {
+      const auto cells = store.success_map(campaign.id, g);
+      if (s.adaptive.planned > 0) ss.adaptive_tolerated = tolerated_offsets(cells, true);
+      if (s.non_adaptive.planned > 0) ss.non_adaptive_tolerated = tolerated_offsets(cells, false);
+      if (both)
+        ss.area = AreaComparison{covered_area_mm2(cells, true), covered_area_mm2(cells, false)};
+    }
+    s.settings.push_back(std::move(ss));
+  }
+  return s;
+}
+
+std::string paired_sentence(const CampaignSummary& s) {
+  return fmt::format(
+      "{} versus {}, exact McNemar p = {} ({} pairs, {} only adaptive, {} only "
+      "non-adaptive)",
+      tally_text("adaptive", s.adaptive, s.adaptive_ci),
+      tally_text("non-adaptive", s.non_adaptive, s.non_adaptive_ci), p_text(s.paired.p_value()),
+      s.paired.pairs(), s.paired.adaptive_only, s.paired.non_adaptive_only);
+}
+
+std::string summary_text(const std::vector<CampaignSummary>& summaries) {
+  std::string out;
+  for (const CampaignSummary& s : summaries) {
+    const CampaignInfo& c = s.progress.campaign;
+    out += fmt::format("campaign {} (revision {}{}): {} of {} trials done, backend {}\n", c.name,
+                       c.revision, c.label.empty() ? "" : ", " + c.label, s.progress.done,
+                       s.progress.planned, c.backend);
+    out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}\n", "object", "form",
+                       "appr.", "strategy", "successes", "rate", "95% CI", "errors");
+    for (const SummaryRow& r : s.rows) {
+      const std::string ci =
+          r.tally.attempts() > 0
+              ? fmt::format("{:.1f}-{:.1f}%", r.ci.lower * 100.0, r.ci.upper * 100.0)
+              : "-";
+      out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}\n",
+                         r.setting.object, r.setting.form, r.setting.approach, r.tally.strategy,
+                         fmt::format("{}/{}", r.tally.successes, r.tally.attempts()),
+                         percent(success_rate(r.tally)), ci, r.tally.errors);
+    }
+    for (const SettingSummary& ss : s.settings) {
+      const std::string name = fmt::format("{}, {} fingers, {}", ss.setting.object, ss.setting.form,
+                                           ss.setting.approach);
+      if (ss.area) {
+        const auto inc = ss.area->increase_percent();
+        out += fmt::format("  area {}: adaptive {:g} mm^2, non-adaptive {:g} mm^2, ratio {}{}\n",
+                           name, ss.area->adaptive_mm2, ss.area->non_adaptive_mm2,
+                           ss.area->ratio() ? fmt::format("{:.2f}", *ss.area->ratio()) : "-",
+                           inc ? fmt::format(" ({:+.0f}%)", *inc) : "");
+      }
+      auto line = [&](std::string_view who, const std::optional<ToleratedOffsets>& t) {
+        if (!t) return;
+        out += fmt::format("  tolerated {} {} [mm]: +x {}, -x {}, +y {}, -y {}\n", name, who,
+                           mm_or_none(t->plus_x), mm_or_none(t->minus_x), mm_or_none(t->plus_y),
+                           mm_or_none(t->minus_y));
+      };
+      line("adaptive", ss.adaptive_tolerated);
+      line("non-adaptive", ss.non_adaptive_tolerated);
+    }
+    if (s.adaptive.planned > 0 && s.non_adaptive.planned > 0)
+      out += "  " + paired_sentence(s) + "\n";
+  }
+  return out;
+}
+
+std::string summary_json(const std::vector<CampaignSummary>& summaries) {
+  nlohmann::json all = nlohmann::json::array();
+  for (const CampaignSummary& s : summaries) {
+    const CampaignInfo& c = s.progress.campaign;
+    nlohmann::json j;
+    j["campaign"] = c.name;
+    j["revision"] = c.revision;
+    j["label"] = c.label;
+    j["backend"] = c.backend;
+    j["placement"] = c.placement;
+    j["planned"] = s.progress.planned;
+    j["done"] = s.progress.done;
+    j["rows"] = nlohmann::json::array();
+    for (const SummaryRow& r : s.rows) {
+      nlohmann::json row = tally_json(r.tally, r.ci);
+      row["object"] = r.setting.object;
+      row["form"] = r.setting.form;
+      row["approach"] = r.setting.approach;
+      row["strategy"] = r.tally.strategy;
+      j["rows"].push_back(row);
+    }
+    j["settings"] = nlohmann::json::array();
+    for (const SettingSummary& ss : s.settings) {
+      nlohmann::json e = {{"object", ss.setting.object},
+                          {"form", ss.setting.form},
+                          {"approach", ss.setting.approach},
+                          {"pairs", ss.paired.pairs()},
+                          {"adaptive_only", ss.paired.adaptive_only},
+                          {"non_adaptive_only", ss.paired.non_adaptive_only},
+                          {"mcnemar_p", ss.paired.p_value()}};
+      if (ss.area)
+        e["area"] = {{"adaptive_mm2", ss.area->adaptive_mm2},
+                     {"non_adaptive_mm2", ss.area->non_adaptive_mm2},
+                     {"ratio", opt(ss.area->ratio())},
+                     {"increase_percent", opt(ss.area->increase_percent())}};
+      if (ss.adaptive_tolerated) e["tolerated_adaptive"] = tolerated_json(*ss.adaptive_tolerated);
+      if (ss.non_adaptive_tolerated)
+        e["tolerated_non_adaptive"] = tolerated_json(*ss.non_adaptive_tolerated);
+      j["settings"].push_back(e);
+    }
+    j["adaptive"] = tally_json(s.adaptive, s.adaptive_ci);
+    j["non_adaptive"] = tally_json(s.non_adaptive, s.non_adaptive_ci);
+    j["paired"] = {{"pairs", s.paired.pairs()},
+                   {"both", s.paired.both},
+                   {"adaptive_only", s.paired.adaptive_only},
+                   {"non_adaptive_only", s.paired.non_adaptive_only},
+                   {"neither", s.paired.neither},
+                   {"mcnemar_p", s.paired.p_value()}};
+    if (s.adaptive.planned > 0 && s.non_adaptive.planned > 0) j["comparison"] = paired_sentence(s);
+    all.push_back(j);
+  }
+  return all.dump(2) + "\n";
+}
+
+std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
+  std::string out =
+      "campaign,revision,object,form,approach,strategy,successes,attempts,errors,planned,rate,"
+      "ci95_lower,ci95_upper,area_mm2,tolerated_plus_x_mm,tolerated_minus_x_mm,"
+      "tolerated_plus_y_mm,tolerated_minus_y_mm\n";
+  auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:g}", *v) : ""; };
+  for (const CampaignSummary& s : summaries) {
+    for (const SummaryRow& r : s.rows) {
+      const bool adaptive = r.tally.strategy == "adaptive";
+      std::optional<double> area;
+      std::optional<ToleratedOffsets> tol;
+      for (const SettingSummary& ss : s.settings) {
+        if (!(ss.setting == r.setting)) continue;
+        if (ss.area) area = adaptive ? ss.area->adaptive_mm2 : ss.area->non_adaptive_mm2;
+        tol = adaptive ? ss.adaptive_tolerated : ss.non_adaptive_tolerated;
+      }
+      const double rate = success_rate(r.tally);
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{},{},{},{},{}\n",
+                         csv_field(s.progress.campaign.name), s.progress.campaign.revision,
+                         csv_field(r.setting.object), r.setting.form, r.setting.approach,
+                         r.tally.strategy, r.tally.successes, r.tally.attempts(), r.tally.errors,
+                         r.tally.planned, std::isfinite(rate) ? fmt::format("{:.6f}", rate) : "",
+                         r.ci.lower, r.ci.upper, num(area), tol ? num(tol->plus_x) : "",
+                         tol ? num(tol->minus_x) : "", tol ? num(tol->plus_y) : "",
+                         tol ? num(tol->minus_y) : "");
+    }
+  }
+  return out;
+}
+
+}  // namespace graspctl
