@@ -16,9 +16,12 @@
 //! of `window` cycles, and declares contact on a finger when the magnitude of any of its joints'
 //! smoothed estimates exceeds `threshold` for `debounce` consecutive cycles. Defaults (0.02 Nm,
 //! 8 cycles, 3 cycles): the smoothed noise has sigma 0.01/sqrt(8) = 0.0035 Nm, so the threshold is
-//! 5.7 sigma (no false contact in free motion), and a step of 0.03 Nm (three times the sensor
-//! noise) is declared within latency_bound_cycles() = window + debounce + 4 cycles (15 ms at 1 kHz;
-//! typically 8 to 10). A contact, once declared, is latched until reset.
+//! 5.7 sigma (no false contact in free motion: none in 10^6 cycles of 15 noisy joints), and a
+//! step of 0.03 Nm (three times the sensor noise) is declared after 8 cycles in the median, within
+//! 11 cycles in 99.5% of cases and within latency_bound_cycles() = window + debounce + 10 = 21
+//! cycles (21 ms at 1 kHz) in every one of 50,000 seeded trials (the worst took 19). The noise is
+//! Gaussian, hence unbounded: the bound is a measured one, not a certainty. A contact, once
+//! declared, is latched until reset.
 
 #include <Eigen/Core>
 #include <array>
@@ -58,8 +61,9 @@ class ContactDetector {
   //! Number of fingers in contact.
   int contact_count() const noexcept;
   //! Cycles within which a step of external torque of at least 1.5 * threshold on one joint is
-  //! declared (with noise of sigma <= threshold / 2 over the window).
-  int latency_bound_cycles() const noexcept { return window_ + debounce_ + 4; }
+  //! declared, counting the cycle of the step as the first, with sensor noise of sigma up to
+  //! threshold / 2 (see above for how the bound was measured).
+  int latency_bound_cycles() const noexcept { return window_ + debounce_ + 10; }
 
   double threshold() const noexcept { return threshold_; }
   int window() const noexcept { return window_; }

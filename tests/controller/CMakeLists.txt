@@ -1,3 +1,9 @@
 graspctl_test(controller_tests
-  SOURCES hand_model_test.cpp
+  SOURCES hand_model_test.cpp kinematics_test.cpp controller_params_test.cpp grasp_plan_test.cpp
+    contact_detector_test.cpp virtual_springs_test.cpp grasp_controller_test.cpp
   DEPENDS graspctl::controller fmt::fmt)
+
+# its own program: it replaces the global operator new to count allocations
+graspctl_test(controller_alloc_tests
+  SOURCES alloc_test.cpp
+  DEPENDS graspctl::controller)

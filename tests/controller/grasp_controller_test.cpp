@@ -1,0 +1,330 @@
+// The grasp controller in closed loop with the hand model's own dynamics (tests/controller/
+// model_sim.hpp): the open posture is held, the fingers close along their trajectories, the
+// adaptive strategy stops a touched finger compliantly and draws the others around the object
+// where it really is, the non-adaptive strategy drives through the contact, free motion never
+// shows a contact, and no NaN ever leaves a step.
+#include "controller/grasp_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "controller/errors.hpp"
+#include "controller/kinematics.hpp"
+#include "tests/controller/model_sim.hpp"
+#include "tests/controller/property.hpp"
+
+namespace graspctl {
+namespace {
+
+using testing::ModelSim;
+using testing::property_cases;
+
+const HandModel& hand() {
+  return HandModel::default_model();
+}
+
+GraspPlan glue_stick_plan(int form = 2) {
+  return plan_grasp(hand(), form, Approach::kTop, ExpectedObject{0.015, 0.11, 0.02});
+}
+
+// runs the loop: controller and model, closing after start_after cycles
+struct Loop {
+  GraspController controller;
+  ModelSim sim;
+  TorqueCommand cmd;
+  Eigen::Vector2d object_start = Eigen::Vector2d::Zero();
+  double displacement_at_grasp = std::numeric_limits<double>::quiet_NaN();
+
+  Loop(const GraspPlan& plan, Strategy s, const ControllerParams& p, std::uint64_t seed)
+      : controller(hand(), plan, s, p), sim(hand(), seed) {
+    sim.coriolis = false;
+    sim.substeps = 5;
+    sim.state.q = plan.open_posture();
+    sim.measure();
+    controller.step(sim.state, cmd);
+  }
+  void place(const GraspPlan& plan, double dx, double dy) {
+    sim.place_object(plan, Eigen::Vector2d(dx, dy));
+    object_start = sim.centre;
+  }
+  void run(int cycles, int start_closing_at = 0) {
+    for (int i = 0; i < cycles; ++i) {
+      if (i == start_closing_at) controller.start_closing(sim.state.time);
+      sim.advance(cmd);
+      sim.measure();
+      const StepStatus st = controller.step(sim.state, cmd);
+      ASSERT_NE(st, StepStatus::kBadMeasurement);
+      ASSERT_TRUE(cmd.tau.allFinite());
+      if (std::isnan(displacement_at_grasp) && controller.phase() == GraspPhase::kGrasped)
+        displacement_at_grasp = (sim.centre - object_start).norm();
+    }
+  }
+  double tip_error(int f) const {
+    const Eigen::Vector3d tip = fingertip_position(hand(), f, sim.state.q.col(f));
+    return (tip - controller.diagnostics().fingers[static_cast<std::size_t>(f)].tip_desired).norm();
+  }
+};
+
+TEST(GraspController, HoldsTheOpenPostureUntilToldToClose) {
+  const GraspPlan plan = glue_stick_plan();
+  Loop loop(plan, Strategy::kAdaptive, ControllerParams{}, 1);
+  // disturb the fingers: the joint impedance brings them back
+  loop.sim.state.q.col(0) += Eigen::Vector3d(0.05, 0.1, 0.1);
+  loop.run(1500, 1 << 30);
+  EXPECT_EQ(loop.controller.phase(), GraspPhase::kOpen);
+  for (int f = 0; f < hand().finger_count(); ++f)
+    EXPECT_LT((loop.sim.state.q.col(f) - plan.fingers[static_cast<std::size_t>(f)].q_open).norm(),
+              0.01)
+        << f;
+  EXPECT_EQ(loop.controller.diagnostics().contacts, 0);
+}
+
+TEST(GraspController, ClosesAlongThePlannedTrajectoriesAndGraspsTheExpectedObject) {
+  const GraspPlan plan = glue_stick_plan();
+  for (Strategy s : {Strategy::kAdaptive, Strategy::kNonAdaptive}) {
+    Loop loop(plan, s, ControllerParams{}, 2);
+    loop.place(plan, 0.0, 0.0);
+    // halfway: every fingertip follows its desired point closely, on the straight line
+    loop.run(400);
+    for (int k = 0; k < plan.form_size; ++k) {
+      const int f = plan.form[static_cast<std::size_t>(k)];
+      EXPECT_LT(loop.tip_error(f), 0.003) << to_string(s) << " finger " << f;
+      const FingerPlan& fp = plan.fingers[static_cast<std::size_t>(f)];
+      const Eigen::Vector3d tip = fingertip_position(hand(), f, loop.sim.state.q.col(f));
+      const Eigen::Vector3d off = tip - fp.open_point;
+      EXPECT_LT((off - off.dot(fp.closing_direction) * fp.closing_direction).norm(), 0.003);
+      EXPECT_GT(off.dot(fp.closing_direction), 0.01);
+    }
+    loop.run(1600);
+    EXPECT_EQ(loop.controller.phase(), GraspPhase::kGrasped) << to_string(s);
+    EXPECT_EQ(loop.controller.diagnostics().contacts, 2);
+    // the object at its expected place is hardly moved by either strategy
+    EXPECT_LT(loop.displacement_at_grasp, 0.003) << to_string(s);
+  }
+}
+
+// the adaptive strategy's rule: the first finger to touch stops compliantly (q_d = q(t_c),
+// k_p = 0) and the springs draw the other finger onto the object where it really is
+TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject) {
+  const GraspPlan plan = glue_stick_plan();
+  const int thumb = hand().thumb();
+  const int index = hand().finger_index("index");
+  Loop loop(plan, Strategy::kAdaptive, ControllerParams{}, 3);
+  // the object sits 25 mm towards the thumb: the thumb touches first
+  loop.place(plan, -0.025, 0.0);
+  bool saw_drawn = false;
+  Eigen::Vector3d q_tc = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 2500 && loop.controller.phase() != GraspPhase::kGrasped; ++i) {
+    loop.run(1, i == 0 ? 0 : -1);
+    const Diagnostics& d = loop.controller.diagnostics();
+    if (d.fingers[static_cast<std::size_t>(thumb)].in_contact) {
+      ASSERT_EQ(d.fingers[static_cast<std::size_t>(index)].in_contact ? FingerMode::kGrasp
+                                                                      : FingerMode::kCompliant,
+                d.fingers[static_cast<std::size_t>(thumb)].mode);
+      if (d.fingers[static_cast<std::size_t>(index)].mode == FingerMode::kDrawn) {
+        // the compliant thumb keeps q(t_c) as its desired posture while the spring drives the
+        // free index
+        ASSERT_TRUE(d.springs[0].driven);
+        if (!saw_drawn) q_tc = d.fingers[static_cast<std::size_t>(thumb)].q_desired;
+        ASSERT_EQ(d.fingers[static_cast<std::size_t>(thumb)].q_desired, q_tc);
+        saw_drawn = true;
+      }
+    } else {
+      ASSERT_FALSE(d.fingers[static_cast<std::size_t>(index)].in_contact);
+    }
+  }
+  const Diagnostics& d = loop.controller.diagnostics();
+  ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
+  EXPECT_TRUE(saw_drawn);
+  EXPECT_LT(d.fingers[static_cast<std::size_t>(thumb)].contact_time,
+            d.fingers[static_cast<std::size_t>(index)].contact_time);
+  // the unplanned motion of the object is small: the thumb yielded instead of pushing
+  EXPECT_LT(loop.displacement_at_grasp, 0.004);
+  // the index met the object where it really is, 25 mm short of its planned point
+  const Eigen::Vector3d tip = fingertip_position(hand(), index, loop.sim.state.q.col(index));
+  EXPECT_NEAR((tip.head<2>() - loop.sim.centre).norm(), 0.015 + 0.009, 0.004);
+  EXPECT_GT((tip - plan.fingers[static_cast<std::size_t>(index)].grasp_point).norm(), 0.015);
+  // once grasped, the rest lengths ramp down by preload plus squeeze
+  loop.run(600, -1);
+  const ControllerParams p;
+  EXPECT_NEAR(loop.controller.diagnostics().rest_offset, p.contact_preload + p.squeeze, 1e-12);
+  EXPECT_NEAR(loop.controller.diagnostics().springs[0].rest_length,
+              plan.rest_lengths[0] - p.contact_preload - p.squeeze, 1e-12);
+}
+
+// the baseline: whatever it touches, every finger keeps driving to its planned point
+TEST(GraspController, NonAdaptiveKeepsDrivingToItsPlannedPointsThroughAContact) {
+  const GraspPlan plan = glue_stick_plan();
+  const int thumb = hand().thumb();
+  for (double offset : {-0.025, 0.025}) {
+    Loop loop(plan, Strategy::kNonAdaptive, ControllerParams{}, 4);
+    loop.place(plan, offset, 0.0);
+    loop.run(2500);
+    const Diagnostics& d = loop.controller.diagnostics();
+    ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
+    // the first finger touched long before the end and still never went compliant
+    const int first = offset < 0 ? thumb : hand().finger_index("index");
+    EXPECT_LT(d.fingers[static_cast<std::size_t>(first)].contact_time, 0.5);
+    for (int k = 0; k < plan.form_size; ++k) {
+      const int f = plan.form[static_cast<std::size_t>(k)];
+      EXPECT_EQ(d.fingers[static_cast<std::size_t>(f)].mode, FingerMode::kGrasp);
+      // both fingertips ended near their planned grasp points, having pushed the object there
+      const Eigen::Vector3d tip = fingertip_position(hand(), f, loop.sim.state.q.col(f));
+      EXPECT_LT((tip - plan.fingers[static_cast<std::size_t>(f)].grasp_point).norm(), 0.004) << f;
+    }
+    // the object was pushed back to the expected place: the unplanned motion of the paper
+    EXPECT_GT((loop.sim.centre - loop.object_start).norm(), 0.02);
+  }
+}
+
+// property: free motion (no object) never declares a contact, over 100,000 noisy cycles
+TEST(GraspController, NoFalseContactInFreeMotion) {
+  const GraspPlan plan = glue_stick_plan(3);
+  const int cycles = std::max(100000, property_cases(100000));
+  const int episode = 2500;
+  int done = 0;
+  for (int e = 0; done < cycles; ++e) {
+    Loop loop(plan, e % 2 == 0 ? Strategy::kAdaptive : Strategy::kNonAdaptive, ControllerParams{},
+              100 + static_cast<std::uint64_t>(e));
+    loop.sim.substeps = 1;
+    for (int i = 0; i < episode; ++i) {
+      if (i == 100) loop.controller.start_closing(loop.sim.state.time);
+      if (i == 2000) loop.controller.release(loop.sim.state.time);
+      loop.sim.advance(loop.cmd);
+      loop.sim.measure();
+      loop.controller.step(loop.sim.state, loop.cmd);
+      ASSERT_EQ(loop.controller.detector().contact_count(), 0)
+          << "false contact in episode " << e << " at cycle " << i;
+    }
+    EXPECT_EQ(loop.controller.phase(), GraspPhase::kReleased);
+    done += episode;
+  }
+}
+
+TEST(GraspController, ReleaseReturnsEveryFingerToItsOpenPosture) {
+  const GraspPlan plan = glue_stick_plan();
+  Loop loop(plan, Strategy::kAdaptive, ControllerParams{}, 5);
+  loop.place(plan, 0.0, 0.0);
+  loop.run(1500);
+  ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
+  loop.sim.has_object = false;
+  loop.controller.release(loop.sim.state.time);
+  loop.run(1500, -1);
+  EXPECT_EQ(loop.controller.phase(), GraspPhase::kReleased);
+  for (int f = 0; f < hand().finger_count(); ++f)
+    EXPECT_LT((loop.sim.state.q.col(f) - plan.fingers[static_cast<std::size_t>(f)].q_open).norm(),
+              0.02);
+}
+
+TEST(GraspController, GravityIsCompensatedInAnyPalmOrientation) {
+  const GraspPlan plan = glue_stick_plan();
+  GraspController c(hand(), plan, Strategy::kAdaptive, ControllerParams{});
+  HandState s;
+  s.finger_count = hand().finger_count();
+  s.q = plan.open_posture();
+  TorqueCommand cmd;
+  c.step(s, cmd);
+  const FingerMatrix without = cmd.tau;
+  const Eigen::Vector3d g(0.0, kStandardGravity, 0.0);
+  c.set_gravity(g);
+  c.step(s, cmd);
+  for (int f = 0; f < hand().finger_count(); ++f) {
+    const Eigen::Vector3d expected =
+        gravity_torque(hand().finger(f), s.q.col(f), g) + without.col(f);
+    EXPECT_LT((cmd.tau.col(f) - expected).norm(), 1e-12) << f;
+  }
+}
+
+// property: no NaN leaves a step, whatever comes in
+TEST(GraspController, NoNaNLeavesAStep) {
+  const GraspPlan plan = glue_stick_plan(3);
+  GraspController c(hand(), plan, Strategy::kAdaptive, ControllerParams{});
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> wild(-50.0, 50.0);
+  std::uniform_int_distribution<int> pick(0, 9);
+  TorqueCommand cmd;
+  int bad = 0;
+  for (int i = 0; i < property_cases(20000); ++i) {
+    if (i == 100) c.start_closing(i * 1e-3);
+    HandState s;
+    s.finger_count = hand().finger_count();
+    s.time = i * 1e-3;
+    for (int f = 0; f < kMaxFingers; ++f) {
+      for (int j = 0; j < kDofPerFinger; ++j) {
+        s.q(j, f) = wild(rng);
+        s.dq(j, f) = wild(rng) * 10;
+        s.tau(j, f) = wild(rng);
+      }
+    }
+    // now and then a non-finite value, a singular posture or a wrong finger count
+    switch (pick(rng)) {
+      case 0:
+        s.q(1, 2) = std::numeric_limits<double>::quiet_NaN();
+        break;
+      case 1:
+        s.dq(0, 0) = std::numeric_limits<double>::infinity();
+        break;
+      case 2:
+        s.q.setZero();
+        s.dq.setZero();
+        break;
+      case 3:
+        s.finger_count = 3;
+        break;
+      default:
+        break;
+    }
+    const StepStatus st = c.step(s, cmd);
+    ASSERT_TRUE(cmd.tau.allFinite()) << "cycle " << i;
+    ASSERT_EQ(cmd.finger_count, hand().finger_count());
+    for (int f = 0; f < hand().finger_count(); ++f)
+      for (int j = 0; j < kDofPerFinger; ++j)
+        ASSERT_LE(std::abs(cmd.tau(j, f)),
+                  hand().finger(f).joints[static_cast<std::size_t>(j)].max_torque);
+    if (st == StepStatus::kBadMeasurement) {
+      ++bad;
+      ASSERT_EQ(cmd.tau.norm(), 0.0);
+    }
+    const Diagnostics& d = c.diagnostics();
+    ASSERT_TRUE(std::isfinite(d.spring_energy) || st == StepStatus::kBadMeasurement);
+  }
+  EXPECT_GT(bad, 0);
+}
+
+TEST(GraspController, InvalidSetUpIsRefusedNamingTheParameter) {
+  const GraspPlan plan = glue_stick_plan();
+  ControllerParams p;
+  p.grasp_stiffness = -1.0;
+  try {
+    GraspController c(hand(), plan, Strategy::kAdaptive, p);
+    FAIL() << "accepted a negative stiffness";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("grasp_stiffness"), std::string::npos) << e.what();
+  }
+  ControllerParams q;
+  q.contact_window = 0;
+  try {
+    GraspController c(hand(), plan, Strategy::kAdaptive, q);
+    FAIL() << "accepted an empty window";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("contact_window"), std::string::npos) << e.what();
+  }
+  // a plan that does not belong to the model
+  GraspPlan broken = plan;
+  broken.form[1] = 2;
+  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
+               ConfigError);
+  broken = plan;
+  broken.finger_count = 4;
+  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
+               ConfigError);
+  broken = plan;
+  broken.fingers[0].q_open(1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
+               ConfigError);
+}
+
+}  // namespace
+}  // namespace graspctl
