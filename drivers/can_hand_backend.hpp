@@ -90,6 +90,10 @@ class CanHandBackend final : public HandBackend {
   double bus_load() const noexcept;
   //! What the hand last said about itself.
   HandMode hand_mode() const noexcept { return hand_mode_; }
+  //! Host time at which the latest complete state arrived [s] (on the backend's clock).
+  double last_state_time() const noexcept { return last_state_time_; }
+  //! The backend's configuration.
+  const CanBackendConfig& config() const noexcept { return config_; }
   //! True when a status frame has arrived.
   bool status_seen() const noexcept { return status_seen_; }
   const StatusMsg& last_status() const noexcept { return status_; }

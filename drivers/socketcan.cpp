@@ -11,8 +11,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <cstring>
+#include <ctime>
 
 namespace graspctl::can {
 
@@ -34,9 +34,17 @@ std::string why(int err) {
   return std::strerror(err);
 }
 
-int poll_ms(double timeout) noexcept {
-  if (timeout <= 0) return 0;
-  return static_cast<int>(std::ceil(timeout * 1e3));
+// waits up to timeout [s] for events on fd; ppoll keeps sub-millisecond timeouts exact
+int wait_fd(int fd, short events, double timeout, short& revents) noexcept {
+  pollfd p{fd, events, 0};
+  timespec ts{};
+  if (timeout > 0) {
+    ts.tv_sec = static_cast<time_t>(timeout);
+    ts.tv_nsec = static_cast<long>((timeout - static_cast<double>(ts.tv_sec)) * 1e9);
+  }
+  const int r = ::ppoll(&p, 1, &ts, nullptr);
+  revents = p.revents;
+  return r;
 }
 
 }  // namespace
@@ -131,8 +139,8 @@ IoStatus SocketCanTransport::send(const Frame& frame, double timeout) noexcept {
     if (n < 0 && (errno == EAGAIN || errno == ENOBUFS)) {
       // the interface's transmit queue is full: wait for room, once
       if (timeout <= 0) return IoStatus::kTimeout;
-      pollfd p{socket_.get(), POLLOUT, 0};
-      if (::poll(&p, 1, poll_ms(timeout)) <= 0) return IoStatus::kTimeout;
+      short revents = 0;
+      if (wait_fd(socket_.get(), POLLOUT, timeout, revents) <= 0) return IoStatus::kTimeout;
       timeout = 0;
       continue;
     }
@@ -162,14 +170,14 @@ IoStatus SocketCanTransport::receive(Frame& out, double timeout) noexcept {
         return IoStatus::kError;
       }
       if (attempt > 0 || timeout <= 0) return IoStatus::kTimeout;
-      pollfd p{socket_.get(), POLLIN, 0};
-      const int r = ::poll(&p, 1, poll_ms(timeout));
+      short revents = 0;
+      const int r = wait_fd(socket_.get(), POLLIN, timeout, revents);
       if (r < 0 && errno != EINTR) {
         last_errno_ = errno;
         return IoStatus::kError;
       }
       if (r <= 0) return IoStatus::kTimeout;
-      if (p.revents & (POLLERR | POLLHUP | POLLNVAL)) {
+      if (revents & (POLLERR | POLLHUP | POLLNVAL)) {
         last_errno_ = ENETDOWN;
         return IoStatus::kError;
       }

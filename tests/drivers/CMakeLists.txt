@@ -1,3 +1,16 @@
 graspctl_test(drivers_tests
   SOURCES can_protocol_test.cpp can_hand_backend_test.cpp hand_emulator_test.cpp
   DEPENDS graspctl::drivers Threads::Threads)
+
+# On a real kernel CAN bus: vcan_tests runs inside Debian's kernel under qemu (the initramfs
+# builder and the runner are in tests/qemu/), never on the host, whose kernel may lack CAN. The
+# runner exits 77 (skipped, with the reason) where qemu or the kernel package is missing.
+add_executable(vcan_tests vcan_test.cpp)
+target_link_libraries(vcan_tests PRIVATE graspctl::drivers Threads::Threads graspctl_options
+  GTest::gtest GTest::gtest_main)
+add_test(NAME drivers_qemu_vcan
+  COMMAND "${PROJECT_SOURCE_DIR}/tests/qemu/run-qemu-test.sh" "$<TARGET_FILE:vcan_tests>"
+    --gtest_color=no)
+set_tests_properties(drivers_qemu_vcan PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS "integration;qemu"
+  ENVIRONMENT "GRASPCTL_DATA_DIR=${GRASPCTL_DATA_DIR}")
