@@ -31,6 +31,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   // every command group, one line each
   add_hand_model_commands(app, ctx);
+  add_export_image_commands(app, ctx);  // after any other export group: it attaches to theirs
 
   try {
     app.parse(argc, argv);

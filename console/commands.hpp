@@ -20,4 +20,8 @@ struct CliContext {
 //! graspctl hand-model: shows the hand model a trial would use.
 void add_hand_model_commands(CLI::App& app, CliContext& ctx);
 
+//! graspctl export map|panel: success-region maps as PNG. Given the export command, adds to it;
+//! given the top app, attaches to an export command registered before it, else creates one.
+void add_export_image_commands(CLI::App& app, CliContext& ctx);
+
 }  // namespace graspctl

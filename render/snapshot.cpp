@@ -294,6 +294,11 @@ Image render_snapshot(const Scene& scene, const View& view, int width, int heigh
   return target->capture();
 }
 
+void render_snapshot(const Scene& scene, const View& view, const std::filesystem::path& path,
+                     int width, int height) {
+  write_png(render_snapshot(scene, view, width, height), path);
+}
+
 void write_snapshot(const Scene& scene, const View& view, const std::filesystem::path& path,
                     int width, int height) {
   write_png(render_snapshot(scene, view, width, height), path);

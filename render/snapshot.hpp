@@ -77,6 +77,10 @@ Eigen::Vector2d project(const View& view, int width, int height, const Eigen::Ve
 //! Renders the scene as an image of width x height pixels. Throws RenderError for an empty scene
 //! or a shape with a size that is not positive and finite (naming the body).
 Image render_snapshot(const Scene& scene, const View& view, int width = 1024, int height = 768);
+//! Renders the scene and writes it as PNG (temporary file, then rename); the same as
+//! write_snapshot.
+void render_snapshot(const Scene& scene, const View& view, const std::filesystem::path& path,
+                     int width = 1024, int height = 768);
 //! Renders the scene and writes it as PNG (temporary file, then rename).
 void write_snapshot(const Scene& scene, const View& view, const std::filesystem::path& path,
                     int width = 1024, int height = 768);

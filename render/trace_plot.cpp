@@ -139,6 +139,11 @@ Image render_trace_plot(const TraceData& trace, int width, int height) {
   return target->capture();
 }
 
+void render_trace_plot(const TraceData& trace, const std::filesystem::path& path, int width,
+                       int height) {
+  write_png(render_trace_plot(trace, width, height), path);
+}
+
 void write_trace_plot(const TraceData& trace, const std::filesystem::path& path, int width,
                       int height) {
   write_png(render_trace_plot(trace, width, height), path);

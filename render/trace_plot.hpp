@@ -54,6 +54,10 @@ void validate(const TraceData& trace);
 //! Renders the trace plot as an image of width x height pixels (distances in mm, forces in N,
 //! time in s).
 Image render_trace_plot(const TraceData& trace, int width = 1200, int height = 1350);
+//! Renders the trace plot and writes it as PNG (temporary file, then rename); the same as
+//! write_trace_plot.
+void render_trace_plot(const TraceData& trace, const std::filesystem::path& path, int width = 1200,
+                       int height = 1350);
 //! Renders the trace plot and writes it as PNG (temporary file, then rename).
 void write_trace_plot(const TraceData& trace, const std::filesystem::path& path, int width = 1200,
                       int height = 1350);

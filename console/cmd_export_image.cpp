@@ -1,0 +1,241 @@
+// graspctl export map|panel: success-region maps of a campaign (Fig. 5 and Fig. 7) as PNG, drawn
+// from the trial database's cells and the grasp plan's geometry.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <memory>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "controller/errors.hpp"
+#include "controller/grasp_plan.hpp"
+#include "controller/hand_model.hpp"
+#include "render/success_map.hpp"
+#include "sim/object_catalogue.hpp"
+#include "storage/database.hpp"
+#include "storage/trial_store.hpp"
+
+namespace graspctl {
+namespace {
+
+constexpr double kMmToM = 1e-3;  // the database speaks millimetres; the renderer SI
+
+std::string default_db_path() {
+  if (const char* env = std::getenv("GRASPCTL_DB"); env != nullptr && *env != '\0') return env;
+  return "graspctl.db";
+}
+
+// "WxH" in pixels
+std::pair<int, int> parse_size(const std::string& text) {
+  int w = 0;
+  int h = 0;
+  char x = 0;
+  char rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || (x != 'x' && x != 'X')) {
+    throw ConfigError(
+        fmt::format("--size '{}': expected WIDTHxHEIGHT in pixels, e.g. 1024x1024", text));
+  }
+  return {w, h};
+}
+
+std::string setting_name(const GraspSetting& s) {
+  return fmt::format("{}/{}/{}", s.object, s.form, s.approach);
+}
+
+std::string pretty_object(std::string id) {
+  std::replace(id.begin(), id.end(), '_', ' ');
+  return id;
+}
+
+// the options the two commands share
+struct MapOptions {
+  std::string db;
+  std::string campaign;
+  std::string object;
+  int form = 0;
+  std::string approach;
+  std::string out;
+  std::string size;
+};
+
+// the campaign's settings that pass the filters; an unknown object, form or approach is an error
+// that lists what the campaign has
+std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all,
+                                          const MapOptions& o) {
+  auto listed = [&](auto field) {
+    std::vector<std::string> v;
+    for (const GraspSetting& s : all) {
+      const std::string f = field(s);
+      if (std::find(v.begin(), v.end(), f) == v.end()) v.push_back(f);
+    }
+    return fmt::format("{}", fmt::join(v, ", "));
+  };
+  const auto has = [&](auto pred) { return std::any_of(all.begin(), all.end(), pred); };
+  if (!o.object.empty() && !has([&](const GraspSetting& s) { return s.object == o.object; })) {
+    throw ConfigError(fmt::format("--object {}: campaign '{}' has no such object (it has: {})",
+                                  o.object, o.campaign,
+                                  listed([](const GraspSetting& s) { return s.object; })));
+  }
+  if (o.form != 0 && !has([&](const GraspSetting& s) { return s.form == o.form; })) {
+    throw ConfigError(
+        fmt::format("--form {}: campaign '{}' has no such form (it has: {})", o.form, o.campaign,
+                    listed([](const GraspSetting& s) { return std::to_string(s.form); })));
+  }
+  if (!o.approach.empty() &&
+      !has([&](const GraspSetting& s) { return s.approach == o.approach; })) {
+    throw ConfigError(fmt::format("--approach {}: campaign '{}' has no such approach (it has: {})",
+                                  o.approach, o.campaign,
+                                  listed([](const GraspSetting& s) { return s.approach; })));
+  }
+  std::vector<GraspSetting> out;
+  for (const GraspSetting& s : all) {
+    if ((o.object.empty() || s.object == o.object) && (o.form == 0 || s.form == o.form) &&
+        (o.approach.empty() || s.approach == o.approach)) {
+      out.push_back(s);
+    }
+  }
+  if (out.empty()) {
+    throw ConfigError(fmt::format("campaign '{}' has no setting with those filters (it has: {})",
+                                  o.campaign, listed(setting_name)));
+  }
+  return out;
+}
+
+// one map: the cells from the database, the geometry from the grasp plan of the shipped hand
+render::SuccessMap build_map(const TrialStore& store, const CampaignInfo& campaign,
+                             const GraspSetting& setting) {
+  const std::vector<MapCell> cells = store.success_map(campaign.id, setting);
+  render::SuccessMap map;
+  map.title = fmt::format("{}, {} fingers, {}", pretty_object(setting.object), setting.form,
+                          setting.approach);
+  int attempts = 0;
+  for (const MapCell& c : cells) {
+    render::MapCell m;
+    m.offset = {c.offset_x_mm * kMmToM, c.offset_y_mm * kMmToM};
+    m.adaptive_successes = c.adaptive.successes;
+    m.adaptive_attempts = c.adaptive.attempts();
+    m.non_adaptive_successes = c.non_adaptive.successes;
+    m.non_adaptive_attempts = c.non_adaptive.attempts();
+    attempts += m.adaptive_attempts + m.non_adaptive_attempts;
+    map.step = c.step_mm * kMmToM;
+    map.cells.push_back(m);
+  }
+  if (attempts == 0) {
+    throw ConfigError(fmt::format(
+        "campaign '{}' has no finished trials for {} yet: run it first (graspctl campaign run)",
+        campaign.name, setting_name(setting)));
+  }
+  if (!(map.step > 0)) {
+    throw ConfigError(fmt::format(
+        "campaign '{}' places objects at random, not on a grid: a success map needs a grid "
+        "campaign",
+        campaign.name));
+  }
+  const auto approach = parse_approach(setting.approach);
+  if (!approach) {
+    throw ConfigError(fmt::format("campaign '{}': unknown approach '{}' in the database",
+                                  campaign.name, setting.approach));
+  }
+  const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(setting.object);
+  const ExpectedObject expected{object.grasp_width / 2, object.height, object.grasp_height};
+  const GraspPlan plan = plan_grasp(HandModel::default_model(), setting.form, *approach, expected);
+  render::set_plan_geometry(map, plan);
+  return map;
+}
+
+void add_map_options(CLI::App* cmd, MapOptions& o, bool filters) {
+  cmd->add_option("--db", o.db, "The trial database (default: $GRASPCTL_DB, else graspctl.db)");
+  cmd->add_option("--campaign", o.campaign, "The campaign (its latest revision)")->required();
+  if (filters) {
+    cmd->add_option("--object", o.object, "Only this object (catalogue id)");
+    cmd->add_option("--form", o.form, "Only this finger form: 2, 3 or 5");
+  }
+  cmd->add_option("--approach", o.approach, "Only this approach: top or side");
+  cmd->add_option("--out", o.out, "The PNG file to write")->required();
+  cmd->add_option("--size", o.size, "Picture size in pixels, WIDTHxHEIGHT");
+}
+
+}  // namespace
+
+void add_export_image_commands(CLI::App& app, CliContext& ctx) {
+  // given the export command itself, or the top: attach to an export command that another group
+  // made already, else make it
+  CLI::App* export_cmd = nullptr;
+  if (app.get_name() == "export") {
+    export_cmd = &app;
+  } else {
+    try {
+      export_cmd = app.get_subcommand("export");
+    } catch (const CLI::OptionNotFound&) {
+      export_cmd = app.add_subcommand("export", "Export a campaign's results (maps as PNG)");
+      export_cmd->require_subcommand(1);
+    }
+  }
+
+  auto map_opts = std::make_shared<MapOptions>();
+  auto* map_cmd = export_cmd->add_subcommand(
+      "map", "A campaign's success-region map (Fig. 5/7) for one object, form and approach");
+  add_map_options(map_cmd, *map_opts, true);
+  map_cmd->callback([&ctx, map_opts] {
+    const MapOptions& o = *map_opts;
+    const auto [w, h] = o.size.empty() ? std::pair{1024, 1024} : parse_size(o.size);
+    Database db =
+        Database::open(o.db.empty() ? default_db_path() : o.db, Database::Mode::kReadOnly);
+    const TrialStore store(db);
+    const CampaignInfo campaign = store.require_campaign(o.campaign);
+    const auto settings = select_settings(store.settings(campaign.id), o);
+    if (settings.size() > 1) {
+      std::vector<std::string> names;
+      for (const auto& s : settings)
+        names.push_back(setting_name(s));
+      throw ConfigError(fmt::format(
+          "campaign '{}' has {} settings ({}): choose one with --object, --form and --approach",
+          o.campaign, settings.size(), fmt::join(names, ", ")));
+    }
+    render::SuccessMap map = build_map(store, campaign, settings.front());
+    map.title = fmt::format("{}: {}", campaign.name, map.title);
+    render::write_success_map(map, o.out, w, h);
+    const render::CoveredAreas a = render::covered_areas(map);
+    ctx.out << fmt::format("wrote {} ({}x{}): {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2\n",
+                           o.out, w, h, setting_name(settings.front()), a.adaptive * 1e6,
+                           a.non_adaptive * 1e6);
+    ctx.status = kExitOk;
+  });
+
+  auto panel_opts = std::make_shared<MapOptions>();
+  auto* panel_cmd = export_cmd->add_subcommand(
+      "panel", "A campaign's maps side by side, ordered by finger form (2, 3, 5)");
+  add_map_options(panel_cmd, *panel_opts, false);
+  panel_cmd->callback([&ctx, panel_opts] {
+    MapOptions o = *panel_opts;
+    Database db =
+        Database::open(o.db.empty() ? default_db_path() : o.db, Database::Mode::kReadOnly);
+    const TrialStore store(db);
+    const CampaignInfo campaign = store.require_campaign(o.campaign);
+    const auto all = store.settings(campaign.id);
+    // one approach per panel: the one asked for, else the campaign's first
+    if (o.approach.empty() && !all.empty()) o.approach = all.front().approach;
+    auto settings = select_settings(all, o);
+    std::stable_sort(settings.begin(), settings.end(),
+                     [](const GraspSetting& a, const GraspSetting& b) { return a.form < b.form; });
+    std::vector<render::SuccessMap> maps;
+    for (const GraspSetting& s : settings)
+      maps.push_back(build_map(store, campaign, s));
+    const int n = static_cast<int>(maps.size());
+    const auto [w, h] =
+        o.size.empty() ? std::pair{std::min(600 * n, 8000), 720} : parse_size(o.size);
+    const std::string title = campaign.label.empty()
+                                  ? campaign.name
+                                  : fmt::format("{}: {}", campaign.name, campaign.label);
+    render::write_map_panel(maps, title, o.out, w, h);
+    ctx.out << fmt::format("wrote {} ({}x{}): {} maps\n", o.out, w, h, n);
+    ctx.status = kExitOk;
+  });
+}
+
+}  // namespace graspctl
