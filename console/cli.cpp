@@ -31,7 +31,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   // every command group, one line each
   add_hand_model_commands(app, ctx);
-  add_export_image_commands(app, ctx);  // after any other export group: it attaches to theirs
+  add_campaign_commands(app, ctx);
+  add_summary_commands(app, ctx);
+  add_query_commands(app, ctx);
+  add_export_commands(app, ctx);
 
   try {
     app.parse(argc, argv);

@@ -20,8 +20,11 @@ struct CliContext {
 //! graspctl hand-model: shows the hand model a trial would use.
 void add_hand_model_commands(CLI::App& app, CliContext& ctx);
 
-//! graspctl export map|panel: success-region maps as PNG. Given the export command, adds to it;
-//! given the top app, attaches to an export command registered before it, else creates one.
-void add_export_image_commands(CLI::App& app, CliContext& ctx);
+//! graspctl campaign run|list|show, summary, query, export csv|json: campaigns, the trial
+//! database and its summaries (cmd_campaign.cpp, cmd_summary.cpp, cmd_query.cpp, cmd_export.cpp).
+void add_campaign_commands(CLI::App& app, CliContext& ctx);
+void add_summary_commands(CLI::App& app, CliContext& ctx);
+void add_query_commands(CLI::App& app, CliContext& ctx);
+void add_export_commands(CLI::App& app, CliContext& ctx);
 
 }  // namespace graspctl

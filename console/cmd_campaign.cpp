@@ -1,0 +1,341 @@
+// graspctl campaign run|list|show: stores a campaign's plan and runs its unfinished trials on N
+// workers (resumable, Ctrl-C stops after the trials in progress); lists and shows campaigns.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <thread>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "console/db_option.hpp"
+#include "controller/errors.hpp"
+#include "storage/database.hpp"
+#include "storage/trial_store.hpp"
+#include "trials/backend.hpp"
+#include "trials/campaign.hpp"
+#include "trials/runner.hpp"
+#include "trials/statistics.hpp"
+
+namespace graspctl {
+namespace {
+
+// exit status of a run that Ctrl-C (or SIGTERM) stopped early: 128 + SIGINT, as shells report it
+constexpr int kExitInterrupted = 130;
+
+std::atomic<bool> g_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+extern "C" void on_stop_signal(int) {
+  // a second Ctrl-C quits at once: only the trials in progress are lost
+  if (g_stop.exchange(true)) _exit(kExitInterrupted);
+}
+
+// installs the stop handlers for SIGINT and SIGTERM and restores the old ones when it goes
+class StopSignals {
+ public:
+  StopSignals() {
+    g_stop = false;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+std::string duration_text(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  const auto s = static_cast<long>(std::lround(seconds));
+  if (s >= 3600) return fmt::format("{}:{:02}:{:02}", s / 3600, (s / 60) % 60, s % 60);
+  return fmt::format("{}:{:02}", s / 60, s % 60);
+}
+
+// a bar with rate and time left on a terminal; plain lines (every 5% or 10 s) otherwise
+class ProgressReporter {
+ public:
+  ProgressReporter(std::ostream& err, bool terminal) : err_(err), terminal_(terminal) {}
+
+  void update(const RunProgress& p) {
+    const double fraction = p.planned > 0 ? static_cast<double>(p.done) / p.planned : 1.0;
+    if (terminal_) {
+      constexpr int kWidth = 30;
+      const int filled = static_cast<int>(fraction * kWidth);
+      err_ << fmt::format("\r[{}{}] {}/{} {:5.1f}%  {:.2f} trials/s  {} left  ",
+                          std::string(filled, '#'), std::string(kWidth - filled, '.'), p.done,
+                          p.planned, fraction * 100.0, p.rate, duration_text(p.remaining))
+           << std::flush;
+      drawn_ = true;
+      return;
+    }
+    const int step = static_cast<int>(fraction * 20.0);
+    const bool last = p.done_this_run == p.pending_at_start;
+    if (step > last_step_ || p.elapsed - last_time_ >= 10.0 || last) {
+      last_step_ = step;
+      last_time_ = p.elapsed;
+      err_ << fmt::format("progress: {}/{} trials ({:.1f}%), {:.2f} trials/s, {} left\n", p.done,
+                          p.planned, fraction * 100.0, p.rate, duration_text(p.remaining))
+           << std::flush;
+    }
+  }
+  void finish() {
+    if (drawn_) err_ << "\n";
+  }
+
+ private:
+  std::ostream& err_;
+  bool terminal_;
+  bool drawn_ = false;
+  int last_step_ = -1;
+  double last_time_ = 0.0;
+};
+
+std::string tally_short(const StrategyTally& t) {
+  return fmt::format("{}/{}", t.successes, t.attempts());
+}
+
+void run_command(CliContext& ctx, const std::string& file, const std::string& preset,
+                 const std::string& db_option, int jobs, bool new_revision) {
+  if (file.empty() == preset.empty())
+    throw ConfigError("campaign run: give either a campaign file or --preset NAME (presets: " + [] {
+      std::string l;
+      for (const auto& n : Campaign::preset_names())
+        l += (l.empty() ? "" : ", ") + n;
+      return l;
+    }() + ")");
+  if (jobs < 0) throw ConfigError(fmt::format("--jobs {}: expected 0 (all cores) or more", jobs));
+  // everything is checked before the database is touched, so bad input changes no file
+  const Campaign campaign = file.empty() ? Campaign::preset(preset) : Campaign::from_file(file);
+  check_campaign(campaign);
+  const TrialFunction trial = trial_function(campaign.backend);
+  const std::filesystem::path db_path = resolve_db_path(db_option);
+
+  PreparedCampaign prepared;
+  {
+    Database db = Database::open(db_path, Database::Mode::kCreate);
+    TrialStore store(db);
+    prepared = prepare_campaign(store, campaign, new_revision);
+    const CampaignProgress p = store.progress(prepared.info.id);
+    if (prepared.created)
+      ctx.err << fmt::format("campaign {} revision {}: stored the plan of {} trials in {}\n",
+                             campaign.name, prepared.info.revision, p.planned, db_path.string());
+    else
+      ctx.err << fmt::format("campaign {} revision {}: {} of {} trials done, resuming\n",
+                             campaign.name, prepared.info.revision, p.done, p.planned);
+  }
+
+  const int workers =
+      jobs > 0 ? jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  const bool terminal = &ctx.err == &std::cerr && isatty(STDERR_FILENO) == 1;
+  ProgressReporter reporter(ctx.err, terminal);
+  RunSummary summary;
+  {
+    StopSignals signals;
+    RunOptions options;
+    options.jobs = workers;
+    options.stop = &g_stop;
+    options.on_progress = [&](const RunProgress& p) { reporter.update(p); };
+    try {
+      summary = run_campaign(db_path, prepared.info.id, trial, options);
+    } catch (...) {
+      reporter.finish();
+      throw;
+    }
+    reporter.finish();
+  }
+  ctx.err << fmt::format("ran {} trials on {} worker{} in {:.1f} s ({:.2f} trials/s)\n",
+                         summary.ran, workers, workers == 1 ? "" : "s", summary.elapsed,
+                         summary.elapsed > 0 ? summary.ran / summary.elapsed : 0.0);
+  if (summary.remaining > 0) {
+    ctx.err << fmt::format(
+        "stopped: {} of {} trials remain; run the same command again to "
+        "resume\n",
+        summary.remaining, summary.planned);
+    ctx.status = kExitInterrupted;
+    return;
+  }
+  Database db = Database::open(db_path, Database::Mode::kReadOnly);
+  TrialStore store(db);
+  const CampaignProgress p = store.progress(prepared.info.id);
+  ctx.out << fmt::format("campaign {} revision {}: all {} trials done", p.campaign.name,
+                         p.campaign.revision, p.planned);
+  for (const StrategyTally& t : p.strategies)
+    ctx.out << fmt::format(", {} {}", t.strategy, tally_short(t));
+  ctx.out << "\n";
+  ctx.status = kExitOk;
+}
+
+nlohmann::json progress_json(const CampaignProgress& p) {
+  nlohmann::json j = {{"campaign", p.campaign.name},
+                      {"revision", p.campaign.revision},
+                      {"label", p.campaign.label},
+                      {"backend", p.campaign.backend},
+                      {"operator", p.campaign.operator_name},
+                      {"created_at", p.campaign.created_at},
+                      {"planned", p.planned},
+                      {"done", p.done}};
+  for (const StrategyTally& t : p.strategies)
+    j["strategies"][t.strategy] = {{"planned", t.planned},
+                                   {"successes", t.successes},
+                                   {"failures", t.failures},
+                                   {"errors", t.errors}};
+  return j;
+}
+
+void list_command(CliContext& ctx, const std::string& db_option, bool json) {
+  Database db = Database::open(resolve_db_path(db_option), Database::Mode::kReadOnly);
+  TrialStore store(db);
+  const auto campaigns = store.list_campaigns();
+  if (json) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const auto& p : campaigns)
+      all.push_back(progress_json(p));
+    ctx.out << all.dump(2) << "\n";
+    return;
+  }
+  if (campaigns.empty()) {
+    ctx.out << "no campaigns stored\n";
+    return;
+  }
+  ctx.out << fmt::format("{:<20} {:>3} {:<10} {:>13} {:>10} {:>12}  {}\n", "campaign", "rev",
+                         "backend", "done", "adaptive", "non-adaptive", "label");
+  for (const auto& p : campaigns) {
+    std::string adaptive = "-";
+    std::string non_adaptive = "-";
+    for (const StrategyTally& t : p.strategies)
+      (t.strategy == "adaptive" ? adaptive : non_adaptive) = tally_short(t);
+    ctx.out << fmt::format("{:<20} {:>3} {:<10} {:>13} {:>10} {:>12}  {}\n", p.campaign.name,
+                           p.campaign.revision, p.campaign.backend,
+                           fmt::format("{}/{}", p.done, p.planned), adaptive, non_adaptive,
+                           p.campaign.label);
+  }
+}
+
+void show_command(CliContext& ctx, const std::string& db_option, const std::string& name,
+                  std::optional<int> revision, bool json) {
+  Database db = Database::open(resolve_db_path(db_option), Database::Mode::kReadOnly);
+  TrialStore store(db);
+  const CampaignInfo c = store.require_campaign(name, revision);
+  const CampaignSummary s = summarize(store, c);
+  if (json) {
+    nlohmann::json j = progress_json(s.progress);
+    j["plan"] = nlohmann::json::parse(c.plan);
+    j["summary"] = nlohmann::json::parse(summary_json({s}))[0];
+    ctx.out << j.dump(2) << "\n";
+    return;
+  }
+  const nlohmann::json plan = nlohmann::json::parse(c.plan);
+  ctx.out << fmt::format("campaign {} revision {} ({})\n", c.name, c.revision, c.created_at);
+  if (!c.label.empty()) ctx.out << fmt::format("  label:       {}\n", c.label);
+  if (!c.description.empty()) ctx.out << fmt::format("  description: {}\n", c.description);
+  if (!c.operator_name.empty()) ctx.out << fmt::format("  operator:    {}\n", c.operator_name);
+  ctx.out << fmt::format("  backend:     {}\n", c.backend);
+  std::string grasps;
+  for (const auto& g : plan["grasps"])
+    grasps +=
+        fmt::format("{}{} {}-finger {}", grasps.empty() ? "" : ", ", g["object"].get<std::string>(),
+                    g["form"].get<int>(), g["approach"].get<std::string>());
+  ctx.out << fmt::format("  grasps:      {}\n", grasps);
+  std::string strategies;
+  for (const auto& st : plan["strategies"])
+    strategies += (strategies.empty() ? "" : ", ") + st.get<std::string>();
+  ctx.out << fmt::format("  strategies:  {}\n", strategies);
+  if (plan.contains("grid")) {
+    const auto& g = plan["grid"];
+    ctx.out << fmt::format("  grid:        x {} to {} mm, y {} to {} mm, step {} mm\n",
+                           g["x_mm"][0].get<double>(), g["x_mm"][1].get<double>(),
+                           g["y_mm"][0].get<double>(), g["y_mm"][1].get<double>(),
+                           g["step_mm"].get<double>());
+  } else {
+    const auto& r = plan["random"];
+    ctx.out << fmt::format("  random:      {} placements within {} mm\n", r["count"].get<int>(),
+                           r["radius_mm"].get<double>());
+  }
+  ctx.out << fmt::format("  repetitions: {}, base seed {}\n", plan["repetitions"].get<int>(),
+                         plan["seed"].get<std::uint64_t>());
+  for (const auto& [k, v] : plan["controller"].items())
+    ctx.out << fmt::format("  controller:  {} = {}\n", k, v.get<double>());
+  const double fraction =
+      s.progress.planned > 0 ? 100.0 * s.progress.done / s.progress.planned : 100.0;
+  ctx.out << fmt::format("  progress:    {} of {} trials done ({:.1f}%)\n", s.progress.done,
+                         s.progress.planned, fraction);
+  for (const StrategyTally& t : s.progress.strategies)
+    ctx.out << fmt::format("  {:<12} {} successes of {} attempts, {} errors, {} to run\n",
+                           t.strategy + ":", t.successes, t.attempts(), t.errors,
+                           t.planned - t.done());
+  ctx.out << summary_text({s});
+}
+
+}  // namespace
+
+void add_campaign_commands(CLI::App& app, CliContext& ctx) {
+  auto* campaign = app.add_subcommand("campaign", "Run, list and show trial campaigns");
+  campaign->require_subcommand(1);
+
+  auto* run = campaign->add_subcommand(
+      "run",
+      "Store a campaign's plan, then run its unfinished trials (resumes; Ctrl-C stops "
+      "after the trials in progress)");
+  auto file = std::make_shared<std::string>();
+  auto preset = std::make_shared<std::string>();
+  auto db = std::make_shared<std::string>();
+  auto jobs = std::make_shared<int>(0);
+  auto new_revision = std::make_shared<bool>(false);
+  run->add_option("file", *file, "A campaign file (TOML, see docs/campaigns.md)");
+  run->add_option("--preset", *preset,
+                  "A shipped campaign: demo, paper-fig5, paper-side, "
+                  "paper-objects");
+  add_db_option(*run, db);
+  run->add_option("--jobs,-j", *jobs, "Worker threads (default: all cores)");
+  run->add_flag("--new-revision", *new_revision,
+                "Store a changed plan under an existing name as its next revision");
+  run->callback([&ctx, file, preset, db, jobs, new_revision] {
+    run_command(ctx, *file, *preset, *db, *jobs, *new_revision);
+  });
+
+  auto* list = campaign->add_subcommand("list", "Every campaign with its progress and results");
+  auto list_db = std::make_shared<std::string>();
+  auto list_json = std::make_shared<bool>(false);
+  add_db_option(*list, list_db);
+  list->add_flag("--json", *list_json, "As JSON");
+  list->callback([&ctx, list_db, list_json] {
+    list_command(ctx, *list_db, *list_json);
+    ctx.status = kExitOk;
+  });
+
+  auto* show = campaign->add_subcommand("show", "A campaign's plan, progress and results so far");
+  auto show_db = std::make_shared<std::string>();
+  auto name = std::make_shared<std::string>();
+  auto revision = std::make_shared<int>(0);
+  auto show_json = std::make_shared<bool>(false);
+  show->add_option("name", *name, "The campaign")->required();
+  show->add_option("--revision", *revision, "A revision other than the latest");
+  add_db_option(*show, show_db);
+  show->add_flag("--json", *show_json, "As JSON");
+  show->callback([&ctx, show_db, name, revision, show_json] {
+    show_command(ctx, *show_db, *name, *revision > 0 ? std::optional<int>(*revision) : std::nullopt,
+                 *show_json);
+    ctx.status = kExitOk;
+  });
+}
+
+}  // namespace graspctl

@@ -1,0 +1,48 @@
+// graspctl export csv|json --campaign NAME --out FILE: a campaign's trial_results rows, written to
+// a temporary file and renamed, so that FILE is never half-written. Other export formats (the
+// images) attach further subcommands to the same export command.
+#include <fmt/format.h>
+
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "console/db_option.hpp"
+#include "storage/database.hpp"
+#include "storage/export.hpp"
+#include "storage/trial_store.hpp"
+
+namespace graspctl {
+namespace {
+
+void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& format) {
+  auto* cmd = export_cmd.add_subcommand(format, fmt::format("A campaign's trial_results rows as {}",
+                                                            format == "csv" ? "CSV" : "JSON"));
+  auto db = std::make_shared<std::string>();
+  auto campaign = std::make_shared<std::string>();
+  auto out = std::make_shared<std::string>();
+  add_db_option(*cmd, db);
+  cmd->add_option("--campaign", *campaign, "The campaign (its latest revision)")->required();
+  cmd->add_option("--out", *out, "The file to write")->required();
+  cmd->callback([&ctx, db, campaign, out, format] {
+    Database database = Database::open(resolve_db_path(*db), Database::Mode::kReadOnly);
+    const QueryResult rows = TrialStore(database).query(*campaign, {});
+    write_file_atomically(*out, format == "csv" ? to_csv(rows) : to_json(rows));
+    ctx.err << fmt::format("wrote {} rows of campaign {} to {}\n", rows.rows.size(), *campaign,
+                           *out);
+    ctx.status = kExitOk;
+  });
+}
+
+}  // namespace
+
+void add_export_commands(CLI::App& app, CliContext& ctx) {
+  auto* cmd = app.add_subcommand("export", "Export a campaign's trials (csv, json) or images");
+  cmd->require_subcommand(1);
+  add_table_export(*cmd, ctx, "csv");
+  add_table_export(*cmd, ctx, "json");
+}
+
+}  // namespace graspctl

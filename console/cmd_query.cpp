@@ -1,0 +1,71 @@
+// graspctl query [--campaign NAME] [column=value ...] [--sql "SELECT ..."] [--json | --csv]: rows
+// of the view trial_results, filtered on any column, or the rows of a read-only SQL statement.
+#include <fmt/format.h>
+
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "console/db_option.hpp"
+#include "controller/errors.hpp"
+#include "storage/database.hpp"
+#include "storage/export.hpp"
+#include "storage/trial_store.hpp"
+
+namespace graspctl {
+
+void add_query_commands(CLI::App& app, CliContext& ctx) {
+  auto* cmd = app.add_subcommand(
+      "query", "Rows of trial_results filtered by column=value, or a read-only SQL statement");
+  auto db = std::make_shared<std::string>();
+  auto campaign = std::make_shared<std::string>();
+  auto filters = std::make_shared<std::vector<std::string>>();
+  auto sql = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  auto csv = std::make_shared<bool>(false);
+  add_db_option(*cmd, db);
+  cmd->add_option("--campaign", *campaign, "One campaign (its latest revision)");
+  cmd->add_option("filters", *filters, "Conditions column=value on columns of trial_results");
+  cmd->add_option("--sql", *sql,
+                  "One SQL statement that only reads (the database is opened "
+                  "read-only)");
+  auto* json_flag = cmd->add_flag("--json", *json, "As JSON");
+  cmd->add_flag("--csv", *csv, "As CSV")->excludes(json_flag);
+  cmd->callback([&ctx, db, campaign, filters, sql, json, csv] {
+    std::vector<ColumnFilter> conditions;
+    for (const std::string& f : *filters) {
+      const auto eq = f.find('=');
+      if (eq == std::string::npos || eq == 0)
+        throw ConfigError(fmt::format("query: '{}' is not a filter (expected column=value)", f));
+      conditions.push_back({f.substr(0, eq), f.substr(eq + 1)});
+    }
+    if (!sql->empty() && (!conditions.empty() || !campaign->empty()))
+      throw ConfigError(
+          "query: --sql takes no --campaign or column=value filters (put them in "
+          "the WHERE clause)");
+    Database database = Database::open(resolve_db_path(*db), Database::Mode::kReadOnly);
+    QueryResult result;
+    if (!sql->empty()) {
+      result = run_readonly_sql(database, *sql);
+    } else {
+      result = TrialStore(database).query(
+          campaign->empty() ? std::nullopt : std::optional<std::string>(*campaign), conditions);
+    }
+    if (*json)
+      ctx.out << to_json(result);
+    else if (*csv)
+      ctx.out << to_csv(result);
+    else if (!sql->empty())
+      ctx.out << to_table(result);
+    else
+      ctx.out << to_table(result, {"campaign", "revision", "trial_id", "object", "form", "approach",
+                                   "strategy", "offset_x_mm", "offset_y_mm", "repetition",
+                                   "outcome", "failure_reason", "finished_at"});
+    ctx.status = kExitOk;
+  });
+}
+
+}  // namespace graspctl
