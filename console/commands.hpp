@@ -27,4 +27,8 @@ void add_summary_commands(CLI::App& app, CliContext& ctx);
 void add_query_commands(CLI::App& app, CliContext& ctx);
 void add_export_commands(CLI::App& app, CliContext& ctx);
 
+//! graspctl export map|panel: success-region maps as PNG. Given the export command, adds to it;
+//! given the top app, attaches to an export command registered before it, else creates one.
+void add_export_image_commands(CLI::App& app, CliContext& ctx);
+
 }  // namespace graspctl
