@@ -73,6 +73,8 @@ constexpr std::array kFields = {
          "joint damping of a finger in compliant contact (k_p = 0)"),
     real("contact_preload", &ControllerParams::contact_preload, "m",
          "grasp rest lengths below the planned distances while fingers are drawn"),
+    real("drawing_speed", &ControllerParams::drawing_speed, "m/s",
+         "rest lengths shrink at this speed while fingers are drawn (0: at once)"),
     real("squeeze", &ControllerParams::squeeze, "m",
          "further reduction of the rest lengths once every finger is in contact"),
     real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp"),
@@ -196,6 +198,8 @@ void ControllerParams::validate() const {
   non_negative("compliant_damping", compliant_damping);
   if (!(contact_preload >= 0.0 && contact_preload <= 0.05))
     fail("contact_preload", "0 to 0.05 m", contact_preload);
+  if (!(drawing_speed >= 0.0 && drawing_speed <= 1.0))
+    fail("drawing_speed", "0 to 1 m/s", drawing_speed);
   if (!(squeeze >= 0.0 && squeeze <= 0.05)) fail("squeeze", "0 to 0.05 m", squeeze);
   if (!(squeeze_time >= 0.0 && squeeze_time <= 10.0))
     fail("squeeze_time", "0 to 10 s", squeeze_time);

@@ -62,6 +62,10 @@ struct ControllerParams {
   //! while fingers are drawn to the object, the rest lengths are this much below the planned
   //! inter-finger distances, so that a drawn finger meets the object with a detectable force [m]
   double contact_preload = 0.01;
+  //! speed at which each grasp spring's rest length shrinks from the fingers' distance at the first
+  //! contact to its target, so that drawn fingers move no faster than this; 0: the rest lengths
+  //! take their targets at once, as in the paper [m/s]
+  double drawing_speed = 0.1;
   //! once every finger is in contact, the rest lengths ramp down by this much more [m]
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]

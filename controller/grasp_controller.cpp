@@ -163,6 +163,16 @@ void GraspController::update_modes(const HandState& s) noexcept {
     const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
     if (progress(s.time) * longest_ / p.trajectory_length < s_end) trajectories_done = false;
   }
+  if (strategy_ == Strategy::kAdaptive && any && std::isnan(drawn_time_)) {
+    // the first contact: the grasp springs' rest lengths start from where the fingers are
+    drawn_time_ = s.time;
+    for (int i = 0; i < network_.size(); ++i) {
+      const SpringSpec& sp = network_.spring(i);
+      draw_start_[static_cast<std::size_t>(i)] =
+          (kin_[static_cast<std::size_t>(sp.a)].tip - kin_[static_cast<std::size_t>(sp.b)].tip)
+              .norm();
+    }
+  }
   if (strategy_ == Strategy::kAdaptive && any) {
     // the fingers still free leave their trajectories: the springs draw them to the object
     for (int k = 0; k < plan_.form_size; ++k) {
@@ -274,20 +284,37 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
     tau_c.col(f) = tau;
   }
 
-  // grasp rest lengths: planned distances while closing, minus the preload once fingers are
-  // drawn, minus the squeeze ramp once every finger holds the object
+  // grasp rest lengths: the planned distances while closing; once fingers are drawn, shrinking
+  // at drawing_speed from the distances at the first contact to the planned ones minus the
+  // preload; minus the squeeze ramp once every finger holds the object
+  std::array<double, kMaxSprings> rest{};
   double rest_offset = 0.0;
-  if (strategy_ == Strategy::kAdaptive && grasp_mask != 0) {
+  const bool drawing = strategy_ == Strategy::kAdaptive && grasp_mask != 0;
+  double squeezed = 0.0;
+  if (drawing) {
     rest_offset = params_.contact_preload;
     if (phase_ == GraspPhase::kGrasped) {
       const double ramp = params_.squeeze_time > 0.0
                               ? std::clamp((s.time - grasp_time_) / params_.squeeze_time, 0.0, 1.0)
                               : 1.0;
-      rest_offset += params_.squeeze * ramp;
+      squeezed = params_.squeeze * ramp;
+      rest_offset += squeezed;
     }
   }
+  for (int i = 0; i < network_.size(); ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    double r = network_.spring(i).rest_length;
+    if (drawing) {
+      const double target = r - params_.contact_preload;
+      r = target;
+      if (params_.drawing_speed > 0.0 && draw_start_[is] > target)
+        r = std::max(target, draw_start_[is] - params_.drawing_speed * (s.time - drawn_time_));
+      r -= squeezed;
+    }
+    rest[is] = r;
+  }
   diag_.spring_energy =
-      network_.evaluate(kin_, grasp_mask, collision_mask, rest_offset, params_.cycle_period,
+      network_.evaluate(kin_, grasp_mask, collision_mask, rest, params_.cycle_period,
                         kMaxDampingStep, tau_c, diag_.springs);
   diag_.rest_offset = rest_offset;
 

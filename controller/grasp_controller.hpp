@@ -16,9 +16,10 @@
 //!    gravity compensation and joint damping only, no trajectory, no spring torque;
 //!  - from the first contact on, every finger not yet in contact leaves its trajectory and is
 //!    driven by the grasp and collision springs alone (their torques on the compliant fingers are
-//!    dropped), with rest lengths contact_preload below the planned inter-finger distances: the
-//!    springs draw it towards the compliant fingers, i.e. around the object where it really is,
-//!    and it meets the object with a force the detector sees;
+//!    dropped), with rest lengths that shrink at drawing_speed from the fingers' distances at the
+//!    first contact to contact_preload below the planned inter-finger distances: the springs draw
+//!    it towards the compliant fingers, i.e. around the object where it really is, at about
+//!    drawing_speed, and it meets the object with a force the detector sees;
 //!  - when every finger of the form is in contact, the springs drive every finger of the form and
 //!    their rest lengths ramp down by squeeze over squeeze_time, so that the grasp closes with a
 //!    force that can lift the object (kGrasped).
@@ -108,7 +109,9 @@ struct Diagnostics {
   int spring_count = 0;        //!< 2n - 3
   SpringReadings springs{};    //!< every spring's endpoints, length, forces
   double spring_energy = 0.0;  //!< V, eq. (12) plus eq. (15) [J]
-  double rest_offset = 0.0;    //!< current reduction of the grasp rest lengths [m]
+  //! how far below the planned distances the grasp rest lengths are heading (preload plus the
+  //! squeeze ramp); each spring's rest length in effect is in springs [m]
+  double rest_offset = 0.0;
   double closing_time = std::numeric_limits<double>::quiet_NaN();  //!< start_closing() at [s]
   double grasp_time = std::numeric_limits<double>::quiet_NaN();    //!< kGrasped at [s]
   int clamped = 0;                                                 //!< torques clamped this cycle
@@ -165,6 +168,8 @@ class GraspController {
   double closing_time_ = std::numeric_limits<double>::quiet_NaN();
   double grasp_time_ = std::numeric_limits<double>::quiet_NaN();
   double longest_ = 0.0;  // longest trajectory of the form [m]
+  double drawn_time_ = std::numeric_limits<double>::quiet_NaN();  // first contact (adaptive) [s]
+  std::array<double, kMaxSprings> draw_start_{};  // grasp spring lengths at the first contact [m]
   double release_time_ = 0.0;
   FingerMatrix last_command_ = FingerMatrix::Zero();
   HandKinematics kin_{};

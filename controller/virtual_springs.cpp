@@ -118,6 +118,19 @@ double SpringNetwork::evaluate(const HandKinematics& k, std::uint32_t grasp_mask
                                std::uint32_t collision_mask, double rest_offset,
                                double cycle_period, double max_damping_step, FingerMatrix& tau,
                                SpringReadings& readings) const noexcept {
+  std::array<double, kMaxSprings> rest{};
+  for (int i = 0; i < count_; ++i)
+    rest[static_cast<std::size_t>(i)] =
+        springs_[static_cast<std::size_t>(i)].rest_length - rest_offset;
+  return evaluate(k, grasp_mask, collision_mask, rest, cycle_period, max_damping_step, tau,
+                  readings);
+}
+
+double SpringNetwork::evaluate(const HandKinematics& k, std::uint32_t grasp_mask,
+                               std::uint32_t collision_mask,
+                               const std::array<double, kMaxSprings>& rest_lengths,
+                               double cycle_period, double max_damping_step, FingerMatrix& tau,
+                               SpringReadings& readings) const noexcept {
   double v = 0.0;
   for (int i = 0; i < count_; ++i) {
     SpringSpec s = springs_[static_cast<std::size_t>(i)];
@@ -128,7 +141,7 @@ double SpringNetwork::evaluate(const HandKinematics& k, std::uint32_t grasp_mask
     const bool a_driven = has(mask, s.a);
     const bool b_driven = has(mask, s.b);
     if (s.kind == SpringKind::kGrasp)
-      s.rest_length = std::max(s.rest_length - rest_offset, kMinRestLength);
+      s.rest_length = std::max(rest_lengths[static_cast<std::size_t>(i)], kMinRestLength);
 
     const Eigen::Vector3d d = ka.tip - kb.tip;
     const double l = d.norm();

@@ -99,6 +99,12 @@ class SpringNetwork {
   double evaluate(const HandKinematics& k, std::uint32_t grasp_mask, std::uint32_t collision_mask,
                   double rest_offset, double cycle_period, double max_damping_step,
                   FingerMatrix& tau, SpringReadings& readings) const noexcept;
+  //! The same with the rest length of every grasp spring given: rest_lengths[i] for spring i
+  //! (entries of collision springs are ignored) [m] (kMaxSprings).
+  double evaluate(const HandKinematics& k, std::uint32_t grasp_mask, std::uint32_t collision_mask,
+                  const std::array<double, kMaxSprings>& rest_lengths, double cycle_period,
+                  double max_damping_step, FingerMatrix& tau,
+                  SpringReadings& readings) const noexcept;
   //! V at the fingertips of k with grasp rest lengths reduced by rest_offset [J].
   double energy(const HandKinematics& k, double rest_offset = 0.0) const noexcept;
 

@@ -38,7 +38,7 @@ TEST(ControllerParams, DefaultsAreThePapersAndValid) {
 
 TEST(ControllerParams, EveryNameCanBeSetAndRead) {
   const auto names = ControllerParams::names();
-  EXPECT_EQ(names.size(), 23u);
+  EXPECT_EQ(names.size(), 24u);
   for (std::string_view name : names) {
     ControllerParams p;
     const double before = p.get(name);
@@ -125,6 +125,8 @@ TEST(ControllerParams, InvalidValuesAreRefusedNamingTheParameter) {
       {"squeeze", -0.01},
       {"squeeze", 0.2},
       {"squeeze_time", -1.0},
+      {"drawing_speed", -0.1},
+      {"drawing_speed", 5.0},
   };
   for (const Case& c : cases) {
     ControllerParams p;

@@ -115,6 +115,7 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
   // the object sits 25 mm towards the thumb: the thumb touches first
   loop.place(plan, -0.025, 0.0);
   bool saw_drawn = false;
+  double fastest_drawn = 0.0;
   Eigen::Vector3d q_tc = Eigen::Vector3d::Zero();
   for (int i = 0; i < 2500 && loop.controller.phase() != GraspPhase::kGrasped; ++i) {
     loop.run(1, i == 0 ? 0 : -1);
@@ -130,6 +131,9 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
         if (!saw_drawn) q_tc = d.fingers[static_cast<std::size_t>(thumb)].q_desired;
         ASSERT_EQ(d.fingers[static_cast<std::size_t>(thumb)].q_desired, q_tc);
         saw_drawn = true;
+        const Eigen::Vector3d v = fingertip_jacobian(hand(), index, loop.sim.state.q.col(index)) *
+                                  loop.sim.state.dq.col(index);
+        fastest_drawn = std::max(fastest_drawn, v.norm());
       }
     } else {
       ASSERT_FALSE(d.fingers[static_cast<std::size_t>(index)].in_contact);
@@ -138,6 +142,10 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
   const Diagnostics& d = loop.controller.diagnostics();
   ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
   EXPECT_TRUE(saw_drawn);
+  // the shrinking rest length keeps the drawn finger near drawing_speed (0.1 m/s): the spring
+  // lags the moving rest length and overshoots it a little
+  EXPECT_LT(fastest_drawn, 0.15);
+  EXPECT_GT(fastest_drawn, 0.05);
   EXPECT_LT(d.fingers[static_cast<std::size_t>(thumb)].contact_time,
             d.fingers[static_cast<std::size_t>(index)].contact_time);
   // the unplanned motion of the object is small: the thumb yielded instead of pushing
@@ -152,6 +160,33 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
   EXPECT_NEAR(loop.controller.diagnostics().rest_offset, p.contact_preload + p.squeeze, 1e-12);
   EXPECT_NEAR(loop.controller.diagnostics().springs[0].rest_length,
               plan.rest_lengths[0] - p.contact_preload - p.squeeze, 1e-12);
+}
+
+// with drawing_speed = 0 the rest lengths take their targets at the first contact (the paper's
+// literal law), and the drawn finger moves much faster
+TEST(GraspController, WithoutDrawingSpeedTheRestLengthsJumpToTheirTargets) {
+  const GraspPlan plan = glue_stick_plan();
+  const int index = hand().finger_index("index");
+  ControllerParams p;
+  p.drawing_speed = 0.0;
+  Loop loop(plan, Strategy::kAdaptive, p, 3);
+  loop.place(plan, -0.025, 0.0);
+  double fastest = 0.0;
+  bool drawn = false;
+  loop.run(1);
+  for (int i = 0; i < 2500 && loop.controller.phase() != GraspPhase::kGrasped; ++i) {
+    loop.run(1, -1);
+    const Diagnostics& d = loop.controller.diagnostics();
+    if (d.fingers[static_cast<std::size_t>(index)].mode != FingerMode::kDrawn) continue;
+    drawn = true;
+    ASSERT_NEAR(d.springs[0].rest_length, plan.rest_lengths[0] - p.contact_preload, 1e-12);
+    const Eigen::Vector3d v = fingertip_jacobian(hand(), index, loop.sim.state.q.col(index)) *
+                              loop.sim.state.dq.col(index);
+    fastest = std::max(fastest, v.norm());
+  }
+  EXPECT_TRUE(drawn);
+  EXPECT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
+  EXPECT_GT(fastest, 0.3);
 }
 
 // the baseline: whatever it touches, every finger keeps driving to its planned point
