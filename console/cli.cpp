@@ -35,6 +35,8 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_summary_commands(app, ctx);
   add_query_commands(app, ctx);
   add_export_commands(app, ctx);
+  add_trial_commands(app, ctx);
+  add_experiment_commands(app, ctx);
   add_export_image_commands(app, ctx);  // after any other export group: it attaches to theirs
 
   try {

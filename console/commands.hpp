@@ -27,6 +27,10 @@ void add_summary_commands(CLI::App& app, CliContext& ctx);
 void add_query_commands(CLI::App& app, CliContext& ctx);
 void add_export_commands(CLI::App& app, CliContext& ctx);
 
+//! graspctl trial and graspctl experiment: one simulated grasp trial; the Fig. 3 and 4 experiments.
+void add_trial_commands(CLI::App& app, CliContext& ctx);
+void add_experiment_commands(CLI::App& app, CliContext& ctx);
+
 //! graspctl export map|panel: success-region maps as PNG. Given the export command, adds to it;
 //! given the top app, attaches to an export command registered before it, else creates one.
 void add_export_image_commands(CLI::App& app, CliContext& ctx);

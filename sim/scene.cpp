@@ -436,6 +436,10 @@ void Scene::build_object(const SceneSetup& setup) {
   }
 }
 
+void Scene::set_external_force(int f, const Eigen::Vector3d& force) noexcept {
+  if (f >= 0 && f < kMaxFingers) external_force_[static_cast<std::size_t>(f)] = force;
+}
+
 void Scene::move_palm_to(const Eigen::Isometry3d& target, int steps) noexcept {
   Impl& m = *impl_;
   steps = std::max(steps, 1);
@@ -563,6 +567,32 @@ void Scene::collide() noexcept {
   object_on_table_ = ctx.object_on_table;
 }
 
+void Scene::add_load(int finger, int link, const Eigen::Vector3d& position,
+                     const Eigen::Vector3d& f) noexcept {
+  const Impl& m = *impl_;
+  const auto& lb = m.links[static_cast<std::size_t>(finger)];
+  const FingerModel& fm = hand_->finger(finger);
+  // joint axes and anchors in the world: abduction about the palm-fixed base x axis, the
+  // flexion joints about their links' y axes
+  const Eigen::Isometry3d proximal = body_pose(lb[0]);
+  const Eigen::Isometry3d medial = body_pose(lb[1]);
+  const Eigen::Isometry3d distal = body_pose(lb[2]);
+  const Eigen::Vector3d p0 =
+      proximal * Eigen::Vector3d(0, 0, -fm.links[0].com * fm.links[0].length);
+  const Eigen::Vector3d p1 = medial * Eigen::Vector3d(0, 0, -fm.links[1].com * fm.links[1].length);
+  const Eigen::Vector3d p2 = distal * Eigen::Vector3d(0, 0, -fm.links[2].com * fm.links[2].length);
+  const Eigen::Vector3d abduction_axis = (palm_pose() * fm.palm_T_base).linear().col(0);
+  auto moment = [&](const Eigen::Vector3d& axis, const Eigen::Vector3d& anchor) {
+    return axis.dot((position - anchor).cross(f));
+  };
+  contact_torque_(0, finger) += moment(abduction_axis, p0);
+  contact_torque_(1, finger) += moment(proximal.linear().col(1), p0);
+  if (link >= 1) contact_torque_(2, finger) += moment(medial.linear().col(1), p1);
+  // the tendon passes the distal joint's load to the medial actuator
+  if (link >= 2)
+    contact_torque_(2, finger) += fm.distal_coupling * moment(distal.linear().col(1), p2);
+}
+
 void Scene::measure_contacts() noexcept {
   Impl& m = *impl_;
   contact_torque_.setZero();
@@ -571,35 +601,17 @@ void Scene::measure_contacts() noexcept {
   for (const FingerContactRecord& r : m.records) {
     const Eigen::Vector3d f =
         r.finger_is_body1 ? to_eigen(r.feedback->f1) : to_eigen(r.feedback->f2);
-    const auto fi = static_cast<std::size_t>(r.finger);
-    const auto& lb = m.links[fi];
-    const FingerModel& fm = hand_->finger(r.finger);
-    // joint axes and anchors in the world: abduction about the palm-fixed base x axis, the
-    // flexion joints about their links' y axes
-    const Eigen::Isometry3d proximal = body_pose(lb[0]);
-    const Eigen::Isometry3d medial = body_pose(lb[1]);
-    const Eigen::Isometry3d distal = body_pose(lb[2]);
-    const Eigen::Vector3d p0 =
-        proximal * Eigen::Vector3d(0, 0, -fm.links[0].com * fm.links[0].length);
-    const Eigen::Vector3d p1 =
-        medial * Eigen::Vector3d(0, 0, -fm.links[1].com * fm.links[1].length);
-    const Eigen::Vector3d p2 =
-        distal * Eigen::Vector3d(0, 0, -fm.links[2].com * fm.links[2].length);
-    const Eigen::Vector3d abduction_axis =
-        (palm_pose() * hand_->finger(r.finger).palm_T_base).linear().col(0);
-    auto moment = [&](const Eigen::Vector3d& axis, const Eigen::Vector3d& anchor) {
-      return axis.dot((r.position - anchor).cross(f));
-    };
-    contact_torque_(0, r.finger) += moment(abduction_axis, p0);
-    contact_torque_(1, r.finger) += moment(proximal.linear().col(1), p0);
-    if (r.link >= 1) contact_torque_(2, r.finger) += moment(medial.linear().col(1), p1);
-    // the tendon passes the distal joint's load to the medial actuator
-    if (r.link >= 2)
-      contact_torque_(2, r.finger) += fm.distal_coupling * moment(distal.linear().col(1), p2);
+    add_load(r.finger, r.link, r.position, f);
     if (r.with_object) {
+      const auto fi = static_cast<std::size_t>(r.finger);
       finger_contacts_[fi].touching = true;
       finger_contacts_[fi].normal_force += std::abs(f.dot(r.normal));
     }
+  }
+  // an operator's push on a fingertip loads the finger's joints like a contact
+  for (int f = 0; f < hand_->finger_count(); ++f) {
+    const Eigen::Vector3d& push = external_force_[static_cast<std::size_t>(f)];
+    if (mounted(f) && !push.isZero()) add_load(f, 2, fingertip(f), push);
   }
 }
 
@@ -635,6 +647,13 @@ PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {
     t2 -= c * m.tendon_torque[fi];
     dJointAddUniversalTorques(m.base_joint[fi], -t0, -t1);
     dJointAddHingeTorque(m.medial_joint[fi], -t2);
+  }
+  for (int f = 0; f < hand_->finger_count(); ++f) {
+    const Eigen::Vector3d& push = external_force_[static_cast<std::size_t>(f)];
+    if (!mounted(f) || push.isZero()) continue;
+    const Eigen::Vector3d tip = fingertip(f);
+    dBodyAddForceAtPos(m.links[static_cast<std::size_t>(f)][2], push.x(), push.y(), push.z(),
+                       tip.x(), tip.y(), tip.z());
   }
   collide();
   dWorldStep(m.world.get(), physics_.step);

@@ -100,6 +100,10 @@ class Scene {
   //! Sets the palm pose to reach, moving at constant velocity over the next step() calls until
   //! it is reached after steps more steps (at least 1).
   void move_palm_to(const Eigen::Isometry3d& world_T_palm, int steps) noexcept;
+  //! An external force on finger f's fingertip centre, in the world frame [N], held until it is
+  //! changed (an operator pushing the finger, as in the paper's Fig. 3 and 4). The torque sensors
+  //! feel it like a contact.
+  void set_external_force(int f, const Eigen::Vector3d& force) noexcept;
   //! One physics step with these actuator torques held on the actuated joints [Nm].
   PhysicsStatus step(const FingerMatrix& tau) noexcept;
   //! True once a step blew up (NaN, a body too fast or too far, a joint torn apart).
@@ -145,6 +149,8 @@ class Scene {
   void collide() noexcept;
   void measure_contacts() noexcept;
   void read_tendons() noexcept;
+  void add_load(int finger, int link, const Eigen::Vector3d& position,
+                const Eigen::Vector3d& force) noexcept;
   bool check_sane() const noexcept;
 
   const HandModel* hand_;
@@ -157,6 +163,9 @@ class Scene {
   FingerMatrix q_initial_ = FingerMatrix::Zero();
   FingerMatrix contact_torque_ = FingerMatrix::Zero();
   std::array<FingerContact, kMaxFingers> finger_contacts_{};
+  std::array<Eigen::Vector3d, kMaxFingers> external_force_{
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
+      Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
 
 //! Pose of each link frame of finger f (proximal, medial, distal, fingertip centre) in the world

@@ -1,0 +1,205 @@
+// graspctl trial: one simulated grasp trial, its outcome and metrics (text or JSON).
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "controller/errors.hpp"
+#include "controller/grasp_types.hpp"
+#include "sim/object_catalogue.hpp"
+#include "sim/trial.hpp"
+
+namespace graspctl {
+namespace {
+
+struct TrialArgs {
+  std::string object = "glue_stick";
+  int form = 2;
+  std::string approach = "top";
+  std::string strategy = "adaptive";
+  std::string offset = "0,0";
+  std::uint64_t seed = 1;
+  std::vector<std::string> params;
+  std::string trace;
+  std::string objects;
+  std::string hand;
+  bool json = false;
+};
+
+bool parse_number(std::string_view text, double& out) {
+  while (!text.empty() && text.front() == ' ')
+    text.remove_prefix(1);
+  while (!text.empty() && text.back() == ' ')
+    text.remove_suffix(1);
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return ec == std::errc() && ptr == text.data() + text.size() && std::isfinite(out);
+}
+
+// "x,y" in millimetres at the edge; metres inside
+std::pair<double, double> parse_offset(const std::string& text) {
+  const auto comma = text.find(',');
+  double x = 0.0, y = 0.0;
+  if (comma == std::string::npos || !parse_number(std::string_view(text).substr(0, comma), x) ||
+      !parse_number(std::string_view(text).substr(comma + 1), y))
+    throw ConfigError(fmt::format(
+        "--offset: expected two numbers in millimetres, x,y (for example 20,0), found \"{}\"",
+        text));
+  return {x * 1e-3, y * 1e-3};
+}
+
+}  // namespace
+
+//! Parses --param name=value overrides (SI units); throws ConfigError naming a malformed one.
+std::vector<std::pair<std::string, double>> parse_param_overrides(
+    const std::vector<std::string>& items) {
+  std::vector<std::pair<std::string, double>> out;
+  for (const std::string& item : items) {
+    const auto eq = item.find('=');
+    double v = 0.0;
+    if (eq == std::string::npos || eq == 0 ||
+        !parse_number(std::string_view(item).substr(eq + 1), v))
+      throw ConfigError(
+          fmt::format("--param: expected name=value with a number (for example "
+                      "closing_speed=0.05), found \"{}\"",
+                      item));
+    out.emplace_back(item.substr(0, eq), v);
+  }
+  return out;
+}
+
+namespace {
+
+nlohmann::json number_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
+  const TrialMetrics& m = r.metrics;
+  nlohmann::json fingers = nlohmann::json::object();
+  for (int f = 0; f < hand.finger_count(); ++f) {
+    const auto fi = static_cast<std::size_t>(f);
+    if (std::isnan(m.grasp_force[fi]) && std::isnan(m.contact_time[fi])) continue;
+    fingers[hand.finger(f).name] = {{"contact_time_s", number_or_null(m.contact_time[fi])},
+                                    {"grasp_force_n", number_or_null(m.grasp_force[fi])}};
+  }
+  nlohmann::json params = nlohmann::json::object();
+  for (const auto& [name, value] : r.spec.params)
+    params[name] = value;
+  return {{"object", r.spec.object},
+          {"form", r.spec.form},
+          {"approach", to_string(r.spec.approach)},
+          {"strategy", to_string(r.spec.strategy)},
+          {"offset_x_mm", r.spec.offset_x * 1e3},
+          {"offset_y_mm", r.spec.offset_y * 1e3},
+          {"seed", r.spec.seed},
+          {"params", params},
+          {"outcome", to_string(r.outcome)},
+          {"failure_reason", r.failure_reason},
+          {"metrics",
+           {{"approach_displacement_mm", m.approach_displacement * 1e3},
+            {"approach_tilt_deg", m.approach_tilt * 180.0 / M_PI},
+            {"first_contact_finger", m.first_contact_finger >= 0
+                                         ? nlohmann::json(hand.finger(m.first_contact_finger).name)
+                                         : nlohmann::json(nullptr)},
+            {"first_contact_time_s", number_or_null(m.first_contact_time)},
+            {"fingers", fingers},
+            {"lift_height_mm", m.lift_height * 1e3},
+            {"hold_slip_mm", m.hold_slip * 1e3},
+            {"final_tilt_deg", m.final_tilt * 180.0 / M_PI},
+            {"simulated_time_s", m.simulated_time},
+            {"solver_messages", m.solver_messages}}}};
+}
+
+}  // namespace
+
+void add_trial_commands(CLI::App& app, CliContext& ctx) {
+  auto args = std::make_shared<TrialArgs>();
+  auto* cmd = app.add_subcommand("trial", "Run one simulated grasp trial and show its outcome");
+  cmd->add_option("--object", args->object, "Object catalogue id (default glue_stick)");
+  cmd->add_option("--form", args->form, "Finger form: 2, 3 or 5 (default 2)");
+  cmd->add_option("--approach", args->approach, "top or side (default top)");
+  cmd->add_option("--strategy", args->strategy, "adaptive or non-adaptive (default adaptive)");
+  cmd->add_option("--offset", args->offset,
+                  "Object's offset from its expected position, x,y in mm (default 0,0; "
+                  "write --offset=-20,0 for negative values)");
+  cmd->add_option("--seed", args->seed, "Seed of jitter, friction spread and sensor noise");
+  cmd->add_option("--param", args->params, "Controller parameter override name=value (SI units)")
+      ->allow_extra_args(false);
+  cmd->add_option("--trace", args->trace, "Write every cycle to this CSV file");
+  cmd->add_option("--objects", args->objects, "Object catalogue file (default: the shipped one)");
+  cmd->add_option("--hand", args->hand, "Hand model file (default: the shipped hand)");
+  cmd->add_flag("--json", args->json, "Print the result as JSON");
+  cmd->callback([&ctx, args] {
+    const auto [ox, oy] = parse_offset(args->offset);
+    const auto approach = parse_approach(args->approach);
+    if (!approach)
+      throw ConfigError(
+          fmt::format("--approach: expected top or side, found \"{}\"", args->approach));
+    const auto strategy = parse_strategy(args->strategy);
+    if (!strategy)
+      throw ConfigError(fmt::format("--strategy: expected adaptive or non-adaptive, found \"{}\"",
+                                    args->strategy));
+    if (args->form != 2 && args->form != 3 && args->form != 5)
+      throw ConfigError(fmt::format("--form: expected 2, 3 or 5, found {}", args->form));
+    const HandModel hand_file =
+        args->hand.empty() ? HandModel::default_model() : HandModel::from_file(args->hand);
+    std::unique_ptr<sim::ObjectCatalogue> catalogue;
+    if (!args->objects.empty())
+      catalogue =
+          std::make_unique<sim::ObjectCatalogue>(sim::ObjectCatalogue::from_file(args->objects));
+    TrialSpec spec;
+    spec.object = args->object;
+    spec.form = args->form;
+    spec.approach = *approach;
+    spec.strategy = *strategy;
+    spec.offset_x = ox;
+    spec.offset_y = oy;
+    spec.seed = args->seed;
+    spec.params = parse_param_overrides(args->params);
+    TrialOptions options;
+    options.hand = &hand_file;
+    options.objects = catalogue.get();
+    options.trace_csv = args->trace;
+    const TrialResult r = run_trial(spec, options);
+    if (args->json) {
+      ctx.out << to_json(r, hand_file).dump(2) << "\n";
+    } else {
+      const TrialMetrics& m = r.metrics;
+      ctx.out << fmt::format(
+          "{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}: {}{}\n", spec.object,
+          spec.form, to_string(spec.approach), to_string(spec.strategy), ox * 1e3, oy * 1e3,
+          spec.seed, to_string(r.outcome),
+          r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
+      ctx.out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
+                             m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
+      if (m.first_contact_finger >= 0)
+        ctx.out << fmt::format("  first contact: {} at {:.3f} s\n",
+                               hand_file.finger(m.first_contact_finger).name, m.first_contact_time);
+      for (int f = 0; f < hand_file.finger_count(); ++f) {
+        const auto fi = static_cast<std::size_t>(f);
+        if (std::isnan(m.grasp_force[fi])) continue;
+        ctx.out << fmt::format(
+            "  {:<7} contact {} grasp force {:.2f} N\n", hand_file.finger(f).name,
+            std::isnan(m.contact_time[fi]) ? std::string("never  ")
+                                           : fmt::format("{:.3f} s", m.contact_time[fi]),
+            m.grasp_force[fi]);
+      }
+      ctx.out << fmt::format(
+          "  lift {:.1f} mm, slip during the hold {:.1f} mm, final tilt {:.1f} deg, {:.2f} s "
+          "simulated\n",
+          m.lift_height * 1e3, m.hold_slip * 1e3, m.final_tilt * 180.0 / M_PI, m.simulated_time);
+      if (!args->trace.empty()) ctx.out << "  trace: " << args->trace << "\n";
+    }
+    ctx.status = r.outcome == Outcome::kError ? kExitFailure : kExitOk;
+  });
+}
+
+}  // namespace graspctl
