@@ -231,7 +231,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
         o.size.empty() ? std::pair{std::min(600 * n, 8000), 720} : parse_size(o.size);
     const std::string title = campaign.label.empty()
                                   ? campaign.name
-                                  : fmt::format("{}: {}", campaign.name, campaign.label);
+                                  : fmt::format("{} (campaign {})", campaign.label, campaign.name);
     render::write_map_panel(maps, title, o.out, w, h);
     ctx.out << fmt::format("wrote {} ({}x{}): {} maps\n", o.out, w, h, n);
     ctx.status = kExitOk;
