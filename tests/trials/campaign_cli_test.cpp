@@ -1,0 +1,334 @@
+// The campaign commands through the real graspctl binary on real database files: a campaign
+// killed with SIGKILL and resumed stores every planned trial exactly once; a second process
+// queries while a campaign writes; the summary of a database with known outcomes matches values
+// computed here; bad input exits with status 2 and changes no file.
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sqlite3.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "storage/database.hpp"
+#include "storage/trial_store.hpp"
+#include "tests/support/process.hpp"
+#include "trials/campaign.hpp"
+
+extern char** environ;
+
+namespace graspctl::test {
+namespace {
+
+// eight short trials: two offsets, two repetitions, both strategies
+constexpr const char* kTiny = R"(name = "tiny"
+label = "kill and resume"
+objects = ["glue_stick"]
+forms = [2]
+approaches = ["top"]
+repetitions = 2
+seed = 3
+[grid]
+x_mm = [0, 10]
+y_mm = [0, 0]
+step_mm = 10
+)";
+
+std::int64_t count_of(const std::filesystem::path& db, const std::string& sql) {
+  Database d = Database::open(db, Database::Mode::kReadOnly);
+  return d.scalar_int(sql).value_or(-1);
+}
+
+TEST(CampaignCli, KilledCampaignResumesWithEveryTrialStoredOnce) {
+  TempDir dir;
+  const auto file = dir / "tiny.toml";
+  std::ofstream(file) << kTiny;
+  const auto db = dir / "tiny.db";
+  const std::string db_s = db.string();
+  const std::string file_s = file.string();
+
+  // first run, in the background, killed with SIGKILL once two trials are stored
+  std::vector<std::string> args{GRASPCTL_BINARY, "campaign", "run",    file_s,
+                                "--db",          db_s,       "--jobs", "2"};
+  std::vector<char*> argv;
+  for (auto& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+
+  // meanwhile a second process queries the database: never "database is locked"
+  int queries = 0;
+  std::int64_t stored = 0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (stored < 2 && std::chrono::steady_clock::now() < deadline) {
+    if (std::filesystem::exists(db)) {
+      const ProcessResult q = run_graspctl(
+          {"query", "--db", db_s, "--sql", "SELECT count(*) AS n FROM results", "--json"});
+      if (q.status == 0) {
+        ++queries;
+        stored = nlohmann::json::parse(q.out)[0]["n"].get<std::int64_t>();
+      } else {
+        // the only acceptable failure: the plan is not stored yet
+        EXPECT_EQ(q.err.find("locked"), std::string::npos) << q.err;
+        EXPECT_EQ(q.err.find("busy"), std::string::npos) << q.err;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_GE(stored, 2) << "the campaign stored no trials in time";
+  EXPECT_GE(queries, 1);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int wstatus = 0;
+  waitpid(pid, &wstatus, 0);
+  ASSERT_TRUE(WIFSIGNALED(wstatus));
+  const std::int64_t after_kill = count_of(db, "SELECT count(*) FROM results");
+  EXPECT_GE(after_kill, 2);
+  EXPECT_LT(after_kill, 8);
+
+  // resume: the same command finishes the rest
+  const ProcessResult resumed =
+      run_graspctl({"campaign", "run", file_s, "--db", db_s, "--jobs", "2"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find(fmt::format("{} of 8 trials done, resuming", after_kill)),
+            std::string::npos)
+      << resumed.err;
+  EXPECT_NE(resumed.out.find("all 8 trials done"), std::string::npos) << resumed.out;
+  // not a terminal: plain progress lines, no carriage returns
+  EXPECT_NE(resumed.err.find("progress: 8/8 trials"), std::string::npos) << resumed.err;
+  EXPECT_EQ(resumed.err.find('\r'), std::string::npos);
+
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM trials"), 8);
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM results"), 8);
+  EXPECT_EQ(count_of(db, "SELECT count(DISTINCT trial_id) FROM results"), 8);
+  EXPECT_EQ(count_of(db,
+                     "SELECT count(*) FROM trials t WHERE (SELECT count(*) FROM results r "
+                     "WHERE r.trial_id = t.id) != 1"),
+            0);
+  EXPECT_EQ(count_of(db,
+                     "SELECT count(*) FROM trial_results WHERE outcome IN ('success', "
+                     "'failure', 'error') AND finished_at IS NOT NULL"),
+            8);
+  EXPECT_EQ(count_of(db, "PRAGMA user_version"), kSchemaVersion);
+
+  // a third run has nothing left to do and stores nothing twice
+  const ProcessResult again = run_graspctl({"campaign", "run", file_s, "--db", db_s});
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_NE(again.err.find("ran 0 trials"), std::string::npos) << again.err;
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM results"), 8);
+
+  // list, show, query filters and exports read the same rows
+  const ProcessResult list = run_graspctl({"campaign", "list", "--db", db_s});
+  EXPECT_EQ(list.status, 0) << list.err;
+  EXPECT_NE(list.out.find("tiny"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("8/8"), std::string::npos) << list.out;
+  const ProcessResult show = run_graspctl({"campaign", "show", "tiny", "--db", db_s});
+  EXPECT_EQ(show.status, 0) << show.err;
+  EXPECT_NE(show.out.find("8 of 8 trials done"), std::string::npos) << show.out;
+  EXPECT_NE(show.out.find("exact McNemar p = "), std::string::npos) << show.out;
+  const ProcessResult q = run_graspctl({"query", "--db", db_s, "--campaign", "tiny",
+                                        "strategy=adaptive", "offset_x_mm=10", "--csv"});
+  EXPECT_EQ(q.status, 0) << q.err;
+  EXPECT_EQ(std::count(q.out.begin(), q.out.end(), '\n'), 3) << q.out;  // header and 2 rows
+  const auto csv = dir / "tiny.csv";
+  const ProcessResult ex =
+      run_graspctl({"export", "csv", "--db", db_s, "--campaign", "tiny", "--out", csv.string()});
+  EXPECT_EQ(ex.status, 0) << ex.err;
+  const std::string text = read_file(csv);
+  EXPECT_EQ(text.rfind("campaign,revision,label,", 0), 0u) << text;
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 9);
+  const auto json = dir / "tiny.json";
+  EXPECT_EQ(
+      run_graspctl({"export", "json", "--db", db_s, "--campaign", "tiny", "--out", json.string()})
+          .status,
+      0);
+  EXPECT_EQ(nlohmann::json::parse(read_file(json)).size(), 8u);
+  // only the two exports and the database (with its WAL files) are in the folder
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+// a database with chosen outcomes on a 3 x 1 grid, written through the storage layer
+TEST(CampaignCli, SummaryMatchesHandComputedStatistics) {
+  TempDir dir;
+  const auto db = dir / "known.db";
+  const Campaign c = Campaign::from_toml(R"(name = "known"
+objects = ["glue_stick"]
+forms = [2]
+approaches = ["top"]
+repetitions = 10
+[grid]
+x_mm = [-5, 5]
+y_mm = [0, 0]
+step_mm = 5
+)",
+                                         "known.toml");
+  {
+    Database d = Database::open(db, Database::Mode::kCreate);
+    TrialStore store(d);
+    const CampaignInfo info = store.create_campaign(c.info(1), c.expand());
+    // adaptive: 10/10 at every offset; non-adaptive: 10/10 at 0, 3/10 at -5, 6/10 at +5
+    for (const PlannedTrial& t : store.planned_trials(info.id, true)) {
+      bool ok = true;
+      if (t.strategy == "non_adaptive" && t.offset_x_mm < 0) ok = t.repetition < 3;
+      if (t.strategy == "non_adaptive" && t.offset_x_mm > 0) ok = t.repetition < 6;
+      StoredResult r;
+      r.outcome = ok ? "success" : "failure";
+      store.store_result(t.id, r);
+    }
+  }
+  const ProcessResult r = run_graspctl({"summary", "--db", db.string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out)[0];
+  EXPECT_EQ(j["adaptive"]["successes"], 30);
+  EXPECT_EQ(j["non_adaptive"]["successes"], 19);
+  // Wilson 95% of 19/30 from the textbook formula
+  const double n = 30, p = 19 / n, z = 1.959963984540054;
+  const double centre = (p + z * z / (2 * n)) / (1 + z * z / n);
+  const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / (1 + z * z / n);
+  EXPECT_NEAR(j["non_adaptive"]["ci95"][0].get<double>(), centre - half, 1e-9);
+  EXPECT_NEAR(j["non_adaptive"]["ci95"][1].get<double>(), centre + half, 1e-9);
+  // exact McNemar: b = 11 discordant pairs for adaptive, c = 0: p = 2 / 2^11
+  EXPECT_EQ(j["paired"]["adaptive_only"], 11);
+  EXPECT_EQ(j["paired"]["non_adaptive_only"], 0);
+  EXPECT_NEAR(j["paired"]["mcnemar_p"].get<double>(), 2.0 / 2048.0, 1e-15);
+  // areas: adaptive covers 3 cells, non-adaptive 2 (3/10 is below 50%), each 25 mm^2
+  const auto& s = j["settings"][0];
+  EXPECT_EQ(s["area"]["adaptive_mm2"], 75.0);
+  EXPECT_EQ(s["area"]["non_adaptive_mm2"], 50.0);
+  EXPECT_NEAR(s["area"]["increase_percent"].get<double>(), 50.0, 1e-12);
+  EXPECT_EQ(s["tolerated_adaptive"]["minus_x_mm"], 5.0);
+  EXPECT_EQ(s["tolerated_non_adaptive"]["plus_x_mm"], 5.0);
+  EXPECT_EQ(s["tolerated_non_adaptive"]["minus_x_mm"], 0.0);
+  EXPECT_TRUE(s["tolerated_non_adaptive"]["plus_y_mm"] == 0.0);
+  // the sentence in the paper's manner
+  const ProcessResult text = run_graspctl({"summary", "--db", db.string(), "--campaign", "known"});
+  EXPECT_NE(text.out.find("adaptive 30/30 (100.0%, 95% CI 88.6-100.0%) versus non-adaptive 19/30 "
+                          "(63.3%"),
+            std::string::npos)
+      << text.out;
+  const ProcessResult csv = run_graspctl({"summary", "--db", db.string(), "--csv"});
+  EXPECT_NE(csv.out.find("known,1,glue_stick,2,top,adaptive,30,30,0,30,1.000000,"),
+            std::string::npos)
+      << csv.out;
+}
+
+TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
+  TempDir dir;
+  const auto db = dir / "never.db";
+  const std::string db_s = db.string();
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name) << text;
+    return (dir / name).string();
+  };
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  std::string unknown_key = kTiny;
+  unknown_key.replace(unknown_key.find("seed = 3"), 8, "sed = 3");
+  std::string empty_grid = kTiny;
+  empty_grid.replace(empty_grid.find("x_mm = [0, 10]"), 14, "x_mm = [10, 0]");
+  std::string unknown_object = kTiny;
+  unknown_object.replace(unknown_object.find("glue_stick"), 10, "teapot");
+  std::string far = kTiny;
+  far.replace(far.find("x_mm = [0, 10]"), 14, "x_mm = [0, 90]");
+  std::string bad_param = kTiny + std::string("[controller]\nno_such_gain = 1.0\n");
+  const std::vector<Case> cases = {
+      {{"campaign", "run", write("a.toml", unknown_key), "--db", db_s}, "a.toml:7:1: sed"},
+      {{"campaign", "run", write("b.toml", empty_grid), "--db", db_s}, "grid is empty"},
+      {{"campaign", "run", write("c.toml", "name = \"x\"\nrepetitions = [\n"), "--db", db_s},
+       "c.toml:2:"},
+      {{"campaign", "run", write("d.toml", unknown_object), "--db", db_s}, "teapot"},
+      {{"campaign", "run", write("e.toml", far), "--db", db_s}, "reach"},
+      {{"campaign", "run", write("f.toml", bad_param), "--db", db_s}, "no_such_gain"},
+      {{"campaign", "run", (dir / "missing.toml").string(), "--db", db_s}, "cannot read"},
+      {{"campaign", "run", "--preset", "no-such", "--db", db_s}, "presets: demo"},
+      {{"campaign", "run", "--db", db_s}, "--preset"},
+      {{"campaign", "run", "--preset", "demo", "--jobs", "-1", "--db", db_s}, "--jobs"},
+      {{"campaign", "list", "--db", db_s}, "no such file"},
+      {{"campaign", "show", "x", "--db", db_s}, "no such file"},
+      {{"summary", "--db", db_s}, "no such file"},
+      {{"query", "--db", db_s}, "no such file"},
+      {{"export", "csv", "--campaign", "x", "--out", (dir / "x.csv").string(), "--db", db_s},
+       "no such file"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = run_graspctl(c.args, dir.path());
+    EXPECT_EQ(r.status, 2) << c.args[0] << " " << c.args[1] << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << " in: " << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(db)) << "after " << c.args[1] << " " << c.args[2];
+    EXPECT_FALSE(std::filesystem::exists(dir / "x.csv"));
+  }
+  // without --db, GRASPCTL_DB names the database, else graspctl.db in the working directory
+  const ProcessResult env = run_graspctl({"summary"}, dir.path(), {"GRASPCTL_DB=" + db_s});
+  EXPECT_EQ(env.status, 2);
+  EXPECT_NE(env.err.find(db_s), std::string::npos) << env.err;
+  const ProcessResult cwd = run_graspctl({"summary"}, dir.path(), {"GRASPCTL_DB="});
+  EXPECT_NE(cwd.err.find("graspctl.db"), std::string::npos) << cwd.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "graspctl.db"));
+}
+
+TEST(CampaignCli, ForeignAndNewerFilesAreRefusedUntouched) {
+  TempDir dir;
+  const auto text = dir / "notes.db";
+  std::ofstream(text) << "not a database";
+  const auto newer = dir / "newer.db";
+  {
+    Database d = Database::open(newer, Database::Mode::kCreate);
+    d.exec("PRAGMA user_version = 99");
+  }
+  const std::string newer_before = read_file(newer);
+  const auto good = dir / "good.db";
+  {
+    Database d = Database::open(good, Database::Mode::kCreate);
+    const Campaign c = Campaign::from_toml(kTiny, "tiny.toml");
+    TrialStore(d).create_campaign(c.info(1), c.expand());
+  }
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::vector<Case> cases = {
+      {{"query", "--db", text.string()}, "not a graspctl database"},
+      {{"campaign", "run", "--preset", "demo", "--db", text.string()}, "not a graspctl database"},
+      {{"summary", "--db", newer.string()}, "newer"},
+      {{"campaign", "run", "--preset", "demo", "--db", newer.string()}, "newer"},
+      {{"campaign", "show", "nope", "--db", good.string()},
+       "no campaign 'nope' (campaigns stored: tiny)"},
+      {{"summary", "--campaign", "nope", "--db", good.string()}, "no campaign 'nope'"},
+      {{"query", "--db", good.string(), "colour=red"}, "no column 'colour'"},
+      {{"query", "--db", good.string(), "outcome"}, "expected column=value"},
+      {{"query", "--db", good.string(), "--sql", "DELETE FROM trials"},
+       "only statements that read"},
+      {{"query", "--db", good.string(), "--sql", "SELEKT"}, "syntax error"},
+      {{"export", "csv", "--db", good.string(), "--campaign", "tiny", "--out",
+        (dir / "no" / "such" / "x.csv").string()},
+       "does not exist"},
+  };
+  for (const Case& c : cases) {
+    const ProcessResult r = run_graspctl(c.args);
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << " in: " << r.err;
+  }
+  EXPECT_EQ(read_file(text), "not a database");
+  EXPECT_EQ(read_file(newer), newer_before);
+  EXPECT_EQ(count_of(good, "SELECT count(*) FROM trials"), 8);
+  EXPECT_FALSE(std::filesystem::exists(dir / "no"));
+}
+
+}  // namespace
+}  // namespace graspctl::test
