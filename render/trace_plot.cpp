@@ -49,8 +49,9 @@ void TraceRecorder::reserve(std::size_t samples) {
   }
 }
 
-void TraceRecorder::record(const Diagnostics& d) {
-  data_.time.push_back(d.time);
+void TraceRecorder::record(double time, const Diagnostics& d) {
+  if (!data_.time.empty() && !(time > data_.time.back())) return;
+  data_.time.push_back(time);
   const int n = std::min<int>(d.spring_count, static_cast<int>(data_.springs.size()));
   for (int i = 0; i < static_cast<int>(data_.springs.size()); ++i) {
     SpringTrace& t = data_.springs[static_cast<std::size_t>(i)];

@@ -40,7 +40,9 @@ class TraceRecorder {
   //! Reserves room for samples.
   void reserve(std::size_t samples);
   //! Appends one cycle's spring readings at d.time.
-  void record(const Diagnostics& d);
+  void record(const Diagnostics& d) { record(d.time, d); }
+  //! Appends one cycle's spring readings at time [s]; a time not after the last one is skipped.
+  void record(double time, const Diagnostics& d);
   const TraceData& data() const noexcept { return data_; }
 
  private:

@@ -8,3 +8,9 @@ graspctl_test(render_export_tests
   DEPENDS graspctl::render graspctl::storage graspctl::sim graspctl::controller
   graspctl_test_support
   LABELS integration)
+
+# the trial's --snapshot and --plot pictures, from a real simulated trial
+graspctl_test(render_trial_tests
+  SOURCES trial_pictures_test.cpp
+  DEPENDS graspctl::console graspctl::render graspctl_test_support
+  LABELS integration)
