@@ -1,0 +1,3 @@
+graspctl_benchmark(bench_storage
+  SOURCES store_bench.cpp
+  DEPENDS graspctl::storage)

@@ -1,0 +1,3 @@
+graspctl_benchmark(bench_trials
+  SOURCES runner_bench.cpp
+  DEPENDS graspctl::trials)
