@@ -43,10 +43,10 @@ StoredResult result() {
 
 void store_trials(benchmark::State& state, bool on_file) {
   constexpr int kTrials = 20000;
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() / ("graspctl-bench-" + std::to_string(getpid()) + ".db");
-  Database db = Database::open(on_file ? path : std::filesystem::path(":memory:"),
-                               Database::Mode::kCreate);
+  const std::filesystem::path path = std::filesystem::temp_directory_path() /
+                                     ("graspctl-bench-" + std::to_string(getpid()) + ".db");
+  Database db =
+      Database::open(on_file ? path : std::filesystem::path(":memory:"), Database::Mode::kCreate);
   TrialStore store(db);
   CampaignInfo info;
   info.name = "bench";
@@ -72,8 +72,12 @@ void store_trials(benchmark::State& state, bool on_file) {
   }
 }
 
-void BM_StoreResultWalFile(benchmark::State& state) { store_trials(state, true); }
-void BM_StoreResultInMemory(benchmark::State& state) { store_trials(state, false); }
+void BM_StoreResultWalFile(benchmark::State& state) {
+  store_trials(state, true);
+}
+void BM_StoreResultInMemory(benchmark::State& state) {
+  store_trials(state, false);
+}
 BENCHMARK(BM_StoreResultWalFile)->Iterations(10000)->UseRealTime();
 BENCHMARK(BM_StoreResultInMemory)->Iterations(10000)->UseRealTime();
 

@@ -57,9 +57,15 @@ void BM_CampaignThroughput(benchmark::State& state) {
   state.counters["trials_per_s"] =
       benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
   std::error_code ec;
-  for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path.string() + suffix, ec);
+  for (const char* suffix : {"", "-wal", "-shm"})
+    std::filesystem::remove(path.string() + suffix, ec);
 }
-BENCHMARK(BM_CampaignThroughput)->Arg(1)->Arg(2)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_CampaignThroughput)
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(1)
+    ->UseRealTime()
+    ->Unit(benchmark::kSecond);
 
 }  // namespace
 }  // namespace graspctl
