@@ -37,6 +37,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_export_commands(app, ctx);
   add_trial_commands(app, ctx);
   add_experiment_commands(app, ctx);
+  add_console_commands(app, ctx);
   add_export_image_commands(app, ctx);  // after any other export group: it attaches to theirs
 
   try {

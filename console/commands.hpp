@@ -31,6 +31,9 @@ void add_export_commands(CLI::App& app, CliContext& ctx);
 void add_trial_commands(CLI::App& app, CliContext& ctx);
 void add_experiment_commands(CLI::App& app, CliContext& ctx);
 
+//! graspctl console: the full-screen ncurses operator console.
+void add_console_commands(CLI::App& app, CliContext& ctx);
+
 //! graspctl export map|panel: success-region maps as PNG. Given the export command, adds to it;
 //! given the top app, attaches to an export command registered before it, else creates one.
 void add_export_image_commands(CLI::App& app, CliContext& ctx);

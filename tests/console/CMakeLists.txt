@@ -2,3 +2,9 @@ graspctl_test(console_tests
   SOURCES cli_test.cpp
   DEPENDS graspctl_test_support
   LABELS integration)
+
+# the ncurses console: its parts on their own, and the whole console under tmux
+graspctl_test(console_tui_tests
+  SOURCES tui_console_test.cpp tui_fixture.cpp tui_tmux.cpp
+  DEPENDS graspctl_test_support graspctl::storage
+  LABELS integration)

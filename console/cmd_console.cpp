@@ -1,0 +1,65 @@
+// graspctl console [--db PATH] [--log PATH]: the full-screen operator console.
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
+
+#include "console/cli.hpp"
+#include "console/commands.hpp"
+#include "console/tui/app.hpp"
+#include "console/tui/log.hpp"
+#include "console/tui/storage_source.hpp"
+#include "console/tui/terminal.hpp"
+
+namespace graspctl {
+namespace {
+
+struct ConsoleOptions {
+  std::string db;
+  std::string log;
+  int poll_ms = 500;
+};
+
+std::filesystem::path resolve_db(const std::string& option) {
+  if (!option.empty()) return option;
+  if (const char* env = std::getenv("GRASPCTL_DB"); env != nullptr && *env != '\0') return env;
+  return "graspctl.db";
+}
+
+}  // namespace
+
+void add_console_commands(CLI::App& app, CliContext& ctx) {
+  auto* cmd = app.add_subcommand(
+      "console", "The full-screen operator console: campaigns, live trials, maps, queries");
+  auto opts = std::make_shared<ConsoleOptions>();
+  cmd->add_option("--db", opts->db,
+                  "The trial database (default: $GRASPCTL_DB, else graspctl.db here)");
+  cmd->add_option("--log", opts->log,
+                  "The console's log file (default: graspctl-console.log beside the database)");
+  cmd->add_option("--poll-ms", opts->poll_ms, "How often the database is re-read [ms]")
+      ->check(CLI::Range(50, 60000));
+  cmd->callback([&ctx, opts] {
+    const std::filesystem::path db = resolve_db(opts->db);
+    const std::filesystem::path log_path = opts->log.empty()
+                                               ? db.parent_path() / "graspctl-console.log"
+                                               : std::filesystem::path(opts->log);
+    tui::Log log(log_path);
+    tui::AppConfig config;
+    config.db_label = db.string();
+    config.data = [db] { return std::make_unique<tui::StorageSource>(db); };
+    config.poll = std::chrono::milliseconds(opts->poll_ms);
+    config.export_dir = db.parent_path().empty() ? "." : db.parent_path();
+    {
+      // the terminal outlives the app: its workers end (and the log says so) before curses does
+      tui::Terminal terminal;
+      tui::App console(std::move(config), log);
+      console.run(terminal);
+    }
+    ctx.status = kExitOk;
+  });
+}
+
+}  // namespace graspctl

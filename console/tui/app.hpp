@@ -1,0 +1,134 @@
+#pragma once
+//! The operator console: four panes (campaigns, live, map, query) under a title bar with the pane
+//! tabs, a status line and an htop-style key bar. The screen is drawn from the workers' snapshots
+//! and the console's own state only, so a resize or any redraw shows the same thing. App is
+//! separate from Terminal so that its drawing and key handling can be tested on a TextCanvas.
+
+#include <chrono>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "console/tui/canvas.hpp"
+#include "console/tui/data.hpp"
+#include "console/tui/log.hpp"
+#include "console/tui/terminal.hpp"
+#include "console/tui/workers.hpp"
+
+namespace graspctl::tui {
+
+//! A key and what it does, for the key bar and the help screen.
+struct KeyHint {
+  std::string key;
+  std::string label;
+};
+
+class App;
+
+//! One pane of the console.
+class Pane {
+ public:
+  explicit Pane(App& app) : app_(app) {}
+  virtual ~Pane() = default;
+  Pane(const Pane&) = delete;
+  Pane& operator=(const Pane&) = delete;
+
+  virtual std::string title() const = 0;
+  //! Draws the pane into rows [top, top + height) of the canvas.
+  virtual void draw(Canvas& canvas, int top, int height) = 0;
+  //! Handles a key the console did not take; false if the pane has no use for it.
+  virtual bool handle(const Key& key) = 0;
+  //! The pane's keys for the key bar.
+  virtual std::vector<KeyHint> hints() const = 0;
+  //! The pane's keys for the help screen (by default those of the key bar).
+  virtual std::vector<KeyHint> help() const { return hints(); }
+  //! Whether '/' filters this pane.
+  virtual bool filterable() const { return false; }
+  virtual std::string filter() const { return {}; }
+  //! Applies a filter; throws ConfigError when it is malformed (the old one stays).
+  virtual void set_filter(const std::string& /*text*/) {}
+
+ protected:
+  App& app_;
+};
+
+//! Everything the console is built from.
+struct AppConfig {
+  std::string db_label;                    //!< the database as the title bar names it
+  DataSourceFactory data;                  //!< opens the database (in the database worker)
+  CampaignRunFn run;                       //!< runs a campaign (in the run worker)
+  std::chrono::milliseconds poll{500};     //!< how often the database is re-read
+  std::filesystem::path export_dir = ".";  //!< where exports go unless a path is typed
+};
+
+class App {
+ public:
+  enum PaneId : int { kCampaigns = 0, kLive = 1, kMap = 2, kQuery = 3, kPaneCount = 4 };
+
+  App(AppConfig config, Log& log);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  //! Draws the whole screen from the current state and snapshots.
+  void draw(Canvas& canvas);
+  //! Handles one key.
+  void handle(const Key& key);
+  //! A termination signal arrived: stop the work after the trials in progress, then end.
+  void on_signal(int sig);
+  //! True once the console should end (quit confirmed and no work left running).
+  bool done() const;
+  //! The main loop on a terminal; returns when done().
+  void run(Terminal& terminal);
+
+  // for the panes
+  DbWorker& db() { return *db_; }
+  RunWorker& runner() { return *runner_; }
+  Log& log() { return log_; }
+  const AppConfig& config() const { return config_; }
+  void message(std::string text, bool error = false);
+  void show(PaneId pane);
+  PaneId current() const { return current_; }
+  //! The campaign the map and query panes show.
+  const std::string& campaign() const { return campaign_; }
+  void select_campaign(const std::string& name);
+  //! Asks for one line of text on the status line; on Enter, done is called with it (a
+  //! ConfigError it throws is shown and the prompt stays).
+  void prompt(std::string question, std::string initial,
+              std::function<void(const std::string&)> done);
+  Pane& pane(PaneId id) { return *panes_[static_cast<std::size_t>(id)]; }
+
+ private:
+  enum class Mode { kNormal, kHelp, kConfirmQuit, kInput, kQuitting };
+
+  void draw_title(Canvas& c);
+  void draw_status(Canvas& c);
+  void draw_keys(Canvas& c);
+  void draw_help(Canvas& c);
+  void draw_dialog(Canvas& c, const std::vector<std::string>& lines);
+  void handle_input(const Key& key);
+  void ask_quit();
+
+  AppConfig config_;
+  Log& log_;
+  std::unique_ptr<DbWorker> db_;
+  std::unique_ptr<RunWorker> runner_;
+  std::vector<std::unique_ptr<Pane>> panes_;
+  PaneId current_ = kCampaigns;
+  Mode mode_ = Mode::kNormal;
+  std::string campaign_;
+  std::string message_;
+  bool message_error_ = false;
+  // the input line (filter or prompt)
+  std::string input_question_;
+  std::wstring input_;
+  std::function<void(const std::string&)> input_done_;
+};
+
+//! The smallest screen the console draws on; below it, it asks for a larger terminal.
+inline constexpr int kMinRows = 12;
+inline constexpr int kMinCols = 60;
+
+}  // namespace graspctl::tui

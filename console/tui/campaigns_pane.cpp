@@ -1,0 +1,199 @@
+// The campaigns pane: every campaign of the database with its progress and results so far; runs,
+// resumes, stops and creates campaigns.
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "console/tui/panes.hpp"
+#include "controller/errors.hpp"
+
+namespace graspctl::tui {
+namespace {
+
+constexpr Style kHeading{ColorPair::kDefault, true, false, false};
+constexpr Style kCursor{ColorPair::kSelected};
+constexpr Style kGoodText{ColorPair::kGood};
+constexpr Style kRunningText{ColorPair::kWarn, true};
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+std::string scores_text(const CampaignInfo& c) {
+  std::string out;
+  for (const StrategyScore& s : c.scores) {
+    if (!out.empty()) out += "  ";
+    out += fmt::format("{} {}/{}", s.strategy, s.successes, s.attempts);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string bar(double fraction, int width) {
+  static const char* const kEighths[] = {"", "▏", "▎", "▍", "▌", "▋", "▊", "▉"};
+  if (width <= 0) return {};
+  if (!(fraction > 0.0)) fraction = 0.0;  // NaN too
+  fraction = std::min(fraction, 1.0);
+  const int eighths = static_cast<int>(fraction * width * 8.0 + 0.5);
+  std::string out;
+  int cols = 0;
+  for (int i = 0; i < eighths / 8; ++i, ++cols)
+    out += "█";
+  if (eighths % 8 != 0 && cols < width) {
+    out += kEighths[eighths % 8];
+    ++cols;
+  }
+  out.append(static_cast<std::size_t>(width - cols), ' ');
+  return out;
+}
+
+std::vector<CampaignInfo> CampaignsPane::visible() const {
+  const auto snap = app_.db().campaigns.get();
+  std::vector<CampaignInfo> out;
+  for (const CampaignInfo& c : snap->campaigns) {
+    if (filter_.empty() || contains(c.name, filter_) || contains(c.label, filter_) ||
+        contains(c.backend, filter_)) {
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+void CampaignsPane::set_filter(const std::string& text) {
+  filter_ = text;
+  cursor_.select(0);
+}
+
+void CampaignsPane::draw(Canvas& c, int top, int height) {
+  const auto snap = app_.db().campaigns.get();
+  const std::vector<CampaignInfo> list = visible();
+  cursor_.set_count(static_cast<int>(list.size()));
+  cursor_.set_page(height - 2);
+  if (!list.empty()) app_.select_campaign(list[static_cast<std::size_t>(cursor_.selected())].name);
+
+  // columns: name, label, backend, progress bar and counts, results per strategy
+  int name_w = 8;
+  int label_w = 5;
+  for (const CampaignInfo& ci : list) {
+    name_w = std::max(name_w, display_width(ci.name));
+    label_w = std::max(label_w, display_width(ci.label));
+  }
+  name_w = std::min(name_w, 24);
+  label_w = std::min(label_w, 28);
+  const int bar_w = 12;
+  const auto row_text = [&](const std::string& name, const std::string& label,
+                            const std::string& backend, const std::string& progress,
+                            const std::string& results) {
+    return fmt::format(" {} {} {} {} {}", fit(name, name_w), fit(label, label_w), fit(backend, 9),
+                       fit(progress, bar_w + 12), results);
+  };
+  c.put(top, 0,
+        fit(row_text("Campaign", "Label", "Backend", "Progress", "Results so far"), c.cols()),
+        kHeading);
+  if (!snap->loaded) {
+    c.put(top + 2, 1, "Reading the database...", kDimmed);
+    return;
+  }
+  if (!snap->error.empty()) {
+    c.put(top + 2, 1, fit(snap->error, c.cols() - 2), Style{ColorPair::kBad, true});
+    return;
+  }
+  if (list.empty()) {
+    c.put(top + 2, 1,
+          filter_.empty() ? "No campaigns in this database yet. Press n to create one from a "
+                            "preset or a campaign file."
+                          : "No campaign matches the filter '" + filter_ + "'.",
+          kDimmed);
+    return;
+  }
+  const std::string running = app_.runner().running() ? app_.runner().progress.get()->campaign : "";
+  for (int i = 0; i < cursor_.page() && cursor_.top() + i < cursor_.count(); ++i) {
+    const int index = cursor_.top() + i;
+    const CampaignInfo& ci = list[static_cast<std::size_t>(index)];
+    const int y = top + 1 + i;
+    const bool selected = index == cursor_.selected();
+    const double fraction = ci.total > 0 ? static_cast<double>(ci.done) / ci.total : 0.0;
+    const std::string progress =
+        fmt::format("{} {:>4}/{:<4}", bar(fraction, bar_w), ci.done, ci.total);
+    const std::string line = row_text(ci.name, ci.label, ci.backend, progress, scores_text(ci));
+    Style style = selected ? kCursor : kPlain;
+    if (!selected && ci.name == running) style = kRunningText;
+    if (!selected && ci.name != running && ci.total > 0 && ci.done == ci.total) style = kGoodText;
+    c.put(y, 0, fit(line, c.cols()), style);
+  }
+  c.put(top + height - 1, 1, fmt::format("{} of {} campaigns", list.size(), snap->campaigns.size()),
+        kDimmed);
+}
+
+bool CampaignsPane::handle(const Key& key) {
+  if (cursor_.handle(key)) return true;
+  const std::vector<CampaignInfo> list = visible();
+  const CampaignInfo* selected =
+      list.empty() ? nullptr : &list[static_cast<std::size_t>(cursor_.selected())];
+  if (key.kind == Key::Kind::kEnter && selected != nullptr) {
+    app_.select_campaign(selected->name);
+    app_.show(App::kMap);
+    return true;
+  }
+  if ((key.is(U'r') || key.is(U'n')) && !app_.config().run) {
+    app_.message("This console reads the database only: it was started without a campaign runner.",
+                 true);
+    return true;
+  }
+  if (key.is(U'r') && selected != nullptr) {
+    if (app_.runner().running()) {
+      app_.message("A campaign is running already; stop it first (s).", true);
+    } else if (selected->total > 0 && selected->done >= selected->total) {
+      app_.message(fmt::format("Campaign {} is complete: {} of {} trials stored.", selected->name,
+                               selected->done, selected->total));
+    } else {
+      app_.runner().start(RunRequest{selected->name, "", ""});
+      app_.message(fmt::format("Campaign {} started.", selected->name));
+    }
+    return true;
+  }
+  if (key.is(U's')) {
+    if (app_.runner().running()) {
+      app_.runner().request_stop();
+      app_.message("Stopping after the trials in progress...");
+    } else {
+      app_.message("No campaign is running.");
+    }
+    return true;
+  }
+  if (key.is(U'n')) {
+    if (app_.runner().running()) {
+      app_.message("A campaign is running already; stop it first (s).", true);
+      return true;
+    }
+    app_.prompt("New campaign from a preset name or a campaign file (.toml): ", "",
+                [this](const std::string& text) {
+                  if (text.empty()) throw ConfigError("type a preset name or a file path");
+                  RunRequest request;
+                  if (text.ends_with(".toml")) {
+                    request.file = text;
+                  } else {
+                    request.preset = text;
+                  }
+                  app_.runner().start(request);
+                  app_.message("Started " + request.describe() + ".");
+                });
+    return true;
+  }
+  return false;
+}
+
+std::vector<KeyHint> CampaignsPane::hints() const {
+  return {{"r", "Run"}, {"s", "Stop"}, {"n", "New"}, {"Enter", "Map"}};
+}
+
+std::vector<KeyHint> CampaignsPane::help() const {
+  return {{"r", "run or resume the campaign under the cursor"},
+          {"s", "stop the running campaign after the trials in progress"},
+          {"n", "create and run a campaign from a preset or a campaign file"},
+          {"Enter", "show the campaign's success map"},
+          {"/", "show campaigns whose name, label or backend contains the text"}};
+}
+
+}  // namespace graspctl::tui

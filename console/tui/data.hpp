@@ -1,0 +1,148 @@
+#pragma once
+//! What the console shows, as plain values: the snapshots that worker threads publish and the
+//! screen draws. Offsets here are millimetres, because they are shown to the operator; joint
+//! values are SI (rad, Nm, m, N) and converted where they are drawn.
+
+#include <array>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "controller/hand_model.hpp"
+
+namespace graspctl::tui {
+
+//! Successes out of attempts of one strategy.
+struct StrategyScore {
+  std::string strategy;  //!< "adaptive" or "non_adaptive"
+  int successes = 0;
+  int attempts = 0;  //!< finished trials (errors included)
+};
+
+//! One campaign of the database with its progress.
+struct CampaignInfo {
+  std::string name;
+  std::string label;
+  std::string backend;  //!< "sim" or "can:IFACE"
+  int done = 0;         //!< trials stored
+  int total = 0;        //!< trials planned
+  std::vector<StrategyScore> scores;
+};
+
+//! One cell of a success map: the trials at one offset, per strategy.
+struct MapCell {
+  double x_mm = 0.0;  //!< object's offset from the expected position along x [mm]
+  double y_mm = 0.0;  //!< along y [mm]
+  int adaptive_successes = 0;
+  int adaptive_attempts = 0;
+  int non_adaptive_successes = 0;
+  int non_adaptive_attempts = 0;
+};
+
+//! The success map of one object, form and approach of a campaign.
+struct SuccessMap {
+  std::string object;
+  int form = 0;
+  std::string approach;
+  double step_mm = 0.0;  //!< grid step; 0 for random placements
+  std::vector<MapCell> cells;
+};
+
+//! Rows of the trial_results view (or a part of it), every value as text.
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<std::string>> rows;
+};
+
+//! The database as the console reads it. An instance lives in one worker thread; its calls may
+//! block on the database and throw graspctl::Error.
+class DataSource {
+ public:
+  virtual ~DataSource() = default;
+  DataSource() = default;
+  DataSource(const DataSource&) = delete;
+  DataSource& operator=(const DataSource&) = delete;
+
+  virtual std::vector<CampaignInfo> campaigns() = 0;
+  //! The maps of one campaign, one per object, form and approach.
+  virtual std::vector<SuccessMap> maps(const std::string& campaign) = 0;
+  //! The trial_results rows of one campaign (every campaign when the name is empty).
+  virtual Table trials(const std::string& campaign) = 0;
+};
+
+//! Makes a DataSource; called in the worker thread that uses it.
+using DataSourceFactory = std::function<std::unique_ptr<DataSource>()>;
+
+//! One finger of the live view.
+struct LiveFinger {
+  std::string name;
+  bool in_form = false;
+  bool contact = false;                         //!< the controller's contact state
+  std::array<double, kDofPerFinger> q{};        //!< joint positions [rad]
+  std::array<double, kDofPerFinger> q_lower{};  //!< joint limits [rad]
+  std::array<double, kDofPerFinger> q_upper{};
+  std::array<double, kDofPerFinger> tau{};      //!< joint torques [Nm]
+  std::array<double, kDofPerFinger> tau_max{};  //!< torque limits [Nm]
+};
+
+//! One virtual spring of the live view.
+struct LiveSpring {
+  std::string name;            //!< e.g. "thumb-index"
+  bool collision = false;      //!< a collision-avoidance spring (eq. 15-17)
+  double length = 0.0;         //!< [m]
+  double rest_length = 0.0;    //!< [m]
+  double force = 0.0;          //!< spring force [N]
+  double damping_force = 0.0;  //!< [N]
+};
+
+//! The latest cycle of the trial that runs.
+struct LiveView {
+  std::string trial;  //!< what runs, e.g. "glue_stick form 2 top adaptive (+20, 0) mm seed 7"
+  std::string phase;
+  double elapsed = 0.0;              //!< simulated time [s]
+  double wall = 0.0;                 //!< wall-clock time since the trial started [s]
+  double energy = 0.0;               //!< V of the spring network (eq. 12) [J]
+  double object_displacement = 0.0;  //!< [m]
+  std::vector<LiveFinger> fingers;
+  std::vector<LiveSpring> springs;
+  bool finished = false;
+  std::string outcome;  //!< when finished: "success", "failure (tipped)", ...
+};
+
+//! Progress of the campaign that runs from the console.
+struct RunProgress {
+  std::string campaign;
+  int done = 0;   //!< trials stored, this run and earlier ones
+  int total = 0;  //!< trials planned
+  int successes = 0;
+  int failures = 0;
+  int errors = 0;
+  double elapsed = 0.0;  //!< wall-clock time of this run [s]
+  bool finished = false;
+  bool stopped = false;  //!< it ended because a stop was asked for
+  std::string error;     //!< why it could not run, if so
+};
+
+//! What to run: an existing campaign (resumed), or a new one from a preset or a campaign file.
+struct RunRequest {
+  std::string campaign;  //!< name of a campaign in the database
+  std::string preset;    //!< or the name of a shipped preset
+  std::string file;      //!< or a campaign file (TOML)
+  //! "campaign NAME", "preset NAME" or "file PATH", for messages and the log.
+  std::string describe() const {
+    if (!preset.empty()) return "preset " + preset;
+    if (!file.empty()) return "file " + file;
+    return "campaign " + campaign;
+  }
+};
+
+//! Runs (or resumes) a campaign in the calling worker thread until it is done or stop becomes
+//! true (then it returns after the trials in progress); reports progress and the live view of a
+//! trial as it goes. Throws graspctl::Error when the campaign cannot run.
+using CampaignRunFn = std::function<void(const RunRequest& request, const std::atomic<bool>& stop,
+                                         const std::function<void(const RunProgress&)>& progress,
+                                         const std::function<void(const LiveView&)>& live)>;
+
+}  // namespace graspctl::tui

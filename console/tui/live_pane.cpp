@@ -1,0 +1,111 @@
+// The live pane: the trial that runs now, cycle by cycle: phase, each finger's joint angles and
+// torques as bars, contacts, every spring, the energy V and the object's displacement.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "console/tui/panes.hpp"
+
+namespace graspctl::tui {
+namespace {
+
+constexpr Style kHeading{ColorPair::kDefault, true};
+constexpr Style kContact{ColorPair::kBad, true};
+constexpr Style kFree{ColorPair::kGood};
+constexpr Style kBarStyle{ColorPair::kInfo};
+constexpr Style kTorqueStyle{ColorPair::kWarn};
+
+double deg(double rad) {
+  return rad * 180.0 / std::numbers::pi;
+}
+
+}  // namespace
+
+void LivePane::draw(Canvas& c, int top, int height) {
+  const auto live = app_.runner().live.get();
+  const auto progress = app_.runner().progress.get();
+  int y = top;
+  if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
+    c.put(y++, 1,
+          fmt::format(
+              "Campaign {}: {} of {} stored, {} successes, {} failures, {} errors, {:.0f} s{}",
+              progress->campaign, progress->done, progress->total, progress->successes,
+              progress->failures, progress->errors, progress->elapsed,
+              progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : ""),
+          kHeading);
+    if (!progress->error.empty()) {
+      c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
+    }
+  }
+  if (live->trial.empty()) {
+    c.put(
+        y + 1, 1,
+        "No trial is running. Start a campaign in the Campaigns pane (r) to watch its trials here.",
+        kDimmed);
+    return;
+  }
+  c.put(y++, 1, fit("Trial: " + live->trial, c.cols() - 2), kBold);
+  c.put(y++, 1,
+        fmt::format(
+            "Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J   object moved {:5.1f} mm{}",
+            live->phase, live->elapsed, live->wall, live->energy, live->object_displacement * 1e3,
+            live->finished ? "   outcome: " + live->outcome : ""),
+        kPlain);
+  ++y;
+  // per finger: contact marker, then the three joints as angle bars and torque bars
+  const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
+  c.put(y++, 1,
+        fmt::format("{:<8}{:<3}{:<{}}{}", "finger", "", "joint angles [deg] abd/base/medial",
+                    3 * (bar_w + 6), "joint torques [Nm]"),
+        kHeading);
+  for (const LiveFinger& f : live->fingers) {
+    if (y >= top + height) return;
+    int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);
+    x = c.put(y, x, f.contact ? "● " : "○ ", f.contact ? kContact : kFree);
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      const double span = f.q_upper[k] - f.q_lower[k];
+      const double frac = span > 0 ? (f.q[k] - f.q_lower[k]) / span : 0.0;
+      x = c.put(y, x + 1, bar(frac, bar_w), kBarStyle);
+      x = c.put(y, x, fmt::format("{:5.1f}", deg(f.q[k])), kPlain);
+    }
+    x += 2;
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] : 0.0;
+      x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
+      x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
+    }
+    ++y;
+  }
+  ++y;
+  if (y >= top + height) return;
+  c.put(y++, 1,
+        fmt::format("{:<16} {:>10} {:>10} {:>10} {:>12}", "spring", "length mm", "rest mm",
+                    "force N", "damping N"),
+        kHeading);
+  for (const LiveSpring& s : live->springs) {
+    if (y >= top + height) return;
+    c.put(y++, 1,
+          fmt::format("{:<16} {:>10.1f} {:>10.1f} {:>10.3f} {:>12.3f}", s.name, s.length * 1e3,
+                      s.rest_length * 1e3, s.force, s.damping_force),
+          s.collision ? kDimmed : kPlain);
+  }
+}
+
+bool LivePane::handle(const Key& key) {
+  if (key.is(U's') && app_.runner().running()) {
+    app_.runner().request_stop();
+    app_.message("Stopping after the trials in progress...");
+    return true;
+  }
+  return false;
+}
+
+std::vector<KeyHint> LivePane::hints() const {
+  return {{"s", "Stop"}};
+}
+
+}  // namespace graspctl::tui

@@ -1,0 +1,287 @@
+// The map pane: a campaign's success map in coloured cells (Fig. 5 and 7 of the paper, seen from
+// above: offset x to the right, offset y up), one map per object, form and approach; a cursor opens
+// the trials of a cell in the query pane.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "console/tui/panes.hpp"
+#include "controller/errors.hpp"
+
+namespace graspctl::tui {
+namespace {
+
+constexpr Style kHeading{ColorPair::kDefault, true};
+
+bool succeeds(int successes, int attempts) {
+  return attempts > 0 && 2 * successes >= attempts;
+}
+
+Style cell_style(CellClass k) {
+  switch (k) {
+    case CellClass::kBoth:
+      return Style{ColorPair::kCellBoth, true};
+    case CellClass::kAdaptiveOnly:
+      return Style{ColorPair::kCellAdaptive, true};
+    case CellClass::kNonAdaptiveOnly:
+      return Style{ColorPair::kCellNonAdaptive, true};
+    case CellClass::kNeither:
+      return Style{ColorPair::kCellNone, false, false, true};
+    case CellClass::kNotRun:
+      return kPlain;
+  }
+  return kPlain;
+}
+
+// the grid of one map: cells by column (x) and row (y) index
+struct Grid {
+  std::vector<double> xs;  // offsets of the columns [mm], ascending
+  std::vector<double> ys;  // offsets of the rows [mm], ascending
+  std::map<std::pair<int, int>, const MapCell*> cells;
+};
+
+std::vector<double> axis(const std::vector<MapCell>& cells, double step, bool x) {
+  std::vector<double> values;
+  for (const MapCell& c : cells)
+    values.push_back(x ? c.x_mm : c.y_mm);
+  std::sort(values.begin(), values.end());
+  if (values.empty()) return values;
+  if (step > 0) {
+    // a regular grid from the smallest to the largest offset, gaps included
+    const int n = static_cast<int>(std::lround((values.back() - values.front()) / step)) + 1;
+    std::vector<double> out;
+    for (int i = 0; i < n; ++i)
+      out.push_back(values.front() + i * step);
+    return out;
+  }
+  values.erase(std::unique(values.begin(), values.end(),
+                           [](double a, double b) { return std::abs(a - b) < 1e-6; }),
+               values.end());
+  return values;
+}
+
+int nearest(const std::vector<double>& values, double v) {
+  int best = 0;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (std::abs(values[i] - v) < std::abs(values[static_cast<std::size_t>(best)] - v)) {
+      best = static_cast<int>(i);
+    }
+  }
+  return best;
+}
+
+Grid make_grid(const SuccessMap& m) {
+  Grid g;
+  g.xs = axis(m.cells, m.step_mm, true);
+  g.ys = axis(m.cells, m.step_mm, false);
+  for (const MapCell& c : m.cells)
+    g.cells[{nearest(g.xs, c.x_mm), nearest(g.ys, c.y_mm)}] = &c;
+  return g;
+}
+
+std::string mm(double v) {
+  return fmt::format("{:+g}", v == 0.0 ? 0.0 : v);
+}
+
+}  // namespace
+
+CellClass classify(const MapCell& cell) noexcept {
+  if (cell.adaptive_attempts + cell.non_adaptive_attempts == 0) return CellClass::kNotRun;
+  const bool a = succeeds(cell.adaptive_successes, cell.adaptive_attempts);
+  const bool n = succeeds(cell.non_adaptive_successes, cell.non_adaptive_attempts);
+  if (a && n) return CellClass::kBoth;
+  if (a) return CellClass::kAdaptiveOnly;
+  if (n) return CellClass::kNonAdaptiveOnly;
+  return CellClass::kNeither;
+}
+
+std::string cell_glyph(const MapCell& cell) {
+  const auto rate = [](int s, int n) { return n > 0 ? static_cast<double>(s) / n : 0.0; };
+  const double ra = rate(cell.adaptive_successes, cell.adaptive_attempts);
+  const double rn = rate(cell.non_adaptive_successes, cell.non_adaptive_attempts);
+  double r = 0.0;
+  switch (classify(cell)) {
+    case CellClass::kNotRun:
+      return "  ";
+    case CellClass::kNeither:
+      return "··";
+    case CellClass::kBoth:
+      r = std::min(ra, rn);
+      break;
+    case CellClass::kAdaptiveOnly:
+      r = ra;
+      break;
+    case CellClass::kNonAdaptiveOnly:
+      r = rn;
+      break;
+  }
+  if (r >= 0.9) return "██";
+  if (r >= 0.7) return "▓▓";
+  return "▒▒";
+}
+
+void MapPane::draw(Canvas& c, int top, int height) {
+  const auto snap = app_.db().maps.get();
+  if (app_.campaign().empty()) {
+    c.put(top + 1, 1, "No campaign selected: choose one in the Campaigns pane.", kDimmed);
+    return;
+  }
+  if (!snap->loaded || snap->campaign != app_.campaign()) {
+    c.put(top + 1, 1, "Reading the map of " + app_.campaign() + "...", kDimmed);
+    return;
+  }
+  if (!snap->error.empty()) {
+    c.put(top + 1, 1, fit(snap->error, c.cols() - 2), Style{ColorPair::kBad, true});
+    return;
+  }
+  if (snap->maps.empty()) {
+    c.put(top + 1, 1, "Campaign " + app_.campaign() + " has no finished trials yet.", kDimmed);
+    return;
+  }
+  map_ = std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1);
+  const SuccessMap& m = snap->maps[static_cast<std::size_t>(map_)];
+  const Grid g = make_grid(m);
+  const int nx = static_cast<int>(g.xs.size());
+  const int ny = static_cast<int>(g.ys.size());
+  if (!placed_) {
+    cx_ = nearest(g.xs, 0.0);
+    cy_ = nearest(g.ys, 0.0);
+    placed_ = true;
+  }
+  cx_ = std::clamp(cx_, 0, nx - 1);
+  cy_ = std::clamp(cy_, 0, ny - 1);
+
+  c.put(top, 1,
+        fmt::format("{}: map {} of {}: {}, form {}, {}{}", app_.campaign(), map_ + 1,
+                    snap->maps.size(), m.object, m.form, m.approach,
+                    m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
+        kHeading);
+  int x = c.put(top + 1, 1, "██", cell_style(CellClass::kBoth));
+  x = c.put(top + 1, x, " both succeed  ", kPlain);
+  x = c.put(top + 1, x, "██", cell_style(CellClass::kAdaptiveOnly));
+  x = c.put(top + 1, x, " only adaptive  ", kPlain);
+  x = c.put(top + 1, x, "██", cell_style(CellClass::kNonAdaptiveOnly));
+  x = c.put(top + 1, x, " only non-adaptive  ", kPlain);
+  x = c.put(top + 1, x, "··", cell_style(CellClass::kNeither));
+  c.put(top + 1, x, " neither  (█ ≥90% ▓ ≥70% ▒ ≥50%)", kPlain);
+
+  // the window on the grid: rows and columns that fit, scrolled to keep the cursor in view
+  const int label_w = 8;
+  const int grid_top = top + 2;
+  const int rows_fit = std::max(1, height - 5);
+  const int cols_fit = std::max(1, (c.cols() - label_w - 2) / 2);
+  const int row0 = std::clamp((ny - 1 - cy_) - rows_fit / 2, 0, std::max(0, ny - rows_fit));
+  const int col0 = std::clamp(cx_ - cols_fit / 2, 0, std::max(0, nx - cols_fit));
+  const int shown_rows = std::min(rows_fit, ny);
+  const int shown_cols = std::min(cols_fit, nx);
+  for (int r = 0; r < shown_rows; ++r) {
+    const int iy = ny - 1 - (row0 + r);  // the largest y at the top
+    const int y = grid_top + r;
+    c.put(y, 0, fmt::format("{:>{}} ", mm(g.ys[static_cast<std::size_t>(iy)]), label_w - 1),
+          kDimmed);
+    for (int k = 0; k < shown_cols; ++k) {
+      const int ix = col0 + k;
+      const auto it = g.cells.find({ix, iy});
+      const int gx = label_w + 2 * k;
+      const bool cursor = ix == cx_ && iy == cy_;
+      if (it == g.cells.end()) {
+        c.put(y, gx, cursor ? "[]" : "  ",
+              cursor ? Style{ColorPair::kDefault, true, true} : kPlain);
+        continue;
+      }
+      Style s = cell_style(classify(*it->second));
+      if (cursor) s.reverse = true;
+      const std::string glyph = cell_glyph(*it->second);
+      c.put(y, gx, cursor && glyph == "  " ? "[]" : glyph, s);
+    }
+  }
+  // x labels under the grid: the first, the cursor's and the last column shown
+  const int xl = grid_top + shown_rows;
+  c.put(xl, label_w, mm(g.xs[static_cast<std::size_t>(col0)]), kDimmed);
+  const std::string last = mm(g.xs[static_cast<std::size_t>(col0 + shown_cols - 1)]);
+  c.put(xl, std::max(label_w, label_w + 2 * shown_cols - display_width(last)), last, kDimmed);
+  c.put(xl + 1, label_w, "offset x [mm] →   (offset y [mm] ↑)", kDimmed);
+
+  const auto it = g.cells.find({cx_, cy_});
+  std::string info =
+      fmt::format("cursor x {} mm, y {} mm: ", mm(g.xs[static_cast<std::size_t>(cx_)]),
+                  mm(g.ys[static_cast<std::size_t>(cy_)]));
+  if (it == g.cells.end()) {
+    info += "no trials";
+  } else {
+    const MapCell& cell = *it->second;
+    info += fmt::format("adaptive {}/{}, non-adaptive {}/{}   Enter: its trials",
+                        cell.adaptive_successes, cell.adaptive_attempts,
+                        cell.non_adaptive_successes, cell.non_adaptive_attempts);
+  }
+  c.put(std::min(top + height - 1, xl + 2), 1, fit(info, c.cols() - 2), kBold);
+}
+
+bool MapPane::handle(const Key& key) {
+  using K = Key::Kind;
+  const auto snap = app_.db().maps.get();
+  switch (key.kind) {
+    case K::kLeft:
+      --cx_;
+      return true;
+    case K::kRight:
+      ++cx_;
+      return true;
+    case K::kUp:
+      ++cy_;
+      return true;
+    case K::kDown:
+      --cy_;
+      return true;
+    case K::kHome:
+      cx_ = 0;
+      return true;
+    case K::kEnd:
+      cx_ = 1 << 20;
+      return true;  // clamped when drawn
+    case K::kPageDown:
+    case K::kPageUp: {
+      const int n = static_cast<int>(snap->maps.size());
+      if (n > 0) map_ = (map_ + (key.kind == K::kPageDown ? 1 : n - 1)) % n;
+      placed_ = false;
+      return true;
+    }
+    default:
+      break;
+  }
+  if (key.kind == K::kEnter && !snap->maps.empty() && snap->campaign == app_.campaign()) {
+    const SuccessMap& m = snap->maps[static_cast<std::size_t>(
+        std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
+    const Grid g = make_grid(m);
+    if (g.cells.find({cx_, cy_}) == g.cells.end()) {
+      app_.message("No trials at this offset.");
+      return true;
+    }
+    const std::string filter = fmt::format(
+        "object={} form={} approach={} offset_x_mm={:g} offset_y_mm={:g}", m.object, m.form,
+        m.approach, g.xs[static_cast<std::size_t>(cx_)], g.ys[static_cast<std::size_t>(cy_)]);
+    try {
+      app_.pane(App::kQuery).set_filter(filter);
+      app_.show(App::kQuery);
+    } catch (const Error& e) {
+      app_.message(e.what(), true);
+    }
+    return true;
+  }
+  return false;
+}
+
+std::vector<KeyHint> MapPane::hints() const {
+  return {{"arrows", "Cell"}, {"PgUp/PgDn", "Map"}, {"Enter", "Trials"}};
+}
+
+std::vector<KeyHint> MapPane::help() const {
+  return {{"arrows", "move the cursor over the cells"},
+          {"Home, End", "first, last column"},
+          {"PgUp, PgDn", "previous, next map (object, form, approach)"},
+          {"Enter", "the trials of the cell under the cursor, in the query pane"}};
+}
+
+}  // namespace graspctl::tui

@@ -1,0 +1,103 @@
+#include "console/tui/storage_source.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <system_error>
+
+#include "storage/trial_store.hpp"
+
+namespace graspctl::tui {
+
+StorageSource::StorageSource(std::filesystem::path path) : path_(std::move(path)) {}
+
+Database& StorageSource::db() {
+  if (!db_) {
+    std::error_code ec;
+    if (!std::filesystem::exists(path_, ec)) {
+      throw StorageError(fmt::format(
+          "database {} does not exist yet: press n to create a campaign (the file is made then)",
+          path_.string()));
+    }
+    db_.emplace(Database::open(path_, Database::Mode::kReadOnly));
+  }
+  return *db_;
+}
+
+std::string to_text(const SqlValue& value) {
+  if (std::holds_alternative<std::nullptr_t>(value)) return "";
+  if (const auto* i = std::get_if<std::int64_t>(&value)) return std::to_string(*i);
+  if (const auto* d = std::get_if<double>(&value)) {
+    if (!std::isfinite(*d)) return "";
+    return fmt::format("{:g}", *d);
+  }
+  return std::get<std::string>(value);
+}
+
+std::vector<CampaignInfo> StorageSource::campaigns() {
+  try {
+    const TrialStore store(db());
+    std::vector<CampaignInfo> out;
+    for (const CampaignProgress& p : store.list_campaigns()) {
+      // the latest revision of each name stands for the campaign (they come by name, revision)
+      if (!out.empty() && out.back().name == p.campaign.name) out.pop_back();
+      CampaignInfo c;
+      c.name = p.campaign.name;
+      c.label = p.campaign.label;
+      c.backend = p.campaign.backend;
+      c.done = p.done;
+      c.total = p.planned;
+      for (const StrategyTally& t : p.strategies) {
+        c.scores.push_back(StrategyScore{t.strategy, t.successes, t.attempts()});
+      }
+      out.push_back(std::move(c));
+    }
+    return out;
+  } catch (const Error&) {
+    db_.reset();  // open again next time: the file may have been replaced or created
+    throw;
+  }
+}
+
+std::vector<SuccessMap> StorageSource::maps(const std::string& campaign) {
+  const TrialStore store(db());
+  const graspctl::CampaignInfo info = store.require_campaign(campaign);
+  std::vector<SuccessMap> out;
+  for (const graspctl::MapCell& cell : store.success_map(info.id)) {
+    if (cell.adaptive.done() + cell.non_adaptive.done() == 0) continue;
+    auto it = std::find_if(out.begin(), out.end(), [&](const SuccessMap& m) {
+      return m.object == cell.setting.object && m.form == cell.setting.form &&
+             m.approach == cell.setting.approach;
+    });
+    if (it == out.end()) {
+      out.push_back(SuccessMap{
+          cell.setting.object, cell.setting.form, cell.setting.approach, cell.step_mm, {}});
+      it = out.end() - 1;
+    }
+    it->cells.push_back(MapCell{cell.offset_x_mm, cell.offset_y_mm, cell.adaptive.successes,
+                                cell.adaptive.attempts(), cell.non_adaptive.successes,
+                                cell.non_adaptive.attempts()});
+  }
+  return out;
+}
+
+Table StorageSource::trials(const std::string& campaign) {
+  const TrialStore store(db());
+  const QueryResult q =
+      store.query(campaign.empty() ? std::nullopt : std::optional<std::string>(campaign), {});
+  Table t;
+  t.columns = q.columns;
+  t.rows.reserve(q.rows.size());
+  for (const auto& row : q.rows) {
+    std::vector<std::string> text;
+    text.reserve(row.size());
+    for (const SqlValue& v : row)
+      text.push_back(to_text(v));
+    t.rows.push_back(std::move(text));
+  }
+  return t;
+}
+
+}  // namespace graspctl::tui

@@ -1,0 +1,138 @@
+#include "console/tui/workers.hpp"
+
+#include <fmt/format.h>
+
+#include <exception>
+
+namespace graspctl::tui {
+
+DbWorker::DbWorker(DataSourceFactory factory, Log& log, std::chrono::milliseconds poll)
+    : factory_(std::move(factory)), log_(log), poll_(poll), thread_([this] { loop(); }) {}
+
+DbWorker::~DbWorker() {
+  {
+    const std::lock_guard lock(mutex_);
+    quit_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void DbWorker::focus(const std::string& campaign) {
+  {
+    const std::lock_guard lock(mutex_);
+    if (focus_set_ && focus_ == campaign) return;
+    focus_ = campaign;
+    focus_set_ = true;
+    dirty_ = true;
+  }
+  wake_.notify_all();
+}
+
+void DbWorker::refresh() {
+  {
+    const std::lock_guard lock(mutex_);
+    dirty_ = true;
+  }
+  wake_.notify_all();
+}
+
+void DbWorker::loop() {
+  std::unique_ptr<DataSource> source;
+  std::string last_error;
+  for (;;) {
+    std::string focus;
+    bool focus_set = false;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait_for(lock, poll_, [this] { return quit_ || dirty_; });
+      if (quit_) return;
+      dirty_ = false;
+      focus = focus_;
+      focus_set = focus_set_;
+    }
+    // each read on its own: a failing map query must not hide the campaign list
+    CampaignsSnapshot cs;
+    try {
+      if (!source) source = factory_();
+      cs.campaigns = source->campaigns();
+    } catch (const std::exception& e) {
+      cs.error = e.what();
+    }
+    cs.loaded = true;
+    if (cs.error != last_error && !cs.error.empty()) log_.write("database: " + cs.error);
+    last_error = cs.error;
+    const bool ok = cs.error.empty();
+    campaigns.publish(std::move(cs));
+    if (!ok || !focus_set) continue;
+
+    MapsSnapshot ms;
+    ms.campaign = focus;
+    TableSnapshot ts;
+    ts.campaign = focus;
+    try {
+      ms.maps = source->maps(focus);
+    } catch (const std::exception& e) {
+      ms.error = e.what();
+    }
+    try {
+      ts.table = source->trials(focus);
+    } catch (const std::exception& e) {
+      ts.error = e.what();
+    }
+    ms.loaded = ts.loaded = true;
+    maps.publish(std::move(ms));
+    trials.publish(std::move(ts));
+  }
+}
+
+RunWorker::RunWorker(CampaignRunFn run, Log& log) : run_(std::move(run)), log_(log) {}
+
+RunWorker::~RunWorker() {
+  request_stop();
+  join();
+}
+
+void RunWorker::join() {
+  if (thread_.joinable()) thread_.join();
+}
+
+bool RunWorker::start(const RunRequest& request) {
+  if (running_) return false;
+  join();  // the previous run's thread has ended; collect it
+  stop_ = false;
+  running_ = true;
+  RunProgress first;
+  first.campaign = request.campaign;
+  progress.publish(first);
+  live.publish(LiveView{});
+  log_.write(request.describe() + ": run started from the console");
+  thread_ = std::thread([this, request] {
+    RunProgress last;
+    last.campaign = request.campaign;
+    const auto on_progress = [&](const RunProgress& p) {
+      last = p;
+      progress.publish(p);
+    };
+    const auto on_live = [&](const LiveView& v) { live.publish(v); };
+    try {
+      run_(request, stop_, on_progress, on_live);
+    } catch (const std::exception& e) {
+      last.error = e.what();
+    }
+    last.finished = true;
+    last.stopped = stop_.load();
+    log_.write(fmt::format("{}: run ended, {} of {} stored{}{}", request.describe(), last.done,
+                           last.total, last.stopped ? ", stopped by the operator" : "",
+                           last.error.empty() ? "" : ", error: " + last.error));
+    progress.publish(last);
+    running_ = false;
+  });
+  return true;
+}
+
+void RunWorker::request_stop() noexcept {
+  stop_ = true;
+}
+
+}  // namespace graspctl::tui

@@ -1,0 +1,100 @@
+#pragma once
+//! The worker threads of the console. DbWorker reads the database (campaigns, maps, trials) every
+//! poll period and on request; RunWorker runs one campaign at a time. Both publish snapshots; the
+//! screen only reads those and sends requests, so it never blocks on their work.
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "console/tui/data.hpp"
+#include "console/tui/log.hpp"
+#include "console/tui/snapshot.hpp"
+
+namespace graspctl::tui {
+
+struct CampaignsSnapshot {
+  std::vector<CampaignInfo> campaigns;
+  bool loaded = false;  //!< false until the first read finished
+  std::string error;    //!< the last read's error, if any
+};
+
+struct MapsSnapshot {
+  std::string campaign;
+  std::vector<SuccessMap> maps;
+  bool loaded = false;
+  std::string error;
+};
+
+struct TableSnapshot {
+  std::string campaign;  //!< whose trials ("" for all)
+  Table table;
+  bool loaded = false;
+  std::string error;
+};
+
+class DbWorker {
+ public:
+  //! Starts the thread; the data source is made in it. poll is how often it re-reads.
+  DbWorker(DataSourceFactory factory, Log& log,
+           std::chrono::milliseconds poll = std::chrono::milliseconds(500));
+  ~DbWorker();
+  DbWorker(const DbWorker&) = delete;
+  DbWorker& operator=(const DbWorker&) = delete;
+
+  //! Which campaign the map and query panes show; re-read at once.
+  void focus(const std::string& campaign);
+  //! Re-read now rather than at the next poll.
+  void refresh();
+
+  Snapshot<CampaignsSnapshot> campaigns;
+  Snapshot<MapsSnapshot> maps;
+  Snapshot<TableSnapshot> trials;
+
+ private:
+  void loop();
+
+  DataSourceFactory factory_;
+  Log& log_;
+  std::chrono::milliseconds poll_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::string focus_;
+  bool focus_set_ = false;
+  bool dirty_ = true;
+  bool quit_ = false;
+  std::thread thread_;
+};
+
+class RunWorker {
+ public:
+  RunWorker(CampaignRunFn run, Log& log);
+  //! Asks a running campaign to stop after its trials in progress and waits for it.
+  ~RunWorker();
+  RunWorker(const RunWorker&) = delete;
+  RunWorker& operator=(const RunWorker&) = delete;
+
+  //! Starts (or resumes) a campaign; false if one is running already.
+  bool start(const RunRequest& request);
+  //! Asks the running campaign to stop after the trials in progress.
+  void request_stop() noexcept;
+  bool running() const noexcept { return running_; }
+  bool stopping() const noexcept { return stop_ && running_; }
+
+  Snapshot<RunProgress> progress;
+  Snapshot<LiveView> live;
+
+ private:
+  void join();
+
+  CampaignRunFn run_;
+  Log& log_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+};
+
+}  // namespace graspctl::tui

@@ -1,0 +1,297 @@
+// The console through a real terminal: graspctl console runs in a detached tmux session of a fixed
+// size, keys go in, the screen is read back.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/types.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "tests/console/tui_fixture.hpp"
+#include "tests/console/tui_tmux.hpp"
+#include "tests/support/process.hpp"
+
+namespace graspctl::test {
+namespace {
+
+int count(const std::string& s, const std::string& part) {
+  int n = 0;
+  for (std::size_t p = s.find(part); p != std::string::npos; p = s.find(part, p + part.size()))
+    ++n;
+  return n;
+}
+
+// the console's process id, from the first line it writes to its log
+pid_t console_pid(const std::filesystem::path& log) {
+  const std::regex re("console started, pid ([0-9]+)");
+  std::smatch m;
+  const std::string text = read_file(log);
+  if (!std::regex_search(text, m, re)) return -1;
+  return static_cast<pid_t>(std::stol(m[1]));
+}
+
+class ConsoleTest : public ::testing::Test {
+ protected:
+  void SetUp() override { write_fixture_db(db()); }
+  std::filesystem::path db() const { return dir_ / "trials.db"; }
+  std::filesystem::path log() const { return dir_ / "console.log"; }
+  std::string console(const std::vector<std::string>& extra = {}) const {
+    std::vector<std::string> args{"console",      "--db",      db().string(), "--log",
+                                  log().string(), "--poll-ms", "100"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return graspctl_command(args);
+  }
+  // a shell around the console that records the terminal modes before and after it, and how it
+  // ended
+  std::string wrapped() const {
+    const std::string before = (dir_ / "stty-before").string();
+    const std::string after = (dir_ / "stty-after").string();
+    // the shell only notes a Ctrl-C (the console in the foreground gets it too) and goes on
+    return "trap : INT; stty -a > '" + before + "'; echo SHELL-BEFORE-CONSOLE; " + console() +
+           "; echo EXIT=$?; stty -a > '" + after + "'; sleep 600";
+  }
+  void expect_terminal_restored(TmuxConsole& t) {
+    EXPECT_EQ(t.pane_format("alternate_on"), "0") << "still on the alternate screen";
+    EXPECT_EQ(t.pane_format("cursor_flag"), "1") << "cursor left invisible";
+    const std::string before = read_file(dir_ / "stty-before");
+    ASSERT_FALSE(before.empty());
+    EXPECT_EQ(read_file(dir_ / "stty-after"), before) << "terminal modes changed";
+    const std::string s = t.screen();
+    EXPECT_NE(s.find("SHELL-BEFORE-CONSOLE"), std::string::npos) << s;
+    EXPECT_EQ(s.find("graspctl console"), std::string::npos) << "console left on screen:\n" << s;
+  }
+  TempDir dir_;
+};
+
+TEST_F(ConsoleTest, CampaignListAppearsWithProgressAndResults) {
+  TmuxConsole t(dir_.path(), 110, 30, console());
+  ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
+  const std::string s = t.screen();
+  EXPECT_NE(s.find("fig5-mini"), std::string::npos) << s;
+  EXPECT_NE(s.find("glue stick from the top"), std::string::npos) << s;
+  EXPECT_NE(s.find("50/50"), std::string::npos) << s;
+  EXPECT_NE(s.find("8/20"), std::string::npos) << s;
+  // 25 cells: adaptive fails in the 4 corners, non-adaptive succeeds in the 9 central cells
+  EXPECT_NE(s.find("adaptive 21/25  non_adaptive 9/25"), std::string::npos) << s;
+  EXPECT_NE(s.find("adaptive 0/8"), std::string::npos) << s;
+  // the key bar on the last line
+  std::istringstream lines(s);
+  std::string line;
+  std::string last;
+  int n = 0;
+  while (std::getline(lines, line)) {
+    if (++n == 30) last = line;
+  }
+  EXPECT_NE(last.find("F1Help"), std::string::npos) << s;
+  EXPECT_NE(last.find("qQuit"), std::string::npos) << s;
+}
+
+TEST_F(ConsoleTest, TabShiftTabAndHelp) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  t.keys({"Tab"});
+  ASSERT_TRUE(t.wait_for_text("No trial is running")) << t.screen();
+  t.keys({"Tab", "Tab"});
+  ASSERT_TRUE(t.wait_for_text("of 50 trials of fig5-mini")) << t.screen();
+  t.keys({"BTab", "BTab", "BTab"});
+  ASSERT_TRUE(t.wait_for_text("Results so far")) << t.screen();
+  t.keys({"F1"});
+  ASSERT_TRUE(t.wait_for_text("graspctl console: keys")) << t.screen();
+  EXPECT_NE(t.screen().find("run or resume the campaign"), std::string::npos) << t.screen();
+  t.keys({"x"});  // any key closes the help
+  ASSERT_TRUE(t.wait_for([](const std::string& s) {
+    return s.find("graspctl console: keys") == std::string::npos;
+  })) << t.screen();
+  t.keys({"?"});
+  ASSERT_TRUE(t.wait_for_text("graspctl console: keys")) << t.screen();
+}
+
+TEST_F(ConsoleTest, CampaignFilterNarrowsTheList) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
+  t.type("/side");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("1 of 2 campaigns")) << t.screen();
+  EXPECT_EQ(t.screen().find("fig5-mini"), std::string::npos) << t.screen();
+}
+
+TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  t.keys({"Enter"});  // the first campaign, fig5-mini, under the cursor
+  ASSERT_TRUE(t.wait_for_text("map 1 of 1: glue_stick, form 2, top, step 5 mm")) << t.screen();
+  const std::string plain = t.screen();
+  // both succeed in 9 cells, only adaptive in 12, neither in 4; the legend adds one of each
+  // glyph and the cursor sits on the centre cell
+  EXPECT_EQ(count(plain, "██"), 9 + 12 + 3) << plain;
+  EXPECT_EQ(count(plain, "··"), 4 + 1) << plain;
+  const std::string sgr = t.screen(true);
+  // green (32) and red (31) foregrounds in front of the cells
+  const std::regex green("\x1b\\[[0-9;]*32m[^\x1b]*██");
+  const std::regex red("\x1b\\[[0-9;]*31m[^\x1b]*██");
+  EXPECT_TRUE(std::regex_search(sgr, green)) << sgr;
+  EXPECT_TRUE(std::regex_search(sgr, red)) << sgr;
+  EXPECT_NE(plain.find("cursor x +0 mm, y +0 mm: adaptive 1/1, non-adaptive 1/1"),
+            std::string::npos)
+      << plain;
+  // to x = +10 mm, y = 0: only the adaptive strategy succeeds there
+  t.keys({"Right", "Right"});
+  ASSERT_TRUE(t.wait_for_text("cursor x +10 mm, y +0 mm: adaptive 1/1, non-adaptive 0/1"))
+      << t.screen();
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("2 of 50 trials of fig5-mini")) << t.screen();
+  EXPECT_NE(t.screen().find("offset_x_mm=10"), std::string::npos) << t.screen();
+}
+
+TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  t.keys({"4"});
+  ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
+  t.type("/outcome=failure");
+  t.keys({"Enter"});
+  // adaptive fails in 4 cells, non-adaptive in 16
+  ASSERT_TRUE(t.wait_for_text("20 of 50 trials of fig5-mini")) << t.screen();
+  EXPECT_EQ(t.screen().find("success"), std::string::npos) << t.screen();
+  t.type("/");
+  t.keys({"End"});
+  t.type(" strategy=non_adaptive");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("16 of 50 trials of fig5-mini")) << t.screen();
+  // a column that does not exist is refused, and the filter stays as it was
+  t.type("/");
+  t.type(" colour=red");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("no column 'colour'")) << t.screen();
+  t.keys({"Escape"});
+  ASSERT_TRUE(t.wait_for_text("16 of 50 trials of fig5-mini")) << t.screen();
+  t.keys({"Escape"});  // clears the filter
+  ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
+}
+
+TEST_F(ConsoleTest, QueryTableExportsAsCsv) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  t.keys({"4"});
+  ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
+  t.type("/strategy=adaptive outcome=failure");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("4 of 50 trials")) << t.screen();
+  t.type("c");
+  ASSERT_TRUE(t.wait_for_text("Export the table as CSV to:")) << t.screen();
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Exported 4 trials")) << t.screen();
+  const std::string csv = read_file(dir_ / "fig5-mini-trials.csv");
+  EXPECT_EQ(count(csv, "\n"), 5) << csv;
+  EXPECT_EQ(csv.rfind("campaign,", 0), 0U) << csv;
+  EXPECT_EQ(count(csv, ",failure,"), 4) << csv;
+  EXPECT_FALSE(std::filesystem::exists(dir_ / "fig5-mini-trials.csv.tmp"));
+}
+
+TEST_F(ConsoleTest, ResizeToASmallerSizeRedrawsWithoutGarbage) {
+  TmuxConsole big(dir_.path(), 110, 32, console());
+  ASSERT_TRUE(big.wait_for_text("fig5-mini")) << big.screen();
+  big.keys({"Enter"});
+  ASSERT_TRUE(big.wait_for_text("map 1 of 1")) << big.screen();
+  big.resize(72, 20);
+  // the same console started at the small size shows exactly what the resized one must
+  TempDir other;
+  TmuxConsole small(other.path(), 72, 20, console());
+  ASSERT_TRUE(small.wait_for_text("fig5-mini")) << small.screen();
+  small.keys({"Enter"});
+  ASSERT_TRUE(small.wait_for_text("map 1 of 1")) << small.screen();
+  std::string expected;
+  ASSERT_TRUE(small.wait_for([&](const std::string& s) {
+    expected = s;
+    return s.find("cursor x +0 mm") != std::string::npos;
+  })) << small.screen();
+  EXPECT_TRUE(big.wait_for([&](const std::string& s) { return s == expected; }))
+      << "resized:\n"
+      << big.screen() << "\nfresh:\n"
+      << expected;
+  // too small to draw: says so, and comes back when the terminal grows
+  big.resize(40, 8);
+  ASSERT_TRUE(big.wait_for_text("terminal too small: 40x8")) << big.screen();
+  big.resize(72, 20);
+  EXPECT_TRUE(big.wait_for([&](const std::string& s) { return s == expected; })) << big.screen();
+}
+
+TEST_F(ConsoleTest, QuitLeavesTheTerminalAsItFoundIt) {
+  TmuxConsole t(dir_.path(), 100, 30, wrapped());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  EXPECT_EQ(t.pane_format("alternate_on"), "1");
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+  expect_terminal_restored(t);
+  const std::string log_text = read_file(log());
+  EXPECT_NE(log_text.find("console started"), std::string::npos) << log_text;
+  EXPECT_NE(log_text.find("console ended"), std::string::npos) << log_text;
+}
+
+TEST_F(ConsoleTest, CtrlCEndsTheConsoleCleanly) {
+  TmuxConsole t(dir_.path(), 100, 30, wrapped());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  t.keys({"C-c"});
+  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+  expect_terminal_restored(t);
+  EXPECT_NE(read_file(log()).find("signal 2 received"), std::string::npos) << read_file(log());
+}
+
+TEST_F(ConsoleTest, SigtermEndsTheConsoleCleanly) {
+  TmuxConsole t(dir_.path(), 100, 30, wrapped());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  const pid_t pid = console_pid(log());
+  ASSERT_GT(pid, 0) << read_file(log());
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+  expect_terminal_restored(t);
+}
+
+TEST_F(ConsoleTest, CrashRestoresTheTerminalAndStillDiesOfTheSignal) {
+  TmuxConsole t(dir_.path(), 100, 30, wrapped());
+  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+  const pid_t pid = console_pid(log());
+  ASSERT_GT(pid, 0) << read_file(log());
+  ASSERT_EQ(kill(pid, SIGSEGV), 0);
+  // sh reports death by signal 11 as 128 + 11
+  ASSERT_TRUE(t.wait_for_text("EXIT=139")) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+  expect_terminal_restored(t);
+}
+
+TEST(ConsoleCli, WithoutATerminalItRefusesWithExitStatus2) {
+  TempDir dir;
+  const ProcessResult r = run_graspctl({"console", "--db", (dir / "x.db").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("needs a terminal"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.db"));
+}
+
+TEST(ConsoleCli, BadPollPeriodIsAUsageError) {
+  const ProcessResult r = run_graspctl({"console", "--poll-ms", "1"});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("--poll-ms"), std::string::npos) << r.err;
+}
+
+TEST(ConsoleCli, MissingDatabaseIsShownNotCreated) {
+  TempDir dir;
+  const std::string cmd = graspctl_command({"console", "--db", (dir / "none.db").string()});
+  TmuxConsole t(dir.path(), 100, 30, cmd);
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
+  // the default log file goes beside the database
+  EXPECT_TRUE(std::filesystem::exists(dir / "graspctl-console.log"));
+}
+
+}  // namespace
+}  // namespace graspctl::test
