@@ -160,6 +160,50 @@ TEST(CampaignCli, KilledCampaignResumesWithEveryTrialStoredOnce) {
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
 }
 
+TEST(CampaignCli, CtrlCStopsAfterTheTrialsInProgress) {
+  TempDir dir;
+  const auto file = dir / "tiny.toml";
+  std::ofstream(file) << kTiny;
+  const auto db = dir / "tiny.db";
+  const auto log = dir / "err.txt";
+  std::vector<std::string> args{GRASPCTL_BINARY, "campaign",  "run",    file.string(),
+                                "--db",          db.string(), "--jobs", "2"};
+  std::vector<char*> argv;
+  for (auto& a : args)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  std::int64_t stored = 0;
+  while (stored < 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    if (std::filesystem::exists(db) && read_file(log).find("stored the plan") != std::string::npos)
+      stored = count_of(db, "SELECT count(*) FROM results");
+  }
+  ASSERT_GE(stored, 1);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int wstatus = 0;
+  waitpid(pid, &wstatus, 0);
+  ASSERT_TRUE(WIFEXITED(wstatus)) << "killed by the signal instead of stopping";
+  EXPECT_EQ(WEXITSTATUS(wstatus), 130);
+  const std::string err = read_file(log);
+  EXPECT_NE(err.find("stopped: "), std::string::npos) << err;
+  EXPECT_NE(err.find("run the same command again to resume"), std::string::npos) << err;
+  // the trials in progress were finished and stored, nothing more started
+  const std::int64_t after = count_of(db, "SELECT count(*) FROM results");
+  EXPECT_GE(after, stored);
+  EXPECT_LE(after, stored + 2);
+  EXPECT_LT(after, 8);
+  EXPECT_EQ(count_of(db, "SELECT count(DISTINCT trial_id) FROM results"), after);
+}
+
 // a database with chosen outcomes on a 3 x 1 grid, written through the storage layer
 TEST(CampaignCli, SummaryMatchesHandComputedStatistics) {
   TempDir dir;
