@@ -31,6 +31,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
   // every command group, one line each
   add_hand_model_commands(app, ctx);
+  add_hand_commands(app, ctx);
   add_campaign_commands(app, ctx);
   add_summary_commands(app, ctx);
   add_query_commands(app, ctx);

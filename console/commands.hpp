@@ -19,6 +19,8 @@ struct CliContext {
 
 //! graspctl hand-model: shows the hand model a trial would use.
 void add_hand_model_commands(CLI::App& app, CliContext& ctx);
+//! graspctl hand status|enable|disable|estop and graspctl hand-emulator (cmd_hand.cpp).
+void add_hand_commands(CLI::App& app, CliContext& ctx);
 
 //! graspctl campaign run|list|show, summary, query, export csv|json: campaigns, the trial
 //! database and its summaries (cmd_campaign.cpp, cmd_summary.cpp, cmd_query.cpp, cmd_export.cpp).

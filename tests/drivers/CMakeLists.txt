@@ -5,8 +5,9 @@ graspctl_test(drivers_tests
 # On a real kernel CAN bus: vcan_tests runs inside Debian's kernel under qemu (the initramfs
 # builder and the runner are in tests/qemu/), never on the host, whose kernel may lack CAN. The
 # runner exits 77 (skipped, with the reason) where qemu or the kernel package is missing.
-add_executable(vcan_tests vcan_test.cpp)
-target_link_libraries(vcan_tests PRIVATE graspctl::drivers Threads::Threads graspctl_options
+add_executable(vcan_tests vcan_test.cpp vcan_sim_test.cpp)
+target_link_libraries(vcan_tests PRIVATE graspctl::drivers graspctl::sim Threads::Threads
+  graspctl_options
   GTest::gtest GTest::gtest_main)
 add_test(NAME drivers_qemu_vcan
   COMMAND "${PROJECT_SOURCE_DIR}/tests/qemu/run-qemu-test.sh" "$<TARGET_FILE:vcan_tests>"
@@ -14,3 +15,8 @@ add_test(NAME drivers_qemu_vcan
 set_tests_properties(drivers_qemu_vcan PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS "integration;qemu"
   ENVIRONMENT "GRASPCTL_DATA_DIR=${GRASPCTL_DATA_DIR}")
+
+graspctl_test(drivers_cli_tests
+  SOURCES hand_cli_test.cpp
+  DEPENDS graspctl_test_support
+  LABELS integration)
