@@ -114,6 +114,7 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"lift_height_mm", m.lift_height * 1e3},
             {"hold_slip_mm", m.hold_slip * 1e3},
             {"final_tilt_deg", m.final_tilt * 180.0 / M_PI},
+            {"lift_rotation_deg", m.lift_rotation * 180.0 / M_PI},
             {"simulated_time_s", m.simulated_time},
             {"solver_messages", m.solver_messages}}}};
 }

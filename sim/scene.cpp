@@ -746,6 +746,11 @@ Eigen::Isometry3d Scene::object_pose() const noexcept {
   return body_pose(impl_->object) * Eigen::Translation3d(-impl_->object_com);
 }
 
+Eigen::Vector3d Scene::object_com() const noexcept {
+  if (impl_->object == nullptr) return Eigen::Vector3d::Zero();
+  return to_eigen(dBodyGetPosition(impl_->object));
+}
+
 Eigen::Vector3d Scene::object_velocity() const noexcept {
   if (impl_->object == nullptr) return Eigen::Vector3d::Zero();
   return to_eigen(dBodyGetLinearVel(impl_->object));

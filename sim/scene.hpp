@@ -121,6 +121,8 @@ class Scene {
   Eigen::Isometry3d palm_pose() const noexcept;
   //! Pose of the object's base frame (centre of its footprint) [m]; identity if there is none.
   Eigen::Isometry3d object_pose() const noexcept;
+  //! Object's centre of mass in the world [m].
+  Eigen::Vector3d object_com() const noexcept;
   //! Object's linear and angular velocity [m/s], [rad/s].
   Eigen::Vector3d object_velocity() const noexcept;
   Eigen::Vector3d object_angular_velocity() const noexcept;

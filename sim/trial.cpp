@@ -237,6 +237,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   double lift_start_z = 0.0;
   Eigen::Isometry3d palm_T_object_close = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d palm_T_object_hold = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d palm_T_object_lift = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d lift_from = world_T_pregrasp;
   Eigen::Vector3d object_at_close = Eigen::Vector3d::Zero();
   double max_rise = 0.0;
@@ -318,7 +319,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
           }
         }
       }
-      const Eigen::Vector3d d = obj.translation() - object_at_close;
+      const Eigen::Vector3d d = scene.object_com() - object_at_close;
       m.approach_displacement = std::max(m.approach_displacement, std::hypot(d.x(), d.y()));
       m.approach_tilt = std::max(m.approach_tilt, world_tilt(obj));
     }
@@ -360,7 +361,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
           stage = TrialStage::kClose;
           stage_start = t;
           close_start = t;
-          object_at_close = obj.translation();
+          object_at_close = scene.object_com();
           palm_T_object_close = palm_now.inverse() * obj;
           controller.start_closing(state.time + dt);
         }
@@ -374,6 +375,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
           stage_start = t;
           lift_from = palm_now;
           lift_start_z = obj.translation().z();
+          palm_T_object_lift = palm_now.inverse() * obj;
         }
         break;
       case TrialStage::kSqueeze:
@@ -382,6 +384,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
           stage_start = t;
           lift_from = palm_now;
           lift_start_z = obj.translation().z();
+          palm_T_object_lift = palm_now.inverse() * obj;
         }
         break;
       case TrialStage::kLift:
@@ -406,6 +409,8 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   m.lift_height = obj.translation().z() - object_start.translation().z();
   m.hold_slip = (palm_T_object.translation() - palm_T_object_hold.translation()).norm();
   m.final_tilt = relative_tilt(palm_T_object_close, palm_T_object);
+  m.lift_rotation =
+      Eigen::AngleAxisd(palm_T_object_lift.linear().transpose() * palm_T_object.linear()).angle();
   for (int k = 0; k < plan.form_size; ++k) {
     const auto fi = static_cast<std::size_t>(plan.form[static_cast<std::size_t>(k)]);
     m.grasp_force[fi] = force_samples > 0 ? force_sum[fi] / force_samples : 0.0;
@@ -427,6 +432,9 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
     if (m.final_tilt > options.max_tilt) {
       result.outcome = Outcome::kFailure;
       result.failure_reason = "tilted";
+    } else if (m.lift_rotation > options.max_lift_rotation) {
+      result.outcome = Outcome::kFailure;
+      result.failure_reason = "rotated_in_hand";
     } else if (m.hold_slip > options.max_hold_slip) {
       result.outcome = Outcome::kFailure;
       result.failure_reason = "slipping";

@@ -46,15 +46,18 @@ inline constexpr double kNotSeen = std::numeric_limits<double>::quiet_NaN();
 //! angles [rad]; forces [N]. Per-finger arrays are indexed by the hand model's finger index;
 //! entries of fingers not in the form are NaN.
 struct TrialMetrics {
-  double approach_displacement = 0.0;  //!< object's horizontal travel while the fingers closed
-  double approach_tilt = 0.0;          //!< object's largest tilt while the fingers closed
-  int first_contact_finger = -1;       //!< finger that touched first (-1: none did)
+  //! horizontal travel of the object's centre of mass while the fingers closed
+  double approach_displacement = 0.0;
+  double approach_tilt = 0.0;     //!< object's largest tilt while the fingers closed
+  int first_contact_finger = -1;  //!< finger that touched first (-1: none did)
   double first_contact_time = kNotSeen;
   std::array<double, kMaxFingers> contact_time{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
   std::array<double, kMaxFingers> grasp_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
-  double lift_height = 0.0;     //!< object's height gained by the end of the hold
-  double hold_slip = 0.0;       //!< object's motion relative to the palm during the hold
-  double final_tilt = 0.0;      //!< object's tilt at the end of the trial
+  double lift_height = 0.0;  //!< object's height gained by the end of the hold
+  double hold_slip = 0.0;    //!< object's motion relative to the palm during the hold
+  double final_tilt = 0.0;   //!< object's tilt at the end of the trial
+  //! object's rotation relative to the palm from the start of the lift to the end of the hold
+  double lift_rotation = 0.0;
   double simulated_time = 0.0;  //!< [s]
   int solver_messages = 0;      //!< ODE messages (LCP warnings) during the trial
 };
@@ -72,7 +75,7 @@ struct TrialResult {
   TrialSpec spec;
   Outcome outcome = Outcome::kError;
   //! why it failed or erred: "tipped", "slid_out", "missed", "dropped", "not_lifted",
-  //! "tilted", "slipping", "pushed_away", "blow_up", "stopped"; empty on success
+  //! "tilted", "rotated_in_hand", "slipping", "pushed_away", "blow_up", "stopped"; empty on success
   std::string failure_reason;
   TrialMetrics metrics;
   TrialTiming timing;
@@ -132,6 +135,8 @@ struct TrialOptions {
   double min_lift_fraction = 0.8;  //!< the object rose at least this share of the lift [-]
   //! the object turned at most this much relative to the palm since the closing began [rad]
   double max_tilt = 15.0 * std::numbers::pi / 180.0;
+  //! and at most this much relative to the palm while it was lifted and held [rad]
+  double max_lift_rotation = 15.0 * std::numbers::pi / 180.0;
   double max_hold_slip = 0.005;  //!< it moved at most this much relative to the palm [m]
 };
 

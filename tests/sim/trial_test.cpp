@@ -1,0 +1,103 @@
+// run_trial in-process: bad input is refused before anything runs, and the same trial replays
+// to the last digit, also when several run at once in threads.
+#include "sim/trial.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <thread>
+
+#include "controller/errors.hpp"
+
+namespace graspctl {
+namespace {
+
+// compares every metric bit for bit (NaN equals NaN)
+bool same_bits(const TrialResult& a, const TrialResult& b) {
+  const TrialMetrics& x = a.metrics;
+  const TrialMetrics& y = b.metrics;
+  auto eq = [](double u, double v) { return std::memcmp(&u, &v, sizeof u) == 0; };
+  bool same = a.outcome == b.outcome && a.failure_reason == b.failure_reason &&
+              eq(x.approach_displacement, y.approach_displacement) &&
+              eq(x.approach_tilt, y.approach_tilt) &&
+              x.first_contact_finger == y.first_contact_finger &&
+              eq(x.first_contact_time, y.first_contact_time) && eq(x.lift_height, y.lift_height) &&
+              eq(x.hold_slip, y.hold_slip) && eq(x.final_tilt, y.final_tilt) &&
+              eq(x.lift_rotation, y.lift_rotation) && eq(x.simulated_time, y.simulated_time);
+  for (int f = 0; f < kMaxFingers; ++f) {
+    same =
+        same && eq(x.contact_time[f], y.contact_time[f]) && eq(x.grasp_force[f], y.grasp_force[f]);
+  }
+  return same;
+}
+
+TrialSpec offset_spec() {
+  TrialSpec s;
+  s.object = "glue_stick";
+  s.form = 2;
+  s.strategy = Strategy::kNonAdaptive;
+  s.offset_x = 0.012;
+  s.offset_y = -0.004;
+  s.seed = 11;
+  return s;
+}
+
+TEST(Trial, ReplaysExactlyAlsoInThreads) {
+  const TrialSpec spec = offset_spec();
+  const TrialResult first = run_trial(spec);
+  EXPECT_NE(first.outcome, Outcome::kError) << first.failure_reason;
+  EXPECT_GT(first.metrics.simulated_time, 2.0);
+  TrialResult t1, t2;
+  std::thread a([&] { t1 = run_trial(spec); });
+  std::thread b([&] { t2 = run_trial(spec); });
+  a.join();
+  b.join();
+  EXPECT_TRUE(same_bits(first, t1));
+  EXPECT_TRUE(same_bits(first, t2));
+  // another seed is another trial (jitter, friction, noise)
+  TrialSpec other = spec;
+  other.seed = 12;
+  EXPECT_FALSE(same_bits(first, run_trial(other)));
+}
+
+TEST(Trial, BadInputIsRefusedBeforeAnythingRuns) {
+  TrialSpec s;
+  s.object = "teapot";
+  EXPECT_THROW(run_trial(s), ConfigError);
+  s = TrialSpec{};
+  s.form = 4;
+  EXPECT_THROW(run_trial(s), ConfigError);
+  s = TrialSpec{};
+  s.offset_x = 0.07;  // beyond half the 120 mm opening
+  EXPECT_THROW(run_trial(s), ConfigError);
+  s = TrialSpec{};
+  s.params = {{"no_such_parameter", 1.0}};
+  EXPECT_THROW(run_trial(s), ConfigError);
+  s = TrialSpec{};
+  s.params = {{"grasp_stiffness", -5.0}};
+  EXPECT_THROW(run_trial(s), ConfigError);
+  TrialOptions o;
+  o.trace_csv = "/nonexistent-dir/trace.csv";
+  EXPECT_THROW(run_trial(TrialSpec{}, o), ConfigError);
+}
+
+TEST(Trial, StopFlagEndsTheTrialAsAnError) {
+  std::atomic<bool> stop{false};
+  TrialOptions o;
+  o.stop = &stop;
+  int cycles = 0;
+  o.observer = [&](const TrialCycle& c) {
+    ++cycles;
+    EXPECT_NE(c.scene, nullptr);
+    EXPECT_NE(c.diagnostics, nullptr);
+    if (c.time > 0.1) stop = true;
+  };
+  const TrialResult r = run_trial(TrialSpec{}, o);
+  EXPECT_EQ(r.outcome, Outcome::kError);
+  EXPECT_EQ(r.failure_reason, "stopped");
+  EXPECT_GE(cycles, 100);
+  EXPECT_LT(cycles, 110);
+}
+
+}  // namespace
+}  // namespace graspctl
