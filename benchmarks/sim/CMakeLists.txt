@@ -1,0 +1,3 @@
+graspctl_benchmark(bench_sim
+  SOURCES trial_bench.cpp
+  DEPENDS graspctl::sim)
