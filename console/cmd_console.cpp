@@ -1,7 +1,6 @@
 // graspctl console [--db PATH] [--log PATH]: the full-screen operator console.
 #include <fmt/format.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -9,7 +8,9 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "console/db_option.hpp"
 #include "console/tui/app.hpp"
+#include "console/tui/campaign_run.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/storage_source.hpp"
 #include "console/tui/terminal.hpp"
@@ -18,16 +19,10 @@ namespace graspctl {
 namespace {
 
 struct ConsoleOptions {
-  std::string db;
+  std::shared_ptr<std::string> db = std::make_shared<std::string>();
   std::string log;
   int poll_ms = 500;
 };
-
-std::filesystem::path resolve_db(const std::string& option) {
-  if (!option.empty()) return option;
-  if (const char* env = std::getenv("GRASPCTL_DB"); env != nullptr && *env != '\0') return env;
-  return "graspctl.db";
-}
 
 }  // namespace
 
@@ -35,14 +30,13 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
   auto* cmd = app.add_subcommand(
       "console", "The full-screen operator console: campaigns, live trials, maps, queries");
   auto opts = std::make_shared<ConsoleOptions>();
-  cmd->add_option("--db", opts->db,
-                  "The trial database (default: $GRASPCTL_DB, else graspctl.db here)");
+  add_db_option(*cmd, opts->db);
   cmd->add_option("--log", opts->log,
                   "The console's log file (default: graspctl-console.log beside the database)");
   cmd->add_option("--poll-ms", opts->poll_ms, "How often the database is re-read [ms]")
       ->check(CLI::Range(50, 60000));
   cmd->callback([&ctx, opts] {
-    const std::filesystem::path db = resolve_db(opts->db);
+    const std::filesystem::path db = resolve_db_path(*opts->db);
     const std::filesystem::path log_path = opts->log.empty()
                                                ? db.parent_path() / "graspctl-console.log"
                                                : std::filesystem::path(opts->log);
@@ -50,6 +44,7 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     tui::AppConfig config;
     config.db_label = db.string();
     config.data = [db] { return std::make_unique<tui::StorageSource>(db); };
+    config.run = tui::make_campaign_runner(db);
     config.poll = std::chrono::milliseconds(opts->poll_ms);
     config.export_dir = db.parent_path().empty() ? "." : db.parent_path();
     {

@@ -1,6 +1,6 @@
 # The ncurses operator console (graspctl console): terminal, panes, workers.
 graspctl_library(console_tui
   SOURCES app.cpp campaigns_pane.cpp canvas.cpp filter.cpp list_view.cpp live_pane.cpp log.cpp
-          map_pane.cpp query_pane.cpp storage_source.cpp terminal.cpp workers.cpp
-  DEPENDS graspctl::trials graspctl::storage Threads::Threads
+          campaign_run.cpp map_pane.cpp query_pane.cpp storage_source.cpp terminal.cpp workers.cpp
+  DEPENDS graspctl::trials graspctl::sim graspctl::storage Threads::Threads
   PRIVATE_DEPENDS graspctl_curses fmt::fmt)

@@ -56,10 +56,10 @@ void LivePane::draw(Canvas& c, int top, int height) {
   ++y;
   // per finger: contact marker, then the three joints as angle bars and torque bars
   const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
-  c.put(y++, 1,
-        fmt::format("{:<8}{:<3}{:<{}}{}", "finger", "", "joint angles [deg] abd/base/medial",
-                    3 * (bar_w + 6), "joint torques [Nm]"),
-        kHeading);
+  // each angle takes a bar, a space and 5 digits; each torque half a bar and 6 digits
+  c.put(y, 1, "finger", kHeading);
+  c.put(y, 11, "joint angles [deg]: abduction, base, medial", kHeading);
+  c.put(y++, 11 + 3 * (bar_w + 6) + 2, "joint torques [Nm]", kHeading);
   for (const LiveFinger& f : live->fingers) {
     if (y >= top + height) return;
     int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);

@@ -199,9 +199,12 @@ void MapPane::draw(Canvas& c, int top, int height) {
   }
   // x labels under the grid: the first, the cursor's and the last column shown
   const int xl = grid_top + shown_rows;
-  c.put(xl, label_w, mm(g.xs[static_cast<std::size_t>(col0)]), kDimmed);
-  const std::string last = mm(g.xs[static_cast<std::size_t>(col0 + shown_cols - 1)]);
-  c.put(xl, std::max(label_w, label_w + 2 * shown_cols - display_width(last)), last, kDimmed);
+  const int first_end = c.put(xl, label_w, mm(g.xs[static_cast<std::size_t>(col0)]), kDimmed);
+  if (shown_cols > 1) {
+    const std::string last = mm(g.xs[static_cast<std::size_t>(col0 + shown_cols - 1)]);
+    c.put(xl, std::max(first_end + 1, label_w + 2 * shown_cols - display_width(last)), last,
+          kDimmed);
+  }
   c.put(xl + 1, label_w, "offset x [mm] →   (offset y [mm] ↑)", kDimmed);
 
   const auto it = g.cells.find({cx_, cy_});

@@ -295,3 +295,89 @@ TEST(ConsoleCli, MissingDatabaseIsShownNotCreated) {
 
 }  // namespace
 }  // namespace graspctl::test
+
+namespace graspctl::test {
+namespace {
+
+// two short simulated trials at zero offset, one per strategy
+constexpr const char* kTinyCampaign = R"(name = "tiny"
+label = "two trials from the console"
+backend = "sim"
+seed = 7
+repetitions = 1
+strategies = ["adaptive", "non_adaptive"]
+
+[[grasps]]
+object = "glue_stick"
+forms = [2]
+approaches = ["top"]
+
+[grid]
+x_mm = [0, 0]
+y_mm = [0, 0]
+step_mm = 5
+)";
+
+TEST(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
+  TempDir dir;
+  const auto file = dir / "tiny.toml";
+  std::ofstream(file) << kTinyCampaign;
+  const std::string cmd =
+      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
+  TmuxConsole t(dir.path(), 110, 32, cmd);
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"n"});
+  ASSERT_TRUE(t.wait_for_text("New campaign from a preset name or a campaign file")) << t.screen();
+  t.type(file.string());
+  t.keys({"Enter"});
+  // the plan is stored and the list shows it, then the trials run and the live pane shows one
+  ASSERT_TRUE(t.wait_for_text("two trials from the console")) << t.screen();
+  t.keys({"2"});
+  ASSERT_TRUE(t.wait_for_text("Trial: glue_stick form 2 top", std::chrono::seconds(60)))
+      << t.screen();
+  EXPECT_NE(t.screen().find("grasp 1"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("2 of 2 stored", std::chrono::seconds(120))) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("(finished)")) << t.screen();
+  t.keys({"1"});
+  ASSERT_TRUE(t.wait_for_text("2/2")) << t.screen();
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("map 1 of 1: glue_stick, form 2, top")) << t.screen();
+  // the one cell is drawn in a cell colour (green, red, blue or the dim neither) from the trials
+  const std::regex cell("\x1b\\[[0-9;]*3[1247]m[^\x1b]*(██|▓▓|▒▒|··)");
+  const std::string sgr = t.screen(true);
+  EXPECT_TRUE(std::regex_search(sgr, cell)) << sgr;
+  EXPECT_NE(t.screen().find("cursor x +0 mm, y +0 mm: adaptive "), std::string::npos) << t.screen();
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+}
+
+TEST(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
+  TempDir dir;
+  const auto file = dir / "tiny.toml";
+  std::ofstream(file) << kTinyCampaign;
+  const std::string cmd =
+      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
+  TmuxConsole t(dir.path(), 110, 32, cmd);
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"n"});
+  t.type(file.string());
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("running tiny")) << t.screen();
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for_text("Quit and stop it after the trials in progress? (y/n)"))
+      << t.screen();
+  t.keys({"n"});
+  ASSERT_TRUE(t.wait_for([](const std::string& s) { return s.find("(y/n)") == std::string::npos; }))
+      << t.screen();
+  EXPECT_EQ(t.pane_format("pane_dead"), "0");
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for_text("(y/n)")) << t.screen();
+  t.keys({"y"});
+  // it ends once the trials in progress are stored
+  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; },
+                         std::chrono::seconds(120)))
+      << t.screen();
+}
+
+}  // namespace
+}  // namespace graspctl::test

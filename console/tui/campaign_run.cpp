@@ -1,0 +1,171 @@
+#include "console/tui/campaign_run.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "controller/grasp_controller.hpp"
+#include "sim/scene.hpp"
+#include "sim/trial.hpp"
+#include "storage/database.hpp"
+#include "storage/trial_store.hpp"
+#include "trials/backend.hpp"
+#include "trials/campaign.hpp"
+#include "trials/runner.hpp"
+
+namespace graspctl::tui {
+namespace {
+
+// how often the live view is published at most [s]: a screen redraws about ten times a second
+constexpr double kLivePeriod = 0.05;
+
+std::string describe(const TrialSpec& s) {
+  return fmt::format("{} form {} {} {} ({:+.0f}, {:+.0f}) mm seed {}", s.object, s.form,
+                     to_string(s.approach), to_string(s.strategy), s.offset_x * 1e3,
+                     s.offset_y * 1e3, s.seed);
+}
+
+// one cycle of a trial as the live pane shows it
+LiveView live_view(const TrialSpec& spec, const TrialCycle& cycle, const HandModel& hand,
+                   const Eigen::Vector3d& object_start, double wall) {
+  LiveView v;
+  v.trial = describe(spec);
+  v.phase = to_string(cycle.stage);
+  v.elapsed = cycle.time;
+  v.wall = wall;
+  const Diagnostics* d = cycle.diagnostics;
+  if (d != nullptr) {
+    v.phase += std::string("/") + to_string(d->phase);
+    v.energy = d->spring_energy;
+  }
+  if (cycle.scene != nullptr && cycle.scene->has_object()) {
+    const Eigen::Vector3d p = cycle.scene->object_pose().translation();
+    v.object_displacement = std::hypot(p.x() - object_start.x(), p.y() - object_start.y());
+  }
+  int in_form = 0;
+  for (int f = 0; f < hand.finger_count(); ++f) {
+    const FingerModel& fm = hand.finger(f);
+    LiveFinger lf;
+    lf.name = fm.name;
+    const std::size_t fi = static_cast<std::size_t>(f);
+    if (d != nullptr) {
+      lf.in_form = d->fingers[fi].mode != FingerMode::kParked;
+      lf.contact = d->fingers[fi].in_contact;
+    }
+    in_form += lf.in_form ? 1 : 0;
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      lf.q_lower[k] = fm.joints[k].lower;
+      lf.q_upper[k] = fm.joints[k].upper;
+      lf.tau_max[k] = fm.joints[k].max_torque;
+      if (cycle.state != nullptr) {
+        lf.q[k] = cycle.state->q(j, f);
+        lf.tau[k] = cycle.state->tau(j, f);
+      }
+    }
+    v.fingers.push_back(std::move(lf));
+  }
+  if (d != nullptr) {
+    // the n - 1 grasp springs come first, then the n - 2 collision springs (2n - 3 in all)
+    const int grasp = std::max(in_form - 1, 0);
+    for (int i = 0; i < d->spring_count; ++i) {
+      const SpringReading& r = d->springs[static_cast<std::size_t>(i)];
+      const bool collision = i >= grasp;
+      v.springs.push_back(LiveSpring{fmt::format("{} {}", collision ? "collision" : "grasp",
+                                                 collision ? i - grasp + 1 : i + 1),
+                                     collision, r.length, r.rest_length, r.force, r.damping_force});
+    }
+  }
+  return v;
+}
+
+}  // namespace
+
+CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
+  return [db](const RunRequest& request, const std::atomic<bool>& stop,
+              const std::function<void(const tui::RunProgress&)>& progress,
+              const std::function<void(const LiveView&)>& live) {
+    graspctl::CampaignInfo info;
+    {
+      const bool create = request.campaign.empty();
+      Database wdb =
+          Database::open(db, create ? Database::Mode::kCreate : Database::Mode::kReadWrite);
+      TrialStore store(wdb);
+      if (create) {
+        const Campaign c = request.file.empty() ? Campaign::preset(request.preset)
+                                                : Campaign::from_file(request.file);
+        check_campaign(c);
+        info = prepare_campaign(store, c, false).info;
+      } else {
+        info = store.require_campaign(request.campaign);
+      }
+      const CampaignProgress p = store.progress(info.id);
+      tui::RunProgress first;
+      first.campaign = info.name;
+      first.done = p.done;
+      first.total = p.planned;
+      progress(first);
+    }
+    // the backend's dispatch point refuses what this build cannot run
+    const TrialFunction backend = trial_function(info.backend);
+    const HandModel& hand = HandModel::default_model();
+    std::atomic<bool> live_taken{false};
+    TrialFunction fn = backend;
+    if (info.backend == "sim") {
+      fn = [&](const TrialSpec& spec) {
+        if (live_taken.exchange(true)) return backend(spec);
+        // this worker shows its trial
+        TrialOptions options;
+        const auto start = std::chrono::steady_clock::now();
+        double last = -1.0;
+        bool have_start = false;
+        Eigen::Vector3d object_start = Eigen::Vector3d::Zero();
+        LiveView latest;
+        options.observer = [&](const TrialCycle& cycle) {
+          if (!have_start && cycle.scene != nullptr && cycle.scene->has_object()) {
+            object_start = cycle.scene->object_pose().translation();
+            have_start = true;
+          }
+          const double wall =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          if (wall - last < kLivePeriod) return;
+          last = wall;
+          latest = live_view(spec, cycle, hand, object_start, wall);
+          live(latest);
+        };
+        TrialResult result = run_trial(spec, options);
+        latest.finished = true;
+        latest.outcome = to_string(result.outcome);
+        if (!result.failure_reason.empty()) latest.outcome += " (" + result.failure_reason + ")";
+        live(latest);
+        live_taken = false;
+        return result;
+      };
+    }
+    tui::RunProgress state;
+    state.campaign = info.name;
+    RunOptions options;
+    options.stop = &stop;
+    options.on_progress = [&](const graspctl::RunProgress& p) {
+      state.done = p.done;
+      state.total = p.planned;
+      state.elapsed = p.elapsed;
+      if (p.last.result) {
+        const std::string& o = p.last.result->outcome;
+        if (o == "success") ++state.successes;
+        if (o == "failure") ++state.failures;
+        if (o == "error") ++state.errors;
+      }
+      progress(state);
+    };
+    const RunSummary summary = run_campaign(db, info.id, fn, options);
+    state.total = summary.planned;
+    state.done = summary.planned - summary.remaining;
+    state.elapsed = summary.elapsed;
+    progress(state);
+  };
+}
+
+}  // namespace graspctl::tui
