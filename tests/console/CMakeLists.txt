@@ -8,3 +8,6 @@ graspctl_test(console_tui_tests
   SOURCES tui_console_test.cpp tui_fixture.cpp tui_tmux.cpp
   DEPENDS graspctl_test_support graspctl::storage
   LABELS integration)
+graspctl_test(console_tui_unit_tests
+  SOURCES tui_parts_test.cpp
+  DEPENDS graspctl::console_tui graspctl_test_support)

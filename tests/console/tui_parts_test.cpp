@@ -1,0 +1,205 @@
+// The console's parts without a terminal: filters, list scrolling, bars, map cells, and the whole
+// console drawn on an in-memory canvas.
+#include <gtest/gtest.h>
+
+#include <clocale>
+#include <random>
+#include <thread>
+
+#include "console/tui/app.hpp"
+#include "console/tui/canvas.hpp"
+#include "console/tui/filter.hpp"
+#include "console/tui/list_view.hpp"
+#include "console/tui/panes.hpp"
+#include "controller/errors.hpp"
+#include "tests/support/process.hpp"
+
+namespace graspctl::tui {
+namespace {
+
+class Utf8 : public ::testing::Environment {
+ public:
+  void SetUp() override { ASSERT_NE(std::setlocale(LC_ALL, "C.UTF-8"), nullptr); }
+};
+const auto* const kUtf8 = ::testing::AddGlobalTestEnvironment(new Utf8);
+
+const std::vector<std::string> kColumns{"campaign", "object", "form", "offset_x_mm", "outcome"};
+
+TEST(Filter, ConditionsOnColumnsAllMustHold) {
+  const Filter f = Filter::parse("object=glue_stick form=2 outcome!=success", kColumns);
+  ASSERT_EQ(f.conditions().size(), 3U);
+  EXPECT_TRUE(f.matches({"a", "glue_stick", "2", "10", "failure"}));
+  EXPECT_FALSE(f.matches({"a", "glue_stick", "2", "10", "success"}));
+  EXPECT_FALSE(f.matches({"a", "glue_stick", "3", "10", "failure"}));
+  EXPECT_FALSE(f.matches({"a", "spray_bottle", "2", "10", "failure"}));
+}
+
+TEST(Filter, NumbersCompareAsNumbers) {
+  EXPECT_TRUE(Filter::parse("offset_x_mm=10", kColumns).matches({"", "", "", "10.0", ""}));
+  EXPECT_TRUE(Filter::parse("offset_x_mm>=-5", kColumns).matches({"", "", "", "-5", ""}));
+  EXPECT_FALSE(Filter::parse("offset_x_mm<-5", kColumns).matches({"", "", "", "-5", ""}));
+  EXPECT_TRUE(Filter::parse("offset_x_mm<=+20", kColumns).matches({"", "", "", "15", ""}));
+  // an empty (NULL) cell never satisfies an order comparison
+  EXPECT_FALSE(Filter::parse("offset_x_mm>0", kColumns).matches({"", "", "", "", ""}));
+}
+
+TEST(Filter, ContainsAndBareWords) {
+  EXPECT_TRUE(Filter::parse("object~GLUE", kColumns).matches({"", "glue_stick", "", "", ""}));
+  EXPECT_FALSE(Filter::parse("object~bottle", kColumns).matches({"", "glue_stick", "", "", ""}));
+  EXPECT_TRUE(Filter::parse("slid", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  EXPECT_FALSE(Filter::parse("tipped", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  EXPECT_TRUE(Filter::parse("   ", kColumns).empty());
+}
+
+TEST(Filter, MalformedConditionsAreRefusedByName) {
+  try {
+    Filter::parse("form=2 colour=red", kColumns);
+    FAIL() << "an unknown column was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("no column 'colour'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(Filter::parse("=2", kColumns), ConfigError);
+  EXPECT_THROW(Filter::parse("form>two", kColumns), ConfigError);
+}
+
+TEST(ListCursor, StaysInRangeAndVisibleForRandomKeys) {
+  std::mt19937 rng(20261213);
+  const std::vector<Key> keys{Key::of(Key::Kind::kUp),     Key::of(Key::Kind::kDown),
+                              Key::of(Key::Kind::kPageUp), Key::of(Key::Kind::kPageDown),
+                              Key::of(Key::Kind::kHome),   Key::of(Key::Kind::kEnd)};
+  for (int trial = 0; trial < 2000; ++trial) {
+    ListCursor c;
+    c.set_count(std::uniform_int_distribution<int>(0, 200)(rng));
+    c.set_page(std::uniform_int_distribution<int>(1, 40)(rng));
+    for (int i = 0; i < 50; ++i) {
+      if (i % 17 == 0) c.set_count(std::uniform_int_distribution<int>(0, 200)(rng));
+      if (i % 23 == 0) c.set_page(std::uniform_int_distribution<int>(1, 40)(rng));
+      ASSERT_TRUE(c.handle(keys[rng() % keys.size()]));
+      if (c.empty()) {
+        ASSERT_EQ(c.selected(), 0);
+        continue;
+      }
+      ASSERT_GE(c.selected(), 0);
+      ASSERT_LT(c.selected(), c.count());
+      ASSERT_GE(c.selected(), c.top());
+      ASSERT_LT(c.selected(), c.top() + c.page());
+      // the window is as full as the list allows
+      ASSERT_LE(c.top(), std::max(0, c.count() - c.page()));
+    }
+  }
+}
+
+TEST(ListCursor, KeysMoveAsOperatorsExpect) {
+  ListCursor c;
+  c.set_count(100);
+  c.set_page(10);
+  c.handle(Key::of(Key::Kind::kPageDown));
+  EXPECT_EQ(c.selected(), 10);
+  c.handle(Key::of(Key::Kind::kEnd));
+  EXPECT_EQ(c.selected(), 99);
+  EXPECT_EQ(c.top(), 90);
+  c.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(c.selected(), 98);
+  c.handle(Key::of(Key::Kind::kHome));
+  EXPECT_EQ(c.selected(), 0);
+  EXPECT_EQ(c.top(), 0);
+  EXPECT_FALSE(c.handle(Key::character(U'x')));
+}
+
+TEST(Bar, FillsTheWidthInEighths) {
+  EXPECT_EQ(bar(0.0, 4), "    ");
+  EXPECT_EQ(bar(1.0, 4), "████");
+  EXPECT_EQ(bar(2.0, 4), "████");
+  EXPECT_EQ(bar(-1.0, 4), "    ");
+  EXPECT_EQ(bar(0.5, 4), "██  ");
+  EXPECT_EQ(bar(1.0 / 16.0, 2), "▏ ");
+  EXPECT_EQ(bar(std::nan(""), 3), "   ");
+  for (int w = 1; w < 30; ++w)
+    EXPECT_EQ(display_width(bar(0.37, w)), w);
+}
+
+TEST(MapCells, ClassesFollowTheHalfSuccessRule) {
+  EXPECT_EQ(classify(MapCell{0, 0, 0, 0, 0, 0}), CellClass::kNotRun);
+  EXPECT_EQ(classify(MapCell{0, 0, 10, 10, 5, 10}), CellClass::kBoth);
+  EXPECT_EQ(classify(MapCell{0, 0, 9, 10, 4, 10}), CellClass::kAdaptiveOnly);
+  EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 9, 10}), CellClass::kNonAdaptiveOnly);
+  EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 0, 10}), CellClass::kNeither);
+  EXPECT_EQ(classify(MapCell{0, 0, 1, 1, 0, 0}), CellClass::kAdaptiveOnly);
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 10, 10, 9, 10}), "██");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 0, 10}), "▓▓");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 0, 10}), "▒▒");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 0, 10}), "··");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 0, 0, 0}), "  ");
+}
+
+TEST(TextCanvas, ClipsAtTheEdgesByDisplayColumns) {
+  TextCanvas c(2, 6);
+  EXPECT_EQ(c.put(0, 3, "abcdef", kPlain), 6);
+  EXPECT_EQ(c.line(0), "   abc");
+  c.put(1, -2, "xy█z", kBold);
+  EXPECT_EQ(c.line(1), "█z");
+  EXPECT_EQ(c.style_at(1, 0), kBold);
+  EXPECT_EQ(c.put(5, 0, "gone", kPlain), 0);
+  EXPECT_EQ(fit("héllo", 3), "hél");
+  EXPECT_EQ(fit("ab", 4), "ab  ");
+}
+
+// a database in memory, for the console drawn on a TextCanvas
+class FakeSource final : public DataSource {
+ public:
+  std::vector<CampaignInfo> campaigns() override {
+    return {CampaignInfo{"alpha", "first", "sim", 3, 10, {{"adaptive", 2, 3}}},
+            CampaignInfo{"beta", "second", "can:can0", 0, 4, {}}};
+  }
+  std::vector<SuccessMap> maps(const std::string&) override {
+    return {SuccessMap{"glue_stick", 2, "top", 5.0, {MapCell{0, 0, 1, 1, 1, 1}}}};
+  }
+  Table trials(const std::string& campaign) override {
+    return Table{{"campaign", "outcome"}, {{campaign, "success"}, {campaign, "failure"}}};
+  }
+};
+
+TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
+  test::TempDir dir;
+  Log log(dir / "console.log");
+  AppConfig config;
+  config.db_label = "fake.db";
+  config.data = [] { return std::make_unique<FakeSource>(); };
+  config.poll = std::chrono::milliseconds(20);
+  App app(std::move(config), log);
+  TextCanvas c(24, 90);
+  // the first read comes from the worker thread; wait for it with a deadline
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (!app.db().campaigns.get()->loaded && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  app.draw(c);
+  EXPECT_NE(c.text().find("alpha"), std::string::npos) << c.text();
+  EXPECT_NE(c.text().find("can:can0"), std::string::npos) << c.text();
+  EXPECT_NE(c.line(23).find("F1Help"), std::string::npos) << c.text();
+  app.handle(Key::of(Key::Kind::kTab));
+  EXPECT_EQ(app.current(), App::kLive);
+  app.handle(Key::of(Key::Kind::kBackTab));
+  app.handle(Key::of(Key::Kind::kBackTab));
+  EXPECT_EQ(app.current(), App::kQuery);
+  app.handle(Key::of(Key::Kind::kF1));
+  app.draw(c);
+  EXPECT_NE(c.text().find("graspctl console: keys"), std::string::npos) << c.text();
+  app.handle(Key::character(U'x'));
+  // without a runner, r says so instead of starting anything
+  app.handle(Key::character(U'1'));
+  app.handle(Key::character(U'r'));
+  app.draw(c);
+  EXPECT_NE(c.text().find("without a campaign runner"), std::string::npos) << c.text();
+  EXPECT_FALSE(app.runner().running());
+  // too small a screen says so
+  TextCanvas tiny(5, 30);
+  app.draw(tiny);
+  EXPECT_NE(tiny.text().find("too small"), std::string::npos) << tiny.text();
+  EXPECT_FALSE(app.done());
+  app.handle(Key::character(U'q'));
+  EXPECT_TRUE(app.done());
+}
+
+}  // namespace
+}  // namespace graspctl::tui
