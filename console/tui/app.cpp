@@ -148,7 +148,8 @@ void App::handle_input(const Key& key) {
       const std::string text = narrow(input_);
       try {
         mode_ = Mode::kNormal;
-        auto done = std::move(input_done_);
+        // a copy: the callback may open a new prompt, or throw and leave this one open
+        const auto done = input_done_;
         done(text);
       } catch (const Error& e) {
         message(e.what(), true);

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <mutex>
+#include <thread>
 
 #include "controller/grasp_controller.hpp"
 #include "sim/scene.hpp"
@@ -81,12 +82,61 @@ LiveView live_view(const TrialSpec& spec, const TrialCycle& cycle, const HandMod
   return v;
 }
 
+// one trial on its own: watched live, paced to the wall clock if asked, not stored; a stop ends it
+// at once
+void run_single(const RunRequest& request, const std::atomic<bool>& stop,
+                const std::function<void(const tui::RunProgress&)>& progress,
+                const std::function<void(const LiveView&)>& live) {
+  const HandModel& hand = HandModel::default_model();
+  tui::RunProgress state;
+  state.campaign = "single trial";
+  state.total = 1;
+  progress(state);
+  TrialOptions options;
+  options.stop = &stop;
+  const auto start = std::chrono::steady_clock::now();
+  double last = -1.0;
+  bool have_start = false;
+  Eigen::Vector3d object_start = Eigen::Vector3d::Zero();
+  LiveView latest;
+  options.observer = [&](const TrialCycle& cycle) {
+    if (!have_start && cycle.scene != nullptr && cycle.scene->has_object()) {
+      object_start = cycle.scene->object_pose().translation();
+      have_start = true;
+    }
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (request.real_time && cycle.time > wall) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(cycle.time - wall));
+      wall = cycle.time;
+    }
+    if (wall - last < kLivePeriod) return;
+    last = wall;
+    latest = live_view(request.trial, cycle, hand, object_start, wall);
+    live(latest);
+  };
+  const TrialResult result = run_trial(request.trial, options);
+  latest.finished = true;
+  latest.outcome = to_string(result.outcome);
+  if (!result.failure_reason.empty()) latest.outcome += " (" + result.failure_reason + ")";
+  live(latest);
+  state.done = 1;
+  state.successes = result.outcome == Outcome::kSuccess ? 1 : 0;
+  state.failures = result.outcome == Outcome::kFailure ? 1 : 0;
+  state.errors = result.outcome == Outcome::kError ? 1 : 0;
+  state.elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress(state);
+}
+
 }  // namespace
 
 CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
   return [db](const RunRequest& request, const std::atomic<bool>& stop,
               const std::function<void(const tui::RunProgress&)>& progress,
               const std::function<void(const LiveView&)>& live) {
+    if (request.single) {
+      run_single(request, stop, progress, live);
+      return;
+    }
     graspctl::CampaignInfo info;
     {
       const bool create = request.campaign.empty();

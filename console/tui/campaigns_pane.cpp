@@ -148,7 +148,9 @@ bool CampaignsPane::handle(const Key& key) {
       app_.message(fmt::format("Campaign {} is complete: {} of {} trials stored.", selected->name,
                                selected->done, selected->total));
     } else {
-      app_.runner().start(RunRequest{selected->name, "", ""});
+      RunRequest request;
+      request.campaign = selected->name;
+      app_.runner().start(request);
       app_.message(fmt::format("Campaign {} started.", selected->name));
     }
     return true;

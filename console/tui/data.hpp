@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "controller/hand_model.hpp"
+#include "sim/trial.hpp"
 
 namespace graspctl::tui {
 
@@ -127,11 +128,15 @@ struct RunProgress {
 
 //! What to run: an existing campaign (resumed), or a new one from a preset or a campaign file.
 struct RunRequest {
-  std::string campaign;  //!< name of a campaign in the database
-  std::string preset;    //!< or the name of a shipped preset
-  std::string file;      //!< or a campaign file (TOML)
-  //! "campaign NAME", "preset NAME" or "file PATH", for messages and the log.
+  std::string campaign;    //!< name of a campaign in the database
+  std::string preset;      //!< or the name of a shipped preset
+  std::string file;        //!< or a campaign file (TOML)
+  bool single = false;     //!< or one simulated trial, not stored, watched live
+  TrialSpec trial;         //!< the single trial
+  bool real_time = false;  //!< the single trial paced to the wall clock (else as fast as it runs)
+  //! "campaign NAME", "preset NAME", "file PATH" or "single trial", for messages and the log.
   std::string describe() const {
+    if (single) return "single trial";
     if (!preset.empty()) return "preset " + preset;
     if (!file.empty()) return "file " + file;
     return "campaign " + campaign;

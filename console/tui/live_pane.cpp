@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 
 #include "console/tui/panes.hpp"
+#include "controller/errors.hpp"
+#include "controller/grasp_types.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -27,13 +30,14 @@ void LivePane::draw(Canvas& c, int top, int height) {
   const auto live = app_.runner().live.get();
   const auto progress = app_.runner().progress.get();
   int y = top;
+  const bool single = progress->campaign == "single trial";
   if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
     c.put(y++, 1,
-          fmt::format(
-              "Campaign {}: {} of {} stored, {} successes, {} failures, {} errors, {:.0f} s{}",
-              progress->campaign, progress->done, progress->total, progress->successes,
-              progress->failures, progress->errors, progress->elapsed,
-              progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : ""),
+          fmt::format("{}: {} of {} {}, {} successes, {} failures, {} errors, {:.0f} s{}",
+                      single ? std::string("Single trial") : "Campaign " + progress->campaign,
+                      progress->done, progress->total, single ? "done" : "stored",
+                      progress->successes, progress->failures, progress->errors, progress->elapsed,
+                      progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : ""),
           kHeading);
     if (!progress->error.empty()) {
       c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
@@ -95,7 +99,69 @@ void LivePane::draw(Canvas& c, int top, int height) {
   }
 }
 
+namespace {
+
+// "OBJECT FORM APPROACH STRATEGY X,Y SEED [rt]", offsets in mm
+RunRequest parse_trial(const std::string& text) {
+  std::istringstream in(text);
+  std::vector<std::string> w;
+  for (std::string word; in >> word;)
+    w.push_back(word);
+  if (w.size() < 6 || w.size() > 7 || (w.size() == 7 && w[6] != "rt")) {
+    throw ConfigError(
+        "expected OBJECT FORM APPROACH STRATEGY X,Y SEED [rt], e.g. glue_stick 2 top adaptive "
+        "20,0 7 rt");
+  }
+  RunRequest r;
+  r.single = true;
+  r.real_time = w.size() == 7;
+  r.trial.object = w[0];
+  const auto form = parse_number(w[1]);
+  if (!form || (*form != 2 && *form != 3 && *form != 5)) {
+    throw ConfigError("form '" + w[1] + "': expected 2, 3 or 5");
+  }
+  r.trial.form = static_cast<int>(*form);
+  const auto approach = parse_approach(w[2]);
+  if (!approach) throw ConfigError("approach '" + w[2] + "': expected top or side");
+  r.trial.approach = *approach;
+  const auto strategy = parse_strategy(w[3]);
+  if (!strategy) throw ConfigError("strategy '" + w[3] + "': expected adaptive or non_adaptive");
+  r.trial.strategy = *strategy;
+  const std::size_t comma = w[4].find(',');
+  const auto x = parse_number(w[4].substr(0, comma));
+  const auto y = comma == std::string::npos ? std::nullopt : parse_number(w[4].substr(comma + 1));
+  if (!x || !y || std::abs(*x) > 100 || std::abs(*y) > 100) {
+    throw ConfigError("offset '" + w[4] + "': expected X,Y in mm within +-100, e.g. 20,0");
+  }
+  // millimetres at the operator's edge, metres inside
+  r.trial.offset_x = *x * 1e-3;
+  r.trial.offset_y = *y * 1e-3;
+  const auto seed = parse_number(w[5]);
+  if (!seed || *seed < 0 || *seed != std::floor(*seed)) {
+    throw ConfigError("seed '" + w[5] + "': expected a whole number >= 0");
+  }
+  r.trial.seed = static_cast<std::uint64_t>(*seed);
+  return r;
+}
+
+}  // namespace
+
 bool LivePane::handle(const Key& key) {
+  if (key.is(U't')) {
+    if (!app_.config().run) {
+      app_.message("This console was started without a runner.", true);
+    } else if (app_.runner().running()) {
+      app_.message("Work is running already; stop it first (s).", true);
+    } else {
+      app_.prompt("Trial (OBJECT FORM APPROACH STRATEGY X,Y[mm] SEED [rt]): ",
+                  "glue_stick 2 top adaptive 0,0 1 rt", [this](const std::string& text) {
+                    const RunRequest r = parse_trial(text);
+                    app_.runner().start(r);
+                    app_.message("Single trial started.");
+                  });
+    }
+    return true;
+  }
   if (key.is(U's') && app_.runner().running()) {
     app_.runner().request_stop();
     app_.message("Stopping after the trials in progress...");
@@ -105,7 +171,12 @@ bool LivePane::handle(const Key& key) {
 }
 
 std::vector<KeyHint> LivePane::hints() const {
-  return {{"s", "Stop"}};
+  return {{"t", "Trial"}, {"s", "Stop"}};
+}
+
+std::vector<KeyHint> LivePane::help() const {
+  return {{"t", "set up and run one simulated trial (not stored); rt paces it to real time"},
+          {"s", "stop: a campaign after the trials in progress, a single trial at once"}};
 }
 
 }  // namespace graspctl::tui

@@ -53,6 +53,7 @@ class LivePane final : public Pane {
   void draw(Canvas& canvas, int top, int height) override;
   bool handle(const Key& key) override;
   std::vector<KeyHint> hints() const override;
+  std::vector<KeyHint> help() const override;
 };
 
 class MapPane final : public Pane {

@@ -379,5 +379,29 @@ TEST(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
       << t.screen();
 }
 
+TEST(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
+  TempDir dir;
+  const std::string cmd =
+      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
+  TmuxConsole t(dir.path(), 110, 32, cmd);
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"2", "t"});
+  ASSERT_TRUE(t.wait_for_text("Trial (OBJECT FORM APPROACH")) << t.screen();
+  t.keys({"-N", "60", "BSpace"});
+  t.type("glue_stick 2 top sideways 0,0 3");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("strategy 'sideways'")) << t.screen();
+  t.keys({"-N", "60", "BSpace"});
+  t.type("glue_stick 2 top non_adaptive 5,0 3");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Trial: glue_stick form 2 top non_adaptive (+5, +0) mm seed 3",
+                              std::chrono::seconds(30)))
+      << t.screen();
+  ASSERT_TRUE(t.wait_for_text("outcome: ", std::chrono::seconds(60))) << t.screen();
+  EXPECT_NE(t.screen().find("Single trial: 1 of 1 done"), std::string::npos) << t.screen();
+  // a single trial is watched, not stored: no database was made for it
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.db"));
+}
+
 }  // namespace
 }  // namespace graspctl::test
