@@ -15,6 +15,10 @@ namespace {
 // bound on d * cycle / m_u for the spring damping: beyond it a sampled loop with one cycle of
 // delay rings instead of damping (see SpringNetwork::evaluate)
 constexpr double kMaxDampingStep = 1.0;
+// samples of the planned trajectories searched for the closest approach of adjacent fingers
+constexpr int kTrajectorySamples = 50;
+// adjacent planned fingertip centres closer than this are a broken plan [m]
+constexpr double kMinSafeDistance = 1e-3;
 
 const ControllerParams& validated(const ControllerParams& p) {
   p.validate();
@@ -99,11 +103,37 @@ GraspController::GraspController(const HandModel& model, const GraspPlan& plan, 
       fail(fmt::format("the trajectory of finger {} is shorter than 0.1 mm",
                        model.fingers()[static_cast<std::size_t>(f)].name));
   }
+  // eq. (15)-(17) with l_safe of each collision spring no larger than the closest its two
+  // fingertips come along their planned trajectories (which all reach their grasp points
+  // together, so at the same fraction s): the planned motion must be an equilibrium of the
+  // whole network, as it is of the grasp springs (eq. 2, rest lengths the planned distances). A
+  // plan that fans fingers closer than l_safe (four fingers round a 50 mm bottle) would otherwise
+  // keep a collision spring pushing a finger off its line throughout the approach, held only by
+  // the Cartesian impedance; at the first contact that impedance is released (rule 3) and the
+  // spring throws the drawn finger sideways, round the object instead of onto it
+  std::array<double, kMaxFingers> safe{};
+  for (int k = 1; k + 1 < plan.form_size; ++k) {
+    const int a = plan.form[static_cast<std::size_t>(k)];
+    const int b = plan.form[static_cast<std::size_t>(k + 1)];
+    double closest = params_.safe_distance;
+    for (int i = 0; i <= kTrajectorySamples; ++i) {
+      const double sf = static_cast<double>(i) / kTrajectorySamples;
+      closest =
+          std::min(closest, (plan.trajectory_point(a, sf) - plan.trajectory_point(b, sf)).norm());
+    }
+    if (!(closest > kMinSafeDistance))
+      fail(
+          fmt::format("the planned trajectories of fingers {} and {} come within {:.1f} mm of "
+                      "each other",
+                      model.fingers()[static_cast<std::size_t>(a)].name,
+                      model.fingers()[static_cast<std::size_t>(b)].name, closest * 1e3));
+    safe[static_cast<std::size_t>(k - 1)] = closest;
+  }
   network_ = SpringNetwork(
       std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)),
       std::span<const double>(plan.rest_lengths.data(),
                               static_cast<std::size_t>(plan.form_size - 1)),
-      params_);
+      params_, std::span<const double>(safe.data(), static_cast<std::size_t>(plan.form_size - 2)));
   form_mask_ =
       finger_mask(std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)));
   for (int f = 0; f < model.finger_count(); ++f) {

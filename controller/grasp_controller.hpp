@@ -11,7 +11,9 @@
 //! The rule for which fingers the springs act on (adaptive strategy):
 //!  - before any contact, each finger of the form follows its trajectory under the Cartesian
 //!    impedance; the grasp springs are evaluated (diagnostics) but drive no finger; the collision
-//!    springs drive every finger (they only repel inside l_safe);
+//!    springs drive every finger (they only repel inside l_safe, which for each pair is at most
+//!    the closest its fingertips come along the planned trajectories: eq. 15-17 stay slack on the
+//!    planned motion);
 //!  - a finger whose contact is declared goes compliant (Section III: q_d = q(t_c), k_p = 0):
 //!    gravity compensation and joint damping only, no trajectory, no spring torque;
 //!  - from the first contact on, every finger not yet in contact leaves its trajectory and is

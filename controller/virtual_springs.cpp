@@ -66,7 +66,7 @@ std::uint32_t finger_mask(std::span<const int> fingers) noexcept {
 }
 
 SpringNetwork::SpringNetwork(std::span<const int> fingers, std::span<const double> rest_lengths,
-                             const ControllerParams& params)
+                             const ControllerParams& params, std::span<const double> safe_distances)
     : mode_(params.damping_mode) {
   const int n = static_cast<int>(fingers.size());
   if (n < 2 || n > kMaxFingers)
@@ -89,6 +89,16 @@ SpringNetwork::SpringNetwork(std::span<const int> fingers, std::span<const doubl
     if (!(l > 0.0) || !std::isfinite(l))
       throw ConfigError(
           fmt::format("spring network: a rest length must be a positive length, found {}", l));
+  if (!safe_distances.empty()) {
+    if (static_cast<int>(safe_distances.size()) != n - 2)
+      throw ConfigError(fmt::format("spring network: expected {} safe distances, found {}", n - 2,
+                                    safe_distances.size()));
+    for (double l : safe_distances)
+      if (!(l > 0.0 && l <= params.safe_distance))
+        throw ConfigError(
+            fmt::format("spring network: a safe distance must be in (0, {}] m, found {}",
+                        params.safe_distance, l));
+  }
   fingers_ = n;
   // n - 1 grasp springs: thumb to every other finger (eq. 2, 12)
   for (int i = 1; i < n; ++i) {
@@ -107,7 +117,8 @@ SpringNetwork::SpringNetwork(std::span<const int> fingers, std::span<const doubl
         SpringSpec{SpringKind::kCollision,
                    fingers[static_cast<std::size_t>(i)],
                    fingers[static_cast<std::size_t>(i + 1)],
-                   params.safe_distance,
+                   safe_distances.empty() ? params.safe_distance
+                                          : safe_distances[static_cast<std::size_t>(i - 1)],
                    params.collision_stiffness,
                    params.collision_damping,
                    params.collision_damping_ratio};

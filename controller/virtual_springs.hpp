@@ -76,10 +76,12 @@ class SpringNetwork {
   SpringNetwork() = default;
   //! The 2n-3 springs of a form: fingers lists the form's finger indices, the thumb first (n >= 2);
   //! rest_lengths the n-1 grasp spring rest lengths [m], thumb to fingers[1..n-1]. Stiffness and
-  //! damping come from params. Throws ConfigError for n outside 2..kMaxFingers, a rest length that
-  //! is not positive, or a repeated finger.
+  //! damping come from params. safe_distances, if not empty, gives the n-2 collision springs'
+  //! l_safe [m] (fingers[i] to fingers[i+1], i = 1..n-2), each at most params.safe_distance; empty:
+  //! params.safe_distance for every one. Throws ConfigError for n outside 2..kMaxFingers, a rest
+  //! length that is not positive, a repeated finger, or a wrong count or value of safe_distances.
   SpringNetwork(std::span<const int> fingers, std::span<const double> rest_lengths,
-                const ControllerParams& params);
+                const ControllerParams& params, std::span<const double> safe_distances = {});
 
   //! Number of springs: 2n - 3.
   int size() const noexcept { return count_; }

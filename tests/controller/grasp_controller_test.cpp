@@ -214,6 +214,46 @@ TEST(GraspController, NonAdaptiveKeepsDrivingToItsPlannedPointsThroughAContact) 
   }
 }
 
+// five fingers round the 50 mm bottle are planned closer than l_safe (30 mm) to their
+// neighbours: the collision springs (eq. 15-17) must stay slack along the planned motion, or one
+// pushes the index off its line while the impedance holds it, and throws it round the bottle
+// when the first contact releases the impedance (the index then never touched the bottle)
+TEST(GraspController, CollisionSpringsAreSlackAlongThePlannedTrajectoriesOfFiveFingers) {
+  const GraspPlan plan = plan_grasp(hand(), 5, Approach::kTop, ExpectedObject{0.025, 0.20, 0.13});
+  const int index = hand().finger_index("index");
+  const int middle = hand().finger_index("middle");
+  // the plan does fan index and middle closer than l_safe: the case this test is about
+  ASSERT_LT((plan.fingers[static_cast<std::size_t>(index)].grasp_point -
+             plan.fingers[static_cast<std::size_t>(middle)].grasp_point)
+                .norm(),
+            ControllerParams{}.safe_distance);
+  Loop loop(plan, Strategy::kAdaptive, ControllerParams{}, 5);
+  double worst_off_line = 0.0;
+  for (int i = 0; i < 1200 && loop.controller.diagnostics().contacts == 0; ++i) {
+    loop.run(1, i == 0 ? 0 : -1);
+    const Diagnostics& d = loop.controller.diagnostics();
+    for (int k = 0; k < d.spring_count; ++k) {
+      const SpringReading& r = d.springs[static_cast<std::size_t>(k)];
+      if (loop.controller.springs().spring(k).kind != SpringKind::kCollision) continue;
+      // at most the tracking error's worth (before: 1.4 to 2 N on the index throughout)
+      ASSERT_LT(std::abs(r.force), 0.05) << "collision spring " << k << " at cycle " << i;
+    }
+    const FingerPlan& fp = plan.fingers[static_cast<std::size_t>(index)];
+    const Eigen::Vector3d off =
+        fingertip_position(hand(), index, loop.sim.state.q.col(index)) - fp.open_point;
+    worst_off_line = std::max(worst_off_line,
+                              (off - off.dot(fp.closing_direction) * fp.closing_direction).norm());
+  }
+  EXPECT_LT(worst_off_line, 0.003);
+  // with the bottle where it was expected, every finger reaches it and the grasp closes
+  Loop grasp(plan, Strategy::kAdaptive, ControllerParams{}, 6);
+  grasp.place(plan, 0.0, 0.0);
+  grasp.sim.mass = 0.25;
+  grasp.run(2500);
+  EXPECT_EQ(grasp.controller.phase(), GraspPhase::kGrasped);
+  EXPECT_EQ(grasp.controller.diagnostics().contacts, 5);
+}
+
 // property: free motion (no object) never declares a contact, over 100,000 noisy cycles
 TEST(GraspController, NoFalseContactInFreeMotion) {
   const GraspPlan plan = glue_stick_plan(3);

@@ -198,6 +198,21 @@ TEST(VirtualSprings, MalformedNetworksAreRefused) {
   const std::vector<int> six{0, 1, 2, 3, 4, 5};
   const std::vector<double> rest5(5, 0.05);
   EXPECT_THROW(SpringNetwork(six, rest5, p), ConfigError);
+  // per-spring l_safe: one per collision spring, positive, at most safe_distance
+  const std::vector<int> four{0, 1, 2, 3};
+  const std::vector<double> rest3(3, 0.05);
+  const std::vector<double> safe_ok{0.02, p.safe_distance};
+  const SpringNetwork net(four, rest3, p, safe_ok);
+  EXPECT_EQ(net.spring(3).rest_length, 0.02);
+  EXPECT_EQ(net.spring(4).rest_length, p.safe_distance);
+  EXPECT_EQ(spring_force(net.spring(3), 0.025), 0.0);
+  EXPECT_GT(spring_force(net.spring(3), 0.015), 0.0);
+  const std::vector<double> safe_one{0.02};
+  EXPECT_THROW(SpringNetwork(four, rest3, p, safe_one), ConfigError);
+  const std::vector<double> safe_big{0.02, p.safe_distance + 0.001};
+  EXPECT_THROW(SpringNetwork(four, rest3, p, safe_big), ConfigError);
+  const std::vector<double> safe_zero{0.0, 0.02};
+  EXPECT_THROW(SpringNetwork(four, rest3, p, safe_zero), ConfigError);
 }
 
 // property: the network's joint torques are exactly -dV/dtheta (eq. 5-7, 12, 16)

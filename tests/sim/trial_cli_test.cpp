@@ -40,11 +40,11 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
   }
 }
 
-// Disabled: with the controller of this commit the index finger, drawn by its spring, never
-// reaches the bottle while the four others rest compliant on it, so nothing squeezes and the
-// bottle stays on the table ("not_lifted", seeds 1 to 5). Enable it once the controller closes
-// the 5-finger adaptive grasp.
-TEST(TrialCli, DISABLED_ZeroOffsetFiveFingerAdaptiveBottleSucceeds) {
+// Five fingers round the bottle are planned closer than l_safe: with a collision spring pushing
+// the index off its line during the approach, the first contact threw it round the bottle, it
+// never touched, and nothing squeezed ("not_lifted"). The collision springs are now slack along
+// the planned motion.
+TEST(TrialCli, ZeroOffsetFiveFingerAdaptiveBottleSucceeds) {
   const auto j = trial_json({"--object", "spray_bottle", "--form", "5", "--strategy", "adaptive",
                              "--offset", "0,0", "--seed", "3"});
   EXPECT_EQ(j["outcome"], "success") << j.dump();
