@@ -11,6 +11,7 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "console/trial_pictures.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
 #include "sim/object_catalogue.hpp"
@@ -28,6 +29,9 @@ struct TrialArgs {
   std::uint64_t seed = 1;
   std::vector<std::string> params;
   std::string trace;
+  std::string snapshot;
+  std::string at;
+  std::string plot;
   std::string objects;
   std::string hand;
   bool json = false;
@@ -135,6 +139,13 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
   cmd->add_option("--param", args->params, "Controller parameter override name=value (SI units)")
       ->allow_extra_args(false);
   cmd->add_option("--trace", args->trace, "Write every cycle to this CSV file");
+  cmd->add_option("--snapshot", args->snapshot,
+                  "Write a shaded 3D picture of hand, object and table (PNG)");
+  cmd->add_option("--at", args->at,
+                  "When the snapshot is taken: SECONDS from the start, or a phase (settle, "
+                  "approach, close, squeeze, lift, hold); default: the end");
+  cmd->add_option("--plot", args->plot,
+                  "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
   cmd->add_option("--objects", args->objects, "Object catalogue file (default: the shipped one)");
   cmd->add_option("--hand", args->hand, "Hand model file (default: the shipped hand)");
   cmd->add_flag("--json", args->json, "Print the result as JSON");
@@ -169,7 +180,15 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
     options.hand = &hand_file;
     options.objects = catalogue.get();
     options.trace_csv = args->trace;
+    if (!args->at.empty() && args->snapshot.empty())
+      throw ConfigError("--at: only meaningful with --snapshot FILE.png");
+    std::unique_ptr<TrialPictures> pictures;
+    if (!args->snapshot.empty() || !args->plot.empty()) {
+      pictures = std::make_unique<TrialPictures>(spec, args->snapshot, args->at, args->plot);
+      options.observer = [p = pictures.get()](const TrialCycle& c) { p->observe(c); };
+    }
     const TrialResult r = run_trial(spec, options);
+    if (pictures) pictures->write();
     if (args->json) {
       ctx.out << to_json(r, hand_file).dump(2) << "\n";
     } else {
@@ -198,6 +217,8 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
           "simulated\n",
           m.lift_height * 1e3, m.hold_slip * 1e3, m.final_tilt * 180.0 / M_PI, m.simulated_time);
       if (!args->trace.empty()) ctx.out << "  trace: " << args->trace << "\n";
+      if (!args->snapshot.empty()) ctx.out << "  snapshot: " << args->snapshot << "\n";
+      if (!args->plot.empty()) ctx.out << "  plot: " << args->plot << "\n";
     }
     ctx.status = r.outcome == Outcome::kError ? kExitFailure : kExitOk;
   });

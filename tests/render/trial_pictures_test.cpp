@@ -60,5 +60,33 @@ TEST(TrialPictures, BadAtIsRefused) {
   EXPECT_FALSE(std::filesystem::exists(dir / "late.png"));
 }
 
+// the same pictures through the real binary: graspctl trial --snapshot --at --plot
+TEST(TrialPictures, TrialCommandWritesBothPicturesAndRefusesBadInput) {
+  test::TempDir dir;
+  const auto snap = dir / "snap.png";
+  const auto plot = dir / "plot.png";
+  const test::ProcessResult ok =
+      test::run_graspctl({"trial", "--object", "glue_stick", "--form", "2", "--offset", "10,0",
+                          "--seed", "3", "--snapshot", snap.string(), "--at", "close", "--plot",
+                          plot.string()});
+  ASSERT_EQ(ok.status, 0) << ok.err;
+  EXPECT_NE(ok.out.find("snapshot: " + snap.string()), std::string::npos) << ok.out;
+  EXPECT_GT(render::read_png(snap).width(), 0);
+  EXPECT_EQ(render::read_png(plot).width(), 1200);
+
+  const auto bad = dir / "bad.png";
+  const test::ProcessResult no_snapshot = test::run_graspctl({"trial", "--at", "close"});
+  EXPECT_EQ(no_snapshot.status, 2);
+  EXPECT_NE(no_snapshot.err.find("--at"), std::string::npos) << no_snapshot.err;
+  const test::ProcessResult bad_at =
+      test::run_graspctl({"trial", "--snapshot", bad.string(), "--at", "lunch"});
+  EXPECT_EQ(bad_at.status, 2);
+  EXPECT_FALSE(std::filesystem::exists(bad));
+  const test::ProcessResult unwritable =
+      test::run_graspctl({"trial", "--plot", (dir / "missing" / "p.png").string()});
+  EXPECT_EQ(unwritable.status, 2) << unwritable.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "missing"));
+}
+
 }  // namespace
 }  // namespace graspctl
