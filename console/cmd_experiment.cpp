@@ -14,9 +14,6 @@
 
 namespace graspctl {
 
-std::vector<std::pair<std::string, double>> parse_param_overrides(
-    const std::vector<std::string>& items);
-
 namespace {
 
 struct ExperimentArgs {

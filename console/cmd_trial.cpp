@@ -61,7 +61,6 @@ std::pair<double, double> parse_offset(const std::string& text) {
 
 }  // namespace
 
-//! Parses --param name=value overrides (SI units); throws ConfigError naming a malformed one.
 std::vector<std::pair<std::string, double>> parse_param_overrides(
     const std::vector<std::string>& items) {
   std::vector<std::pair<std::string, double>> out;

@@ -7,6 +7,9 @@
 #include <CLI/CLI.hpp>
 
 #include <iosfwd>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace graspctl {
 
@@ -32,6 +35,10 @@ void add_export_commands(CLI::App& app, CliContext& ctx);
 //! graspctl trial and graspctl experiment: one simulated grasp trial; the Fig. 3 and 4 experiments.
 void add_trial_commands(CLI::App& app, CliContext& ctx);
 void add_experiment_commands(CLI::App& app, CliContext& ctx);
+//! Parses the --param name=value overrides of trial and experiment (SI units); throws ConfigError
+//! naming a malformed one (cmd_trial.cpp).
+std::vector<std::pair<std::string, double>> parse_param_overrides(
+    const std::vector<std::string>& items);
 
 //! graspctl console: the full-screen ncurses operator console.
 void add_console_commands(CLI::App& app, CliContext& ctx);

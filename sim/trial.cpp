@@ -348,6 +348,14 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
 
     // the script's stage changes
     const double in_stage = t - stage_start + 1e-9;
+    // the lift starts from wherever the palm and the object are now
+    const auto begin_lift = [&] {
+      stage = TrialStage::kLift;
+      stage_start = t;
+      lift_from = palm_now;
+      lift_start_z = obj.translation().z();
+      palm_T_object_lift = palm_now.inverse() * obj;
+    };
     bool done = false;
     switch (stage) {
       case TrialStage::kSettle:
@@ -371,21 +379,11 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
           stage = TrialStage::kSqueeze;
           stage_start = t;
         } else if (in_stage >= options.closing_timeout) {
-          stage = TrialStage::kLift;
-          stage_start = t;
-          lift_from = palm_now;
-          lift_start_z = obj.translation().z();
-          palm_T_object_lift = palm_now.inverse() * obj;
+          begin_lift();
         }
         break;
       case TrialStage::kSqueeze:
-        if (in_stage >= options.squeeze_wait) {
-          stage = TrialStage::kLift;
-          stage_start = t;
-          lift_from = palm_now;
-          lift_start_z = obj.translation().z();
-          palm_T_object_lift = palm_now.inverse() * obj;
-        }
+        if (in_stage >= options.squeeze_wait) begin_lift();
         break;
       case TrialStage::kLift:
         if (in_stage >= options.lift_time) {
