@@ -24,17 +24,6 @@ constexpr Style kError{ColorPair::kBad, true};
 constexpr Style kRunning{ColorPair::kWarn, true};
 constexpr Style kDialog{ColorPair::kAlert, true};
 
-std::string narrow(const std::wstring& wide) {
-  std::string out;
-  std::mbstate_t state{};
-  char buf[MB_LEN_MAX];
-  for (wchar_t c : wide) {
-    const std::size_t n = std::wcrtomb(buf, c, &state);
-    if (n != static_cast<std::size_t>(-1)) out.append(buf, n);
-  }
-  return out;
-}
-
 }  // namespace
 
 App::App(AppConfig config, Log& log) : config_(std::move(config)), log_(log) {

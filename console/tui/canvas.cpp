@@ -122,6 +122,10 @@ std::string TextCanvas::line(int y) const {
   }
   while (!wide.empty() && wide.back() == L' ')
     wide.pop_back();
+  return narrow(wide);
+}
+
+std::string narrow(const std::wstring& wide) {
   std::string out;
   std::mbstate_t state{};
   char buf[MB_LEN_MAX];

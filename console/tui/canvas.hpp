@@ -28,6 +28,8 @@ inline constexpr Style kDimmed{ColorPair::kDefault, false, false, true};
 
 //! Converts UTF-8 to wide characters; undecodable bytes become U+FFFD.
 std::wstring widen(std::string_view utf8);
+//! Wide characters back to UTF-8 (characters the locale cannot encode are dropped).
+std::string narrow(const std::wstring& wide);
 //! Columns a wide string takes on the terminal.
 int display_width(std::wstring_view text) noexcept;
 //! Columns a UTF-8 string takes on the terminal.
