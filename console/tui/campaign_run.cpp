@@ -82,18 +82,12 @@ LiveView live_view(const TrialSpec& spec, const TrialCycle& cycle, const HandMod
   return v;
 }
 
-// one trial on its own: watched live, paced to the wall clock if asked, not stored; a stop ends it
-// at once
-void run_single(const RunRequest& request, const std::atomic<bool>& stop,
-                const std::function<void(const tui::RunProgress&)>& progress,
-                const std::function<void(const LiveView&)>& live) {
-  const HandModel& hand = HandModel::default_model();
-  tui::RunProgress state;
-  state.campaign = "single trial";
-  state.total = 1;
-  progress(state);
+// runs one trial and shows it live: a frame every kLivePeriod of wall time (paced to the wall
+// clock when real_time), then a last frame with the outcome
+TrialResult run_watched(const TrialSpec& spec, const std::atomic<bool>* stop, bool real_time,
+                        const HandModel& hand, const std::function<void(const LiveView&)>& live) {
   TrialOptions options;
-  options.stop = &stop;
+  options.stop = stop;
   const auto start = std::chrono::steady_clock::now();
   double last = -1.0;
   bool have_start = false;
@@ -105,20 +99,35 @@ void run_single(const RunRequest& request, const std::atomic<bool>& stop,
       have_start = true;
     }
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (request.real_time && cycle.time > wall) {
+    if (real_time && cycle.time > wall) {
       std::this_thread::sleep_for(std::chrono::duration<double>(cycle.time - wall));
       wall = cycle.time;
     }
     if (wall - last < kLivePeriod) return;
     last = wall;
-    latest = live_view(request.trial, cycle, hand, object_start, wall);
+    latest = live_view(spec, cycle, hand, object_start, wall);
     live(latest);
   };
-  const TrialResult result = run_trial(request.trial, options);
+  TrialResult result = run_trial(spec, options);
   latest.finished = true;
   latest.outcome = to_string(result.outcome);
   if (!result.failure_reason.empty()) latest.outcome += " (" + result.failure_reason + ")";
   live(latest);
+  return result;
+}
+
+// one trial on its own: watched live, paced to the wall clock if asked, not stored; a stop ends it
+// at once
+void run_single(const RunRequest& request, const std::atomic<bool>& stop,
+                const std::function<void(const tui::RunProgress&)>& progress,
+                const std::function<void(const LiveView&)>& live) {
+  const HandModel& hand = HandModel::default_model();
+  tui::RunProgress state;
+  state.campaign = "single trial";
+  state.total = 1;
+  progress(state);
+  const auto start = std::chrono::steady_clock::now();
+  const TrialResult result = run_watched(request.trial, &stop, request.real_time, hand, live);
   state.done = 1;
   state.successes = result.outcome == Outcome::kSuccess ? 1 : 0;
   state.failures = result.outcome == Outcome::kFailure ? 1 : 0;
@@ -167,29 +176,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       fn = [&](const TrialSpec& spec) {
         if (live_taken.exchange(true)) return backend(spec);
         // this worker shows its trial
-        TrialOptions options;
-        const auto start = std::chrono::steady_clock::now();
-        double last = -1.0;
-        bool have_start = false;
-        Eigen::Vector3d object_start = Eigen::Vector3d::Zero();
-        LiveView latest;
-        options.observer = [&](const TrialCycle& cycle) {
-          if (!have_start && cycle.scene != nullptr && cycle.scene->has_object()) {
-            object_start = cycle.scene->object_pose().translation();
-            have_start = true;
-          }
-          const double wall =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-          if (wall - last < kLivePeriod) return;
-          last = wall;
-          latest = live_view(spec, cycle, hand, object_start, wall);
-          live(latest);
-        };
-        TrialResult result = run_trial(spec, options);
-        latest.finished = true;
-        latest.outcome = to_string(result.outcome);
-        if (!result.failure_reason.empty()) latest.outcome += " (" + result.failure_reason + ")";
-        live(latest);
+        TrialResult result = run_watched(spec, nullptr, false, hand, live);
         live_taken = false;
         return result;
       };
