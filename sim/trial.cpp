@@ -21,6 +21,14 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// why a backend call failed, as a trial's failure reason: a simulation that blew up, or the
+// name of the hand's fault
+std::string fault_reason(const HandBackend& backend) {
+  const FaultCode code = backend.fault().code;
+  if (code == FaultCode::kNumerical || code == FaultCode::kNone) return "blow_up";
+  return to_string(code);
+}
+
 double seconds(Clock::duration d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -213,8 +221,11 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   sim::PhysicsParams physics = options.physics;
   physics.table_friction *= table_scale;
   sim::Scene scene(setup, physics);
-  sim::SimBackend backend(scene, params.cycle_period,
-                          sim::SensorParams{options.torque_noise, noise_seed});
+  sim::SimBackend simulated(scene, params.cycle_period,
+                            sim::SensorParams{options.torque_noise, noise_seed});
+  std::unique_ptr<HandBackend> link;
+  if (options.hand_link) link = options.hand_link(simulated);
+  HandBackend& backend = link != nullptr ? *link : static_cast<HandBackend&>(simulated);
   GraspController controller(hand, plan, spec.strategy, params);
   Trace* trace = nullptr;
   std::unique_ptr<Trace> trace_owner;
@@ -223,8 +234,8 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
     trace = trace_owner.get();
   }
 
-  const double dt = backend.cycle_period();
-  const int steps = backend.steps_per_cycle();
+  const double dt = simulated.cycle_period();
+  const int steps = simulated.steps_per_cycle();
   const Eigen::Vector3d world_g(0, 0, -physics.gravity);
   const Eigen::Isometry3d object_start = scene.object_pose();
 
@@ -256,7 +267,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
     }
     // one control cycle: measure, control, command
     if (backend.read(state) != BackendStatus::kOk) {
-      error = "blow_up";
+      error = fault_reason(backend);
       break;
     }
     const Eigen::Isometry3d palm = scene.palm_pose();
@@ -264,7 +275,6 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
     const Clock::time_point c0 = Clock::now();
     controller.step(state, command);
     controller_time += Clock::now() - c0;
-    backend.write(command);
 
     // the scripted arm: where the palm is at the end of this cycle
     const double t_next = t + dt;
@@ -292,12 +302,14 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
         target = palm;
         break;
     }
+    // the palm's target is set before the command goes out: a linked hand may step at once
     scene.move_palm_to(target, steps);
     const Clock::time_point p0 = Clock::now();
-    const BackendStatus st = backend.wait_next_cycle();
+    BackendStatus st = backend.write(command);
+    if (st == BackendStatus::kOk) st = backend.wait_next_cycle();
     physics_time += Clock::now() - p0;
     if (st != BackendStatus::kOk) {
-      error = "blow_up";
+      error = fault_reason(backend);
       break;
     }
     t = t_next;

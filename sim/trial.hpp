@@ -9,12 +9,14 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "controller/grasp_types.hpp"
+#include "controller/hand_backend.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/hand_state.hpp"
 #include "sim/object_catalogue.hpp"
@@ -75,7 +77,9 @@ struct TrialResult {
   TrialSpec spec;
   Outcome outcome = Outcome::kError;
   //! why it failed or erred: "tipped", "slid_out", "missed", "dropped", "not_lifted",
-  //! "tilted", "rotated_in_hand", "slipping", "pushed_away", "blow_up", "stopped"; empty on success
+  //! "tilted", "rotated_in_hand", "slipping", "pushed_away", "blow_up", "stopped", or for a fault
+  //! of the hand's backend the fault's name ("stale_state", "bus_error", "emergency_stop",
+  //! "hand_fault"); empty on success
   std::string failure_reason;
   TrialMetrics metrics;
   TrialTiming timing;
@@ -96,6 +100,14 @@ enum class TrialStage : std::uint8_t {
 //! "settle", "approach", "close", "squeeze", "lift", "hold".
 const char* to_string(TrialStage stage) noexcept;
 
+//! Puts another backend between the controller and the simulated hand: given the simulated
+//! hand's backend, it returns the backend the controller talks to (a CAN driver whose hand
+//! emulator serves the simulated hand, for example), which owns whatever it needs and lives until
+//! the end of the trial. The returned backend must step the simulated hand only between the
+//! controller's write() and the end of its wait_next_cycle(), as a hand in lockstep does, so that
+//! the trial reads the world only while it stands still.
+using HandLink = std::function<std::unique_ptr<HandBackend>(HandBackend& simulated)>;
+
 //! What an observer sees after every control cycle (for a live view). The references are valid
 //! during the call only. The scene gives every body's shape and pose (Scene::snapshot()).
 struct TrialCycle {
@@ -114,6 +126,7 @@ struct TrialOptions {
   std::filesystem::path trace_csv;                  //!< every cycle as CSV; empty: no trace
   std::function<void(const TrialCycle&)> observer;  //!< called after every cycle; may be empty
   const std::atomic<bool>* stop = nullptr;  //!< when it turns true the trial ends ("stopped")
+  HandLink hand_link;  //!< empty: the controller talks to the simulated hand directly
   sim::PhysicsParams physics;               //!< the world's parameters
 
   // the script
