@@ -83,6 +83,9 @@ struct TrialResult {
   std::string failure_reason;
   TrialMetrics metrics;
   TrialTiming timing;
+  //! who judged the outcome: empty when the physics did (a simulated trial), else the operator
+  std::string judged_by;
+  std::string note;  //!< the operator's note on a judged trial
 };
 
 struct Diagnostics;
