@@ -18,14 +18,13 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "controller/errors.hpp"
-#include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
 #include "drivers/can_protocol.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
+#include "sim/held_hand.hpp"
 #include "sim/object_catalogue.hpp"
-#include "sim/scene.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl {
@@ -226,28 +225,24 @@ void run_emulator(CliContext& ctx, const EmulatorOptions& o) {
         "docs/can-protocol.md)",
         rate));
   }
-  ExpectedObject expected;
-  expected.radius = 0.5 * object.grasp_width;
-  expected.height = object.height;
-  expected.grasp_height = object.grasp_height;
-  const GraspPlan plan = plan_grasp(hand, o.form, Approach::kTop, expected);
-  sim::SceneSetup setup;
-  setup.hand = &hand;
-  setup.world_T_palm = plan.object_T_palm;
-  setup.q_initial = plan.open_posture();
-  setup.object = &object;
-  setup.world_T_object = Eigen::Translation3d(o.offset_x_mm * 1e-3, o.offset_y_mm * 1e-3, 0) *
-                         Eigen::Isometry3d::Identity();
-  sim::Scene scene(setup);
   const double period = 1.0 / rate;
-  const double cycles_per_step = period / scene.physics().step;
+  const double cycles_per_step = period / sim::PhysicsParams{}.step;
   if (std::abs(cycles_per_step - std::round(cycles_per_step)) > 1e-6 || cycles_per_step < 0.5) {
     throw ConfigError(fmt::format(
         "--rate: {} Hz gives a cycle of {:.4f} ms, not a whole multiple of the physics step "
         "({:.4f} ms)",
-        rate, period * 1e3, scene.physics().step * 1e3));
+        rate, period * 1e3, sim::PhysicsParams{}.step * 1e3));
   }
-  sim::SimBackend simulated(scene, period, sim::SensorParams{0.01, o.seed});
+  sim::HeldHandSetup setup;
+  setup.hand = &hand;
+  setup.object = &object;
+  setup.form = o.form;
+  setup.offset_x = o.offset_x_mm * 1e-3;
+  setup.offset_y = o.offset_y_mm * 1e-3;
+  setup.cycle_period = period;
+  setup.seed = o.seed;
+  sim::HeldHand held(setup);
+  sim::SimBackend& simulated = held.backend();
 
   can::SocketCanOptions options;
   options.fd = !o.classic;

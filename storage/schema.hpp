@@ -42,6 +42,7 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "simulated_time_s",
     "solver_messages",
     "note",
+    "judged_by",
 };
 
 }  // namespace graspctl::schema

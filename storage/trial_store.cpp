@@ -57,7 +57,7 @@ PlannedTrial read_trial(const Statement& s, int first = 0) {
 constexpr std::string_view kResultColumns =
     "outcome, failure_reason, wall_time_s, approach_displacement_mm, approach_tilt_deg, "
     "first_contact_finger, first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm, "
-    "hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages, note, finished_at";
+    "hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages, note, judged_by, finished_at";
 
 StoredResult read_result(const Statement& s, int first) {
   StoredResult r;
@@ -76,6 +76,7 @@ StoredResult read_result(const Statement& s, int first) {
   r.simulated_time_s = s.column_double(first + 12);
   r.solver_messages = static_cast<int>(s.column_int(first + 13));
   r.note = s.column_text(first + 14);
+  r.judged_by = s.column_text(first + 15);
   return r;
 }
 
@@ -244,8 +245,8 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
       "INSERT INTO results (trial_id, outcome, failure_reason, wall_time_s, "
       "approach_displacement_mm, approach_tilt_deg, first_contact_finger, first_contact_time_s, "
       "contact_times_s, grasp_forces_n, lift_height_mm, hold_slip_mm, final_tilt_deg, "
-      "simulated_time_s, solver_messages, note) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-      "?11, ?12, ?13, ?14, ?15, ?16)");
+      "simulated_time_s, solver_messages, note, judged_by) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
+      "?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
   s.bind(1, trial_id).bind(2, r.outcome);
   if (r.failure_reason.empty())
     s.bind(3, nullptr);
@@ -267,6 +268,10 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
     s.bind(16, nullptr);
   else
     s.bind(16, r.note);
+  if (r.judged_by.empty())
+    s.bind(17, nullptr);
+  else
+    s.bind(17, r.judged_by);
   s.run();
   tx.commit();
   return true;
@@ -290,7 +295,7 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
     rec.trial = read_trial(s);
     if (s.column_int(10) != 0) {
       rec.result = read_result(s, 11);
-      rec.finished_at = s.column_text(26);
+      rec.finished_at = s.column_text(27);
     }
     out.push_back(std::move(rec));
   }

@@ -24,7 +24,7 @@ struct CampaignInfo {
   std::string label;
   std::string description;
   std::string operator_name;
-  std::string backend;                 //!< "sim" or "can:IFACE"
+  std::string backend;                 //!< "sim", "emulator" or "can:IFACE"
   std::string placement;               //!< "grid" or "random"
   std::optional<double> grid_step_mm;  //!< cell size of a grid campaign [mm]
   std::string plan;                    //!< the plan as canonical JSON
@@ -62,6 +62,8 @@ struct StoredResult {
   double simulated_time_s = 0.0;
   int solver_messages = 0;
   std::string note;  //!< the operator's note (real-hand trials), empty otherwise
+  //! who judged the outcome: the operator of a real-hand trial; empty when the physics did
+  std::string judged_by;
 };
 
 //! Counts of one strategy in one campaign, or in one cell.

@@ -261,10 +261,10 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   c.description = r.string_or("description", "");
   c.operator_name = r.string_or("operator", "");
   c.backend = r.string_or("backend", "sim");
-  static const std::regex kBackend("sim|can:[A-Za-z0-9_.-]{1,15}");
+  static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
   if (!std::regex_match(c.backend, kBackend))
-    r.fail("backend", fmt::format("expected \"sim\" or \"can:IFACE\" (a CAN interface name), "
-                                  "found \"{}\"",
+    r.fail("backend", fmt::format("expected \"sim\", \"emulator\" or \"can:IFACE\" (a CAN interface "
+                                  "name), found \"{}\"",
                                   c.backend));
   if (r.has("seed")) c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
   if (r.has("repetitions")) c.repetitions = static_cast<int>(r.integer("repetitions", 1, 1000));

@@ -52,7 +52,7 @@ struct Campaign {
   std::string label;
   std::string description;
   std::string operator_name;
-  std::string backend = "sim";  //!< "sim" or "can:IFACE"
+  std::string backend = "sim";  //!< "sim", "emulator" or "can:IFACE"
   std::vector<CampaignGrasp> grasps;
   std::vector<Strategy> strategies{Strategy::kAdaptive, Strategy::kNonAdaptive};
   std::variant<GridPlacement, RandomPlacement> placement;

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "controller/errors.hpp"
+#include "trials/backend.hpp"
 
 namespace graspctl {
 namespace {
@@ -89,6 +90,8 @@ StoredResult to_stored_result(const TrialResult& result, double wall_time_s) {
   r.final_tilt_deg = m.final_tilt * kDeg;
   r.simulated_time_s = m.simulated_time;
   r.solver_messages = m.solver_messages;
+  r.note = result.note;
+  r.judged_by = result.judged_by;
   return r;
 }
 
@@ -101,8 +104,16 @@ RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campa
   const auto params = controller_overrides(at_start.campaign);
   const std::vector<PlannedTrial> pending = store.planned_trials(campaign_id, true);
 
+  // a real hand is one hand: its trials run one after the other
+  const bool one_hand = is_real_hand(at_start.campaign.backend);
+  if (one_hand && options.jobs > 1)
+    throw ConfigError(fmt::format(
+        "campaign '{}': backend '{}' is one hand, which runs one trial at a time; asked for {} "
+        "workers (use --jobs 1, or leave --jobs out)",
+        at_start.campaign.name, at_start.campaign.backend, options.jobs));
   int jobs = options.jobs > 0 ? options.jobs
                               : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  if (one_hand) jobs = 1;
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
 
   RunProgress progress;
@@ -116,8 +127,10 @@ RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campa
   std::size_t next = 0;
   std::exception_ptr first_error;
   bool failed = false;
+  bool stopped_by_trial = false;
   auto stop_requested = [&] {
-    return failed || (options.stop != nullptr && options.stop->load(std::memory_order_relaxed));
+    return failed || stopped_by_trial ||
+           (options.stop != nullptr && options.stop->load(std::memory_order_relaxed));
   };
 
   auto worker = [&] {
@@ -145,6 +158,11 @@ RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campa
       const StoredResult stored = to_stored_result(result, wall);
       std::lock_guard lock(mutex);
       --progress.in_progress;
+      if (result.outcome == Outcome::kError && result.failure_reason == "stopped") {
+        // the trial was stopped before it could end: nothing to store, and no new trial starts
+        stopped_by_trial = true;
+        return;
+      }
       try {
         if (store.store_result(planned.id, stored)) {
           ++progress.done_this_run;

@@ -19,7 +19,9 @@ namespace graspctl {
 
 //! Runs one trial and returns its result. Called from several worker threads at once, so it must
 //! be thread-safe. A graspctl::Error it throws stops the campaign (bad input that every further
-//! trial would meet too); the trial is then not stored.
+//! trial would meet too); the trial is then not stored. A result that is an error with reason
+//! "stopped" (the trial's stop flag, or the operator's stop on a real hand) is not stored either,
+//! and no new trial starts after it: the trial stays unfinished and runs on the next run.
 using TrialFunction = std::function<TrialResult(const TrialSpec&)>;
 
 //! How far a run has come. Counts are of the whole campaign unless said otherwise.
@@ -38,7 +40,8 @@ struct RunProgress {
 
 //! How a run goes.
 struct RunOptions {
-  int jobs = 0;  //!< worker threads; 0: one per core
+  //! worker threads; 0: one per core (one for a real-hand backend, which refuses more)
+  int jobs = 0;
   //! set it from any thread (or a signal handler) to stop after the trials in progress
   const std::atomic<bool>* stop = nullptr;
   //! called after every stored trial, from the worker thread that stored it, one call at a time
@@ -73,7 +76,8 @@ TrialSpec to_trial_spec(const PlannedTrial& trial,
 //! A trial's result in the database's units (metres to millimetres, radians to degrees).
 StoredResult to_stored_result(const TrialResult& result, double wall_time_s);
 
-//! Runs every unfinished trial of a stored campaign through run_trial on options.jobs workers,
+//! Runs every unfinished trial of a stored campaign through run_trial on options.jobs workers (one
+//! for a real-hand backend, see trials/backend.hpp; more is refused with ConfigError),
 //! writing through its own connection to the database file at db_path. Everything it needs
 //! (the trials, the controller overrides) comes from the database, so a campaign can be resumed
 //! without its file. Throws StorageError if the database cannot be opened or written, and

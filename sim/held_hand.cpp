@@ -1,0 +1,44 @@
+#include "sim/held_hand.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "controller/errors.hpp"
+
+namespace graspctl::sim {
+namespace {
+
+GraspPlan plan_for(const HeldHandSetup& s) {
+  if (s.object == nullptr) throw ConfigError("held hand: no object given");
+  const HandModel& hand = s.hand != nullptr ? *s.hand : HandModel::default_model();
+  ExpectedObject expected;
+  expected.radius = 0.5 * s.object->grasp_width;
+  expected.height = s.object->height;
+  expected.grasp_height = s.object->grasp_height;
+  return plan_grasp(hand, s.form, s.approach, expected);
+}
+
+}  // namespace
+
+HeldHand::HeldHand(const HeldHandSetup& s) : plan_(plan_for(s)) {
+  const HandModel& hand = s.hand != nullptr ? *s.hand : HandModel::default_model();
+  const double steps = s.cycle_period / s.physics.step;
+  if (!(s.cycle_period > 0) || std::abs(steps - std::round(steps)) > 1e-6 || steps < 0.5)
+    throw ConfigError(
+        fmt::format("a cycle of {:.4f} ms is not a whole multiple of the physics step ({:.4f} ms)",
+                    s.cycle_period * 1e3, s.physics.step * 1e3));
+  // the expected object's frame is the world frame: the palm holds the pre-grasp pose above it
+  SceneSetup setup;
+  setup.hand = &hand;
+  setup.world_T_palm = plan_.object_T_palm;
+  setup.q_initial = plan_.open_posture();
+  setup.object = s.object;
+  setup.world_T_object =
+      Eigen::Translation3d(s.offset_x, s.offset_y, 0) * Eigen::Isometry3d::Identity();
+  scene_ = std::make_unique<Scene>(setup, s.physics);
+  backend_ =
+      std::make_unique<SimBackend>(*scene_, s.cycle_period, SensorParams{s.torque_noise, s.seed});
+}
+
+}  // namespace graspctl::sim
