@@ -59,7 +59,7 @@ class HandBackend {
   virtual BackendStatus write(const TorqueCommand& command) noexcept = 0;
   //! Blocks (or, in simulation, advances time) until the next cycle begins.
   virtual BackendStatus wait_next_cycle() noexcept = 0;
-  //! The most recent fault, or code kNone.
+  //! The first fault since the start or the last recovery (the cause of any later ones), or kNone.
   virtual FaultReport fault() const noexcept = 0;
 };
 
