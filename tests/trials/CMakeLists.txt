@@ -6,3 +6,6 @@ graspctl_test(trials_cli_tests
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   SQLite::SQLite3
   LABELS integration)
+graspctl_test(hand_trial_tests
+  SOURCES hand_trial_test.cpp
+  DEPENDS graspctl::trials graspctl_test_support)
