@@ -1,4 +1,4 @@
-// graspctl console [--db PATH] [--log PATH]: the full-screen operator console.
+// graspctl console [--db PATH] [--log PATH] [--operator NAME]: the full-screen operator console.
 #include <fmt/format.h>
 
 #include <filesystem>
@@ -21,6 +21,7 @@ namespace {
 struct ConsoleOptions {
   std::shared_ptr<std::string> db = std::make_shared<std::string>();
   std::string log;
+  std::string operator_name;
   int poll_ms = 500;
 };
 
@@ -33,6 +34,8 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
   add_db_option(*cmd, opts->db);
   cmd->add_option("--log", opts->log,
                   "The console's log file (default: graspctl-console.log beside the database)");
+  cmd->add_option("--operator", opts->operator_name,
+                  "Who judges real-hand trials (default: asked once, $USER offered)");
   cmd->add_option("--poll-ms", opts->poll_ms, "How often the database is re-read [ms]")
       ->check(CLI::Range(50, 60000));
   cmd->callback([&ctx, opts] {
@@ -46,6 +49,7 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     config.data = [db] { return std::make_unique<tui::StorageSource>(db); };
     config.run = tui::make_campaign_runner(db);
     config.poll = std::chrono::milliseconds(opts->poll_ms);
+    config.operator_name = opts->operator_name;
     config.export_dir = db.parent_path().empty() ? "." : db.parent_path();
     {
       // the terminal outlives the app: its workers end (and the log says so) before curses does

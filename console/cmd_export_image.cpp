@@ -1,5 +1,6 @@
 // graspctl export map|panel: success-region maps of a campaign (Fig. 5 and Fig. 7) as PNG, drawn
-// from the trial database's cells and the grasp plan's geometry.
+// from the trial database's cells and the grasp plan's geometry (console/tui/map_image.*, shared
+// with the console's map pane).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,18 +13,14 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "console/tui/map_image.hpp"
 #include "controller/errors.hpp"
-#include "controller/grasp_plan.hpp"
-#include "controller/hand_model.hpp"
 #include "render/success_map.hpp"
-#include "sim/object_catalogue.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl {
 namespace {
-
-constexpr double kMmToM = 1e-3;  // the database speaks millimetres; the renderer SI
 
 std::string default_db_path() {
   if (const char* env = std::getenv("GRASPCTL_DB"); env != nullptr && *env != '\0') return env;
@@ -41,15 +38,6 @@ std::pair<int, int> parse_size(const std::string& text) {
         fmt::format("--size '{}': expected WIDTHxHEIGHT in pixels, e.g. 1024x1024", text));
   }
   return {w, h};
-}
-
-std::string setting_name(const GraspSetting& s) {
-  return fmt::format("{}/{}/{}", s.object, s.form, s.approach);
-}
-
-std::string pretty_object(std::string id) {
-  std::replace(id.begin(), id.end(), '_', ' ');
-  return id;
 }
 
 // the options the two commands share
@@ -106,48 +94,6 @@ std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all,
   return out;
 }
 
-// one map: the cells from the database, the geometry from the grasp plan of the shipped hand
-render::SuccessMap build_map(const TrialStore& store, const CampaignInfo& campaign,
-                             const GraspSetting& setting) {
-  const std::vector<MapCell> cells = store.success_map(campaign.id, setting);
-  render::SuccessMap map;
-  map.title = fmt::format("{}, {} fingers, {}", pretty_object(setting.object), setting.form,
-                          setting.approach);
-  int attempts = 0;
-  for (const MapCell& c : cells) {
-    render::MapCell m;
-    m.offset = {c.offset_x_mm * kMmToM, c.offset_y_mm * kMmToM};
-    m.adaptive_successes = c.adaptive.successes;
-    m.adaptive_attempts = c.adaptive.attempts();
-    m.non_adaptive_successes = c.non_adaptive.successes;
-    m.non_adaptive_attempts = c.non_adaptive.attempts();
-    attempts += m.adaptive_attempts + m.non_adaptive_attempts;
-    map.step = c.step_mm * kMmToM;
-    map.cells.push_back(m);
-  }
-  if (attempts == 0) {
-    throw ConfigError(fmt::format(
-        "campaign '{}' has no finished trials for {} yet: run it first (graspctl campaign run)",
-        campaign.name, setting_name(setting)));
-  }
-  if (!(map.step > 0)) {
-    throw ConfigError(fmt::format(
-        "campaign '{}' places objects at random, not on a grid: a success map needs a grid "
-        "campaign",
-        campaign.name));
-  }
-  const auto approach = parse_approach(setting.approach);
-  if (!approach) {
-    throw ConfigError(fmt::format("campaign '{}': unknown approach '{}' in the database",
-                                  campaign.name, setting.approach));
-  }
-  const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(setting.object);
-  const ExpectedObject expected{object.grasp_width / 2, object.height, object.grasp_height};
-  const GraspPlan plan = plan_grasp(HandModel::default_model(), setting.form, *approach, expected);
-  render::set_plan_geometry(map, plan);
-  return map;
-}
-
 void add_map_options(CLI::App* cmd, MapOptions& o, bool filters) {
   cmd->add_option("--db", o.db, "The trial database (default: $GRASPCTL_DB, else graspctl.db)");
   cmd->add_option("--campaign", o.campaign, "The campaign (its latest revision)")->required();
@@ -183,7 +129,8 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
   add_map_options(map_cmd, *map_opts, true);
   map_cmd->callback([&ctx, map_opts] {
     const MapOptions& o = *map_opts;
-    const auto [w, h] = o.size.empty() ? std::pair{1024, 1024} : parse_size(o.size);
+    const auto [w, h] =
+        o.size.empty() ? std::pair{kMapImageSize, kMapImageSize} : parse_size(o.size);
     Database db =
         Database::open(o.db.empty() ? default_db_path() : o.db, Database::Mode::kReadOnly);
     const TrialStore store(db);
@@ -197,10 +144,8 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
           "campaign '{}' has {} settings ({}): choose one with --object, --form and --approach",
           o.campaign, settings.size(), fmt::join(names, ", ")));
     }
-    render::SuccessMap map = build_map(store, campaign, settings.front());
-    map.title = fmt::format("{}: {}", campaign.name, map.title);
-    render::write_success_map(map, o.out, w, h);
-    const render::CoveredAreas a = render::covered_areas(map);
+    const render::CoveredAreas a =
+        write_campaign_map(store, campaign, settings.front(), o.out, w, h);
     ctx.out << fmt::format("wrote {} ({}x{}): {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2\n",
                            o.out, w, h, setting_name(settings.front()), a.adaptive * 1e6,
                            a.non_adaptive * 1e6);
@@ -225,7 +170,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
                      [](const GraspSetting& a, const GraspSetting& b) { return a.form < b.form; });
     std::vector<render::SuccessMap> maps;
     for (const GraspSetting& s : settings)
-      maps.push_back(build_map(store, campaign, s));
+      maps.push_back(build_success_map(store, campaign, s));
     const int n = static_cast<int>(maps.size());
     const auto [w, h] =
         o.size.empty() ? std::pair{std::min(600 * n, 8000), 720} : parse_size(o.size);

@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <climits>
 #include <csignal>
+#include <cstdlib>
 #include <cwchar>
+#include <initializer_list>
+#include <sstream>
 
 #include <unistd.h>
 
@@ -26,7 +29,8 @@ constexpr Style kDialog{ColorPair::kAlert, true};
 
 }  // namespace
 
-App::App(AppConfig config, Log& log) : config_(std::move(config)), log_(log) {
+App::App(AppConfig config, Log& log)
+    : config_(std::move(config)), log_(log), operator_(config_.operator_name) {
   db_ = std::make_unique<DbWorker>(config_.data, log_, config_.poll);
   runner_ = std::make_unique<RunWorker>(config_.run, log_);
   panes_.push_back(std::make_unique<CampaignsPane>(*this));
@@ -81,13 +85,120 @@ void App::ask_quit() {
 void App::on_signal(int sig) {
   log_.write(
       fmt::format("signal {} received: stopping after the trials in progress and ending", sig));
-  runner_->request_stop();
+  runner_->abandon();
   mode_ = Mode::kQuitting;
+}
+
+void App::emergency_stop() {
+  // the flag first: the trial reads it at the top of its next control cycle
+  const bool running = runner_->running();
+  runner_->emergency_stop();
+  const auto p = runner_->progress.get();
+  estop_banner_ = true;
+  if (!running) {
+    estop_what_ = "Nothing was running.";
+  } else if (p->real_hand) {
+    estop_what_ = fmt::format(
+        "Campaign {}: the hand is stopped at once; its trial ends as an error (emergency_stop) "
+        "and the campaign stops.",
+        p->campaign);
+  } else {
+    estop_what_ = p->campaign == "single trial"
+                      ? std::string("The single trial stops at once.")
+                      : fmt::format("Campaign {} stops after the trials in progress.", p->campaign);
+  }
+  log_.write("EMERGENCY STOP (F12): " + estop_what_);
+}
+
+void App::ask_operator() {
+  const char* user = std::getenv("USER");
+  prompt("Operator name (asked once per session): ", user != nullptr ? user : "",
+         [this](const std::string& text) {
+           const auto first = text.find_first_not_of(' ');
+           if (first == std::string::npos) {
+             throw ConfigError("type the operator's name: it is stored with every verdict");
+           }
+           operator_ = text.substr(first, text.find_last_not_of(' ') - first + 1);
+           log_.write("operator: " + operator_);
+           message("Operator " + operator_ + ". Place the object, then press Enter.");
+         });
+}
+
+bool App::open_form() {
+  ConsoleGuide& g = runner_->guide();
+  if (!runner_->running() || g.stage() != GuideStage::kJudge || g.number() != form_.number()) {
+    return false;
+  }
+  mode_ = Mode::kForm;
+  form_pending_ = false;
+  return true;
+}
+
+void App::sync_guide() {
+  ConsoleGuide& g = runner_->guide();
+  const GuideStage stage = g.stage();
+  const std::uint64_t number = g.number();
+  if (runner_->running() && stage != GuideStage::kIdle && number != guide_seen_) {
+    guide_seen_ = number;
+    guide_ = g.request();
+    if (guide_.stage == GuideStage::kPlace) {
+      show(kLive);
+      message("Place the object as shown, then press Enter to run the trial.");
+      if (operator_.empty() && mode_ == Mode::kNormal) ask_operator();
+    } else if (guide_.stage == GuideStage::kJudge) {
+      form_ = VerdictForm(guide_.number, guide_.spec, guide_.measured);
+      form_pending_ = true;
+    }
+  }
+  // the trial no longer waits for this verdict (stopped, emergency stop): the form goes
+  const bool awaited =
+      runner_->running() && stage == GuideStage::kJudge && number == form_.number();
+  if (!awaited) {
+    form_pending_ = false;
+    if (mode_ == Mode::kForm) mode_ = Mode::kNormal;
+  }
+  if (form_pending_ && mode_ == Mode::kNormal) {
+    show(kLive);
+    open_form();
+  }
+}
+
+void App::handle_form(const Key& key) {
+  if (key.kind == Key::Kind::kEscape) {
+    mode_ = Mode::kNormal;
+    message("The hand holds the grasp until you judge it: Enter in the Live pane opens the form.");
+    return;
+  }
+  try {
+    if (!form_.handle(key)) return;
+    const Verdict v = form_.verdict(operator_);
+    runner_->guide().give_verdict(form_.number(), v);
+    mode_ = Mode::kNormal;
+    const std::string text =
+        fmt::format("{}{}{}", to_string(v.outcome), v.reason.empty() ? "" : " (" + v.reason + ")",
+                    v.note.empty() ? "" : ", note: " + v.note);
+    log_.write(fmt::format("verdict by {}: {}", operator_, text));
+    message("Verdict " + text + ": the hand releases the object and the trial is stored.");
+  } catch (const Error& e) {
+    message(e.what(), true);
+  }
 }
 
 void App::handle(const Key& key) {
   using K = Key::Kind;
   if (key.kind == K::kNone || key.kind == K::kResize) return;
+  // the emergency stop works in every mode, before anything else looks at the key
+  if (key.kind == K::kF12) {
+    emergency_stop();
+    return;
+  }
+  if (estop_banner_) {
+    if (key.kind == K::kEnter) {
+      estop_banner_ = false;
+      log_.write("emergency stop acknowledged");
+    }
+    return;
+  }
   switch (mode_) {
     case Mode::kQuitting:
       return;
@@ -97,7 +208,7 @@ void App::handle(const Key& key) {
     case Mode::kConfirmQuit:
       if (key.is(U'y') || key.is(U'Y')) {
         log_.write("quit confirmed: stopping the campaign after the trials in progress");
-        runner_->request_stop();
+        runner_->abandon();
         mode_ = Mode::kQuitting;
       } else {
         mode_ = Mode::kNormal;
@@ -105,6 +216,9 @@ void App::handle(const Key& key) {
       return;
     case Mode::kInput:
       handle_input(key);
+      return;
+    case Mode::kForm:
+      handle_form(key);
       return;
     case Mode::kNormal:
       break;
@@ -158,6 +272,13 @@ void App::handle_input(const Key& key) {
 }
 
 void App::draw(Canvas& c) {
+  // a job of the database worker finished (a map written): say how it went
+  if (const std::uint64_t v = db_->jobs.version(); v != jobs_seen_) {
+    jobs_seen_ = v;
+    const auto job = db_->jobs.get();
+    message(job->message, job->error);
+  }
+  sync_guide();
   for (int y = 0; y < c.rows(); ++y)
     c.fill(y, 0, c.cols(), kPlain);
   if (c.rows() < kMinRows || c.cols() < kMinCols) {
@@ -179,6 +300,31 @@ void App::draw(Canvas& c) {
     draw_dialog(c, {"Stopping the campaign after the trials in progress...", "",
                     "Nothing finished is lost; run it again later to resume."});
   }
+  if (mode_ == Mode::kForm) form_.draw(c, operator_);
+  if (estop_banner_) draw_banner(c);
+}
+
+void App::draw_banner(Canvas& c) {
+  constexpr Style kBanner{ColorPair::kAlert, true};
+  std::vector<std::string> lines{"EMERGENCY STOP (F12)"};
+  // the explanation in lines that fit, broken at spaces
+  std::string line;
+  std::istringstream words(estop_what_);
+  for (std::string word; words >> word;) {
+    if (!line.empty() && display_width(line + " " + word) > c.cols() - 4) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty()) lines.push_back(line);
+  lines.push_back("Check the hand and the object. Enter: acknowledge.   F12: stop again.");
+  for (std::size_t i = 0; i < lines.size() + 2; ++i)
+    c.fill(1 + static_cast<int>(i), 0, c.cols(), kBanner);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const int w = std::min(display_width(lines[i]), c.cols() - 2);
+    c.put(2 + static_cast<int>(i), std::max(1, (c.cols() - w) / 2), fit(lines[i], w), kBanner);
+  }
 }
 
 void App::draw_title(Canvas& c) {
@@ -188,14 +334,28 @@ void App::draw_title(Canvas& c) {
     const std::string tab = fmt::format(" {} {} ", i + 1, pane(static_cast<PaneId>(i)).title());
     x = c.put(0, x + 1, tab, i == current_ ? kActiveTab : kTabStyle);
   }
-  std::string right = config_.db_label;
+  // on the right, as much as fits: the operator, the work that runs, the database
+  std::string running;
   if (runner_->running()) {
     const auto p = runner_->progress.get();
-    right = fmt::format("{} {} {}/{}  {}", runner_->stopping() ? "stopping" : "running",
-                        p->campaign, p->done, p->total, right);
+    running = fmt::format("{} {} {}/{}", runner_->stopping() ? "stopping" : "running", p->campaign,
+                          p->done, p->total);
   }
-  const int w = display_width(right) + 1;
-  if (c.cols() - w > x + 1) c.put(0, c.cols() - w, right, kTabStyle);
+  const std::string who = operator_.empty() ? "" : "operator " + operator_;
+  const auto join = [](std::initializer_list<std::string> parts) {
+    std::string out;
+    for (const std::string& part : parts)
+      if (!part.empty()) out += (out.empty() ? "" : "  ") + part;
+    return out;
+  };
+  for (const std::string& right :
+       {join({who, running, config_.db_label}), join({who, running}), who}) {
+    const int w = display_width(right) + 1;
+    if (c.cols() - w > x + 1) {
+      c.put(0, c.cols() - w, right, kTabStyle);
+      break;
+    }
+  }
 }
 
 void App::draw_status(Canvas& c) {
@@ -222,14 +382,14 @@ void App::draw_status(Canvas& c) {
 
 void App::draw_keys(Canvas& c) {
   const int y = c.rows() - 1;
-  std::vector<KeyHint> keys{{"F1", "Help"}, {"Tab", "Pane"}};
+  std::vector<KeyHint> keys{{"F1", "Help"}, {"F12", "E-STOP"}, {"Tab", "Pane"}};
   if (pane(current_).filterable()) keys.push_back({"/", "Filter"});
   for (KeyHint& h : pane(current_).hints())
     keys.push_back(std::move(h));
   keys.push_back({"q", "Quit"});
   int x = 0;
   for (const KeyHint& h : keys) {
-    x = c.put(y, x, h.key, kKeyName);
+    x = c.put(y, x, h.key, h.key == "F12" ? Style{ColorPair::kAlert, true} : kKeyName);
     x = c.put(y, x, h.label + " ", kKeyLabel);
   }
   c.fill(y, x, c.cols() - x, kKeyLabel);
@@ -259,6 +419,7 @@ void App::draw_help(Canvas& c) {
       "  arrows, PgUp, PgDn, Home, End   move and scroll",
       "  /              filter the pane (Enter applies, Esc cancels)",
       "  q              quit (asks first while a campaign runs)",
+      "  F12            EMERGENCY STOP: stops the hand at once (every screen, every dialog)",
       "",
       fmt::format("{} pane:", pane(current_).title()),
   };

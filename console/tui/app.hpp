@@ -13,8 +13,10 @@
 
 #include "console/tui/canvas.hpp"
 #include "console/tui/data.hpp"
+#include "console/tui/guide.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/terminal.hpp"
+#include "console/tui/verdict_form.hpp"
 #include "console/tui/workers.hpp"
 
 namespace graspctl::tui {
@@ -61,6 +63,8 @@ struct AppConfig {
   CampaignRunFn run;                       //!< runs a campaign (in the run worker)
   std::chrono::milliseconds poll{500};     //!< how often the database is re-read
   std::filesystem::path export_dir = ".";  //!< where exports go unless a path is typed
+  //! who judges real-hand trials; empty: asked (default $USER) when the first one needs it
+  std::string operator_name;
 };
 
 class App {
@@ -78,6 +82,12 @@ class App {
   void handle(const Key& key);
   //! A termination signal arrived: stop the work after the trials in progress, then end.
   void on_signal(int sig);
+  //! The emergency stop (F12, in every mode): the running real-hand trial stops the hand in its
+  //! next control cycle and ends as an error "emergency_stop", other work stops as a stop would;
+  //! a red banner stays until the operator acknowledges it (Enter).
+  void emergency_stop();
+  //! True while the emergency-stop banner waits for its acknowledgement.
+  bool emergency_banner() const noexcept { return estop_banner_; }
   //! True once the console should end (quit confirmed and no work left running).
   bool done() const;
   //! The main loop on a terminal; returns when done().
@@ -99,9 +109,17 @@ class App {
   void prompt(std::string question, std::string initial,
               std::function<void(const std::string&)> done);
   Pane& pane(PaneId id) { return *panes_[static_cast<std::size_t>(id)]; }
+  //! The operator of this session (empty until given).
+  const std::string& operator_name() const noexcept { return operator_; }
+  //! Asks for the operator's name (default $USER) on the status line.
+  void ask_operator();
+  //! The guide's latest request, as the screen last copied it.
+  const GuideRequest& guide_request() const noexcept { return guide_; }
+  //! Opens the verdict form again after Esc hid it; false when no verdict is awaited.
+  bool open_form();
 
  private:
-  enum class Mode { kNormal, kHelp, kConfirmQuit, kInput, kQuitting };
+  enum class Mode { kNormal, kHelp, kConfirmQuit, kInput, kForm, kQuitting };
 
   void draw_title(Canvas& c);
   void draw_status(Canvas& c);
@@ -109,7 +127,12 @@ class App {
   void draw_help(Canvas& c);
   void draw_dialog(Canvas& c, const std::vector<std::string>& lines);
   void handle_input(const Key& key);
+  void handle_form(const Key& key);
   void ask_quit();
+  //! Follows the guide of a real-hand run: shows the placement, opens the verdict form, closes a
+  //! form nobody waits for any more.
+  void sync_guide();
+  void draw_banner(Canvas& c);
 
   AppConfig config_;
   Log& log_;
@@ -121,6 +144,15 @@ class App {
   std::string campaign_;
   std::string message_;
   bool message_error_ = false;
+  std::uint64_t jobs_seen_ = 0;  // the database worker's last job already shown
+  // real-hand mode
+  std::string operator_;
+  GuideRequest guide_;            // the latest request copied from the guide
+  std::uint64_t guide_seen_ = 0;  // its number
+  VerdictForm form_;              // the verdict form of the latest judge request
+  bool form_pending_ = false;     // to open once the mode is normal again
+  bool estop_banner_ = false;     // the emergency stop was pressed, not yet acknowledged
+  std::string estop_what_;        // what it stopped
   // the input line (filter or prompt)
   std::string input_question_;
   std::wstring input_;

@@ -4,9 +4,12 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
+#include <stop_token>
 #include <thread>
 
+#include "console/tui/guide.hpp"
 #include "controller/grasp_controller.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
@@ -14,6 +17,7 @@
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
+#include "trials/hand_trial.hpp"
 #include "trials/runner.hpp"
 
 namespace graspctl::tui {
@@ -28,7 +32,8 @@ std::string describe(const TrialSpec& s) {
                      s.offset_y * 1e3, s.seed);
 }
 
-// one cycle of a trial as the live pane shows it
+}  // namespace
+
 LiveView live_view(const TrialSpec& spec, const TrialCycle& cycle, const HandModel& hand,
                    const Eigen::Vector3d& object_start, double wall) {
   LiveView v;
@@ -82,6 +87,8 @@ LiveView live_view(const TrialSpec& spec, const TrialCycle& cycle, const HandMod
   return v;
 }
 
+namespace {
+
 // runs one trial and shows it live: a frame every kLivePeriod of wall time (paced to the wall
 // clock when real_time), then a last frame with the outcome
 TrialResult run_watched(const TrialSpec& spec, const std::atomic<bool>* stop, bool real_time,
@@ -116,11 +123,67 @@ TrialResult run_watched(const TrialSpec& spec, const std::atomic<bool>* stop, bo
   return result;
 }
 
+// the live view of real-hand trials: the guide keeps each trial's latest cycle; this turns it
+// into the live view every kLivePeriod, until the run ends. A trial's last frame (with its
+// outcome) is published by the trial function's wrapper; the gate keeps the watcher from
+// covering it with an older cycle until the next trial asks for its object.
+struct LiveGate {
+  std::mutex mutex;
+  std::uint64_t finished_at = std::numeric_limits<std::uint64_t>::max();  // guide request number
+};
+
+LiveView guide_view(const ConsoleGuide& guide, const HandModel& hand, double wall) {
+  const GuideCycle c = guide.last_cycle();
+  const GuideRequest r = guide.request();
+  if (!c.valid) {
+    LiveView v;
+    v.trial = describe(r.spec);
+    v.phase = "starting";
+    v.wall = wall;
+    return v;
+  }
+  TrialCycle cycle;
+  cycle.time = c.time;
+  cycle.stage = c.stage;
+  cycle.state = &c.state;
+  cycle.diagnostics = c.has_diagnostics ? &c.diagnostics : nullptr;
+  // nothing measures the object on a hand: its displacement stays 0
+  LiveView v = live_view(r.spec, cycle, hand, Eigen::Vector3d::Zero(), wall);
+  if (r.stage == GuideStage::kPlace) v.phase = "waiting for the object";
+  if (r.stage == GuideStage::kJudge) v.phase = "holding: waiting for the verdict";
+  return v;
+}
+
+void watch_guide(const std::stop_token& token, const ConsoleGuide& guide, const HandModel& hand,
+                 LiveGate& gate, const std::function<void(const LiveView&)>& live) {
+  const auto start = std::chrono::steady_clock::now();
+  while (!token.stop_requested()) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(kLivePeriod));
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::lock_guard lock(gate.mutex);
+    if (guide.number() == gate.finished_at || guide.number() == 0) continue;
+    live(guide_view(guide, hand, wall));
+  }
+}
+
+// the backend's trial function for a hand, guided by the console's guide, stopped by its
+// emergency stop
+TrialFunction hand_trial_function(const std::string& backend, const RunContext& context) {
+  RealHandSetup setup;
+  setup.guide = &context.guide;
+  setup.trial.emergency_stop = &context.emergency_stop;
+  // the emulator keeps to the wall clock, as the hand it stands in for does
+  setup.real_time = true;
+  return trial_function(backend, setup);
+}
+
 // one trial on its own: watched live, paced to the wall clock if asked, not stored; a stop ends it
 // at once
-void run_single(const RunRequest& request, const std::atomic<bool>& stop,
-                const std::function<void(const tui::RunProgress&)>& progress,
-                const std::function<void(const LiveView&)>& live) {
+void run_single(const RunRequest& request, const RunContext& context) {
+  const auto& progress = context.progress;
+  const auto& live = context.live;
+  const std::atomic<bool>& stop = context.stop;
   const HandModel& hand = HandModel::default_model();
   tui::RunProgress state;
   state.campaign = "single trial";
@@ -139,11 +202,11 @@ void run_single(const RunRequest& request, const std::atomic<bool>& stop,
 }  // namespace
 
 CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
-  return [db](const RunRequest& request, const std::atomic<bool>& stop,
-              const std::function<void(const tui::RunProgress&)>& progress,
-              const std::function<void(const LiveView&)>& live) {
+  return [db](const RunRequest& request, const RunContext& context) {
+    const auto& progress = context.progress;
+    const auto& live = context.live;
     if (request.single) {
-      run_single(request, stop, progress, live);
+      run_single(request, context);
       return;
     }
     graspctl::CampaignInfo info;
@@ -165,14 +228,32 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       first.campaign = info.name;
       first.done = p.done;
       first.total = p.planned;
+      first.real_hand = is_real_hand(info.backend);
       progress(first);
     }
-    // the backend's dispatch point refuses what this build cannot run
-    const TrialFunction backend = trial_function(info.backend);
+    const bool real_hand = is_real_hand(info.backend);
     const HandModel& hand = HandModel::default_model();
+    // the backend's dispatch point refuses what this build cannot run
+    const TrialFunction backend =
+        real_hand ? hand_trial_function(info.backend, context) : trial_function(info.backend);
     std::atomic<bool> live_taken{false};
+    LiveGate gate;
     TrialFunction fn = backend;
-    if (info.backend == "sim") {
+    if (real_hand) {
+      fn = [&](const TrialSpec& spec) {
+        TrialResult result = backend(spec);
+        const std::lock_guard lock(gate.mutex);
+        gate.finished_at = context.guide.number();
+        LiveView last = guide_view(context.guide, hand, result.timing.total);
+        last.trial = describe(spec);
+        last.phase = "released";
+        last.finished = true;
+        last.outcome = to_string(result.outcome);
+        if (!result.failure_reason.empty()) last.outcome += " (" + result.failure_reason + ")";
+        live(last);
+        return result;
+      };
+    } else {
       fn = [&](const TrialSpec& spec) {
         if (live_taken.exchange(true)) return backend(spec);
         // this worker shows its trial
@@ -183,8 +264,18 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     }
     tui::RunProgress state;
     state.campaign = info.name;
+    state.real_hand = real_hand;
     RunOptions options;
-    options.stop = &stop;
+    options.stop = &context.stop;
+    // a real hand is one hand, and one operator guides its trials: one at a time
+    if (real_hand) options.jobs = 1;
+    // the real hand's cycles come to the guide; a watcher turns the latest into the live view
+    std::jthread watcher;
+    if (real_hand) {
+      watcher = std::jthread([&context, &hand, &gate, &live](const std::stop_token& token) {
+        watch_guide(token, context.guide, hand, gate, live);
+      });
+    }
     options.on_progress = [&](const graspctl::RunProgress& p) {
       state.done = p.done;
       state.total = p.planned;
@@ -198,6 +289,10 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       progress(state);
     };
     const RunSummary summary = run_campaign(db, info.id, fn, options);
+    if (watcher.joinable()) {
+      watcher.request_stop();
+      watcher.join();
+    }
     state.total = summary.planned;
     state.done = summary.planned - summary.remaining;
     state.elapsed = summary.elapsed;

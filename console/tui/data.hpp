@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
@@ -57,6 +58,17 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
+//! A success map to write as PNG: one object, form and approach of a campaign.
+struct MapImageRequest {
+  std::string campaign;
+  std::string object;
+  int form = 0;
+  std::string approach;
+  std::filesystem::path path;  //!< the PNG file
+  int width = 1024;            //!< [pixels]
+  int height = 1024;           //!< [pixels]
+};
+
 //! The database as the console reads it. An instance lives in one worker thread; its calls may
 //! block on the database and throw graspctl::Error.
 class DataSource {
@@ -71,6 +83,9 @@ class DataSource {
   virtual std::vector<SuccessMap> maps(const std::string& campaign) = 0;
   //! The trial_results rows of one campaign (every campaign when the name is empty).
   virtual Table trials(const std::string& campaign) = 0;
+  //! Writes one map of a campaign as PNG (the picture of `graspctl export map`); returns a line
+  //! saying what was written. Throws graspctl::Error when it cannot (by default: always).
+  virtual std::string write_map(const MapImageRequest& request);
 };
 
 //! Makes a DataSource; called in the worker thread that uses it.
@@ -122,8 +137,9 @@ struct RunProgress {
   int errors = 0;
   double elapsed = 0.0;  //!< wall-clock time of this run [s]
   bool finished = false;
-  bool stopped = false;  //!< it ended because a stop was asked for
-  std::string error;     //!< why it could not run, if so
+  bool stopped = false;    //!< it ended because a stop was asked for
+  bool real_hand = false;  //!< the campaign's backend is a hand (CAN or the emulator): guided
+  std::string error;       //!< why it could not run, if so
 };
 
 //! What to run: an existing campaign (resumed), or a new one from a preset or a campaign file.
@@ -143,11 +159,23 @@ struct RunRequest {
   }
 };
 
-//! Runs (or resumes) a campaign in the calling worker thread until it is done or stop becomes
-//! true (then it returns after the trials in progress); reports progress and the live view of a
-//! trial as it goes. Throws graspctl::Error when the campaign cannot run.
-using CampaignRunFn = std::function<void(const RunRequest& request, const std::atomic<bool>& stop,
-                                         const std::function<void(const RunProgress&)>& progress,
-                                         const std::function<void(const LiveView&)>& live)>;
+class ConsoleGuide;
+
+//! What a run gets from the console's run worker.
+struct RunContext {
+  const std::atomic<bool>& stop;  //!< stop after the trials in progress
+  //! stop the hand at once: a real-hand trial reads it every control cycle and ends as an error
+  //! "emergency_stop"
+  const std::atomic<bool>& emergency_stop;
+  ConsoleGuide& guide;        //!< the operator's side of real-hand trials
+  std::string operator_name;  //!< who runs the trials (the console's session operator)
+  std::function<void(const RunProgress&)> progress;
+  std::function<void(const LiveView&)> live;
+};
+
+//! Runs (or resumes) a campaign in the calling worker thread until it is done or context.stop
+//! becomes true (then it returns after the trials in progress); reports progress and the live
+//! view of a trial as it goes. Throws graspctl::Error when the campaign cannot run.
+using CampaignRunFn = std::function<void(const RunRequest& request, const RunContext& context)>;
 
 }  // namespace graspctl::tui

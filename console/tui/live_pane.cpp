@@ -24,12 +24,98 @@ double deg(double rad) {
   return rad * 180.0 / std::numbers::pi;
 }
 
+// the placement drawing: the table seen from above, x to the right and y up, the expected place
+// at the centre (+) and the object's centre where it goes (●); the half range is a round number
+// of millimetres that holds the offset, at least 10 mm
+constexpr int kPlanCols = 25;  // odd: a middle column for the expected place
+constexpr int kPlanRows = 11;
+
+std::vector<std::string> placement_drawing(double x_mm, double y_mm, double& half_range_mm) {
+  const double largest = std::max(std::abs(x_mm), std::abs(y_mm));
+  half_range_mm = std::max(10.0, std::ceil(largest * 1.2 / 10.0) * 10.0);
+  const int cx = kPlanCols / 2;
+  const int cy = kPlanRows / 2;
+  const int ox = cx + static_cast<int>(std::lround(x_mm / half_range_mm * cx));
+  const int oy = cy - static_cast<int>(std::lround(y_mm / half_range_mm * cy));
+  std::vector<std::string> rows;
+  rows.push_back("┌" + [] {
+    std::string s;
+    for (int i = 0; i < kPlanCols; ++i)
+      s += "─";
+    return s;
+  }() + "┐");
+  for (int r = 0; r < kPlanRows; ++r) {
+    std::string line = "│";
+    for (int k = 0; k < kPlanCols; ++k) {
+      if (k == ox && r == oy) {
+        line += "●";
+      } else if (k == cx && r == cy) {
+        line += "+";
+      } else if (r == cy) {
+        line += "┈";
+      } else if (k == cx) {
+        line += "┊";
+      } else {
+        line += " ";
+      }
+    }
+    rows.push_back(line + "│");
+  }
+  rows.push_back("└" + [] {
+    std::string s;
+    for (int i = 0; i < kPlanCols; ++i)
+      s += "─";
+    return s;
+  }() + "┘");
+  return rows;
+}
+
+constexpr Style kGuideTitle{ColorPair::kWarn, true};
+
+// the guide's request to place the object; returns the row after it
+int draw_placement(Canvas& c, int y, int bottom, const TrialSpec& spec,
+                   const std::string& operator_name) {
+  const double x_mm = spec.offset_x * 1e3;
+  const double y_mm = spec.offset_y * 1e3;
+  c.put(y++, 1,
+        fmt::format("PLACE THE OBJECT: {}, form {}, approach {}, strategy {}, seed {}", spec.object,
+                    spec.form, to_string(spec.approach), to_string(spec.strategy), spec.seed),
+        kGuideTitle);
+  c.put(y++, 1,
+        fmt::format("Offset from the expected place: x {:+.0f} mm, y {:+.0f} mm (seen from above: "
+                    "x right, y up)",
+                    x_mm, y_mm),
+        kBold);
+  double half = 0.0;
+  const std::vector<std::string> drawing = placement_drawing(x_mm, y_mm, half);
+  const std::vector<std::string> legend{
+      "",
+      "+  the expected place",
+      "●  the object's centre goes here",
+      "",
+      fmt::format("the frame spans ±{:.0f} mm", half),
+      "",
+      "Enter: the object is placed, run the trial",
+      "s: stop the campaign here (not stored)",
+      "F12: emergency stop",
+      "",
+      operator_name.empty() ? "operator: not set (Enter asks)" : "operator: " + operator_name,
+  };
+  for (std::size_t i = 0; i < drawing.size() && y < bottom; ++i, ++y) {
+    const int x = c.put(y, 3, drawing[i], kPlain);
+    if (i < legend.size()) c.put(y, x + 3, legend[i], i == 2 ? kBold : kPlain);
+  }
+  return y + 1;
+}
+
 }  // namespace
 
 void LivePane::draw(Canvas& c, int top, int height) {
   const auto live = app_.runner().live.get();
   const auto progress = app_.runner().progress.get();
   int y = top;
+  const bool guided = app_.runner().running() && progress->real_hand;
+  const GuideStage stage = guided ? app_.runner().guide().stage() : GuideStage::kIdle;
   const bool single = progress->campaign == "single trial";
   if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
     c.put(y++, 1,
@@ -43,6 +129,16 @@ void LivePane::draw(Canvas& c, int top, int height) {
       c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
     }
   }
+  if (stage == GuideStage::kPlace) {
+    y = draw_placement(c, y + 1, top + height, app_.guide_request().spec, app_.operator_name());
+  } else if (stage == GuideStage::kJudge) {
+    c.put(y++, 1,
+          "The hand holds the grasp: lift and test it, then judge it (Enter opens the form).",
+          kGuideTitle);
+  } else if (guided) {
+    c.put(y++, 1, "Real-hand trial: keep clear of the hand.   F12: emergency stop", kGuideTitle);
+  }
+  if (y >= top + height) return;
   if (live->trial.empty()) {
     c.put(
         y + 1, 1,
@@ -147,6 +243,23 @@ RunRequest parse_trial(const std::string& text) {
 }  // namespace
 
 bool LivePane::handle(const Key& key) {
+  const bool guided = app_.runner().running() && app_.runner().progress.get()->real_hand;
+  if (guided && key.kind == Key::Kind::kEnter) {
+    ConsoleGuide& guide = app_.runner().guide();
+    if (guide.stage() == GuideStage::kPlace) {
+      if (app_.operator_name().empty()) {
+        app_.ask_operator();
+      } else {
+        guide.confirm_placed(app_.guide_request().number);
+        app_.log().write("object placed; trial " + std::to_string(app_.guide_request().number) +
+                         " runs");
+        app_.message("The trial runs: the fingers close.");
+      }
+    } else if (!app_.open_form()) {
+      app_.message("The trial is not waiting for you now.");
+    }
+    return true;
+  }
   if (key.is(U't')) {
     if (!app_.config().run) {
       app_.message("This console was started without a runner.", true);
@@ -171,12 +284,17 @@ bool LivePane::handle(const Key& key) {
 }
 
 std::vector<KeyHint> LivePane::hints() const {
+  if (app_.runner().running() && app_.runner().progress.get()->real_hand) {
+    return {{"Enter", "Placed/Judge"}, {"s", "Stop"}};
+  }
   return {{"t", "Trial"}, {"s", "Stop"}};
 }
 
 std::vector<KeyHint> LivePane::help() const {
   return {{"t", "set up and run one simulated trial (not stored); rt paces it to real time"},
-          {"s", "stop: a campaign after the trials in progress, a single trial at once"}};
+          {"s", "stop: a campaign after the trials in progress, a single trial at once"},
+          {"Enter", "real hand: the object is placed, run the trial; or open the verdict form"},
+          {"F12", "emergency stop: the hand stops at once, the trial ends as an error"}};
 }
 
 }  // namespace graspctl::tui

@@ -254,6 +254,10 @@ bool MapPane::handle(const Key& key) {
     default:
       break;
   }
+  if (key.is(U'p')) {
+    export_png();
+    return true;
+  }
   if (key.kind == K::kEnter && !snap->maps.empty() && snap->campaign == app_.campaign()) {
     const SuccessMap& m = snap->maps[static_cast<std::size_t>(
         std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
@@ -276,15 +280,38 @@ bool MapPane::handle(const Key& key) {
   return false;
 }
 
+void MapPane::export_png() {
+  const auto snap = app_.db().maps.get();
+  if (app_.campaign().empty() || !snap->loaded || snap->campaign != app_.campaign() ||
+      snap->maps.empty()) {
+    app_.message("No map to export: choose a campaign with finished trials.", true);
+    return;
+  }
+  const SuccessMap& m = snap->maps[static_cast<std::size_t>(
+      std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
+  MapImageRequest request{app_.campaign(), m.object, m.form, m.approach, {}};
+  const std::string name =
+      fmt::format("{}-{}-{}f-{}.png", request.campaign, m.object, m.form, m.approach);
+  app_.prompt(fmt::format("Write the map {}/{}/{} as PNG to: ", m.object, m.form, m.approach),
+              (app_.config().export_dir / name).string(),
+              [this, request](const std::string& path) mutable {
+                if (path.empty()) throw ConfigError("type the path of the PNG file");
+                request.path = path;
+                app_.db().write_map(request);
+                app_.message("Writing " + path + "...");
+              });
+}
+
 std::vector<KeyHint> MapPane::hints() const {
-  return {{"arrows", "Cell"}, {"PgUp/PgDn", "Map"}, {"Enter", "Trials"}};
+  return {{"arrows", "Cell"}, {"PgUp/PgDn", "Map"}, {"Enter", "Trials"}, {"p", "PNG"}};
 }
 
 std::vector<KeyHint> MapPane::help() const {
   return {{"arrows", "move the cursor over the cells"},
           {"Home, End", "first, last column"},
           {"PgUp, PgDn", "previous, next map (object, form, approach)"},
-          {"Enter", "the trials of the cell under the cursor, in the query pane"}};
+          {"Enter", "the trials of the cell under the cursor, in the query pane"},
+          {"p", "write the map shown as PNG (the picture of graspctl export map)"}};
 }
 
 }  // namespace graspctl::tui

@@ -64,6 +64,9 @@ class MapPane final : public Pane {
   bool handle(const Key& key) override;
   std::vector<KeyHint> hints() const override;
   std::vector<KeyHint> help() const override;
+  //! Asks where to write the map shown as PNG (the picture of `graspctl export map`), then has the
+  //! database worker write it; the status line says where it went.
+  void export_png();
 
  private:
   int map_ = 0;  // which of the campaign's maps

@@ -136,6 +136,11 @@ bool QueryPane::handle(const Key& key) {
     filter_ = Filter{};
     return true;
   }
+  if (key.is(U'p')) {
+    // the map of the map pane: the campaign's, the object, form and approach chosen there
+    static_cast<MapPane&>(app_.pane(App::kMap)).export_png();
+    return true;
+  }
   if (key.is(U'c')) {
     const std::string name = app_.campaign().empty() ? "trials" : app_.campaign() + "-trials";
     const std::string initial = (app_.config().export_dir / (name + ".csv")).string();
@@ -185,14 +190,15 @@ void QueryPane::export_csv(const std::string& path) {
 }
 
 std::vector<KeyHint> QueryPane::hints() const {
-  return {{"←→", "Columns"}, {"c", "CSV"}, {"Esc", "Clear"}};
+  return {{"←→", "Columns"}, {"c", "CSV"}, {"p", "Map PNG"}, {"Esc", "Clear"}};
 }
 
 std::vector<KeyHint> QueryPane::help() const {
   return {{"/", "filter: column=value, != < <= > >=, column~text, or a bare word"},
           {"Esc", "clear the filter"},
           {"Left, Right", "scroll the columns"},
-          {"c", "export the rows shown as CSV"}};
+          {"c", "export the rows shown as CSV"},
+          {"p", "write the map pane's current map as PNG"}};
 }
 
 }  // namespace graspctl::tui

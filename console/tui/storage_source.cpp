@@ -7,6 +7,7 @@
 #include <map>
 #include <system_error>
 
+#include "console/tui/map_image.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl::tui {
@@ -98,6 +99,17 @@ Table StorageSource::trials(const std::string& campaign) {
     t.rows.push_back(std::move(text));
   }
   return t;
+}
+
+std::string StorageSource::write_map(const MapImageRequest& request) {
+  const TrialStore store(db());
+  const graspctl::CampaignInfo info = store.require_campaign(request.campaign);
+  const GraspSetting setting{request.object, request.form, request.approach};
+  const render::CoveredAreas a =
+      write_campaign_map(store, info, setting, request.path, request.width, request.height);
+  return fmt::format("Wrote {} ({}x{}): {} of {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2.",
+                     request.path.string(), request.width, request.height, setting_name(setting),
+                     info.name, a.adaptive * 1e6, a.non_adaptive * 1e6);
 }
 
 }  // namespace graspctl::tui

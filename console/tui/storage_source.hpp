@@ -21,6 +21,7 @@ class StorageSource final : public DataSource {
   std::vector<CampaignInfo> campaigns() override;
   std::vector<SuccessMap> maps(const std::string& campaign) override;
   Table trials(const std::string& campaign) override;
+  std::string write_map(const MapImageRequest& request) override;
 
  private:
   Database& db();

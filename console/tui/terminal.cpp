@@ -163,6 +163,8 @@ Key Terminal::read_key(int timeout_ms) noexcept {
         return Key::of(K::kDelete);
       case KEY_F(1):
         return Key::of(K::kF1);
+      case KEY_F(12):
+        return Key::of(K::kF12);
       case KEY_RESIZE:
         return Key::of(K::kResize);
       default:

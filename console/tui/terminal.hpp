@@ -33,6 +33,7 @@ struct Key {
     kHome,
     kEnd,
     kF1,
+    kF12,     //!< the emergency stop
     kResize,  //!< the terminal changed size
     kOther,   //!< a key the console does not use
   };

@@ -4,6 +4,8 @@
 
 #include <exception>
 
+#include "controller/errors.hpp"
+
 namespace graspctl::tui {
 
 DbWorker::DbWorker(DataSourceFactory factory, Log& log, std::chrono::milliseconds poll)
@@ -37,19 +39,41 @@ void DbWorker::refresh() {
   wake_.notify_all();
 }
 
+void DbWorker::write_map(MapImageRequest request) {
+  {
+    const std::lock_guard lock(mutex_);
+    images_.push_back(std::move(request));
+  }
+  wake_.notify_all();
+}
+
 void DbWorker::loop() {
   std::unique_ptr<DataSource> source;
   std::string last_error;
   for (;;) {
     std::string focus;
     bool focus_set = false;
+    std::deque<MapImageRequest> images;
     {
       std::unique_lock lock(mutex_);
-      wake_.wait_for(lock, poll_, [this] { return quit_ || dirty_; });
+      wake_.wait_for(lock, poll_, [this] { return quit_ || dirty_ || !images_.empty(); });
       if (quit_) return;
       dirty_ = false;
       focus = focus_;
       focus_set = focus_set_;
+      images.swap(images_);
+    }
+    for (const MapImageRequest& request : images) {
+      JobSnapshot job;
+      try {
+        if (!source) source = factory_();
+        job.message = source->write_map(request);
+      } catch (const std::exception& e) {
+        job.message = e.what();
+        job.error = true;
+      }
+      log_.write(job.error ? "map export failed: " + job.message : job.message);
+      jobs.publish(std::move(job));
     }
     // each read on its own: a failing map query must not hide the campaign list
     CampaignsSnapshot cs;
@@ -86,10 +110,14 @@ void DbWorker::loop() {
   }
 }
 
+std::string DataSource::write_map(const MapImageRequest& /*request*/) {
+  throw ConfigError("this view of the database cannot write images");
+}
+
 RunWorker::RunWorker(CampaignRunFn run, Log& log) : run_(std::move(run)), log_(log) {}
 
 RunWorker::~RunWorker() {
-  request_stop();
+  abandon();
   join();
 }
 
@@ -97,17 +125,19 @@ void RunWorker::join() {
   if (thread_.joinable()) thread_.join();
 }
 
-bool RunWorker::start(const RunRequest& request) {
+bool RunWorker::start(const RunRequest& request, const std::string& operator_name) {
   if (running_) return false;
   join();  // the previous run's thread has ended; collect it
   stop_ = false;
+  emergency_ = false;
+  guide_.reset();
   running_ = true;
   RunProgress first;
   first.campaign = request.campaign;
   progress.publish(first);
   live.publish(LiveView{});
   log_.write(request.describe() + ": run started from the console");
-  thread_ = std::thread([this, request] {
+  thread_ = std::thread([this, request, operator_name] {
     RunProgress last;
     last.campaign = request.campaign;
     const auto on_progress = [&](const RunProgress& p) {
@@ -116,12 +146,13 @@ bool RunWorker::start(const RunRequest& request) {
     };
     const auto on_live = [&](const LiveView& v) { live.publish(v); };
     try {
-      run_(request, stop_, on_progress, on_live);
+      run_(request, RunContext{stop_, emergency_, guide_, operator_name, on_progress, on_live});
     } catch (const std::exception& e) {
       last.error = e.what();
     }
     last.finished = true;
     last.stopped = stop_.load();
+    guide_.reset();  // no request is pending once the run has ended
     log_.write(fmt::format("{}: run ended, {} of {} stored{}{}", request.describe(), last.done,
                            last.total, last.stopped ? ", stopped by the operator" : "",
                            last.error.empty() ? "" : ", error: " + last.error));
@@ -132,6 +163,18 @@ bool RunWorker::start(const RunRequest& request) {
 }
 
 void RunWorker::request_stop() noexcept {
+  stop_ = true;
+  guide_.stop();
+}
+
+void RunWorker::abandon() noexcept {
+  request_stop();
+  guide_.abandon();
+}
+
+void RunWorker::emergency_stop() noexcept {
+  // the hand first: the trial reads this flag at the top of every control cycle
+  emergency_ = true;
   stop_ = true;
 }
 

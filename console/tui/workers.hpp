@@ -6,11 +6,13 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <string>
 #include <thread>
 
 #include "console/tui/data.hpp"
+#include "console/tui/guide.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/snapshot.hpp"
 
@@ -27,6 +29,12 @@ struct MapsSnapshot {
   std::vector<SuccessMap> maps;
   bool loaded = false;
   std::string error;
+};
+
+//! How the last job of the database worker (a map written as PNG) ended.
+struct JobSnapshot {
+  std::string message;  //!< what it did, or why it failed
+  bool error = false;
 };
 
 struct TableSnapshot {
@@ -49,10 +57,13 @@ class DbWorker {
   void focus(const std::string& campaign);
   //! Re-read now rather than at the next poll.
   void refresh();
+  //! Writes a map as PNG in the worker thread; the outcome is published in jobs.
+  void write_map(MapImageRequest request);
 
   Snapshot<CampaignsSnapshot> campaigns;
   Snapshot<MapsSnapshot> maps;
   Snapshot<TableSnapshot> trials;
+  Snapshot<JobSnapshot> jobs;  //!< a new version after every finished job
 
  private:
   void loop();
@@ -63,6 +74,7 @@ class DbWorker {
   std::mutex mutex_;
   std::condition_variable wake_;
   std::string focus_;
+  std::deque<MapImageRequest> images_;
   bool focus_set_ = false;
   bool dirty_ = true;
   bool quit_ = false;
@@ -77,12 +89,24 @@ class RunWorker {
   RunWorker(const RunWorker&) = delete;
   RunWorker& operator=(const RunWorker&) = delete;
 
-  //! Starts (or resumes) a campaign; false if one is running already.
-  bool start(const RunRequest& request);
-  //! Asks the running campaign to stop after the trials in progress.
+  //! Starts (or resumes) a campaign; false if one is running already. operator_name is who
+  //! judges its real-hand trials.
+  bool start(const RunRequest& request, const std::string& operator_name = {});
+  //! Asks the running campaign to stop after the trials in progress (a real-hand trial still
+  //! waiting for its object ends at once, unstored).
   void request_stop() noexcept;
+  //! Stops the run without waiting for the operator: as request_stop, and a real-hand trial
+  //! waiting for its verdict ends unstored too (quitting, a termination signal).
+  void abandon() noexcept;
+  //! The emergency stop: a real-hand trial stops the hand in its next control cycle and ends as
+  //! an error "emergency_stop"; other work stops as request_stop stops it. Only atomics: it works
+  //! however busy the worker is. The flag stays set until the next start().
+  void emergency_stop() noexcept;
+  bool emergency() const noexcept { return emergency_; }
   bool running() const noexcept { return running_; }
   bool stopping() const noexcept { return stop_ && running_; }
+  //! The operator's side of the run's real-hand trials.
+  ConsoleGuide& guide() noexcept { return guide_; }
 
   Snapshot<RunProgress> progress;
   Snapshot<LiveView> live;
@@ -93,7 +117,9 @@ class RunWorker {
   CampaignRunFn run_;
   Log& log_;
   std::atomic<bool> stop_{false};
+  std::atomic<bool> emergency_{false};
   std::atomic<bool> running_{false};
+  ConsoleGuide guide_;
   std::thread thread_;
 };
 
