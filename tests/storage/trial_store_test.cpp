@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "storage/database.hpp"
+#include "storage/schema.hpp"
 #include "storage/trial_store.hpp"
 #include "tests/support/process.hpp"
 
@@ -127,6 +128,72 @@ TEST(Database, NewerSchemaIsRefused) {
     EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
   }
   EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+}
+
+// a database file as a graspctl of schema version 1 wrote it: two trials, one finished with a
+// note, one not
+void write_version1_file(const std::filesystem::path& path) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  const std::string sql = std::string(schema::migration(1)) + fmt::format(R"sql(
+PRAGMA application_id = {};
+PRAGMA user_version = 1;
+INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
+  VALUES (1, 'old', 1, 'ana', 'sim', 'grid', 5.0, '{{}}');
+INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 5.0, 0.0, 0, 11);
+INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 5.0, 0.0, 0, 11);
+INSERT INTO results (trial_id, outcome, failure_reason, lift_height_mm, note)
+  VALUES (1, 'failure', 'tipped', 0.5, 'an old note');
+)sql",
+                                                                          kApplicationId);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
+  const std::string error = message != nullptr ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(raw);
+  ASSERT_EQ(rc, SQLITE_OK) << error;
+}
+
+TEST(Database, Version1FileMigratesAndKeepsItsRows) {
+  TempDir dir;
+  const auto path = dir / "v1.db";
+  write_version1_file(path);
+  // a reader does not migrate: it asks for a writer first
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(db.schema_version(), 2);
+    TrialStore store(db);
+    // the old rows are all there, the new column is NULL on them
+    const auto trials = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
+    ASSERT_EQ(trials.size(), 2u);
+    ASSERT_TRUE(trials[0].result.has_value());
+    EXPECT_EQ(trials[0].result->outcome, "failure");
+    EXPECT_EQ(trials[0].result->failure_reason, "tipped");
+    EXPECT_EQ(trials[0].result->note, "an old note");
+    EXPECT_EQ(trials[0].result->lift_height_mm, 0.5);
+    EXPECT_TRUE(trials[0].result->judged_by.empty());
+    EXPECT_FALSE(trials[0].finished_at.empty());
+    EXPECT_FALSE(trials[1].result.has_value());
+    EXPECT_EQ(store.progress(1).done, 1);
+    // the unfinished trial takes a judged result
+    StoredResult judged = result("success");
+    judged.note = "held";
+    judged.judged_by = "bea";
+    EXPECT_TRUE(store.store_result(2, judged));
+  }
+  Database db = Database::open(path, Database::Mode::kReadOnly);
+  TrialStore store(db);
+  const QueryResult q = store.query("old", {});
+  EXPECT_EQ(q.columns, trial_results_columns());
+  EXPECT_EQ(q.columns.back(), "judged_by");
+  ASSERT_EQ(q.rows.size(), 2u);
+  EXPECT_EQ(q.rows[0].back(), SqlValue(nullptr));
+  EXPECT_EQ(q.rows[1].back(), SqlValue(std::string("bea")));
+  EXPECT_EQ(q.rows[0][3], SqlValue(std::string("ana")));  // the campaign's operator
+  const auto kept = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
+  EXPECT_EQ(kept[1].result->judged_by, "bea");
+  EXPECT_EQ(kept[1].result->note, "held");
 }
 
 TEST(Database, ReadOnlyConnectionCannotWrite) {
