@@ -6,7 +6,7 @@ graspctl_test(drivers_tests
 # builder and the runner are in tests/qemu/), never on the host, whose kernel may lack CAN. The
 # runner exits 77 (skipped, with the reason) where qemu or the kernel package is missing.
 add_executable(vcan_tests vcan_test.cpp vcan_sim_test.cpp)
-target_link_libraries(vcan_tests PRIVATE graspctl::drivers graspctl::sim Threads::Threads
+target_link_libraries(vcan_tests PRIVATE graspctl::drivers graspctl::sim graspctl::trials Threads::Threads
   graspctl_options
   GTest::gtest GTest::gtest_main)
 add_test(NAME drivers_qemu_vcan
