@@ -9,5 +9,5 @@ graspctl_test(console_tui_tests
   DEPENDS graspctl_test_support graspctl::storage
   LABELS integration)
 graspctl_test(console_tui_unit_tests
-  SOURCES tui_parts_test.cpp
+  SOURCES tui_parts_test.cpp tui_real_hand_test.cpp
   DEPENDS graspctl::console_tui graspctl_test_support)
