@@ -1,8 +1,8 @@
 // Whole trials through the CAN link on the in-process virtual bus: the lockstep emulator and the
 // driver add nothing to a trial but the protocol's fixed-point fields (the same TrialResult, to
-// the last digit, as the trial through wire_link, and as the same trial repeated), a trial
-// through them ends as the in-process trial ends, and a fault half-way through the closing ends
-// the trial as an error with the fault's name, the hand left limp with zero torque.
+// the last digit, as the trial through wire_link), a trial through them ends as the in-process
+// trial ends, and a fault half-way through the closing ends the trial as an error with the
+// fault's name, with zero torque commanded and applied.
 #include "trials/can_link.hpp"
 
 #include <gtest/gtest.h>
@@ -48,26 +48,19 @@ struct Case {
 // a centred grasp that succeeds, and an offset one that tilts the glue stick (a failure)
 constexpr Case kCases[] = {{0.0, 0.0, 3}, {0.012, -0.004, 11}};
 
-TEST(CanLink, TrialOnTheVirtualBusIsTheWireTrialToTheLastDigit) {
+TEST(CanLink, TrialOnTheVirtualBusIsTheWireTrialAndEndsAsTheInProcessTrial) {
   for (const Case& c : kCases) {
     const TrialSpec spec = glue_stick(c.offset_x, c.offset_y, c.seed);
-    const TrialResult wire = run_trial(spec, through(wire_link()));
     const TrialResult can = run_trial(spec, through(can_link({})));
-    std::string why;
-    EXPECT_TRUE(test::same_result(can, wire, why)) << "seed " << c.seed << ": " << why;
     EXPECT_NE(can.outcome, Outcome::kError) << can.failure_reason;
     EXPECT_GT(can.metrics.simulated_time, 2.0);
-  }
-}
-
-TEST(CanLink, TrialOnTheVirtualBusEndsAsTheInProcessTrial) {
-  for (const Case& c : kCases) {
-    const TrialSpec spec = glue_stick(c.offset_x, c.offset_y, c.seed);
-    const TrialResult local = run_trial(spec);
-    const TrialResult can = run_trial(spec, through(can_link({})));
-    test::expect_close_result(can, local, test::Tolerance{}, "seed " + std::to_string(c.seed));
-    // not bit for bit: the fixed-point fields (the first test shows that they are all it adds)
+    // the bus, the threads and the lockstep add nothing to the protocol's quantisation
+    const TrialResult wire = run_trial(spec, through(wire_link()));
     std::string why;
+    EXPECT_TRUE(test::same_result(can, wire, why)) << "seed " << c.seed << ": " << why;
+    // which moves the metrics a little from the in-process trial's, and only a little
+    const TrialResult local = run_trial(spec);
+    test::expect_close_result(can, local, test::Tolerance{}, "seed " + std::to_string(c.seed));
     EXPECT_FALSE(test::same_result(can, local, why));
     std::printf("seed %llu: %s (%s) both ways; through CAN vs in process: %s\n",
                 static_cast<unsigned long long>(c.seed), to_string(can.outcome),
