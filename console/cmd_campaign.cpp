@@ -1,14 +1,21 @@
 // graspctl campaign run|list|show: stores a campaign's plan and runs its unfinished trials on N
-// workers (resumable, Ctrl-C stops after the trials in progress); lists and shows campaigns.
+// workers (resumable, Ctrl-C stops after the trials in progress), or on a real hand one at a
+// time with the operator at the terminal; lists and shows campaigns.
 #include <fmt/format.h>
+#include <poll.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cctype>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -19,10 +26,12 @@
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
 #include "controller/errors.hpp"
+#include "controller/hand_model.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
+#include "trials/hand_trial.hpp"
 #include "trials/runner.hpp"
 #include "trials/statistics.hpp"
 
@@ -35,7 +44,13 @@ constexpr int kExitInterrupted = 130;
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
+// on a real hand: the fingers are closing or squeezing now, and the stop flag of its trial
+std::atomic<bool> g_hand_moving{false};
+std::atomic<bool> g_emergency_stop{false};
+
 extern "C" void on_stop_signal(int) {
+  // Ctrl-C while a real hand's fingers move stops the hand at once
+  if (g_hand_moving.load()) g_emergency_stop.store(true);
   // a second Ctrl-C quits at once: only the trials in progress are lost
   if (g_stop.exchange(true)) _exit(kExitInterrupted);
 }
@@ -45,6 +60,8 @@ class StopSignals {
  public:
   StopSignals() {
     g_stop = false;
+    g_hand_moving = false;
+    g_emergency_stop = false;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
     sigemptyset(&sa.sa_mask);
@@ -109,12 +126,242 @@ class ProgressReporter {
   double last_time_ = 0.0;
 };
 
+// the failure reasons an operator may give, as the simulation names them
+constexpr const char* kReasons =
+    "tipped, slid_out, missed, dropped, not_lifted, tilted, rotated_in_hand, slipping, "
+    "pushed_away";
+
+std::string trimmed(const std::string& s) {
+  std::size_t a = 0;
+  std::size_t b = s.size();
+  while (a < b && std::isspace(static_cast<unsigned char>(s[a])) != 0)
+    ++a;
+  while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1])) != 0)
+    --b;
+  return s.substr(a, b - a);
+}
+
+// The operator's side of a real-hand campaign on a terminal: plain prompts on err, answers read
+// from stdin by a thread of its own, so that the trial's polls (once per control cycle) only load
+// what that thread has set. Lines typed ahead answer the next prompts in order.
+class TerminalGuide final : public TrialGuide {
+ public:
+  TerminalGuide(std::ostream& err, std::string operator_name, const std::atomic<bool>& stop)
+      : err_(err), operator_(std::move(operator_name)), stop_(stop), reader_([this] { read(); }) {}
+  TerminalGuide(const TerminalGuide&) = delete;
+  TerminalGuide& operator=(const TerminalGuide&) = delete;
+  ~TerminalGuide() override {
+    {
+      std::lock_guard lock(mutex_);
+      quit_ = true;
+    }
+    changed_.notify_all();
+    reader_.join();
+  }
+
+  //! A line of the run's own (progress), between the prompts.
+  void say(const std::string& line) {
+    std::lock_guard lock(mutex_);
+    err_ << line << std::flush;
+  }
+
+  void place(const TrialSpec& spec) override {
+    std::lock_guard lock(mutex_);
+    ++trial_;
+    place_answer_.store(GuideAnswer::kWait);
+    err_ << fmt::format(
+                "trial {}: {}, {}-finger {} grasp, {}: place the object at x = {:.1f} mm, y = "
+                "{:.1f} mm "
+                "from its expected place\n  Enter to run the trial, q to stop: ",
+                trial_, spec.object, spec.form, to_string(spec.approach), to_string(spec.strategy),
+                spec.offset_x * 1e3, spec.offset_y * 1e3)
+         << std::flush;
+    awaiting_ = Awaiting::kPlace;
+    if (closed_) answer_stop();
+    changed_.notify_all();
+  }
+  GuideAnswer placed() noexcept override {
+    if (stop_.load(std::memory_order_relaxed)) return GuideAnswer::kStop;
+    return place_answer_.load(std::memory_order_acquire);
+  }
+  void on_cycle(const TrialCycle& cycle) noexcept override {
+    g_hand_moving.store(cycle.stage == TrialStage::kClose || cycle.stage == TrialStage::kSqueeze,
+                        std::memory_order_relaxed);
+  }
+  void judge(const TrialResult& measured) override {
+    std::lock_guard lock(mutex_);
+    const TrialMetrics& m = measured.metrics;
+    const HandModel& hand = HandModel::default_model();
+    std::string forces;
+    for (int f : hand.form(measured.spec.form).fingers)
+      forces += fmt::format("{}{} {:.2f} N", forces.empty() ? "" : ", ", hand.finger(f).name,
+                            m.grasp_force[static_cast<std::size_t>(f)]);
+    if (m.first_contact_finger >= 0)
+      err_ << fmt::format("  first contact: {} at {:.2f} s; grasp forces: {}\n",
+                          hand.finger(m.first_contact_finger).name, m.first_contact_time, forces);
+    else
+      err_ << "  no finger touched the object\n";
+    err_ << "  the hand holds: lift and test the grasp; outcome s(uccess), f(ailure), e(rror), "
+            "q to stop: "
+         << std::flush;
+    verdict_ = Verdict{};
+    verdict_.operator_name = operator_;
+    verdict_answer_.store(GuideAnswer::kWait);
+    awaiting_ = Awaiting::kOutcome;
+    if (closed_) answer_stop();
+    changed_.notify_all();
+  }
+  GuideAnswer verdict(Verdict& out) noexcept override {
+    if (stop_.load(std::memory_order_relaxed)) return GuideAnswer::kStop;
+    const GuideAnswer a = verdict_answer_.load(std::memory_order_acquire);
+    // moved, not copied: the reader no longer touches verdict_ until the next judge()
+    if (a == GuideAnswer::kGo) out = std::move(verdict_);
+    return a;
+  }
+
+ private:
+  enum class Awaiting : std::uint8_t { kNothing, kPlace, kOutcome, kReason, kNote };
+
+  // stdin is read with a timeout so that the thread ends with the guide
+  void read() {
+    std::string pending;
+    char buf[256];
+    for (;;) {
+      {
+        std::lock_guard lock(mutex_);
+        if (quit_) return;
+      }
+      pollfd p{STDIN_FILENO, POLLIN, 0};
+      const int ready = ::poll(&p, 1, 100);
+      if (ready < 0 && errno == EINTR) continue;
+      ssize_t n = 0;
+      if (ready > 0) {
+        n = ::read(STDIN_FILENO, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+          std::lock_guard lock(mutex_);
+          closed_ = true;
+          if (awaiting_ != Awaiting::kNothing) answer_stop();
+          return;
+        }
+      } else {
+        continue;
+      }
+      pending.append(buf, static_cast<std::size_t>(n));
+      for (std::size_t nl = pending.find('\n'); nl != std::string::npos; nl = pending.find('\n')) {
+        const std::string line = trimmed(pending.substr(0, nl));
+        pending.erase(0, nl + 1);
+        std::unique_lock lock(mutex_);
+        // a line typed ahead waits for its prompt
+        changed_.wait(lock, [&] { return quit_ || awaiting_ != Awaiting::kNothing; });
+        if (quit_) return;
+        answer(line);
+      }
+    }
+  }
+
+  // the operator's answer to the prompt shown (mutex_ held)
+  void answer(const std::string& line) {
+    switch (awaiting_) {
+      case Awaiting::kNothing:
+        return;
+      case Awaiting::kPlace:
+        if (line == "q") {
+          answer_stop();
+        } else if (line.empty()) {
+          awaiting_ = Awaiting::kNothing;
+          err_ << "  running: the fingers close\n" << std::flush;
+          place_answer_.store(GuideAnswer::kGo, std::memory_order_release);
+        } else {
+          err_ << "  Enter to run the trial, q to stop: " << std::flush;
+        }
+        return;
+      case Awaiting::kOutcome:
+        if (line == "q") {
+          answer_stop();
+        } else if (line == "s" || line == "success") {
+          verdict_.outcome = Outcome::kSuccess;
+          awaiting_ = Awaiting::kNote;
+          err_ << "  note (Enter for none): " << std::flush;
+        } else if (line == "f" || line == "failure" || line == "e" || line == "error") {
+          verdict_.outcome = line[0] == 'f' ? Outcome::kFailure : Outcome::kError;
+          awaiting_ = Awaiting::kReason;
+          err_ << fmt::format("  reason ({}, or your own word): ", kReasons) << std::flush;
+        } else {
+          err_ << "  outcome s(uccess), f(ailure), e(rror), q to stop: " << std::flush;
+        }
+        return;
+      case Awaiting::kReason:
+        if (line.empty()) {
+          err_ << fmt::format("  a failure needs a reason ({}): ", kReasons) << std::flush;
+          return;
+        }
+        verdict_.reason = line;
+        awaiting_ = Awaiting::kNote;
+        err_ << "  note (Enter for none): " << std::flush;
+        return;
+      case Awaiting::kNote:
+        verdict_.note = line;
+        awaiting_ = Awaiting::kNothing;
+        err_ << fmt::format("  judged by {}: {}{}; the fingers open\n", operator_,
+                            to_string(verdict_.outcome),
+                            verdict_.reason.empty() ? "" : " (" + verdict_.reason + ")")
+             << std::flush;
+        verdict_answer_.store(GuideAnswer::kGo, std::memory_order_release);
+        return;
+    }
+  }
+
+  // stops at whatever prompt is shown (mutex_ held)
+  void answer_stop() {
+    if (awaiting_ == Awaiting::kPlace)
+      place_answer_.store(GuideAnswer::kStop, std::memory_order_release);
+    else if (awaiting_ != Awaiting::kNothing)
+      verdict_answer_.store(GuideAnswer::kStop, std::memory_order_release);
+    awaiting_ = Awaiting::kNothing;
+    err_ << "\n  stopping: this trial is not stored\n" << std::flush;
+    operator_stopped_ = true;
+  }
+
+ public:
+  //! True when the operator stopped the run (q, or the end of the input).
+  bool operator_stopped() const {
+    std::lock_guard lock(mutex_);
+    return operator_stopped_;
+  }
+
+ private:
+  std::ostream& err_;
+  std::string operator_;
+  const std::atomic<bool>& stop_;
+  mutable std::mutex mutex_;  // guards everything below but the atomics, and err_
+  std::condition_variable changed_;
+  Awaiting awaiting_ = Awaiting::kNothing;
+  bool quit_ = false;
+  bool closed_ = false;
+  bool operator_stopped_ = false;
+  int trial_ = 0;
+  Verdict verdict_;
+  std::atomic<GuideAnswer> place_answer_{GuideAnswer::kWait};
+  std::atomic<GuideAnswer> verdict_answer_{GuideAnswer::kWait};
+  std::thread reader_;  // last: it starts when everything else is ready
+};
+
+// who judges the trials: --operator, else the campaign's operator, else $USER
+std::string operator_for(const std::string& option, const Campaign& campaign) {
+  if (!option.empty()) return option;
+  if (!campaign.operator_name.empty()) return campaign.operator_name;
+  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+  return "operator";
+}
+
 std::string tally_short(const StrategyTally& t) {
   return fmt::format("{}/{}", t.successes, t.attempts());
 }
 
 void run_command(CliContext& ctx, const std::string& file, const std::string& preset,
-                 const std::string& db_option, int jobs, bool new_revision) {
+                 const std::string& db_option, int jobs, bool new_revision,
+                 const std::string& operator_option) {
   if (file.empty() == preset.empty())
     throw ConfigError("campaign run: give either a campaign file or --preset NAME (presets: " + [] {
       std::string l;
@@ -126,7 +373,27 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
   // everything is checked before the database is touched, so bad input changes no file
   const Campaign campaign = file.empty() ? Campaign::preset(preset) : Campaign::from_file(file);
   check_campaign(campaign);
-  const TrialFunction trial = trial_function(campaign.backend);
+  const bool real_hand = is_real_hand(campaign.backend);
+  std::unique_ptr<TerminalGuide> guide;
+  RealHandSetup setup;
+  if (real_hand) {
+    if (jobs > 1)
+      throw ConfigError(fmt::format(
+          "--jobs {}: backend '{}' is one hand, which runs one trial at a time (leave --jobs "
+          "out or give 1)",
+          jobs, campaign.backend));
+    if (isatty(STDIN_FILENO) != 1)
+      throw ConfigError(fmt::format(
+          "campaign '{}' runs on a real hand (backend '{}'): an operator places each object and "
+          "judges each trial, so it needs a terminal on stdin; run it from a terminal, or from "
+          "the console (graspctl console)",
+          campaign.name, campaign.backend));
+    guide =
+        std::make_unique<TerminalGuide>(ctx.err, operator_for(operator_option, campaign), g_stop);
+    setup.guide = guide.get();
+    setup.trial.emergency_stop = &g_emergency_stop;
+  }
+  const TrialFunction trial = trial_function(campaign.backend, setup);
   const std::filesystem::path db_path = resolve_db_path(db_option);
 
   PreparedCampaign prepared;
@@ -144,7 +411,9 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
   }
 
   const int workers =
-      jobs > 0 ? jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+      real_hand
+          ? 1
+          : (jobs > 0 ? jobs : static_cast<int>(std::max(1U, std::thread::hardware_concurrency())));
   const bool terminal = &ctx.err == &std::cerr && isatty(STDERR_FILENO) == 1;
   ProgressReporter reporter(ctx.err, terminal);
   RunSummary summary;
@@ -153,7 +422,17 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
     RunOptions options;
     options.jobs = workers;
     options.stop = &g_stop;
-    options.on_progress = [&](const RunProgress& p) { reporter.update(p); };
+    if (guide != nullptr) {
+      // between the prompts: one plain line per stored trial
+      options.on_progress = [&](const RunProgress& p) {
+        const StoredResult& r = *p.last.result;
+        guide->say(fmt::format("  stored: {}{} judged by {}; {}/{} trials done\n", r.outcome,
+                               r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")",
+                               r.judged_by.empty() ? "-" : r.judged_by, p.done, p.planned));
+      };
+    } else {
+      options.on_progress = [&](const RunProgress& p) { reporter.update(p); };
+    }
     try {
       summary = run_campaign(db_path, prepared.info.id, trial, options);
     } catch (...) {
@@ -162,10 +441,19 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
     }
     reporter.finish();
   }
+  const bool interrupted = g_stop.load();
   ctx.err << fmt::format("ran {} trials on {} worker{} in {:.1f} s ({:.2f} trials/s)\n",
                          summary.ran, workers, workers == 1 ? "" : "s", summary.elapsed,
                          summary.elapsed > 0 ? summary.ran / summary.elapsed : 0.0);
   if (summary.remaining > 0) {
+    if (guide != nullptr && guide->operator_stopped() && !interrupted) {
+      ctx.err << fmt::format(
+          "stopped by the operator: {} of {} trials remain; run the same command again to "
+          "resume\n",
+          summary.remaining, summary.planned);
+      ctx.status = kExitOk;
+      return;
+    }
     ctx.err << fmt::format(
         "stopped: {} of {} trials remain; run the same command again to "
         "resume\n",
@@ -300,16 +588,21 @@ void add_campaign_commands(CLI::App& app, CliContext& ctx) {
   auto db = std::make_shared<std::string>();
   auto jobs = std::make_shared<int>(0);
   auto new_revision = std::make_shared<bool>(false);
+  auto operator_name = std::make_shared<std::string>();
   run->add_option("file", *file, "A campaign file (TOML, see docs/campaigns.md)");
   run->add_option("--preset", *preset,
                   "A shipped campaign: demo, paper-fig5, paper-side, "
                   "paper-objects");
   add_db_option(*run, db);
-  run->add_option("--jobs,-j", *jobs, "Worker threads (default: all cores)");
+  run->add_option("--jobs,-j", *jobs,
+                  "Worker threads (default: all cores; a real hand runs on one)");
+  run->add_option("--operator", *operator_name,
+                  "Who judges a real-hand campaign's trials (default: the campaign's operator, "
+                  "else $USER)");
   run->add_flag("--new-revision", *new_revision,
                 "Store a changed plan under an existing name as its next revision");
-  run->callback([&ctx, file, preset, db, jobs, new_revision] {
-    run_command(ctx, *file, *preset, *db, *jobs, *new_revision);
+  run->callback([&ctx, file, preset, db, jobs, new_revision, operator_name] {
+    run_command(ctx, *file, *preset, *db, *jobs, *new_revision, *operator_name);
   });
 
   auto* list = campaign->add_subcommand("list", "Every campaign with its progress and results");

@@ -2,6 +2,7 @@
 // of the view trial_results, filtered on any column, or the rows of a read-only SQL statement.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -60,10 +61,21 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
       ctx.out << to_csv(result);
     else if (!sql->empty())
       ctx.out << to_table(result);
-    else
-      ctx.out << to_table(result, {"campaign", "revision", "trial_id", "object", "form", "approach",
-                                   "strategy", "offset_x_mm", "offset_y_mm", "repetition",
-                                   "outcome", "failure_reason", "finished_at"});
+    else {
+      std::vector<std::string> shown{"campaign",    "revision",   "trial_id", "object",
+                                     "form",        "approach",   "strategy", "offset_x_mm",
+                                     "offset_y_mm", "repetition", "outcome",  "failure_reason",
+                                     "finished_at"};
+      // an operator's verdicts (real-hand trials) are shown with who gave them
+      const auto judged = std::find(result.columns.begin(), result.columns.end(), "judged_by");
+      const auto k = static_cast<std::size_t>(judged - result.columns.begin());
+      if (judged != result.columns.end() &&
+          std::any_of(result.rows.begin(), result.rows.end(), [&](const auto& row) {
+            return !std::holds_alternative<std::nullptr_t>(row[k]);
+          }))
+        shown.insert(shown.end(), {"judged_by", "note"});
+      ctx.out << to_table(result, shown);
+    }
     ctx.status = kExitOk;
   });
 }

@@ -389,6 +389,17 @@ std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
   return out;
 }
 
+std::vector<std::pair<std::string, int>> TrialStore::judges(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(
+      "SELECT r.judged_by, count(*) FROM results r JOIN trials t ON t.id = r.trial_id WHERE "
+      "t.campaign_id = ?1 AND r.judged_by IS NOT NULL GROUP BY r.judged_by ORDER BY r.judged_by");
+  s.bind(1, campaign_id);
+  std::vector<std::pair<std::string, int>> out;
+  while (s.step())
+    out.emplace_back(s.column_text(0), static_cast<int>(s.column_int(1)));
+  return out;
+}
+
 std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const {
   Statement s = db_.prepare(
       "SELECT a.object, a.form, a.approach, ra.outcome = 'success', rb.outcome = 'success' "

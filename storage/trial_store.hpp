@@ -170,6 +170,9 @@ class TrialStore {
     bool non_adaptive_success = false;
   };
   std::vector<Pair> pairs(std::int64_t campaign_id) const;
+  //! Who judged the campaign's finished trials (real-hand trials), with how many each, by name;
+  //! empty when the physics judged them all.
+  std::vector<std::pair<std::string, int>> judges(std::int64_t campaign_id) const;
 
   // ---- queries
   //! Rows of trial_results, for one campaign (its latest revision) or all, filtered by

@@ -171,6 +171,7 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
     total.failures += tally.failures;
     total.errors += tally.errors;
   }
+  s.judges = store.judges(campaign.id);
   s.adaptive_ci = wilson_interval(s.adaptive.successes, s.adaptive.attempts());
   s.non_adaptive_ci = wilson_interval(s.non_adaptive.successes, s.non_adaptive.attempts());
 
@@ -255,6 +256,13 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
     }
     if (s.adaptive.planned > 0 && s.non_adaptive.planned > 0)
       out += "  " + paired_sentence(s) + "\n";
+    if (!s.judges.empty()) {
+      std::string who;
+      for (const auto& [name, n] : s.judges)
+        who +=
+            fmt::format("{}{} ({} trial{})", who.empty() ? "" : ", ", name, n, n == 1 ? "" : "s");
+      out += "  judged by the operator: " + who + "\n";
+    }
   }
   return out;
 }
@@ -271,6 +279,9 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
     j["placement"] = c.placement;
     j["planned"] = s.progress.planned;
     j["done"] = s.progress.done;
+    j["judged_by"] = nlohmann::json::object();
+    for (const auto& [name, n] : s.judges)
+      j["judged_by"][name] = n;
     j["rows"] = nlohmann::json::array();
     for (const SummaryRow& r : s.rows) {
       nlohmann::json row = tally_json(r.tally, r.ci);

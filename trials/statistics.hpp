@@ -89,6 +89,8 @@ struct CampaignSummary {
   StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};  //!< over all settings
   Interval adaptive_ci, non_adaptive_ci;
   PairedCounts paired;  //!< over all settings
+  //! who judged the trials of a real-hand campaign, with how many each (empty: the physics)
+  std::vector<std::pair<std::string, int>> judges;
 };
 
 CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign);

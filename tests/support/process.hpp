@@ -9,9 +9,9 @@
 namespace graspctl::test {
 
 struct ProcessResult {
-  int status = -1;     // exit status, or 128 + signal number when killed by a signal
-  std::string out;     // everything written to stdout
-  std::string err;     // everything written to stderr
+  int status = -1;  // exit status, or 128 + signal number when killed by a signal
+  std::string out;  // everything written to stdout
+  std::string err;  // everything written to stderr
 };
 
 // Runs argv[0] with the arguments, in the working directory cwd (empty: the current one), with
@@ -24,6 +24,20 @@ ProcessResult run_process(const std::vector<std::string>& argv,
 ProcessResult run_graspctl(const std::vector<std::string>& args,
                            const std::filesystem::path& cwd = {},
                            const std::vector<std::string>& env = {});
+
+// Runs argv[0] like run_process, but with a terminal on its stdin: a pseudo-terminal whose other
+// end the test holds, into which input is typed at once (lines typed ahead, as a quick operator
+// does); stdout and stderr stay pipes.
+ProcessResult run_process_on_terminal(const std::vector<std::string>& argv,
+                                      const std::string& input,
+                                      const std::filesystem::path& cwd = {},
+                                      const std::vector<std::string>& env = {});
+
+// Runs the graspctl binary under test with the arguments and a terminal on its stdin.
+ProcessResult run_graspctl_on_terminal(const std::vector<std::string>& args,
+                                       const std::string& input,
+                                       const std::filesystem::path& cwd = {},
+                                       const std::vector<std::string>& env = {});
 
 // A fresh temporary directory, removed with everything in it when the object goes.
 class TempDir {

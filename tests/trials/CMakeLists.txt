@@ -9,3 +9,7 @@ graspctl_test(trials_cli_tests
 graspctl_test(hand_trial_tests
   SOURCES hand_trial_test.cpp
   DEPENDS graspctl::trials graspctl_test_support)
+graspctl_test(hand_campaign_cli_tests
+  SOURCES hand_campaign_cli_test.cpp
+  DEPENDS graspctl::storage graspctl_test_support nlohmann_json::nlohmann_json
+  LABELS integration)
