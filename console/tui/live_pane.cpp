@@ -142,7 +142,10 @@ void LivePane::draw(Canvas& c, int top, int height) {
   if (live->trial.empty()) {
     c.put(
         y + 1, 1,
-        "No trial is running. Start a campaign in the Campaigns pane (r) to watch its trials here.",
+        guided
+            ? "The hand is starting: the first trial asks for its object in a moment."
+            : "No trial is running. Start a campaign in the Campaigns pane (r) to watch its trials "
+              "here.",
         kDimmed);
     return;
   }
@@ -158,7 +161,12 @@ void LivePane::draw(Canvas& c, int top, int height) {
   const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
   // each angle takes a bar, a space and 5 digits; each torque half a bar and 6 digits
   c.put(y, 1, "finger", kHeading);
-  c.put(y, 11, "joint angles [deg]: abduction, base, medial", kHeading);
+  // the angles' heading in the columns of the three angle bars, shortened to fit them
+  const int angles_w = 3 * (bar_w + 6);
+  const std::string angles = "joint angles [deg]: abduction, base, medial";
+  c.put(y, 11,
+        display_width(angles) <= angles_w ? angles : fit("angles [deg]: abd, base, med", angles_w),
+        kHeading);
   c.put(y++, 11 + 3 * (bar_w + 6) + 2, "joint torques [Nm]", kHeading);
   for (const LiveFinger& f : live->fingers) {
     if (y >= top + height) return;
