@@ -19,11 +19,12 @@ namespace {
 double link_rate(const HandBackend& simulated, double asked) {
   const double native = 1.0 / simulated.cycle_period();
   if (asked == 0.0) return native;
-  if (!(asked > 0.0) || std::abs(asked - native) > 1e-9 * native)
+  if (!(asked > 0.0) || std::abs(asked - native) > 1e-9 * native) {
     throw ConfigError(fmt::format(
         "CAN link: the rate {} Hz is not the simulated hand's {} Hz (one hand cycle is one "
         "simulated cycle; set the controller's cycle_period instead)",
         asked, native));
+  }
   return native;
 }
 
@@ -36,11 +37,12 @@ class WireLink final : public HandBackend {
         bus_(bus),
         period_(1.0 / link_rate(simulated, 0.0)),
         fingers_(std::min(simulated.model().finger_count(), kMaxFingers)) {
-    if (bus == can::BusMode::kClassic && 1.0 / period_ > 350.0)
+    if (bus == can::BusMode::kClassic && 1.0 / period_ > 350.0) {
       throw can::CanError(fmt::format(
           "CAN link: classic CAN cannot carry a {}-finger hand at {} Hz (at most about 350 Hz "
           "at 1 Mbit/s; see docs/can-protocol.md); use CAN FD or a lower rate",
           fingers_, 1.0 / period_));
+    }
     latest_.finger_count = fingers_;
     hand_.read(raw_);
     publish();
@@ -62,9 +64,11 @@ class WireLink final : public HandBackend {
     m.seq = ++command_seq_;
     m.enable = host.enabled;
     m.finger_count = fingers_;
-    for (int i = 0; i < host.finger_count; ++i)
-      for (int j = 0; j < kDofPerFinger; ++j)
+    for (int i = 0; i < host.finger_count; ++i) {
+      for (int j = 0; j < kDofPerFinger; ++j) {
         m.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = host.tau(j, i);
+      }
+    }
     can::CommandMsg got;
     can::Frame f;
     if (bus_ == can::BusMode::kFd) {
@@ -91,9 +95,11 @@ class WireLink final : public HandBackend {
     applied_.tau.setZero();
     applied_.finger_count = fingers_;
     applied_.enabled = got.enable;
-    for (int i = 0; i < std::min(got.finger_count, fingers_); ++i)
-      for (int j = 0; j < kDofPerFinger; ++j)
+    for (int i = 0; i < std::min(got.finger_count, fingers_); ++i) {
+      for (int j = 0; j < kDofPerFinger; ++j) {
         applied_.tau(j, i) = got.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      }
+    }
     clamp_to_limits(hand_.model(), applied_);
     fresh_ = true;
     return BackendStatus::kOk;
@@ -173,10 +179,11 @@ class WireLink final : public HandBackend {
 
 CanLink::CanLink(HandBackend& simulated, const CanLinkConfig& config) : config_(config) {
   config_.rate_hz = link_rate(simulated, config.rate_hz);
-  if (!(config_.command_timeout > 0.0))
+  if (!(config_.command_timeout > 0.0)) {
     throw ConfigError(
         fmt::format("CAN link: the emulator's command timeout ({} s) must be positive",
                     config_.command_timeout));
+  }
   can::CanBackendConfig bc = can::default_config(config_.bus);
   bc.rate_hz = config_.rate_hz;
   bc.state_timeout = config_.state_timeout;

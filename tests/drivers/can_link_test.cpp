@@ -174,9 +174,11 @@ std::vector<can::CommandMsg> commands_heard(can::VirtualEndpoint& sniffer, int& 
 }
 
 bool zero_torque(const can::CommandMsg& m) {
-  for (const auto& finger : m.tau)
-    for (double t : finger)
+  for (const auto& finger : m.tau) {
+    for (double t : finger) {
       if (t != 0.0) return false;
+    }
+  }
   return true;
 }
 
@@ -199,8 +201,8 @@ TEST(CanLink, BusOffHalfWayThroughTheClosingEndsTheTrialAndLeavesTheHandSafe) {
     while (states == 0 && std::chrono::steady_clock::now() < until) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
       int s = 0;
-      for (const can::CommandMsg& m : commands_heard(*p.sniffer, s))
-        heard.push_back(m);
+      const std::vector<can::CommandMsg> now = commands_heard(*p.sniffer, s);
+      heard.insert(heard.end(), now.begin(), now.end());
       states += s;
     }
     ASSERT_GT(states, 0) << "the hand did not step on the driver's safe command";

@@ -6,9 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <string>
 
 #include "sim/trial.hpp"
@@ -16,7 +17,8 @@
 namespace graspctl::test {
 
 inline bool same_double(double u, double v) {
-  return std::memcmp(&u, &v, sizeof u) == 0;  // NaN equals NaN, -0 differs from +0
+  // NaN equals NaN, -0 differs from +0
+  return std::bit_cast<std::uint64_t>(u) == std::bit_cast<std::uint64_t>(v);
 }
 
 // every field of the outcome and the metrics, bit for bit; the differences, named, in why

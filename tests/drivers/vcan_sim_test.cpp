@@ -108,8 +108,9 @@ bool listen(can::SocketCanTransport& bus, Heard& heard, double timeout, Done don
     if (s != can::IoStatus::kOk) continue;
     const can::MessageType t = can::classify(f);
     can::StatusMsg st;
-    if (t == can::MessageType::kStatus && can::decode_status(f, st) == can::DecodeStatus::kOk)
+    if (t == can::MessageType::kStatus && can::decode_status(f, st) == can::DecodeStatus::kOk) {
       heard.status = st;
+    }
     if (t == can::MessageType::kStateFd) ++heard.states;
     if (done()) return true;
   }
