@@ -12,6 +12,7 @@
 #include <functional>
 #include <memory>
 #include <thread>
+#include <vector>
 
 #include "controller/errors.hpp"
 #include "drivers/socketcan.hpp"
@@ -65,6 +66,23 @@ TEST(CanLink, TrialOnTheVirtualBusIsTheWireTrialAndEndsAsTheInProcessTrial) {
     std::printf("seed %llu: %s (%s) both ways; through CAN vs in process: %s\n",
                 static_cast<unsigned long long>(c.seed), to_string(can.outcome),
                 can.failure_reason.c_str(), why.c_str());
+  }
+}
+
+TEST(CanLink, TrialsSideBySideOnABusyMachineStillReplayExactly) {
+  // three links at once, six threads on a machine with fewer cores: every emulator and every
+  // trial waits for a core now and then, which the lockstep and the deadlines must absorb
+  const TrialSpec spec = glue_stick(0.0, 0.0, 3);
+  const TrialResult wire = run_trial(spec, through(wire_link()));
+  std::vector<TrialResult> results(3);
+  std::vector<std::thread> threads;
+  for (TrialResult& r : results)
+    threads.emplace_back([&r, &spec] { r = run_trial(spec, through(can_link({}))); });
+  for (std::thread& t : threads)
+    t.join();
+  for (const TrialResult& r : results) {
+    std::string why;
+    EXPECT_TRUE(test::same_result(r, wire, why)) << why;
   }
 }
 
