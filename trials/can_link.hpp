@@ -35,7 +35,8 @@ struct CanLinkConfig {
   //! other value must equal it, since one hand cycle is one simulated cycle.
   double rate_hz = 0.0;
   //! Empty: an in-process virtual bus (two endpoints). Otherwise a SocketCAN interface ("vcan0",
-  //! "can0") on which the emulator and the driver each open a socket.
+  //! "can0") on which the emulator and the driver each open a socket; the protocol has no node
+  //! addresses, so one link at a time per interface (trials side by side need virtual buses).
   std::string iface;
   //! The host's watchdog: longest wait for a fresh state [s]. In lockstep a hand cycle is one
   //! simulated cycle computed by the emulator's thread, which on a loaded machine (two busy cores
