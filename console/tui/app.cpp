@@ -285,6 +285,12 @@ void App::draw(Canvas& c) {
     const std::string need = fmt::format("terminal too small: {}x{}, need {}x{}", c.cols(),
                                          c.rows(), kMinCols, kMinRows);
     c.put(c.rows() / 2, std::max(0, (c.cols() - display_width(need)) / 2), need, kBold);
+    // even here the emergency stop shows until it is acknowledged
+    if (estop_banner_) {
+      c.fill(0, 0, c.cols(), Style{ColorPair::kAlert, true});
+      c.put(0, 0, fit("EMERGENCY STOP (F12): Enter acknowledges", c.cols()),
+            Style{ColorPair::kAlert, true});
+    }
     return;
   }
   draw_title(c);

@@ -405,7 +405,13 @@ TEST_F(RealHandApp, EmergencyStopWorksInEveryMode) {
   // nothing running
   key(Key::of(Key::Kind::kF12));
   EXPECT_NE(screen().find("Nothing was running."), std::string::npos) << canvas_.text();
+  // a screen too small for the console still shows it
+  TextCanvas tiny(6, 40);
+  app_->draw(tiny);
+  EXPECT_NE(tiny.text().find("EMERGENCY STOP"), std::string::npos) << tiny.text();
   key(Key::of(Key::Kind::kEnter));
+  app_->draw(tiny);
+  EXPECT_EQ(tiny.text().find("EMERGENCY STOP"), std::string::npos) << tiny.text();
   // every pane
   for (const char32_t pane : {U'1', U'2', U'3', U'4'}) {
     start_trial();
