@@ -35,18 +35,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// The whole script, every stage, in a third of the simulated time: without KVM the emulated CPU is
-// some fifty times slower than the host, and a trial of the default script (4.3 s simulated) takes
-// over a minute in process alone.
+// The whole script, every stage, in under a third of the simulated time: without KVM the emulated
+// CPU is some fifty times slower than the host, and a trial of the default script (4.3 s
+// simulated) takes over a minute in process alone.
 TrialOptions short_script() {
   TrialOptions o;
   o.settle_time = 0.02;
   o.approach_distance = 0.02;
-  o.approach_time = 0.15;
-  o.squeeze_wait = 0.1;
+  o.approach_time = 0.1;
+  o.squeeze_wait = 0.05;
   o.lift_height = 0.03;
-  o.lift_time = 0.25;
-  o.hold_time = 0.2;
+  o.lift_time = 0.2;
+  o.hold_time = 0.15;
   return o;
 }
 
