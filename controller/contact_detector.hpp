@@ -8,16 +8,18 @@
 //! joint's torque limit, which is what the actuator applies until the next command), tau_ext is
 //! the torque that external contact forces exert on the joint (tau_ext = J_c^T F_c for a force F_c
 //! acting on the finger at a point with Jacobian J_c, in actuated coordinates), and the noise is
-//! Gaussian, sigma = 0.01 Nm (the paper). Gravity, inertia, joint friction and joint-limit stops do
+//! Gaussian with sigma kTorqueSensorNoise = 0.005 Nm: the paper gives the noise as "less than
+//! 0.01 Nm", read here as a two-sigma bound (with sigma = 0.01 Nm the noise would exceed the bound
+//! in a third of the samples). Gravity, inertia, joint friction and joint-limit stops do
 //! not appear in the reading. Sign convention: a positive tau_ext turns the joint in its positive
 //! direction, the same sign as a positive command.
 //!
 //! The detector estimates tau_ext = tau_meas - tau_cmd per joint, smooths it with a moving average
 //! of `window` cycles, and declares contact on a finger when the magnitude of any of its joints'
-//! smoothed estimates exceeds `threshold` for `debounce` consecutive cycles. Defaults (0.02 Nm,
-//! 8 cycles, 3 cycles): the smoothed noise has sigma 0.01/sqrt(8) = 0.0035 Nm, so the threshold is
+//! smoothed estimates exceeds `threshold` for `debounce` consecutive cycles. Defaults (0.01 Nm,
+//! 8 cycles, 3 cycles): the smoothed noise has sigma 0.005/sqrt(8) = 0.0018 Nm, so the threshold is
 //! 5.7 sigma (no false contact in free motion: none in 10^6 cycles of 15 noisy joints), and a
-//! step of 0.03 Nm (three times the sensor noise) is declared after 8 cycles in the median, within
+//! step of 0.015 Nm (three times the sensor noise) is declared after 8 cycles in the median, within
 //! 11 cycles in 99.5% of cases and within latency_bound_cycles() = window + debounce + 10 = 21
 //! cycles (21 ms at 1 kHz) in every one of 50,000 seeded trials (the worst took 19). The noise is
 //! Gaussian, hence unbounded: the bound is a measured one, not a certainty. A contact, once
@@ -28,6 +30,12 @@
 #include <limits>
 
 #include "controller/hand_model.hpp"
+
+namespace graspctl {
+//! Standard deviation of the joint torque sensor noise that the simulation emulates and the
+//! detector's defaults are set for [Nm] (see above).
+inline constexpr double kTorqueSensorNoise = 0.005;
+}  // namespace graspctl
 #include "controller/hand_state.hpp"
 
 namespace graspctl {

@@ -36,8 +36,8 @@ struct ControllerParams {
 
   double cycle_period = 0.001;  //!< control cycle [s] (the paper: 1 kHz)
 
-  // contact detection from the joint torque sensors (noise 0.01 Nm, see contact_detector.hpp)
-  double contact_threshold = 0.02;  //!< |filtered external torque| that counts as contact [Nm]
+  // contact detection from the joint torque sensors (noise 0.005 Nm, see contact_detector.hpp)
+  double contact_threshold = 0.01;  //!< |filtered external torque| that counts as contact [Nm]
   int contact_window = 8;           //!< moving-average length of the external torque [cycles]
   int contact_debounce = 3;         //!< consecutive filtered samples above threshold [cycles]
 
@@ -66,6 +66,10 @@ struct ControllerParams {
   //! contact to its target, so that drawn fingers move no faster than this; 0: the rest lengths
   //! take their targets at once, as in the paper [m/s]
   double drawing_speed = 0.1;
+  //! stiffness that keeps a finger driven by the springs on its planned line: it acts across the
+  //! line only, so the springs alone move the finger along it; 0: the springs move the fingertip
+  //! in all three directions, as the paper's law reads [N/m]
+  double guide_stiffness = 300.0;
   //! once every finger is in contact, the rest lengths ramp down by this much more [m]
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]

@@ -214,8 +214,11 @@ void GraspController::update_modes(const HandState& s) noexcept {
   if (all && (strategy_ == Strategy::kAdaptive || trajectories_done)) {
     phase_ = GraspPhase::kGrasped;
     grasp_time_ = s.time;
-    for (int k = 0; k < plan_.form_size; ++k)
-      mode_[static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)])] = FingerMode::kGrasp;
+    for (int k = 0; k < plan_.form_size; ++k) {
+      const auto fs = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
+      mode_[fs] = FingerMode::kGrasp;
+      tip_grasped_[fs] = kin_[fs].tip;
+    }
   }
 }
 
@@ -234,6 +237,25 @@ void GraspController::cartesian_impedance(int f, const Eigen::Vector3d& x_d,
   tau.noalias() += k.jacobian.transpose() * force;
   // the Cartesian damping leaves joint motion along a singular direction undamped
   tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+}
+
+void GraspController::line_guide(int f, bool hold, Eigen::Vector3d& tau) const noexcept {
+  // a Cartesian impedance across the planned line: F = P (K (x_o - x) - D v), with P = I - d d^T
+  // projecting out the line's direction d, so that the springs alone move the finger along it.
+  // Holding, the grasp springs' forces are internal to the grasp and leave the whole grasp free
+  // to drift along the lines; a spring along the line to the grasped position stops that.
+  if (params_.guide_stiffness <= 0.0) return;
+  const auto fs = static_cast<std::size_t>(f);
+  const FingerKinematics& k = kin_[fs];
+  const FingerPlan& p = plan_.fingers[fs];
+  const Eigen::Vector3d& d = p.closing_direction;
+  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - d * d.transpose();
+  Eigen::Vector3d force = across * (params_.guide_stiffness * (p.open_point - k.tip) -
+                                    params_.impedance_damping * k.tip_velocity);
+  if (hold)
+    force.noalias() += d * (d.dot(params_.guide_stiffness * (tip_grasped_[fs] - k.tip) -
+                                  params_.impedance_damping * k.tip_velocity));
+  tau.noalias() += k.jacobian.transpose() * force;
 }
 
 StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcept {
@@ -291,6 +313,8 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
         break;
       }
       case FingerMode::kDrawn:
+        // the paper's observation: uncertainties are taken up along the planned trajectories
+        line_guide(f, false, tau);
         tau.noalias() -= params_.compliant_damping * s.dq.col(f);
         grasp_mask |= 1u << f;
         collision_mask |= 1u << f;
@@ -302,6 +326,7 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
         break;
       case FingerMode::kGrasp:
         if (strategy_ == Strategy::kAdaptive) {
+          line_guide(f, true, tau);
           tau.noalias() -= params_.compliant_damping * s.dq.col(f);
           grasp_mask |= 1u << f;
         } else {

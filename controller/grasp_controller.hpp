@@ -151,6 +151,9 @@ class GraspController {
   void update_modes(const HandState& s) noexcept;
   void joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd, const HandState& s,
                        Eigen::Vector3d& tau) const noexcept;
+  // keeps finger f on its planned line, acting across it only (guide_stiffness); with hold, also
+  // along it, towards where the fingertip was when the grasp was declared
+  void line_guide(int f, bool hold, Eigen::Vector3d& tau) const noexcept;
   void cartesian_impedance(int f, const Eigen::Vector3d& x_d, const Eigen::Vector3d& v_d,
                            const HandState& s, Eigen::Vector3d& tau) const noexcept;
   double progress(double t) const noexcept;
@@ -165,6 +168,7 @@ class GraspController {
   GraspPhase phase_ = GraspPhase::kOpen;
   std::array<FingerMode, kMaxFingers> mode_{};
   std::array<Eigen::Vector3d, kMaxFingers> q_contact_{};       // q(t_c) per finger
+  std::array<Eigen::Vector3d, kMaxFingers> tip_grasped_{};     // fingertips when grasped [m]
   std::array<Eigen::Vector3d, kMaxFingers> trajectory_end_{};  // planned end, beyond the surface
   Eigen::Vector3d palm_g_ = Eigen::Vector3d::Zero();
   double closing_time_ = std::numeric_limits<double>::quiet_NaN();

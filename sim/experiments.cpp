@@ -84,7 +84,8 @@ struct Rig {
     setup.world_T_palm = palm_high();
     setup.q_initial = plan.open_posture();
     scene = std::make_unique<Scene>(setup);
-    backend = std::make_unique<SimBackend>(*scene, params.cycle_period, SensorParams{0.01, 1});
+    backend = std::make_unique<SimBackend>(*scene, params.cycle_period,
+                                           SensorParams{kTorqueSensorNoise, 1});
     controller = std::make_unique<GraspController>(hand, plan, strategy, params);
   }
 
@@ -111,8 +112,10 @@ ExperimentSummary run_springs_experiment(const std::filesystem::path& csv,
                                          const std::vector<std::pair<std::string, double>>& params,
                                          double rest_length, double push) {
   check_writable(csv);
-  // no preload, no squeeze: the springs pull to the rest length itself (Fig. 3)
-  std::vector<std::pair<std::string, double>> p = {{"contact_preload", 0.0}, {"squeeze", 0.0}};
+  // no preload, no squeeze, no line guide: the springs alone pull the fingers to the rest length
+  // itself, in all three directions (Fig. 3)
+  std::vector<std::pair<std::string, double>> p = {
+      {"contact_preload", 0.0}, {"squeeze", 0.0}, {"guide_stiffness", 0.0}};
   p.insert(p.end(), params.begin(), params.end());
   Rig rig(p, Strategy::kAdaptive, rest_length);
   const int thumb = rig.hand.thumb();

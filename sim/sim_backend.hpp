@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <random>
 
+#include "controller/contact_detector.hpp"
 #include "controller/hand_backend.hpp"
 #include "sim/scene.hpp"
 
@@ -18,8 +19,8 @@ namespace graspctl::sim {
 
 //! Sensor emulation settings.
 struct SensorParams {
-  double torque_noise = 0.01;  //!< standard deviation of the torque sensor noise [Nm]
-  std::uint64_t seed = 1;      //!< seeds the noise
+  double torque_noise = kTorqueSensorNoise;  //!< standard deviation of the sensor noise [Nm]
+  std::uint64_t seed = 1;                    //!< seeds the noise
 };
 
 //! A HandBackend over a Scene that the caller owns (and may script between cycles: the palm's

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "controller/contact_detector.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_backend.hpp"
 #include "controller/hand_model.hpp"
@@ -129,8 +130,8 @@ struct TrialOptions {
   std::filesystem::path trace_csv;                  //!< every cycle as CSV; empty: no trace
   std::function<void(const TrialCycle&)> observer;  //!< called after every cycle; may be empty
   const std::atomic<bool>* stop = nullptr;  //!< when it turns true the trial ends ("stopped")
-  HandLink hand_link;  //!< empty: the controller talks to the simulated hand directly
-  sim::PhysicsParams physics;               //!< the world's parameters
+  HandLink hand_link;          //!< empty: the controller talks to the simulated hand directly
+  sim::PhysicsParams physics;  //!< the world's parameters
 
   // the script
   double settle_time = 0.2;         //!< fingers settle open before the arm moves [s]
@@ -143,9 +144,9 @@ struct TrialOptions {
   double hold_time = 1.0;           //!< [s]
 
   // variability from the seed
-  double placement_jitter = 0.0007;  //!< standard deviation per axis of the placement [m]
-  double friction_spread = 0.05;     //!< relative standard deviation of the frictions [-]
-  double torque_noise = 0.01;        //!< joint torque sensor noise [Nm]
+  double placement_jitter = 0.0007;          //!< standard deviation per axis of the placement [m]
+  double friction_spread = 0.05;             //!< relative standard deviation of the frictions [-]
+  double torque_noise = kTorqueSensorNoise;  //!< joint torque sensor noise [Nm]
 
   // the stability criterion at the end of the hold
   double min_lift_fraction = 0.8;  //!< the object rose at least this share of the lift [-]

@@ -1,4 +1,4 @@
-// Contact detection from the joint torque sensors: robust against the sensor's 0.01 Nm noise in
+// Contact detection from the joint torque sensors: robust against the sensor's noise in
 // free motion, and a step of external torque of three times the noise is declared within the
 // stated latency.
 #include "controller/contact_detector.hpp"
@@ -18,7 +18,7 @@ namespace {
 
 using testing::property_cases;
 
-constexpr double kNoise = 0.01;  // sensor noise sigma of the paper [Nm]
+constexpr double kNoise = kTorqueSensorNoise;  // sensor noise sigma [Nm]
 
 ContactDetector default_detector() {
   const ControllerParams p;
@@ -48,11 +48,11 @@ TEST(ContactDetector, NoFalseContactInFreeMotionWithSensorNoise) {
     ASSERT_EQ(det.contact_count(), 0) << "false contact at cycle " << c;
   }
   // the smoothed noise stayed well below the threshold
-  EXPECT_LT(largest, 0.02);
-  EXPECT_GT(largest, 0.005);
+  EXPECT_LT(largest, ControllerParams{}.contact_threshold);
+  EXPECT_GT(largest, 0.5 * kNoise);
 }
 
-// property: a step of 0.03 Nm (3 sigma) on any one joint is declared within the stated bound
+// property: a step of three sigma on any one joint is declared within the stated bound
 TEST(ContactDetector, ThreeSigmaStepIsDetectedWithinTheStatedLatency) {
   std::mt19937_64 rng(19);
   std::normal_distribution<double> noise(0.0, kNoise);

@@ -1,6 +1,7 @@
 // Controller parameters: the paper's defaults, access by name, and refusal of every invalid value
 // with a message that names the parameter.
 #include "controller/controller_params.hpp"
+#include "controller/contact_detector.hpp"
 
 #include <gtest/gtest.h>
 
@@ -31,14 +32,14 @@ TEST(ControllerParams, DefaultsAreThePapersAndValid) {
   EXPECT_EQ(p.safe_distance, 0.03);
   EXPECT_EQ(p.cycle_period, 0.001);
   EXPECT_GE(p.torque_feedback_gain, 1.0);
-  // the threshold sits well above the 0.01 Nm noise once averaged over the window
-  EXPECT_GT(p.contact_threshold, 5.0 * 0.01 / std::sqrt(p.contact_window));
+  // the threshold sits well above the sensor noise once averaged over the window
+  EXPECT_GT(p.contact_threshold, 5.0 * kTorqueSensorNoise / std::sqrt(p.contact_window));
   EXPECT_NO_THROW(p.validate());
 }
 
 TEST(ControllerParams, EveryNameCanBeSetAndRead) {
   const auto names = ControllerParams::names();
-  EXPECT_EQ(names.size(), 24u);
+  EXPECT_EQ(names.size(), 25u);
   for (std::string_view name : names) {
     ControllerParams p;
     const double before = p.get(name);

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <random>
 
+#include "controller/contact_detector.hpp"
 #include "controller/dynamics.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
@@ -21,10 +22,10 @@ namespace graspctl::testing {
 
 struct ModelSim {
   const HandModel& model;
-  double cycle = 0.001;  // control cycle [s]
-  int substeps = 10;     // integration steps per cycle
-  double noise = 0.01;   // sensor noise sigma [Nm]
-  bool coriolis = true;  // false: leave out c(q, dq) (cheaper, for long runs)
+  double cycle = 0.001;               // control cycle [s]
+  int substeps = 10;                  // integration steps per cycle
+  double noise = kTorqueSensorNoise;  // sensor noise sigma [Nm]
+  bool coriolis = true;               // false: leave out c(q, dq) (cheaper, for long runs)
   std::mt19937_64 rng;
   std::normal_distribution<double> gauss{0.0, 1.0};
 

@@ -198,7 +198,7 @@ struct PressFixture {
 TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
   PressFixture fx;
   Scene scene(fx.setup);
-  SimBackend backend(scene, 0.001, SensorParams{0.01, 7});
+  SimBackend backend(scene, 0.001, SensorParams{kTorqueSensorNoise, 7});
   const int index = fx.index;
   HandState s;
   TorqueCommand cmd;
@@ -222,12 +222,13 @@ TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
   const double mean = sum / n;
   const double sd = std::sqrt(sum2 / n - mean * mean);
   EXPECT_LT(std::abs(mean), 0.003);
-  EXPECT_GT(sd, 0.008);
-  EXPECT_LT(sd, 0.012);
+  EXPECT_GT(sd, 0.8 * kTorqueSensorNoise);
+  EXPECT_LT(sd, 1.2 * kTorqueSensorNoise);
   EXPECT_FALSE(scene.finger_contacts()[static_cast<std::size_t>(index)].touching);
   // then the index presses with 0.25 Nm on its base flexion: once it rests on the block, the
   // contact load balances the actuator (less the gravity load of a nearly hanging finger)
   double contact_avg = 0.0;
+  double speed_avg = 0.0;  // the finger rests: its mean speed is small [rad/s]
   int m = 0;
   for (int i = 0; i < 800; ++i) {
     backend.read(s);
@@ -238,14 +239,16 @@ TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
     backend.read(s);
     if (i >= 600) {
       contact_avg += s.tau(1, index) - backend.applied_torque()(1, index);
+      speed_avg += std::abs(s.dq(1, index));
       ++m;
     }
   }
   contact_avg /= m;
+  speed_avg /= m;
   EXPECT_TRUE(scene.finger_contacts()[static_cast<std::size_t>(index)].touching);
   EXPECT_GT(scene.finger_contacts()[static_cast<std::size_t>(index)].normal_force, 0.5);
   EXPECT_NEAR(contact_avg, -0.25, 0.05);
-  EXPECT_LT(std::abs(s.dq(1, index)), 0.2);
+  EXPECT_LT(speed_avg, 0.5);  // the tip creeps along the block, it does not swing
 }
 
 // runs one pressing scene for a while and returns its final joint state and object pose
@@ -253,7 +256,7 @@ std::pair<FingerMatrix, Eigen::Matrix4d> run_press(std::uint64_t seed) {
   PressFixture fx;
   fx.block.mass = 0.05;  // light enough to be pushed around
   Scene scene(fx.setup);
-  SimBackend backend(scene, 0.001, SensorParams{0.01, seed});
+  SimBackend backend(scene, 0.001, SensorParams{kTorqueSensorNoise, seed});
   HandState s;
   TorqueCommand cmd;
   cmd.finger_count = hand().finger_count();

@@ -52,6 +52,7 @@ TEST(TrialCli, ZeroOffsetFiveFingerAdaptiveBottleSucceeds) {
 
 TEST(TrialCli, AdaptiveAbsorbsTwentyMillimetresAlongTheClosingDirection) {
   int adaptive_successes = 0;
+  int moved_less = 0;  // seeds in which the adaptive grasp moved the object less
   double tilt_adaptive = 0.0, tilt_non_adaptive = 0.0;
   for (int seed = 1; seed <= 10; ++seed) {
     const std::string s = std::to_string(seed);
@@ -62,8 +63,12 @@ TEST(TrialCli, AdaptiveAbsorbsTwentyMillimetresAlongTheClosingDirection) {
     if (a["outcome"] == "success") ++adaptive_successes;
     tilt_adaptive += a["metrics"]["approach_tilt_deg"].get<double>();
     tilt_non_adaptive += n["metrics"]["approach_tilt_deg"].get<double>();
+    if (a["metrics"]["approach_displacement_mm"].get<double>() <
+        n["metrics"]["approach_displacement_mm"].get<double>())
+      ++moved_less;
   }
   EXPECT_GE(adaptive_successes, 8);
+  EXPECT_GE(moved_less, 8);
   // the touched finger yields: the object tips less while the fingers close
   EXPECT_LT(tilt_adaptive, tilt_non_adaptive);
 }
