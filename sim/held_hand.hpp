@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "controller/contact_detector.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
@@ -27,9 +28,9 @@ struct HeldHandSetup {
   double offset_x = 0.0;        //!< the object's offset from its expected place
   double offset_y = 0.0;        //!<   along the table's x and y axes [m]
   double cycle_period = 0.001;  //!< the hand's control period [s], a whole number of physics steps
-  double torque_noise = 0.01;   //!< torque sensor noise [Nm]
-  std::uint64_t seed = 1;       //!< seeds the sensor noise
-  PhysicsParams physics;        //!< the world's parameters
+  double torque_noise = kTorqueSensorNoise;  //!< torque sensor noise [Nm]
+  std::uint64_t seed = 1;                    //!< seeds the sensor noise
+  PhysicsParams physics;                     //!< the world's parameters
 };
 
 //! The scene and its simulated hand. Set-up throws ConfigError (no object, a form the hand does
