@@ -117,6 +117,11 @@ TEST_F(RealHandConsole, GuideShowsTheOffsetRunsOnEnterAndStoresTheVerdict) {
   EXPECT_NE(s.find("glue_stick form 2 top adaptive (+20, +0) mm"), std::string::npos) << s;
   EXPECT_NE(s.find("Measured: first contact"), std::string::npos) << s;
   EXPECT_NE(s.find("Operator  ana.lab"), std::string::npos) << s;
+  // behind the form, the live view follows the hand's own cycles
+  ASSERT_TRUE(t.wait_for_text("Phase holding: waiting for the verdict")) << t.screen();
+  EXPECT_NE(t.screen().find("Trial: glue_stick form 2 top adaptive (+20, +0) mm"),
+            std::string::npos)
+      << t.screen();
   t.keys({"f", "Down", "Right", "Right", "Down"});
   t.type("slid when shaken");
   ASSERT_TRUE(t.wait_for_text("Reason    dropped")) << t.screen();
