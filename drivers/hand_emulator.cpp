@@ -255,9 +255,11 @@ void HandEmulator::run(const std::atomic<bool>& stop) noexcept {
   double next = clock_.now() + period_;
   while (!stop.load(std::memory_order_relaxed)) {
     if (config_.lockstep) {
-      // one cycle per fresh command; the wait is bounded so that the watchdog stays alive
+      // one cycle per fresh command; the wait is bounded so that the watchdog and the heartbeat
+      // stay alive, and no shorter, so that a host slower than the rate is not polled for nothing
       Frame f;
-      const IoStatus s = transport_.receive(f, std::min(period_, config_.command_timeout / 4));
+      const IoStatus s =
+          transport_.receive(f, std::min(config_.status_period, config_.command_timeout / 4));
       if (s == IoStatus::kOk) process(f);
       poll();
       if (state_requested_) {
