@@ -235,9 +235,13 @@ TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGui
       case Step::kJudge: {
         if (!judged_announced) {
           judged_announced = true;
+          // the squeeze's average; after a closing that timed out, what the fingers press now
           for (int k = 0; k < plan.form_size; ++k) {
-            const auto fi = static_cast<std::size_t>(plan.form[static_cast<std::size_t>(k)]);
-            m.grasp_force[fi] = force_samples > 0 ? force_sum[fi] / force_samples : 0.0;
+            const int f = plan.form[static_cast<std::size_t>(k)];
+            const auto fi = static_cast<std::size_t>(f);
+            m.grasp_force[fi] =
+                force_samples > 0 ? force_sum[fi] / force_samples
+                                  : fingertip_force(hand, f, state, d.fingers[fi].filtered_torque);
           }
           m.simulated_time = t;
           guide.judge(result);

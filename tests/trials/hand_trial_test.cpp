@@ -143,6 +143,27 @@ TEST(HandTrial, EmulatorFingersCloseOnTheObjectAndTheVerdictIsTheOperators) {
   std::printf(" N, %.2f s on the hand\n", r.metrics.simulated_time);
 }
 
+TEST(HandTrial, AClosingThatTimesOutIsStillJudged) {
+  ScriptedGuide guide;
+  guide.place_delay = 3;
+  guide.verdict_delay = 3;
+  guide.give = {Outcome::kFailure, "missed", "", "ana"};
+  RealHandSetup setup = fast(guide);
+  setup.trial.closing_timeout = 0.3;  // the fingers reach the stick only after about 0.7 s
+  const TrialResult r = trial_function("emulator", setup)(glue_stick(0.0));
+  EXPECT_EQ(guide.judges, 1);
+  EXPECT_FALSE(guide.grasped);
+  const TrialMetrics& m = guide.measured.metrics;
+  EXPECT_EQ(m.first_contact_finger, -1);
+  for (int f : HandModel::default_model().form(2).fingers) {
+    EXPECT_TRUE(std::isnan(m.contact_time[static_cast<std::size_t>(f)]));
+    EXPECT_GE(m.grasp_force[static_cast<std::size_t>(f)], 0.0);  // measured, if small
+  }
+  EXPECT_EQ(r.outcome, Outcome::kFailure);
+  EXPECT_EQ(r.failure_reason, "missed");
+  EXPECT_EQ(r.judged_by, "ana");
+}
+
 constexpr const char* kEmulatorPlan = R"(name = "rehearsal"
 operator = "ana"
 backend = "emulator"
