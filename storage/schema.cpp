@@ -81,7 +81,10 @@ JOIN campaigns c ON c.id = t.campaign_id;
 )sql";
 
 // version 2: a result says who judged it (the operator of a real-hand trial; NULL when the
-// physics did), and the view shows it; the rows of version 1 keep everything and are NULL there
+// physics did), and the view shows it; the rows of version 1 keep everything and are NULL there.
+// The view is written out again in full on purpose: a migration is the frozen text of one step of
+// the schema's history (a version 1 file is taken to version 2 by exactly this), so neither step
+// may be built from a piece the other shares, or changing one would silently change the other
 constexpr std::string_view kVersion2 = R"sql(
 ALTER TABLE results ADD COLUMN judged_by TEXT;
 
