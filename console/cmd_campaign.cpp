@@ -10,7 +10,6 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <csignal>
 #include <cstdlib>
 #include <iostream>
@@ -143,7 +142,8 @@ std::string trimmed(const std::string& s) {
 
 // The operator's side of a real-hand campaign on a terminal: plain prompts on err, answers read
 // from stdin by a thread of its own, so that the trial's polls (once per control cycle) only load
-// what that thread has set. Lines typed ahead answer the next prompts in order.
+// what that thread has set. The questions of one verdict may be answered ahead (outcome, reason
+// and note typed at once); a line typed while nothing is asked is dropped.
 class TerminalGuide final : public TrialGuide {
  public:
   TerminalGuide(std::ostream& err, std::string operator_name, const std::atomic<bool>& stop)
@@ -155,7 +155,6 @@ class TerminalGuide final : public TrialGuide {
       std::lock_guard lock(mutex_);
       quit_ = true;
     }
-    changed_.notify_all();
     reader_.join();
   }
 
@@ -178,7 +177,6 @@ class TerminalGuide final : public TrialGuide {
          << std::flush;
     awaiting_ = Awaiting::kPlace;
     if (closed_) answer_stop();
-    changed_.notify_all();
   }
   GuideAnswer placed() noexcept override {
     if (stop_.load(std::memory_order_relaxed)) return GuideAnswer::kStop;
@@ -209,7 +207,6 @@ class TerminalGuide final : public TrialGuide {
     verdict_answer_.store(GuideAnswer::kWait);
     awaiting_ = Awaiting::kOutcome;
     if (closed_) answer_stop();
-    changed_.notify_all();
   }
   GuideAnswer verdict(Verdict& out) noexcept override {
     if (stop_.load(std::memory_order_relaxed)) return GuideAnswer::kStop;
@@ -251,10 +248,14 @@ class TerminalGuide final : public TrialGuide {
       for (std::size_t nl = pending.find('\n'); nl != std::string::npos; nl = pending.find('\n')) {
         const std::string line = trimmed(pending.substr(0, nl));
         pending.erase(0, nl + 1);
-        std::unique_lock lock(mutex_);
-        // a line typed ahead waits for its prompt
-        changed_.wait(lock, [&] { return quit_ || awaiting_ != Awaiting::kNothing; });
+        std::lock_guard lock(mutex_);
         if (quit_) return;
+        // a line typed while no prompt is shown (the fingers moving, the hand opening) answers
+        // nothing: a stray Enter must never start the next trial before its object is placed
+        if (awaiting_ == Awaiting::kNothing) {
+          err_ << "  (ignored: typed while no question was asked)\n" << std::flush;
+          continue;
+        }
         answer(line);
       }
     }
@@ -335,7 +336,6 @@ class TerminalGuide final : public TrialGuide {
   std::string operator_;
   const std::atomic<bool>& stop_;
   mutable std::mutex mutex_;  // guards everything below but the atomics, and err_
-  std::condition_variable changed_;
   Awaiting awaiting_ = Awaiting::kNothing;
   bool quit_ = false;
   bool closed_ = false;

@@ -10,7 +10,7 @@ graspctl_test(hand_trial_tests
   SOURCES hand_trial_test.cpp
   DEPENDS graspctl::trials graspctl_test_support)
 graspctl_test(hand_campaign_cli_tests
-  SOURCES hand_campaign_cli_test.cpp
+  SOURCES hand_campaign_cli_test.cpp ../support/operator_terminal.cpp
   DEPENDS graspctl::storage graspctl_test_support nlohmann_json::nlohmann_json
   LABELS integration)
 # its own program: it replaces the global operator new to count allocations

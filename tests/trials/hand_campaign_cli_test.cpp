@@ -1,7 +1,8 @@
 // `graspctl campaign run` on an emulator campaign (the real-hand path without the hand), through
-// the binary with the operator's answers typed on a terminal: the prompts guide the operator,
-// the verdicts land in the database with the operator's name, summary and query show them; a
-// stop stores nothing, and without a terminal the run is refused before anything is stored.
+// the binary with the operator's answers typed on a terminal as the prompts ask for them: the
+// prompts guide the operator, the verdicts land in the database with the operator's name, summary
+// and query show them; a stop stores nothing, and without a terminal the run is refused before
+// anything is stored.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "storage/database.hpp"
+#include "tests/support/operator_terminal.hpp"
 #include "tests/support/process.hpp"
 
 namespace graspctl {
@@ -16,7 +18,15 @@ namespace {
 
 using test::run_graspctl;
 using test::run_graspctl_on_terminal;
+using test::run_graspctl_with_operator;
 using test::TempDir;
+using test::TerminalStep;
+
+// the prompts of the guide
+constexpr const char* kPlace = "Enter to run the trial";
+constexpr const char* kOutcome = "outcome s(uccess)";
+constexpr const char* kReason = "reason (";
+constexpr const char* kNote = "note (Enter for none)";
 
 constexpr const char* kPlan = R"(name = "rehearsal"
 operator = "ana"
@@ -48,14 +58,19 @@ struct Files {
   }
 };
 
-// Enter to run, then the verdict: a failure with its reason and note, then a success, no note;
-// the end of the input last (it would stop the run if a prompt were still open)
-constexpr const char* kAnswers = "\nf\nslid_out\nit turned in the hand\n\ns\n\n\x04";
-
 TEST(HandCampaignCli, TheOperatorsAnswersAreStoredWithTheOperatorsName) {
   Files f;
-  const auto r = run_graspctl_on_terminal(f.run_args({"--operator", "bea"}), kAnswers);
+  // trial 1 a failure with its reason and note (and a stray Enter while the fingers close, which
+  // answers nothing), trial 2 a success with the whole verdict typed at once
+  const auto r = run_graspctl_with_operator(f.run_args({"--operator", "bea"}),
+                                            {{kPlace, "\n\n"},
+                                             {kOutcome, "f\n"},
+                                             {kReason, "slid_out\n"},
+                                             {kNote, "it turned in the hand\n"},
+                                             {kPlace, "\n"},
+                                             {kOutcome, "s\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("(ignored: typed while no question was asked)"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("all 2 trials done, adaptive 1/2"), std::string::npos) << r.out;
   // the guide said where to put the object, and what the hand measured
   EXPECT_NE(r.err.find("place the object at x = 10.0 mm, y = 0.0 mm"), std::string::npos) << r.err;
@@ -88,7 +103,11 @@ TEST(HandCampaignCli, TheOperatorsAnswersAreStoredWithTheOperatorsName) {
 TEST(HandCampaignCli, WithoutAnOperatorOptionTheCampaignsOperatorJudges) {
   Files f;
   const auto r =
-      run_graspctl_on_terminal(f.run_args(), "\ns\n\n\ne\nslipped off the table\n\n\x04");
+      run_graspctl_with_operator(f.run_args(), {{kPlace, "\n"},
+                                                {kOutcome, "s\n"},
+                                                {kNote, "\n"},
+                                                {kPlace, "\n"},
+                                                {kOutcome, "e\nslipped off the table\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE judged_by = 'ana'"), 2);
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE outcome = 'error' AND failure_reason = "
@@ -99,17 +118,18 @@ TEST(HandCampaignCli, WithoutAnOperatorOptionTheCampaignsOperatorJudges) {
 TEST(HandCampaignCli, AStopStoresNothingAndTheSameCommandResumes) {
   Files f;
   // q at the first prompt: nothing runs
-  auto r = run_graspctl_on_terminal(f.run_args(), "q\n");
+  auto r = run_graspctl_with_operator(f.run_args(), {{kPlace, "q\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("stopped by the operator: 2 of 2 trials remain"), std::string::npos)
       << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results"), 0);
   // the end of the input while the hand holds the first trial: that trial is not stored either
-  r = run_graspctl_on_terminal(f.run_args(), "\n\x04");
+  r = run_graspctl_with_operator(f.run_args(), {{kPlace, "\n"}, {kOutcome, "\x04"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results"), 0);
   // resumed: both trials run now
-  r = run_graspctl_on_terminal(f.run_args(), "\ns\n\n\ns\n\n\x04");
+  r = run_graspctl_with_operator(
+      f.run_args(), {{kPlace, "\n"}, {kOutcome, "s\n\n"}, {kPlace, "\n"}, {kOutcome, "s\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("0 of 2 trials done, resuming"), std::string::npos) << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE outcome = 'success'"), 2);
