@@ -58,6 +58,10 @@ class Statement {
     return bind(index, std::string_view(value));
   }
   Statement& bind(int index, std::nullptr_t);
+  //! An empty text is stored as NULL (an optional text column: a reason, a note, a list).
+  Statement& bind_text_or_null(int index, std::string_view value) {
+    return value.empty() ? bind(index, nullptr) : bind(index, value);
+  }
   Statement& bind(int index, const SqlValue& value);
   template <typename T>
   Statement& bind(int index, const std::optional<T>& value) {

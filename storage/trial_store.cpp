@@ -248,30 +248,15 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
       "simulated_time_s, solver_messages, note, judged_by) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
       "?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
   s.bind(1, trial_id).bind(2, r.outcome);
-  if (r.failure_reason.empty())
-    s.bind(3, nullptr);
-  else
-    s.bind(3, r.failure_reason);
+  s.bind_text_or_null(3, r.failure_reason);
   s.bind(4, r.wall_time_s).bind(5, r.approach_displacement_mm).bind(6, r.approach_tilt_deg);
   s.bind(7, r.first_contact_finger).bind(8, r.first_contact_time_s);
-  if (r.contact_times_s.empty())
-    s.bind(9, nullptr);
-  else
-    s.bind(9, r.contact_times_s);
-  if (r.grasp_forces_n.empty())
-    s.bind(10, nullptr);
-  else
-    s.bind(10, r.grasp_forces_n);
+  s.bind_text_or_null(9, r.contact_times_s);
+  s.bind_text_or_null(10, r.grasp_forces_n);
   s.bind(11, r.lift_height_mm).bind(12, r.hold_slip_mm).bind(13, r.final_tilt_deg);
   s.bind(14, r.simulated_time_s).bind(15, r.solver_messages);
-  if (r.note.empty())
-    s.bind(16, nullptr);
-  else
-    s.bind(16, r.note);
-  if (r.judged_by.empty())
-    s.bind(17, nullptr);
-  else
-    s.bind(17, r.judged_by);
+  s.bind_text_or_null(16, r.note);
+  s.bind_text_or_null(17, r.judged_by);
   s.run();
   tx.commit();
   return true;

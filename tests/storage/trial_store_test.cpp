@@ -271,11 +271,18 @@ TEST(TrialStore, EachTrialIsStoredOnce) {
   EXPECT_THROW(store.store_result(pending[1].id, result("maybe")), StorageError);
   EXPECT_EQ(store.planned_trials(c.id, true).size(), 11u);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM results"), 1);
-  Statement s = db.prepare("SELECT outcome, failure_reason, lift_height_mm FROM trial_results");
+  Statement s = db.prepare(
+      "SELECT outcome, failure_reason, lift_height_mm, note, judged_by, grasp_forces_n, "
+      "contact_times_s FROM trial_results");
   ASSERT_TRUE(s.step());
   EXPECT_EQ(s.column_text(0), "success");  // the first result stands
-  EXPECT_TRUE(s.is_null(1));
   EXPECT_DOUBLE_EQ(s.column_double(2), 100.0);
+  // an empty optional text is stored as NULL, a given one as it is
+  EXPECT_TRUE(s.is_null(1));
+  EXPECT_TRUE(s.is_null(3));
+  EXPECT_TRUE(s.is_null(4));
+  EXPECT_TRUE(s.is_null(5));
+  EXPECT_EQ(s.column_text(6), "[0.1,null,null,null,null]");
 }
 
 TEST(TrialStore, ProgressMapsPairsAndCells) {
