@@ -61,6 +61,20 @@ class ConsoleTest : public ::testing::Test {
     EXPECT_NE(s.find("SHELL-BEFORE-CONSOLE"), std::string::npos) << s;
     EXPECT_EQ(s.find("graspctl console"), std::string::npos) << "console left on screen:\n" << s;
   }
+  // the console of wrapped() ended with the shell's line exit_line ("EXIT=0"), the shell noted
+  // the modes after it, and the terminal is as it was
+  void expect_ended_and_restored(TmuxConsole& t, const std::string& exit_line) {
+    ASSERT_TRUE(t.wait_for_text(exit_line)) << t.screen();
+    ASSERT_TRUE(
+        t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+    expect_terminal_restored(t);
+  }
+  // sends the console the signal, to the process id it logged
+  void signal_console(int signal) {
+    const pid_t pid = console_pid(log());
+    ASSERT_GT(pid, 0) << read_file(log());
+    ASSERT_EQ(kill(pid, signal), 0);
+  }
   TempDir dir_;
 };
 
@@ -222,10 +236,7 @@ TEST_F(ConsoleTest, QuitLeavesTheTerminalAsItFoundIt) {
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   EXPECT_EQ(t.pane_format("alternate_on"), "1");
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
-  ASSERT_TRUE(
-      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
-  expect_terminal_restored(t);
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=0"));
   const std::string log_text = read_file(log());
   EXPECT_NE(log_text.find("console started"), std::string::npos) << log_text;
   EXPECT_NE(log_text.find("console ended"), std::string::npos) << log_text;
@@ -235,36 +246,23 @@ TEST_F(ConsoleTest, CtrlCEndsTheConsoleCleanly) {
   TmuxConsole t(dir_.path(), 100, 30, wrapped());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   t.keys({"C-c"});
-  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
-  ASSERT_TRUE(
-      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
-  expect_terminal_restored(t);
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=0"));
   EXPECT_NE(read_file(log()).find("signal 2 received"), std::string::npos) << read_file(log());
 }
 
 TEST_F(ConsoleTest, SigtermEndsTheConsoleCleanly) {
   TmuxConsole t(dir_.path(), 100, 30, wrapped());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
-  const pid_t pid = console_pid(log());
-  ASSERT_GT(pid, 0) << read_file(log());
-  ASSERT_EQ(kill(pid, SIGTERM), 0);
-  ASSERT_TRUE(t.wait_for_text("EXIT=0")) << t.screen();
-  ASSERT_TRUE(
-      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
-  expect_terminal_restored(t);
+  ASSERT_NO_FATAL_FAILURE(signal_console(SIGTERM));
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=0"));
 }
 
 TEST_F(ConsoleTest, CrashRestoresTheTerminalAndStillDiesOfTheSignal) {
   TmuxConsole t(dir_.path(), 100, 30, wrapped());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
-  const pid_t pid = console_pid(log());
-  ASSERT_GT(pid, 0) << read_file(log());
-  ASSERT_EQ(kill(pid, SIGSEGV), 0);
+  ASSERT_NO_FATAL_FAILURE(signal_console(SIGSEGV));
   // sh reports death by signal 11 as 128 + 11
-  ASSERT_TRUE(t.wait_for_text("EXIT=139")) << t.screen();
-  ASSERT_TRUE(
-      t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
-  expect_terminal_restored(t);
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=139"));
 }
 
 TEST(ConsoleCli, WithoutATerminalItRefusesWithExitStatus2) {
