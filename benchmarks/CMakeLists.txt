@@ -7,6 +7,11 @@ function(graspctl_benchmark name)
     benchmark::benchmark_main)
 endfunction()
 
+# the fixtures that tests share (tests/support), also when the tests are not built
+if(NOT TARGET graspctl_test_fixtures)
+  add_subdirectory("${PROJECT_SOURCE_DIR}/tests/support" "${CMAKE_CURRENT_BINARY_DIR}/test_support")
+endif()
+
 foreach(folder controller sim drivers storage render trials console)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
     add_subdirectory(${folder})

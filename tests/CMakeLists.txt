@@ -2,12 +2,13 @@
 # program per folder, registered through graspctl_test() (cmake/GraspctlHelpers.cmake).
 include(GoogleTest)
 
-# running real programs (the graspctl binary, git, tmux, qemu) from tests
+# running real programs (the graspctl binary, git, tmux, qemu) from tests, and the shared fixtures
+add_subdirectory(support)
 add_library(graspctl_test_support STATIC support/process.cpp)
 target_include_directories(graspctl_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(graspctl_test_support PUBLIC
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(graspctl_test_support PRIVATE graspctl_options)
+target_link_libraries(graspctl_test_support PUBLIC graspctl_test_fixtures PRIVATE graspctl_options)
 add_dependencies(graspctl_test_support graspctl)
 
 foreach(folder controller sim drivers storage render trials console)

@@ -1,7 +1,6 @@
 // Trials stored per second by the storage layer alone: one result per BEGIN IMMEDIATE
 // transaction, as the runner stores them, on a WAL file (synchronous=NORMAL) and in memory.
 #include <benchmark/benchmark.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -9,6 +8,7 @@
 
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/fixtures.hpp"
 
 namespace graspctl {
 namespace {
@@ -43,8 +43,7 @@ StoredResult result() {
 
 void store_trials(benchmark::State& state, bool on_file) {
   constexpr int kTrials = 20000;
-  const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     ("graspctl-bench-" + std::to_string(getpid()) + ".db");
+  const std::filesystem::path path = test::temp_database_path("graspctl-bench");
   Database db =
       Database::open(on_file ? path : std::filesystem::path(":memory:"), Database::Mode::kCreate);
   TrialStore store(db);
@@ -66,9 +65,7 @@ void store_trials(benchmark::State& state, bool on_file) {
   state.counters["trials_per_s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   if (on_file) {
-    std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm"})
-      std::filesystem::remove(path.string() + suffix, ec);
+    test::remove_database_files(path);
   }
 }
 

@@ -1,3 +1,3 @@
 graspctl_benchmark(bench_trials
   SOURCES runner_bench.cpp
-  DEPENDS graspctl::trials)
+  DEPENDS graspctl::trials graspctl_test_fixtures)

@@ -2,7 +2,6 @@
 // workers: the same 8 trials (glue stick, 2 fingers, top, two offsets, two repetitions, both
 // strategies) into a fresh WAL database each time. The speed-up is the ratio of the two rates.
 #include <benchmark/benchmark.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <string>
@@ -10,6 +9,7 @@
 #include "sim/trial.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/fixtures.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
 #include "trials/runner.hpp"
@@ -17,31 +17,17 @@
 namespace graspctl {
 namespace {
 
-constexpr const char* kPlan = R"(name = "bench"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-repetitions = 2
-seed = 3
-[grid]
-x_mm = [0, 10]
-y_mm = [0, 0]
-step_mm = 10
-)";
-
 void BM_CampaignThroughput(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
-  const Campaign campaign = Campaign::from_toml(kPlan, "bench.toml");
+  const Campaign campaign =
+      Campaign::from_toml(test::eight_trial_campaign("bench", "runner benchmark"), "bench.toml");
   check_campaign(campaign);
   const TrialFunction trial = trial_function("sim");
-  const std::filesystem::path path = std::filesystem::temp_directory_path() /
-                                     ("graspctl-runner-bench-" + std::to_string(getpid()) + ".db");
+  const std::filesystem::path path = test::temp_database_path("graspctl-runner-bench");
   std::int64_t trials = 0;
   for (auto _ : state) {
     state.PauseTiming();
-    std::error_code ec;
-    for (const char* suffix : {"", "-wal", "-shm"})
-      std::filesystem::remove(path.string() + suffix, ec);
+    test::remove_database_files(path);
     std::int64_t id = 0;
     {
       Database db = Database::open(path, Database::Mode::kCreate);
@@ -56,9 +42,7 @@ void BM_CampaignThroughput(benchmark::State& state) {
   }
   state.counters["trials_per_s"] =
       benchmark::Counter(static_cast<double>(trials), benchmark::Counter::kIsRate);
-  std::error_code ec;
-  for (const char* suffix : {"", "-wal", "-shm"})
-    std::filesystem::remove(path.string() + suffix, ec);
+  test::remove_database_files(path);
 }
 BENCHMARK(BM_CampaignThroughput)
     ->Arg(1)

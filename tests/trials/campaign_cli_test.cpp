@@ -19,6 +19,7 @@
 
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 #include "trials/campaign.hpp"
 
@@ -28,18 +29,30 @@ namespace graspctl::test {
 namespace {
 
 // eight short trials: two offsets, two repetitions, both strategies
-constexpr const char* kTiny = R"(name = "tiny"
-label = "kill and resume"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-repetitions = 2
-seed = 3
-[grid]
-x_mm = [0, 10]
-y_mm = [0, 0]
-step_mm = 10
-)";
+const std::string kTiny = eight_trial_campaign("tiny", "kill and resume");
+
+// Starts graspctl with the arguments in the background, stdout to /dev/null and stderr into the
+// file err (empty: /dev/null); -1 when it cannot start. The caller waits for it.
+pid_t start_graspctl(const std::vector<std::string>& args, const std::filesystem::path& err = {}) {
+  std::vector<std::string> all{GRASPCTL_BINARY};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : all)
+    argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  if (err.empty())
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  else
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return rc == 0 ? pid : -1;
+}
 
 std::int64_t count_of(const std::filesystem::path& db, const std::string& sql) {
   Database d = Database::open(db, Database::Mode::kReadOnly);
@@ -55,19 +68,8 @@ TEST(CampaignCli, KilledCampaignResumesWithEveryTrialStoredOnce) {
   const std::string file_s = file.string();
 
   // first run, in the background, killed with SIGKILL once two trials are stored
-  std::vector<std::string> args{GRASPCTL_BINARY, "campaign", "run",    file_s,
-                                "--db",          db_s,       "--jobs", "2"};
-  std::vector<char*> argv;
-  for (auto& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid = start_graspctl({"campaign", "run", file_s, "--db", db_s, "--jobs", "2"});
+  ASSERT_GT(pid, 0);
 
   // meanwhile a second process queries the database: never "database is locked"
   int queries = 0;
@@ -166,20 +168,9 @@ TEST(CampaignCli, CtrlCStopsAfterTheTrialsInProgress) {
   std::ofstream(file) << kTiny;
   const auto db = dir / "tiny.db";
   const auto log = dir / "err.txt";
-  std::vector<std::string> args{GRASPCTL_BINARY, "campaign",  "run",    file.string(),
-                                "--db",          db.string(), "--jobs", "2"};
-  std::vector<char*> argv;
-  for (auto& a : args)
-    argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t pid =
+      start_graspctl({"campaign", "run", file.string(), "--db", db.string(), "--jobs", "2"}, log);
+  ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   std::int64_t stored = 0;
   while (stored < 1 && std::chrono::steady_clock::now() < deadline) {

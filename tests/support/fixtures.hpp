@@ -1,0 +1,25 @@
+#pragma once
+// Fixtures that tests and benchmarks share: campaign files of known size and the files of a
+// trial database. Only text and files here, no graspctl library, so that anything may link it.
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+namespace graspctl::test {
+
+//! A campaign file of eight short simulated trials: the glue stick, form 2, from the top, offsets
+//! x = 0 and 10 mm (y = 0), two repetitions, both strategies, seed 3. The lines stand in a fixed
+//! order (name, label, objects, forms, approaches, repetitions, seed, then the [grid] table: x_mm,
+//! y_mm, step_mm), so that a test may replace one and know the line of the error it expects.
+std::string eight_trial_campaign(std::string_view name, std::string_view label);
+
+//! A database file in the system's temporary directory that no other process running now names:
+//! "<stem>-<process id>.db". Nothing is created.
+std::filesystem::path temp_database_path(std::string_view stem);
+
+//! Removes a SQLite database file with its write-ahead log and shared-memory files, those that
+//! exist; nothing happens for a missing one.
+void remove_database_files(const std::filesystem::path& db);
+
+}  // namespace graspctl::test
