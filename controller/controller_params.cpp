@@ -77,6 +77,8 @@ constexpr std::array kFields = {
          "rest lengths shrink at this speed while fingers are drawn (0: at once)"),
     real("guide_stiffness", &ControllerParams::guide_stiffness, "N/m",
          "keeps a spring-driven finger on its planned line, acting across it (0: off)"),
+    real("draw_timeout", &ControllerParams::draw_timeout, "s",
+         "a finger drawn this long without touching has missed the object"),
     real("squeeze", &ControllerParams::squeeze, "m",
          "further reduction of the rest lengths once every finger is in contact"),
     real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp"),
@@ -204,6 +206,8 @@ void ControllerParams::validate() const {
     fail("drawing_speed", "0 to 1 m/s", drawing_speed);
   if (!(guide_stiffness >= 0.0 && guide_stiffness <= 5000.0))
     fail("guide_stiffness", "0 to 5000 N/m", guide_stiffness);
+  if (!(draw_timeout > 0.0 && draw_timeout <= 10.0))
+    fail("draw_timeout", "more than 0 and at most 10 s", draw_timeout);
   if (!(squeeze >= 0.0 && squeeze <= 0.05)) fail("squeeze", "0 to 0.05 m", squeeze);
   if (!(squeeze_time >= 0.0 && squeeze_time <= 10.0))
     fail("squeeze_time", "0 to 10 s", squeeze_time);

@@ -70,6 +70,9 @@ struct ControllerParams {
   //! line only, so the springs alone move the finger along it; 0: the springs move the fingertip
   //! in all three directions, as the paper's law reads [N/m]
   double guide_stiffness = 300.0;
+  //! adaptive: a finger drawn this long after the first contact without touching the object has
+  //! missed it; the grasp closes on the fingers in contact (the thumb and at least one more) [s]
+  double draw_timeout = 1.0;
   //! once every finger is in contact, the rest lengths ramp down by this much more [m]
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]

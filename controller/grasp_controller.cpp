@@ -57,6 +57,8 @@ const char* to_string(FingerMode mode) noexcept {
       return "drawn";
     case FingerMode::kCompliant:
       return "compliant";
+    case FingerMode::kMissed:
+      return "missed";
     case FingerMode::kGrasp:
       return "grasp";
   }
@@ -210,12 +212,29 @@ void GraspController::update_modes(const HandState& s) noexcept {
       if (mode_[fs] == FingerMode::kApproach) mode_[fs] = FingerMode::kDrawn;
     }
   }
-  const bool all = contacts == plan_.form_size;
+  int missed = 0;
+  if (strategy_ == Strategy::kAdaptive && any &&
+      s.time - drawn_time_ >= params_.draw_timeout - 1e-9) {
+    // a finger drawn this long without touching passes the object by (its line misses it): it
+    // stops where it is and its springs let go, so that the grasp closes on the fingers that hold
+    for (int k = 0; k < plan_.form_size; ++k) {
+      const auto fs = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
+      if (mode_[fs] == FingerMode::kDrawn) {
+        mode_[fs] = FingerMode::kMissed;
+        q_contact_[fs] = s.q.col(static_cast<int>(fs));
+      }
+      if (mode_[fs] == FingerMode::kMissed) ++missed;
+    }
+  }
+  const bool thumb_holds = detector_.in_contact(model_->thumb());
+  const bool all = contacts == plan_.form_size || (missed > 0 && thumb_holds && contacts >= 2 &&
+                                                   contacts + missed == plan_.form_size);
   if (all && (strategy_ == Strategy::kAdaptive || trajectories_done)) {
     phase_ = GraspPhase::kGrasped;
     grasp_time_ = s.time;
     for (int k = 0; k < plan_.form_size; ++k) {
       const auto fs = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
+      if (mode_[fs] == FingerMode::kMissed) continue;
       mode_[fs] = FingerMode::kGrasp;
       tip_grasped_[fs] = kin_[fs].tip;
     }
@@ -319,6 +338,7 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
         grasp_mask |= 1u << f;
         collision_mask |= 1u << f;
         break;
+      case FingerMode::kMissed:
       case FingerMode::kCompliant:
         // k_p = 0: the desired posture q(t_c) is kept for the record; only damping acts
         joint_impedance(f, q_contact_[fs], 0.0, params_.compliant_damping, s, tau);
@@ -366,6 +386,11 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
         r = std::max(target, draw_start_[is] - params_.drawing_speed * (s.time - drawn_time_));
       r -= squeezed;
     }
+    const SpringSpec& sp = network_.spring(i);
+    if (mode_[static_cast<std::size_t>(sp.a)] == FingerMode::kMissed ||
+        mode_[static_cast<std::size_t>(sp.b)] == FingerMode::kMissed)
+      r = (kin_[static_cast<std::size_t>(sp.a)].tip - kin_[static_cast<std::size_t>(sp.b)].tip)
+              .norm();
     rest[is] = r;
   }
   diag_.spring_energy =

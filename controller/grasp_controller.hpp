@@ -69,6 +69,7 @@ enum class FingerMode : std::uint8_t {
   kCompliant = 4,  //!< in contact: q_d = q(t_c), k_p = 0 (gravity compensation and damping)
   kGrasp = 5,      //!< every finger in contact: the springs squeeze (adaptive) or the impedance
                    //!< presses (non-adaptive)
+  kMissed = 6,     //!< adaptive: drawn for draw_timeout without touching; holds still, no spring
 };
 
 //! Result of one control cycle. The command written is always finite.

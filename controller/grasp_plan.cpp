@@ -26,6 +26,8 @@ constexpr double kClearance = 0.005;
 // the closing direction, where the closing motion would only graze the surface [rad]
 constexpr double kMaxFanAngle = std::numbers::pi / 3.0;
 constexpr double kFanSpacing = 0.03;
+// least gap between the surfaces of adjacent fingertips across their parallel lines [m]
+constexpr double kTipGap = 0.002;
 // candidate grasp depths searched [m]
 constexpr double kDepthMin = 0.02;
 constexpr double kDepthMax = 0.11;
@@ -190,6 +192,31 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
     } else {
       // side: each finger meets the upright object at its own height
       lateral[static_cast<std::size_t>(f)] = finger(f).palm_T_base.translation().y();
+    }
+  }
+  if (approach == Approach::kTop && m >= 2) {
+    // the lines are parallel, so adjacent fingertips stay as far apart across them as the lines
+    // are: at least two tip radii and kTipGap, else they touch from the open posture on (four
+    // fingers fanned 30 mm apart round the 50 mm bottle were 14.5 mm apart across). Where the fan
+    // is closer, the lines are spread evenly instead, as far as the fan's widest angle allows.
+    double closest = std::numeric_limits<double>::infinity();
+    double widest_tip = 0.0;
+    for (int i = 0; i < m; ++i) {
+      const int f = others[static_cast<std::size_t>(i)];
+      widest_tip = std::max(widest_tip, finger(f).tip_radius);
+      if (i > 0)
+        closest = std::min(
+            closest,
+            lateral[static_cast<std::size_t>(f)] -
+                lateral[static_cast<std::size_t>(others[static_cast<std::size_t>(i - 1)])]);
+    }
+    const double wanted = 2.0 * widest_tip + kTipGap;
+    if (closest < wanted) {
+      const double span = 2.0 * (object.radius + widest_tip) * std::sin(kMaxFanAngle);
+      const double spacing = std::min(wanted, span / (m - 1));
+      for (int i = 0; i < m; ++i)
+        lateral[static_cast<std::size_t>(others[static_cast<std::size_t>(i)])] =
+            y_c + (i - 0.5 * (m - 1)) * spacing;
     }
   }
   lateral[static_cast<std::size_t>(thumb)] =

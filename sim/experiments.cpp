@@ -113,9 +113,9 @@ ExperimentSummary run_springs_experiment(const std::filesystem::path& csv,
                                          double rest_length, double push) {
   check_writable(csv);
   // no preload, no squeeze, no line guide: the springs alone pull the fingers to the rest length
-  // itself, in all three directions (Fig. 3)
+  // itself, in all three directions (Fig. 3); no object either, so no finger gives up drawing
   std::vector<std::pair<std::string, double>> p = {
-      {"contact_preload", 0.0}, {"squeeze", 0.0}, {"guide_stiffness", 0.0}};
+      {"contact_preload", 0.0}, {"squeeze", 0.0}, {"guide_stiffness", 0.0}, {"draw_timeout", 10.0}};
   p.insert(p.end(), params.begin(), params.end());
   Rig rig(p, Strategy::kAdaptive, rest_length);
   const int thumb = rig.hand.thumb();

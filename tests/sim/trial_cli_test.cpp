@@ -29,8 +29,6 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
   for (const Grasp g :
        {Grasp{"glue_stick", "2"}, Grasp{"glue_stick", "3"}, Grasp{"spray_bottle", "5"}}) {
     for (const char* strategy : {"adaptive", "non-adaptive"}) {
-      // the 5-finger adaptive grasp of the bottle is the disabled test below
-      if (std::string(g.form) == "5" && std::string(strategy) == "adaptive") continue;
       const auto j = trial_json({"--object", g.object, "--form", g.form, "--approach", "top",
                                  "--strategy", strategy, "--offset", "0,0", "--seed", "3"});
       EXPECT_EQ(j["outcome"], "success")
@@ -44,10 +42,19 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
 // the index off its line during the approach, the first contact threw it round the bottle, it
 // never touched, and nothing squeezed ("not_lifted"). The collision springs are now slack along
 // the planned motion.
-TEST(TrialCli, ZeroOffsetFiveFingerAdaptiveBottleSucceeds) {
-  const auto j = trial_json({"--object", "spray_bottle", "--form", "5", "--strategy", "adaptive",
-                             "--offset", "0,0", "--seed", "3"});
+// 15 mm across the closing direction the index's and middle finger's lines pass the bottle by:
+// after draw_timeout they give up, and the grasp closes on the thumb, ring and little finger;
+// with the drawing left endless the grasp is never declared and nothing squeezes
+TEST(TrialCli, FiveFingerAdaptiveGraspClosesOnTheFingersThatTouch) {
+  const std::vector<std::string> args = {"--object", "spray_bottle", "--form", "5",
+                                         "--offset", "0,15",         "--seed", "1"};
+  const auto j = trial_json(args);
   EXPECT_EQ(j["outcome"], "success") << j.dump();
+  EXPECT_TRUE(j["metrics"]["fingers"]["index"]["contact_time_s"].is_null()) << j.dump();
+  EXPECT_FALSE(j["metrics"]["fingers"]["ring"]["contact_time_s"].is_null()) << j.dump();
+  std::vector<std::string> endless = args;
+  endless.insert(endless.end(), {"--param", "draw_timeout=10"});
+  EXPECT_EQ(trial_json(endless)["outcome"], "failure");
 }
 
 TEST(TrialCli, AdaptiveAbsorbsTwentyMillimetresAlongTheClosingDirection) {
