@@ -10,12 +10,7 @@
 
 namespace graspctl::test {
 
-// Once stderr shows wait_for (searched after where the previous step's prompt was found; empty:
-// at once), type text.
-struct TerminalStep {
-  std::string wait_for;
-  std::string text;
-};
+// The steps are TerminalStep (tests/support/process.hpp): once stderr shows wait_for, type text.
 
 // Runs the graspctl binary under test with the arguments, its stdin a terminal typed into by
 // steps (steps whose prompt never comes are not typed), stdout and stderr pipes.

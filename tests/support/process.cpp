@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -63,9 +64,11 @@ pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& c
   return pid;
 }
 
-// Reads the child's stdout and stderr until both pipes close (and closes them); what comes from
-// drained_fd (-1: none) is read too, so that its writer never blocks, and dropped.
-void collect_output(int out_fd, int err_fd, int drained_fd, ProcessResult& result) {
+// Reads the child's stdout and stderr until both pipes close (and closes them), calling on_err
+// (if set) after each piece of stderr; what comes from drained_fd (-1: none) is read too, so that
+// its writer never blocks, and dropped.
+void collect_output(int out_fd, int err_fd, int drained_fd, ProcessResult& result,
+                    const std::function<void()>& on_err = {}) {
   std::array<pollfd, 3> fds{{{out_fd, POLLIN, 0}, {err_fd, POLLIN, 0}, {drained_fd, POLLIN, 0}}};
   int open_pipes = 2;
   std::array<char, 4096> buf{};
@@ -82,10 +85,20 @@ void collect_output(int out_fd, int err_fd, int drained_fd, ProcessResult& resul
         close(fds[i].fd);
         fds[i].fd = -1;
         --open_pipes;
-      } else {
-        (i == 0 ? result.out : result.err).append(buf.data(), static_cast<std::size_t>(n));
+        continue;
       }
+      (i == 0 ? result.out : result.err).append(buf.data(), static_cast<std::size_t>(n));
+      if (i == 1 && on_err) on_err();
     }
+  }
+}
+
+// Writes all of text to fd (stops early if the other end is gone).
+void write_all(int fd, const std::string& text) {
+  for (std::size_t done = 0; done < text.size();) {
+    const ssize_t n = write(fd, text.data() + done, text.size() - done);
+    if (n <= 0) break;
+    done += static_cast<std::size_t>(n);
   }
 }
 
@@ -121,9 +134,10 @@ ProcessResult run_graspctl(const std::vector<std::string>& args, const std::file
   return run_process(graspctl_argv(args), cwd, env);
 }
 
-ProcessResult run_process_on_terminal(const std::vector<std::string>& argv,
-                                      const std::string& input, const std::filesystem::path& cwd,
-                                      const std::vector<std::string>& env) {
+ProcessResult run_process_with_operator(const std::vector<std::string>& argv,
+                                        const std::vector<TerminalStep>& steps,
+                                        const std::filesystem::path& cwd,
+                                        const std::vector<std::string>& env) {
   const int master = posix_openpt(O_RDWR | O_NOCTTY);
   if (master < 0 || grantpt(master) != 0 || unlockpt(master) != 0)
     throw std::runtime_error("no pseudo-terminal");
@@ -134,18 +148,32 @@ ProcessResult run_process_on_terminal(const std::vector<std::string>& argv,
   int out_fd = -1;
   int err_fd = -1;
   const pid_t pid = spawn(argv, cwd, env, slave, master, out_fd, err_fd);
-  // typed at once: a terminal in canonical mode hands the program one line per read
-  for (std::size_t done = 0; done < input.size();) {
-    const ssize_t n = write(master, input.data() + done, input.size() - done);
-    if (n <= 0) break;
-    done += static_cast<std::size_t>(n);
-  }
   ProcessResult result;
-  collect_output(out_fd, err_fd, master, result);  // the terminal's echo is not kept
+  std::size_t step = 0;
+  std::size_t seen = 0;  // stderr before this has answered earlier steps
+  const auto type_due = [&] {
+    while (step < steps.size()) {
+      const std::string& prompt = steps[step].wait_for;
+      const std::size_t at = prompt.empty() ? seen : result.err.find(prompt, seen);
+      if (at == std::string::npos) return;
+      seen = at + prompt.size();
+      write_all(master, steps[step].text);
+      ++step;
+    }
+  };
+  type_due();
+  collect_output(out_fd, err_fd, master, result, type_due);  // the terminal's echo is not kept
   result.status = wait_for_exit(pid);
   close(slave);
   close(master);
   return result;
+}
+
+ProcessResult run_process_on_terminal(const std::vector<std::string>& argv,
+                                      const std::string& input, const std::filesystem::path& cwd,
+                                      const std::vector<std::string>& env) {
+  // typed at once: a terminal in canonical mode hands the program one line per read
+  return run_process_with_operator(argv, {{"", input}}, cwd, env);
 }
 
 ProcessResult run_graspctl_on_terminal(const std::vector<std::string>& args,

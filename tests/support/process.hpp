@@ -25,9 +25,23 @@ ProcessResult run_graspctl(const std::vector<std::string>& args,
                            const std::filesystem::path& cwd = {},
                            const std::vector<std::string>& env = {});
 
+// One thing typed at a terminal: once the program's stderr shows wait_for (searched after where
+// the previous step's prompt was found; empty: at once), text is typed.
+struct TerminalStep {
+  std::string wait_for;
+  std::string text;
+};
+
 // Runs argv[0] like run_process, but with a terminal on its stdin: a pseudo-terminal whose other
-// end the test holds, into which input is typed at once (lines typed ahead, as a quick operator
-// does); stdout and stderr stay pipes.
+// end the test holds and types into by steps, each once its prompt shows (steps whose prompt never
+// comes are not typed); stdout and stderr stay pipes.
+ProcessResult run_process_with_operator(const std::vector<std::string>& argv,
+                                        const std::vector<TerminalStep>& steps,
+                                        const std::filesystem::path& cwd = {},
+                                        const std::vector<std::string>& env = {});
+
+// Runs argv[0] with a terminal on its stdin like run_process_with_operator, input typed at once
+// (lines typed ahead, as a quick operator does).
 ProcessResult run_process_on_terminal(const std::vector<std::string>& argv,
                                       const std::string& input,
                                       const std::filesystem::path& cwd = {},
