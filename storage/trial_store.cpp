@@ -36,6 +36,8 @@ CampaignInfo read_campaign(const Statement& s, int first = 0) {
   return c;
 }
 
+// no column of results has one of these names (nor one of kResultColumns a column of trials), so
+// a join of the two tables names both lists unqualified
 constexpr std::string_view kTrialColumns =
     "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed";
 
@@ -266,12 +268,10 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
                                                     const GraspSetting& setting, double offset_x_mm,
                                                     double offset_y_mm) const {
   Statement s = db_.prepare(fmt::format(
-      "SELECT t.id, t.position, t.object, t.form, t.approach, t.strategy, t.offset_x_mm, "
-      "t.offset_y_mm, t.repetition, t.seed, r.trial_id IS NOT NULL, {} FROM trials t LEFT JOIN "
-      "results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 AND t.object = ?2 AND t.form = ?3 "
-      "AND t.approach = ?4 AND abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 "
-      "ORDER BY t.position",
-      kResultColumns));
+      "SELECT {}, r.trial_id IS NOT NULL, {} FROM trials t LEFT JOIN results r ON r.trial_id = "
+      "t.id WHERE t.campaign_id = ?1 AND t.object = ?2 AND t.form = ?3 AND t.approach = ?4 AND "
+      "abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 ORDER BY t.position",
+      kTrialColumns, kResultColumns));
   s.bind(1, campaign_id).bind(2, setting.object).bind(3, setting.form).bind(4, setting.approach);
   s.bind(5, offset_x_mm).bind(6, offset_y_mm).bind(7, kOffsetTolMm);
   std::vector<TrialRecord> out;
