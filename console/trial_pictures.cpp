@@ -43,8 +43,7 @@ TrialPictures::TrialPictures(const TrialSpec& spec, std::string snapshot_path,
     // the spring network of the plan, for the springs' names and order
     const HandModel& hand = HandModel::default_model();
     const sim::ObjectModel& o = sim::ObjectCatalogue::default_catalogue().get(spec.object);
-    const GraspPlan plan =
-        plan_grasp(hand, spec.form, spec.approach, {o.grasp_width / 2, o.height, o.grasp_height});
+    const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, sim::expected_object(o));
     const SpringNetwork springs(
         std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)),
         std::span<const double>(plan.rest_lengths.data(),

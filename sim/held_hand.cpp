@@ -12,11 +12,7 @@ namespace {
 GraspPlan plan_for(const HeldHandSetup& s) {
   if (s.object == nullptr) throw ConfigError("held hand: no object given");
   const HandModel& hand = s.hand != nullptr ? *s.hand : HandModel::default_model();
-  ExpectedObject expected;
-  expected.radius = 0.5 * s.object->grasp_width;
-  expected.height = s.object->height;
-  expected.grasp_height = s.object->grasp_height;
-  return plan_grasp(hand, s.form, s.approach, expected);
+  return plan_grasp(hand, s.form, s.approach, expected_object(*s.object));
 }
 
 }  // namespace

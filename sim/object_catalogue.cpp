@@ -308,4 +308,12 @@ const ObjectModel& ObjectCatalogue::get(std::string_view id) const {
   throw ConfigError(fmt::format("unknown object \"{}\" (the catalogue has: {})", id, ids));
 }
 
+ExpectedObject expected_object(const ObjectModel& object) noexcept {
+  ExpectedObject expected;
+  expected.radius = 0.5 * object.grasp_width;
+  expected.height = object.height;
+  expected.grasp_height = object.grasp_height;
+  return expected;
+}
+
 }  // namespace graspctl::sim

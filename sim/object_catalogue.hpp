@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "controller/grasp_plan.hpp"
+
 namespace graspctl::sim {
 
 //! The primitive shapes an object is built from.
@@ -46,6 +48,9 @@ struct ObjectModel {
 };
 
 //! The object catalogue.
+//! What the grasp planner is told of an object: the expected object of its catalogue entry.
+ExpectedObject expected_object(const ObjectModel& object) noexcept;
+
 class ObjectCatalogue {
  public:
   explicit ObjectCatalogue(std::vector<ObjectModel> objects);

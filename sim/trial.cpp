@@ -153,14 +153,10 @@ double max_offset(const HandModel& hand) noexcept {
   return 0.5 * hand.open_distance();
 }
 
-TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
-  const Clock::time_point wall_start = Clock::now();
-  const HandModel& hand = options.hand != nullptr ? *options.hand : HandModel::default_model();
-  const sim::ObjectCatalogue& objects =
-      options.objects != nullptr ? *options.objects : sim::ObjectCatalogue::default_catalogue();
-
-  // bad input is refused before anything runs
-  const sim::ObjectModel& object = objects.get(spec.object);
+TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand,
+                     const sim::ObjectCatalogue& objects) {
+  TrialPlan t;
+  t.object = &objects.get(spec.object);
   hand.form(spec.form);
   const double reach = max_offset(hand);
   if (!(std::abs(spec.offset_x) <= reach && std::abs(spec.offset_y) <= reach))
@@ -168,15 +164,25 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
         fmt::format("offset ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm "
                     "along each axis)",
                     spec.offset_x * 1e3, spec.offset_y * 1e3, reach * 1e3));
-  ControllerParams params;
   for (const auto& [name, value] : spec.params)
-    params.set(name, value);
-  params.validate();
-  ExpectedObject expected;
-  expected.radius = 0.5 * object.grasp_width;
-  expected.height = object.height;
-  expected.grasp_height = object.grasp_height;
-  const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, expected);
+    t.params.set(name, value);
+  t.params.validate();
+  t.plan = plan_grasp(hand, spec.form, spec.approach, sim::expected_object(*t.object));
+  return t;
+}
+
+TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
+  const Clock::time_point wall_start = Clock::now();
+  const HandModel& hand = options.hand != nullptr ? *options.hand : HandModel::default_model();
+  const sim::ObjectCatalogue& objects =
+      options.objects != nullptr ? *options.objects : sim::ObjectCatalogue::default_catalogue();
+
+  // bad input is refused before anything runs
+  const TrialPlan prepared = plan_trial(spec, hand, objects);
+  const sim::ObjectModel& object = *prepared.object;
+  const ControllerParams& params = prepared.params;
+  const GraspPlan& plan = prepared.plan;
+  const ExpectedObject expected = sim::expected_object(object);
   std::ofstream trace_file;
   std::filesystem::path trace_tmp;
   if (!options.trace_csv.empty()) {

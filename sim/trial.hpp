@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "controller/contact_detector.hpp"
+#include "controller/controller_params.hpp"
+#include "controller/grasp_plan.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_backend.hpp"
 #include "controller/hand_model.hpp"
@@ -163,6 +165,18 @@ struct TrialOptions {
 //! offset beyond the hand's reach, a bad controller parameter, an unwritable trace file); the
 //! physics never throws: a blow-up is Outcome::kError with reason "blow_up".
 TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options = {});
+
+//! What every trial checks and plans before the hand moves, in simulation and on a real hand.
+struct TrialPlan {
+  const sim::ObjectModel* object = nullptr;  //!< the catalogue's entry of spec.object
+  ControllerParams params;                   //!< the defaults with spec's overrides, validated
+  GraspPlan plan;                            //!< for the object where it is expected
+};
+
+//! Checks a trial's inputs and plans its grasp. Throws ConfigError for an unknown object, a form
+//! the hand does not have, an offset beyond the hand's reach or a bad controller parameter.
+TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand,
+                     const sim::ObjectCatalogue& objects);
 
 //! The largest offset along either table axis that the hand can reach: half the opening [m].
 double max_offset(const HandModel& hand) noexcept;

@@ -60,29 +60,15 @@ TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGui
   const Clock::time_point wall_start = Clock::now();
   const HandModel& hand = backend.model();
 
-  // bad input is refused before the hand moves, as run_trial refuses it
-  const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(spec.object);
-  hand.form(spec.form);
-  const double reach = max_offset(hand);
-  if (!(std::abs(spec.offset_x) <= reach && std::abs(spec.offset_y) <= reach))
-    throw ConfigError(
-        fmt::format("offset ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm "
-                    "along each axis)",
-                    spec.offset_x * 1e3, spec.offset_y * 1e3, reach * 1e3));
-  ControllerParams params;
-  for (const auto& [name, value] : spec.params)
-    params.set(name, value);
-  params.validate();
+  // bad input is refused before the hand moves, as run_trial refuses it; the grasp is planned
+  // for the object where it is expected, and the operator places it at the offset, so that the
+  // controller meets it where it really is, as in the simulation
+  const TrialPlan prepared = plan_trial(spec, hand, sim::ObjectCatalogue::default_catalogue());
+  const ControllerParams& params = prepared.params;
+  const GraspPlan& plan = prepared.plan;
   if (!(options.settle_time >= 0 && options.closing_timeout > 0 && options.squeeze_wait >= 0 &&
         options.release_time >= 0))
     throw ConfigError("real-hand trial: the script's times must be positive");
-  // the grasp is planned for the object where it is expected; the operator places it at the
-  // offset, so that the controller meets it where it really is, as in the simulation
-  ExpectedObject expected;
-  expected.radius = 0.5 * object.grasp_width;
-  expected.height = object.height;
-  expected.grasp_height = object.grasp_height;
-  const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, expected);
   GraspController controller(hand, plan, spec.strategy, params);
   // the hand is held at the planned pre-grasp pose above a level table: gravity in the palm
   // frame is fixed by the plan

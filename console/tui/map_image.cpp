@@ -60,8 +60,8 @@ render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo
                                   campaign.name, setting.approach));
   }
   const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(setting.object);
-  const ExpectedObject expected{object.grasp_width / 2, object.height, object.grasp_height};
-  const GraspPlan plan = plan_grasp(HandModel::default_model(), setting.form, *approach, expected);
+  const GraspPlan plan =
+      plan_grasp(HandModel::default_model(), setting.form, *approach, sim::expected_object(object));
   render::set_plan_geometry(map, plan);
   return map;
 }

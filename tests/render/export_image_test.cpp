@@ -105,8 +105,8 @@ render::SuccessMap expected_map(const std::string& object, int form) {
     }
   }
   const sim::ObjectModel& o = sim::ObjectCatalogue::default_catalogue().get(object);
-  render::set_plan_geometry(map, plan_grasp(HandModel::default_model(), form, Approach::kTop,
-                                            {o.grasp_width / 2, o.height, o.grasp_height}));
+  render::set_plan_geometry(
+      map, plan_grasp(HandModel::default_model(), form, Approach::kTop, sim::expected_object(o)));
   return map;
 }
 
