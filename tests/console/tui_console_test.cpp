@@ -69,6 +69,18 @@ class ConsoleTest : public ::testing::Test {
         t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
     expect_terminal_restored(t);
   }
+  // from the campaign list to the query table of all of fig5-mini's trials
+  void open_query_table(TmuxConsole& t) {
+    ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
+    t.keys({"4"});
+    ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
+  }
+  // types a new filter into the query table and waits for its count line
+  void filter_query(TmuxConsole& t, const std::string& filter, const std::string& count_line) {
+    t.type("/" + filter);
+    t.keys({"Enter"});
+    ASSERT_TRUE(t.wait_for_text(count_line)) << t.screen();
+  }
   // sends the console the signal, to the process id it logged
   void signal_console(int signal) {
     const pid_t pid = console_pid(log());
@@ -160,13 +172,9 @@ TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
 
 TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
   TmuxConsole t(dir_.path(), 100, 30, console());
-  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
-  t.keys({"4"});
-  ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
-  t.type("/outcome=failure");
-  t.keys({"Enter"});
+  ASSERT_NO_FATAL_FAILURE(open_query_table(t));
   // adaptive fails in 4 cells, non-adaptive in 16
-  ASSERT_TRUE(t.wait_for_text("20 of 50 trials of fig5-mini")) << t.screen();
+  ASSERT_NO_FATAL_FAILURE(filter_query(t, "outcome=failure", "20 of 50 trials of fig5-mini"));
   EXPECT_EQ(t.screen().find("success"), std::string::npos) << t.screen();
   t.type("/");
   t.keys({"End"});
@@ -186,12 +194,8 @@ TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
 
 TEST_F(ConsoleTest, QueryTableExportsAsCsv) {
   TmuxConsole t(dir_.path(), 100, 30, console());
-  ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
-  t.keys({"4"});
-  ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
-  t.type("/strategy=adaptive outcome=failure");
-  t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("4 of 50 trials")) << t.screen();
+  ASSERT_NO_FATAL_FAILURE(open_query_table(t));
+  ASSERT_NO_FATAL_FAILURE(filter_query(t, "strategy=adaptive outcome=failure", "4 of 50 trials"));
   t.type("c");
   ASSERT_TRUE(t.wait_for_text("Export the table as CSV to:")) << t.screen();
   t.keys({"Enter"});
@@ -316,17 +320,24 @@ y_mm = [0, 0]
 step_mm = 5
 )";
 
-TEST(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
-  TempDir dir;
-  const auto file = dir / "tiny.toml";
-  std::ofstream(file) << kTinyCampaign;
-  const std::string cmd =
-      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
-  TmuxConsole t(dir.path(), 110, 32, cmd);
+// the console on a database that does not exist yet, the tiny campaign's file beside it
+class ConsoleRun : public ::testing::Test {
+ protected:
+  void SetUp() override { std::ofstream(campaign_file()) << kTinyCampaign; }
+  std::filesystem::path campaign_file() const { return dir_ / "tiny.toml"; }
+  std::filesystem::path db() const { return dir_ / "t.db"; }
+  std::string console() const {
+    return graspctl_command({"console", "--db", db().string(), "--poll-ms", "100"});
+  }
+  TempDir dir_;
+};
+
+TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
+  TmuxConsole t(dir_.path(), 110, 32, console());
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
   t.keys({"n"});
   ASSERT_TRUE(t.wait_for_text("New campaign from a preset name or a campaign file")) << t.screen();
-  t.type(file.string());
+  t.type(campaign_file().string());
   t.keys({"Enter"});
   // the plan is stored and the list shows it, then the trials run and the live pane shows one
   ASSERT_TRUE(t.wait_for_text("two trials from the console")) << t.screen();
@@ -349,16 +360,11 @@ TEST(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
 }
 
-TEST(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
-  TempDir dir;
-  const auto file = dir / "tiny.toml";
-  std::ofstream(file) << kTinyCampaign;
-  const std::string cmd =
-      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
-  TmuxConsole t(dir.path(), 110, 32, cmd);
+TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
+  TmuxConsole t(dir_.path(), 110, 32, console());
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
   t.keys({"n"});
-  t.type(file.string());
+  t.type(campaign_file().string());
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("running tiny")) << t.screen();
   t.keys({"q"});
@@ -377,11 +383,8 @@ TEST(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
       << t.screen();
 }
 
-TEST(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
-  TempDir dir;
-  const std::string cmd =
-      graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"});
-  TmuxConsole t(dir.path(), 110, 32, cmd);
+TEST_F(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
+  TmuxConsole t(dir_.path(), 110, 32, console());
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
   t.keys({"2", "t"});
   ASSERT_TRUE(t.wait_for_text("Trial (OBJECT FORM APPROACH")) << t.screen();
@@ -398,7 +401,7 @@ TEST(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
   ASSERT_TRUE(t.wait_for_text("outcome: ", std::chrono::seconds(60))) << t.screen();
   EXPECT_NE(t.screen().find("Single trial: 1 of 1 done"), std::string::npos) << t.screen();
   // a single trial is watched, not stored: no database was made for it
-  EXPECT_FALSE(std::filesystem::exists(dir / "t.db"));
+  EXPECT_FALSE(std::filesystem::exists(db()));
 }
 
 }  // namespace
