@@ -3,7 +3,7 @@ graspctl_test(controller_tests
     contact_detector_test.cpp virtual_springs_test.cpp grasp_controller_test.cpp
   DEPENDS graspctl::controller fmt::fmt)
 
-# its own program: it replaces the global operator new to count allocations
+# its own program: the allocation counter replaces the global operator new
 graspctl_test(controller_alloc_tests
   SOURCES alloc_test.cpp
-  DEPENDS graspctl::controller)
+  DEPENDS graspctl::controller graspctl_allocation_counter)

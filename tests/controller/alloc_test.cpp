@@ -3,37 +3,9 @@
 // for either strategy and every finger form.
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "controller/grasp_controller.hpp"
 #include "tests/controller/model_sim.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+#include "tests/support/allocation_counter.hpp"
 
 namespace graspctl {
 namespace {
@@ -41,11 +13,11 @@ namespace {
 TEST(ControlCycle, NeverAllocates) {
   const HandModel& hand = HandModel::default_model();
   // the counter itself works
-  const long before_probe = g_allocations.load();
+  const long before_probe = test::allocations();
   // a direct call: unlike a new-expression, the compiler may not leave it out
   void* volatile probe = ::operator new(16);
   ::operator delete(probe);
-  ASSERT_EQ(g_allocations.load(), before_probe + 1);
+  ASSERT_EQ(test::allocations(), before_probe + 1);
 
   for (int form : {2, 3, 5}) {
     const ExpectedObject object =
@@ -70,10 +42,10 @@ TEST(ControlCycle, NeverAllocates) {
         if (i == 2300) c.release(sim.state.time);
         sim.advance(cmd);
         sim.measure();
-        const long before = g_allocations.load();
+        const long before = test::allocations();
         c.set_gravity(Eigen::Vector3d(0.0, 0.0, kStandardGravity));
         c.step(sim.state, cmd);
-        in_steps += g_allocations.load() - before;
+        in_steps += test::allocations() - before;
         grasped = grasped || c.phase() == GraspPhase::kGrasped;
       }
       EXPECT_EQ(in_steps, 0) << "form " << form << " " << to_string(strategy);

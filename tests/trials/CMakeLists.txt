@@ -13,7 +13,7 @@ graspctl_test(hand_campaign_cli_tests
   SOURCES hand_campaign_cli_test.cpp ../support/operator_terminal.cpp
   DEPENDS graspctl::storage graspctl_test_support nlohmann_json::nlohmann_json
   LABELS integration)
-# its own program: it replaces the global operator new to count allocations
+# its own program: the allocation counter replaces the global operator new
 graspctl_test(hand_trial_alloc_tests
   SOURCES hand_trial_alloc_test.cpp
-  DEPENDS graspctl::trials)
+  DEPENDS graspctl::trials graspctl_allocation_counter)

@@ -7,37 +7,9 @@
 // whose cycle has its own allocation-free design).
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
 #include "sim/held_hand.hpp"
+#include "tests/support/allocation_counter.hpp"
 #include "trials/hand_trial.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace graspctl {
 namespace {
@@ -63,9 +35,9 @@ class CountingBackend final : public HandBackend {
  private:
   template <class Call>
   BackendStatus counted(Call call) noexcept {
-    const long before = g_allocations.load(std::memory_order_relaxed);
+    const long before = test::allocations();
     const BackendStatus st = call();
-    inside += g_allocations.load(std::memory_order_relaxed) - before;
+    inside += test::allocations() - before;
     return st;
   }
   HandBackend& hand_;
@@ -84,7 +56,7 @@ class CountingGuide final : public TrialGuide {
     return ++polls_ < 50 ? GuideAnswer::kWait : GuideAnswer::kGo;
   }
   void on_cycle(const TrialCycle&) noexcept override {
-    const long now = g_allocations.load(std::memory_order_relaxed);
+    const long now = test::allocations();
     const long inside = backend->inside;
     if (have_last_ && !excused_) {
       allocations += now - last_;
@@ -116,10 +88,10 @@ class CountingGuide final : public TrialGuide {
 
 TEST(HandTrialCycle, NeverAllocates) {
   // the counter itself works
-  const long before_probe = g_allocations.load();
+  const long before_probe = test::allocations();
   void* volatile probe = ::operator new(16);
   ::operator delete(probe);
-  ASSERT_EQ(g_allocations.load(), before_probe + 1);
+  ASSERT_EQ(test::allocations(), before_probe + 1);
 
   for (int form : {2, 3}) {
     sim::HeldHandSetup setup;
