@@ -33,4 +33,20 @@ void remove_database_files(const std::filesystem::path& db) {
     std::filesystem::remove(db.string() + suffix, ec);
 }
 
+std::string rehearsal_campaign() {
+  return R"(name = "rehearsal"
+operator = "ana"
+backend = "emulator"
+objects = ["glue_stick"]
+forms = [2]
+approaches = ["top"]
+strategies = ["adaptive"]
+seed = 5
+[grid]
+x_mm = [0, 10]
+y_mm = [0, 0]
+step_mm = 10
+)";
+}
+
 }  // namespace graspctl::test

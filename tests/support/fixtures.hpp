@@ -14,6 +14,10 @@ namespace graspctl::test {
 //! y_mm, step_mm), so that a test may replace one and know the line of the error it expects.
 std::string eight_trial_campaign(std::string_view name, std::string_view label);
 
+//! A real-hand campaign file rehearsed on the emulator backend: two trials of the adaptive 2-finger
+//! top grasp of the glue stick at x = 0 and 10 mm, operator "ana", seed 5, named "rehearsal".
+std::string rehearsal_campaign();
+
 //! A database file in the system's temporary directory that no other process running now names:
 //! "<stem>-<process id>.db". Nothing is created.
 std::filesystem::path temp_database_path(std::string_view stem);

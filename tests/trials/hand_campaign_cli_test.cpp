@@ -10,12 +10,14 @@
 #include <string>
 
 #include "storage/database.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/operator_terminal.hpp"
 #include "tests/support/process.hpp"
 
 namespace graspctl {
 namespace {
 
+using test::rehearsal_campaign;
 using test::run_graspctl;
 using test::run_graspctl_on_terminal;
 using test::run_graspctl_with_operator;
@@ -28,19 +30,7 @@ constexpr const char* kOutcome = "outcome s(uccess)";
 constexpr const char* kReason = "reason (";
 constexpr const char* kNote = "note (Enter for none)";
 
-constexpr const char* kPlan = R"(name = "rehearsal"
-operator = "ana"
-backend = "emulator"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-strategies = ["adaptive"]
-seed = 5
-[grid]
-x_mm = [0, 10]
-y_mm = [0, 0]
-step_mm = 10
-)";
+const std::string kPlan = rehearsal_campaign();
 
 struct Files {
   TempDir dir;

@@ -18,6 +18,7 @@
 #include "sim/held_hand.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 #include "trials/backend.hpp"
 #include "trials/can_link.hpp"
@@ -27,6 +28,7 @@
 namespace graspctl {
 namespace {
 
+using test::rehearsal_campaign;
 using test::TempDir;
 
 // an operator who answers after a given number of polls and can press the emergency stop
@@ -164,19 +166,7 @@ TEST(HandTrial, AClosingThatTimesOutIsStillJudged) {
   EXPECT_EQ(r.judged_by, "ana");
 }
 
-constexpr const char* kEmulatorPlan = R"(name = "rehearsal"
-operator = "ana"
-backend = "emulator"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-strategies = ["adaptive"]
-seed = 5
-[grid]
-x_mm = [0, 10]
-y_mm = [0, 0]
-step_mm = 10
-)";
+const std::string kEmulatorPlan = rehearsal_campaign();
 
 struct CampaignDb {
   TempDir dir;
