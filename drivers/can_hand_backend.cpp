@@ -352,11 +352,7 @@ BackendStatus CanHandBackend::write(const TorqueCommand& command) noexcept {
   m.seq = ++command_seq_;
   m.enable = command_.enabled;
   m.finger_count = fingers_;
-  for (int i = 0; i < command_.finger_count; ++i) {
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      m.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = command_.tau(j, i);
-    }
-  }
+  put_torques(command_, command_.finger_count, m);
   Frame f;
   if (config_.bus == BusMode::kFd) {
     encode_command(BusMode::kFd, m, f);

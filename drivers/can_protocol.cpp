@@ -449,4 +449,16 @@ const char* to_string(DecodeStatus status) noexcept {
   return "unknown";
 }
 
+void put_torques(const TorqueCommand& command, int fingers, CommandMsg& msg) noexcept {
+  for (int i = 0; i < fingers; ++i)
+    for (int j = 0; j < kDofPerFinger; ++j)
+      msg.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = command.tau(j, i);
+}
+
+void take_torques(const CommandMsg& msg, int fingers, TorqueCommand& command) noexcept {
+  for (int i = 0; i < fingers; ++i)
+    for (int j = 0; j < kDofPerFinger; ++j)
+      command.tau(j, i) = msg.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+}
+
 }  // namespace graspctl::can

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "controller/hand_model.hpp"
+#include "controller/hand_state.hpp"
 #include "drivers/can_frame.hpp"
 
 namespace graspctl::can {
@@ -167,6 +168,13 @@ int encode_state(BusMode bus, const FingerStateMsg& msg, Frame* out) noexcept;
 //! FD: one frame for all fingers; classic: the frame for msg.finger. Non-finite torques are sent
 //! as zero and the command disabled.
 void encode_command(BusMode bus, const CommandMsg& msg, Frame& out) noexcept;
+
+//! Copies the torques of the first `fingers` fingers of a command into a message's tau (finger i
+//! to row i); the other rows are left as they are.
+void put_torques(const TorqueCommand& command, int fingers, CommandMsg& msg) noexcept;
+//! Copies the torques of the first `fingers` fingers of a message into a command's tau; the other
+//! columns are left as they are.
+void take_torques(const CommandMsg& msg, int fingers, TorqueCommand& command) noexcept;
 void encode_control(const ControlMsg& msg, Frame& out) noexcept;
 void encode_status(const StatusMsg& msg, Frame& out) noexcept;
 void encode_stop(const StopMsg& msg, Frame& out) noexcept;

@@ -107,11 +107,7 @@ void HandEmulator::on_command(const CommandMsg& msg) noexcept {
   command_.finger_count = fingers_;
   command_.sequence = msg.seq;
   command_.enabled = msg.enable;
-  for (int i = 0; i < std::min(msg.finger_count, fingers_); ++i) {
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      command_.tau(j, i) = msg.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-    }
-  }
+  take_torques(msg, std::min(msg.finger_count, fingers_), command_);
   // the hand enforces its limits too, whatever the host did
   clamp_to_limits(hand_.model(), command_);
   have_command_ = true;
@@ -190,12 +186,7 @@ void HandEmulator::process(const Frame& frame) noexcept {
         whole.seq = seq;
         whole.enable = classic_enable_;
         whole.finger_count = fingers_;
-        for (int i = 0; i < fingers_; ++i) {
-          for (int j = 0; j < kDofPerFinger; ++j) {
-            whole.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] =
-                classic_.tau(j, i);
-          }
-        }
+        put_torques(classic_, fingers_, whole);
         classic_mask_ = 0;
         on_command(whole);
       }

@@ -64,11 +64,7 @@ class WireLink final : public HandBackend {
     m.seq = ++command_seq_;
     m.enable = host.enabled;
     m.finger_count = fingers_;
-    for (int i = 0; i < host.finger_count; ++i) {
-      for (int j = 0; j < kDofPerFinger; ++j) {
-        m.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = host.tau(j, i);
-      }
-    }
+    can::put_torques(host, host.finger_count, m);
     can::CommandMsg got;
     can::Frame f;
     if (bus_ == can::BusMode::kFd) {
@@ -95,11 +91,7 @@ class WireLink final : public HandBackend {
     applied_.tau.setZero();
     applied_.finger_count = fingers_;
     applied_.enabled = got.enable;
-    for (int i = 0; i < std::min(got.finger_count, fingers_); ++i) {
-      for (int j = 0; j < kDofPerFinger; ++j) {
-        applied_.tau(j, i) = got.tau[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
-      }
-    }
+    can::take_torques(got, std::min(got.finger_count, fingers_), applied_);
     clamp_to_limits(hand_.model(), applied_);
     fresh_ = true;
     return BackendStatus::kOk;
