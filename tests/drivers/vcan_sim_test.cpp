@@ -5,7 +5,6 @@
 // exchange (status, enable, disable, emergency stop, enable again) against a free-running emulator
 // of the held hand, as `graspctl hand ... --iface vcan0` does it against `graspctl hand-emulator`.
 #include <gtest/gtest.h>
-#include <net/if.h>
 
 #include <atomic>
 #include <chrono>
@@ -19,17 +18,13 @@
 #include "sim/object_catalogue.hpp"
 #include "sim/ode_support.hpp"
 #include "tests/drivers/trial_compare.hpp"
+#include "tests/drivers/vcan.hpp"
 #include "trials/can_link.hpp"
 
 namespace graspctl {
 namespace {
 
-constexpr const char* kIface = "vcan0";
-
-#define REQUIRE_VCAN()                                                                   \
-  do {                                                                                   \
-    if (::if_nametoindex(kIface) == 0) GTEST_SKIP() << kIface << " does not exist here"; \
-  } while (0)
+constexpr const char* kIface = test::kVcanIface;
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

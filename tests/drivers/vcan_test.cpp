@@ -4,7 +4,6 @@
 // emulator falling silent, which the driver's watchdog must notice within its deadline.
 // Where vcan0 does not exist, every test skips and says why.
 #include <gtest/gtest.h>
-#include <net/if.h>
 
 #include <atomic>
 #include <cstdio>
@@ -14,16 +13,12 @@
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
 #include "tests/drivers/test_hand.hpp"
+#include "tests/drivers/vcan.hpp"
 
 namespace graspctl::can {
 namespace {
 
-constexpr const char* kIface = "vcan0";
-
-#define REQUIRE_VCAN()                                                                   \
-  do {                                                                                   \
-    if (::if_nametoindex(kIface) == 0) GTEST_SKIP() << kIface << " does not exist here"; \
-  } while (0)
+constexpr const char* kIface = test::kVcanIface;
 
 TEST(Vcan, FdAndClassicFramesCrossTheKernelBus) {
   REQUIRE_VCAN();
