@@ -446,19 +446,12 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
                          summary.ran, workers, workers == 1 ? "" : "s", summary.elapsed,
                          summary.elapsed > 0 ? summary.ran / summary.elapsed : 0.0);
   if (summary.remaining > 0) {
-    if (guide != nullptr && guide->operator_stopped() && !interrupted) {
-      ctx.err << fmt::format(
-          "stopped by the operator: {} of {} trials remain; run the same command again to "
-          "resume\n",
-          summary.remaining, summary.planned);
-      ctx.status = kExitOk;
-      return;
-    }
+    // an operator's stop at the guide's prompt is a normal end; Ctrl-C is an interruption
+    const bool by_operator = guide != nullptr && guide->operator_stopped() && !interrupted;
     ctx.err << fmt::format(
-        "stopped: {} of {} trials remain; run the same command again to "
-        "resume\n",
-        summary.remaining, summary.planned);
-    ctx.status = kExitInterrupted;
+        "stopped{}: {} of {} trials remain; run the same command again to resume\n",
+        by_operator ? " by the operator" : "", summary.remaining, summary.planned);
+    ctx.status = by_operator ? kExitOk : kExitInterrupted;
     return;
   }
   Database db = Database::open(db_path, Database::Mode::kReadOnly);
