@@ -179,8 +179,15 @@ TEST(CampaignCli, CtrlCStopsAfterTheTrialsInProgress) {
       stored = count_of(db, "SELECT count(*) FROM results");
   }
   ASSERT_GE(stored, 1);
-  ASSERT_EQ(kill(pid, SIGINT), 0);
+  // freeze the run, so that the count is exact at the moment of the signal (on a busy machine a
+  // trial can finish between a count and a signal sent right after it)
+  ASSERT_EQ(kill(pid, SIGSTOP), 0);
   int wstatus = 0;
+  ASSERT_EQ(waitpid(pid, &wstatus, WUNTRACED), pid);
+  ASSERT_TRUE(WIFSTOPPED(wstatus));
+  stored = count_of(db, "SELECT count(*) FROM results");
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  ASSERT_EQ(kill(pid, SIGCONT), 0);
   waitpid(pid, &wstatus, 0);
   ASSERT_TRUE(WIFEXITED(wstatus)) << "killed by the signal instead of stopping";
   EXPECT_EQ(WEXITSTATUS(wstatus), 130);
