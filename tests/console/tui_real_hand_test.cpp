@@ -106,9 +106,12 @@ TEST(ConsoleGuide, CyclesAreCopiedWhileTheScreenReadsThem) {
   // whole cycle (a cycle that finds the screen copying is skipped, never waited for)
   ConsoleGuide g;
   std::atomic<bool> done{false};
+  std::atomic<int> copies{0};
   std::thread trial([&] {
     HandState s;
-    for (int i = 1; i <= 20000; ++i) {
+    // at least 20,000 cycles, and on until the screen has copied one (on a busy machine the
+    // screen's thread may not run at all during the first 20,000)
+    for (int i = 1; i <= 20000 || (copies.load() == 0 && i < 100'000'000); ++i) {
       s.time = i;
       s.sequence = static_cast<std::uint32_t>(i);
       s.q.setConstant(i);
@@ -119,7 +122,6 @@ TEST(ConsoleGuide, CyclesAreCopiedWhileTheScreenReadsThem) {
     }
     done = true;
   });
-  int copies = 0;
   while (!done) {
     std::this_thread::sleep_for(50us);
     const GuideCycle c = g.last_cycle();
