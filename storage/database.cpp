@@ -2,8 +2,11 @@
 
 #include <fmt/format.h>
 #include <sqlite3.h>
+#include <strings.h>
 
+#include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <system_error>
 #include <utility>
 
@@ -16,7 +19,52 @@ std::string errmsg(sqlite3* db) {
   return db != nullptr ? sqlite3_errmsg(db) : "out of memory";
 }
 
+std::atomic<CloseReport> g_close_report{nullptr};
+
+void report_close(const char* line) noexcept {
+  const CloseReport report = g_close_report.load();
+  if (report != nullptr)
+    report(line);
+  else
+    std::fprintf(stderr, "graspctl: %s\n", line);
+}
+
+// Closes a connection. sqlite3_close refuses (SQLITE_BUSY) while a statement, a backup or a blob
+// of it is open; that is a bug of ours, so it is reported, statement by statement, before
+// sqlite3_close_v2 leaves the connection to close itself once the last of them is finalised.
+// Allocates nothing: it runs in destructors.
+void close_connection(sqlite3* db, const std::string& path) noexcept {
+  if (db == nullptr || sqlite3_close(db) == SQLITE_OK) return;
+  char line[512];
+  std::snprintf(line, sizeof(line), "database %s: cannot close the connection: %s", path.c_str(),
+                sqlite3_errmsg(db));
+  report_close(line);
+  for (sqlite3_stmt* s = sqlite3_next_stmt(db, nullptr); s != nullptr;
+       s = sqlite3_next_stmt(db, s)) {
+    const char* sql = sqlite3_sql(s);
+    std::snprintf(line, sizeof(line), "database %s: statement still open: %.400s", path.c_str(),
+                  sql != nullptr ? sql : "?");
+    report_close(line);
+  }
+  sqlite3_close_v2(db);
+}
+
+// A reader's guard beside query_only: the pragma cannot be switched off, and no other file can be
+// attached (which could create one), through that connection.
+int reader_authorizer(void* /*unused*/, int action, const char* arg1, const char* arg2,
+                      const char* /*schema*/, const char* /*trigger*/) {
+  if (action == SQLITE_ATTACH) return SQLITE_DENY;
+  if (action == SQLITE_PRAGMA && arg1 != nullptr && arg2 != nullptr &&
+      strcasecmp(arg1, "query_only") == 0)
+    return SQLITE_DENY;
+  return SQLITE_OK;
+}
+
 }  // namespace
+
+CloseReport set_close_report(CloseReport report) noexcept {
+  return g_close_report.exchange(report);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Statement
@@ -158,7 +206,7 @@ Database::Database(Database&& other) noexcept
 
 Database& Database::operator=(Database&& other) noexcept {
   if (this != &other) {
-    sqlite3_close_v2(db_);
+    close_connection(db_, path_);
     db_ = std::exchange(other.db_, nullptr);
     path_ = std::move(other.path_);
     read_only_ = other.read_only_;
@@ -167,7 +215,7 @@ Database& Database::operator=(Database&& other) noexcept {
 }
 
 Database::~Database() {
-  sqlite3_close_v2(db_);
+  close_connection(db_, path_);
 }
 
 Database Database::open(const std::filesystem::path& path, Mode mode) {
@@ -183,11 +231,11 @@ Database Database::open(const std::filesystem::path& path, Mode mode) {
     if (std::filesystem::is_directory(path, ec))
       throw StorageError(fmt::format("database {}: is a directory, not a database file", name));
   }
+  // a reader opens read-write too, so that it can clean up the WAL if it closes last
+  // (database.hpp); query_only keeps it from writing
   int flags = SQLITE_OPEN_NOMUTEX;
   switch (mode) {
     case Mode::kReadOnly:
-      flags |= SQLITE_OPEN_READONLY;
-      break;
     case Mode::kReadWrite:
       flags |= SQLITE_OPEN_READWRITE;
       break;
@@ -207,6 +255,11 @@ Database Database::open(const std::filesystem::path& path, Mode mode) {
 
 void Database::configure(Mode mode) {
   sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+  if (mode == Mode::kReadOnly) {
+    // before the first read: nothing this connection runs from here on can write
+    exec("PRAGMA query_only = ON");
+    sqlite3_set_authorizer(db_, &reader_authorizer, nullptr);
+  }
   // the first read tells whether this is an SQLite file at all
   std::int64_t app_id = 0;
   std::int64_t version = 0;
@@ -292,6 +345,11 @@ Statement Database::prepare(std::string_view sql) const {
   sqlite3_stmt* stmt = nullptr;
   const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
   Statement owner(db_, stmt, path_);
+  if (rc == SQLITE_AUTH && read_only_)
+    throw StorageError(fmt::format(
+        "database {}: opened for reading only, which allows neither ATTACH nor switching "
+        "query_only off: {}",
+        path_, sql));
   if (rc != SQLITE_OK) throw StorageError(fmt::format("database {}: {}", path_, errmsg(db_)));
   if (stmt == nullptr)
     throw StorageError(fmt::format("database {}: the SQL text holds no statement", path_));

@@ -4,6 +4,13 @@
 //! in its destructor unless it was committed. Opening a file checks that it is a graspctl database
 //! of a schema version this build knows, runs PRAGMA quick_check, switches on WAL, foreign keys and
 //! a busy timeout, and migrates an older schema (writers only).
+//!
+//! A database file in WAL mode has two companions while it is open, FILE-wal and FILE-shm. The
+//! last connection to close checkpoints the log into the file and removes both, but only if it
+//! may write: an SQLITE_OPEN_READONLY connection that closes last leaves them behind. A reader
+//! (Mode::kReadOnly) is therefore a read-write connection with PRAGMA query_only on, which refuses
+//! every write and cannot be switched off through that connection; SQLite opens it read-only by
+//! itself where the file is write-protected.
 
 #include <cstdint>
 #include <filesystem>
@@ -34,6 +41,13 @@ inline constexpr int kSchemaVersion = 2;
 inline constexpr std::int32_t kApplicationId = 0x47525350;
 //! How long a connection waits for another one's lock before it gives up [ms].
 inline constexpr int kBusyTimeoutMs = 10000;
+
+//! Receives one line (without a newline) when a connection cannot close cleanly.
+using CloseReport = void (*)(const char* line);
+//! Sets where such lines go (null: the standard error stream, the default) and returns the
+//! previous receiver. A Database whose statements outlive it reports each of them, by its SQL,
+//! as it closes; SQLite then frees the connection when the last of them is finalised.
+CloseReport set_close_report(CloseReport report) noexcept;
 
 //! A value of one column of one row: NULL, an integer, a real or a text.
 using SqlValue = std::variant<std::nullptr_t, std::int64_t, double, std::string>;
@@ -97,7 +111,8 @@ class Statement {
 class Database {
  public:
   enum class Mode {
-    kReadOnly,   //!< the file must exist; no write is possible through this connection
+    //! the file must exist; no write is possible through this connection (query_only)
+    kReadOnly,
     kReadWrite,  //!< the file must exist; an older schema is migrated
     kCreate,     //!< the file is created if missing (":memory:" opens an in-memory database)
   };

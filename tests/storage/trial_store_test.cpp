@@ -4,8 +4,10 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <atomic>
 #include <fstream>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -206,7 +208,125 @@ TEST(Database, ReadOnlyConnectionCannotWrite) {
   Database ro = Database::open(path, Database::Mode::kReadOnly);
   EXPECT_TRUE(ro.read_only());
   EXPECT_THROW(ro.exec("DELETE FROM trials"), StorageError);
+  EXPECT_THROW(ro.exec("PRAGMA user_version = 7"), StorageError);
+  EXPECT_THROW(ro.exec("CREATE TABLE x (a)"), StorageError);
+  // the reader is a read-write connection under query_only, which stays on
+  EXPECT_EQ(ro.scalar_int("PRAGMA query_only"), 1);
+  EXPECT_THROW(ro.exec("PRAGMA query_only = 0"), StorageError);
+  EXPECT_THROW(ro.exec("PRAGMA main.query_only = false"), StorageError);
+  EXPECT_THROW(run_readonly_sql(ro, "PRAGMA query_only = 0"), StorageError);
+  EXPECT_EQ(ro.scalar_int("PRAGMA query_only"), 1);
+  EXPECT_THROW(ro.exec("DELETE FROM trials"), StorageError);
+  // nor can it attach (and so create) another file
+  EXPECT_THROW(ro.exec(fmt::format("ATTACH '{}' AS other", (dir / "other.db").string())),
+               StorageError);
+  EXPECT_FALSE(std::filesystem::exists(dir / "other.db"));
   EXPECT_EQ(ro.scalar_int("SELECT count(*) FROM trials"), 12);
+  EXPECT_EQ(ro.schema_version(), kSchemaVersion);
+}
+
+bool has_wal_files(const std::filesystem::path& db) {
+  return std::filesystem::exists(db.string() + "-wal") ||
+         std::filesystem::exists(db.string() + "-shm");
+}
+
+TEST(Database, ClosingAStoreLeavesNoWalOrShmFile) {
+  TempDir dir;
+  const auto path = dir / "t.db";
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    TrialStore store(db);
+    const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+    for (const PlannedTrial& t : store.planned_trials(c.id, true))
+      ASSERT_TRUE(store.store_result(t.id, result(t.position % 3 == 0 ? "failure" : "success")));
+    // while it is open the log is there, and holds what was written
+    EXPECT_TRUE(std::filesystem::exists(path.string() + "-wal"));
+    EXPECT_TRUE(std::filesystem::exists(path.string() + "-shm"));
+  }
+  EXPECT_FALSE(has_wal_files(path));
+  // every result is in the file itself
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT count(*) FROM results", -1, &s, nullptr), SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int(s, 0), 12);
+    sqlite3_finalize(s);
+    sqlite3_close(raw);
+  }
+  // (that SQLITE_OPEN_READONLY connection closed last, so it left the log behind)
+  EXPECT_TRUE(has_wal_files(path));
+  // the store's reader does not, also when it finds them there
+  {
+    Database ro = Database::open(path, Database::Mode::kReadOnly);
+    EXPECT_EQ(TrialStore(ro).progress(1).done, 12);
+  }
+  EXPECT_FALSE(has_wal_files(path));
+  {
+    Database rw = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(TrialStore(rw).progress(1).done, 12);
+  }
+  EXPECT_FALSE(has_wal_files(path));
+}
+
+TEST(Database, WhicheverConnectionClosesLastRemovesTheWal) {
+  TempDir dir;
+  const auto path = dir / "t.db";
+  { Database::open(path, Database::Mode::kCreate); }
+  std::mt19937 rng(17);
+  for (int round = 0; round < 20; ++round) {
+    // a writer and two readers, opened and closed in a random order
+    std::vector<Database> open;
+    open.push_back(Database::open(path, Database::Mode::kReadWrite));
+    TrialStore(open.back()).create_campaign(campaign_info("c" + std::to_string(round)), {});
+    open.push_back(Database::open(path, Database::Mode::kReadOnly));
+    open.push_back(Database::open(path, Database::Mode::kReadOnly));
+    std::shuffle(open.begin(), open.end(), rng);
+    for (Database& d : open)
+      EXPECT_EQ(d.scalar_int("SELECT count(*) FROM campaigns"), round + 1);
+    while (!open.empty()) {
+      EXPECT_TRUE(has_wal_files(path)) << "round " << round << ": " << open.size() << " open";
+      open.pop_back();
+    }
+    EXPECT_FALSE(has_wal_files(path)) << "round " << round;
+  }
+}
+
+std::vector<std::string>& close_reports() {
+  static std::vector<std::string> lines;
+  return lines;
+}
+
+TEST(Database, AStatementThatOutlivesItsConnectionIsReported) {
+  TempDir dir;
+  const auto path = dir / "t.db";
+  close_reports().clear();
+  const CloseReport before =
+      set_close_report([](const char* line) { close_reports().emplace_back(line); });
+  {
+    std::optional<Database> db = Database::open(path, Database::Mode::kCreate);
+    db->exec("CREATE TABLE kept (a)");
+    { Statement done = db->prepare("SELECT 1"); }
+    Statement left = db->prepare("SELECT count(*) FROM kept");
+    ASSERT_TRUE(left.step());
+    db.reset();
+    ASSERT_EQ(close_reports().size(), 2u);
+    EXPECT_NE(close_reports()[0].find("cannot close the connection"), std::string::npos)
+        << close_reports()[0];
+    EXPECT_NE(close_reports()[0].find(path.string()), std::string::npos) << close_reports()[0];
+    EXPECT_NE(close_reports()[1].find("statement still open: SELECT count(*) FROM kept"),
+              std::string::npos)
+        << close_reports()[1];
+    // a zombie until its last statement goes: the log is still there
+    EXPECT_TRUE(has_wal_files(path));
+  }
+  // then SQLite closes it, checkpoints and removes the log
+  EXPECT_FALSE(has_wal_files(path));
+  // a connection closed in order says nothing
+  { Database::open(path, Database::Mode::kReadWrite).prepare("SELECT 1").step(); }
+  EXPECT_EQ(close_reports().size(), 2u);
+  set_close_report(before);
 }
 
 TEST(Database, TransactionRollsBackUnlessCommitted) {
