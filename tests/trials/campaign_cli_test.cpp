@@ -157,9 +157,82 @@ TEST(CampaignCli, KilledCampaignResumesWithEveryTrialStoredOnce) {
           .status,
       0);
   EXPECT_EQ(nlohmann::json::parse(read_file(json)).size(), 8u);
-  // only the two exports and the database (with its WAL files) are in the folder
+  // no temporary file of the exports is left in the folder
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+bool has_wal_files(const std::filesystem::path& db) {
+  return std::filesystem::exists(db.string() + "-wal") ||
+         std::filesystem::exists(db.string() + "-shm");
+}
+
+TEST(CampaignCli, CommandsThatEndNormallyLeaveNoWalFiles) {
+  TempDir dir;
+  // four trials: the tiny campaign with one repetition
+  std::string four = kTiny;
+  four.replace(four.find("repetitions = 2"), 15, "repetitions = 1");
+  const auto file = dir / "four.toml";
+  std::ofstream(file) << four;
+  const auto db = dir / "four.db";
+  const std::string db_s = db.string();
+  const ProcessResult run =
+      run_graspctl({"campaign", "run", file.string(), "--db", db_s, "--jobs", "2"});
+  ASSERT_EQ(run.status, 0) << run.err;
+  EXPECT_NE(run.out.find("all 4 trials done"), std::string::npos) << run.out;
+  EXPECT_FALSE(has_wal_files(db)) << "after campaign run";
+  // every trial is in the file itself (checked without a connection that could repair it)
+  {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(db.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
+    sqlite3_stmt* s = nullptr;
+    ASSERT_EQ(sqlite3_prepare_v2(raw,
+                                 "SELECT (SELECT count(*) FROM trials), (SELECT count(*) FROM "
+                                 "results), (SELECT count(DISTINCT trial_id) FROM results)",
+                                 -1, &s, nullptr),
+              SQLITE_OK);
+    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
+    EXPECT_EQ(sqlite3_column_int(s, 0), 4);
+    EXPECT_EQ(sqlite3_column_int(s, 1), 4);
+    EXPECT_EQ(sqlite3_column_int(s, 2), 4);
+    sqlite3_finalize(s);
+    sqlite3_close(raw);
+  }
+  // (that read-only connection left the log behind; the next graspctl command removes it)
+  const std::vector<std::vector<std::string>> reads = {
+      {"summary", "--db", db_s},
+      {"summary", "--db", db_s, "--json"},
+      {"query", "--db", db_s, "--campaign", "tiny", "strategy=adaptive"},
+      {"query", "--db", db_s, "--sql", "SELECT count(*) FROM results"},
+      {"export", "csv", "--db", db_s, "--campaign", "tiny", "--out", (dir / "four.csv").string()},
+      {"export", "json", "--db", db_s, "--campaign", "tiny", "--out", (dir / "four.json").string()},
+      {"campaign", "list", "--db", db_s},
+      {"campaign", "show", "tiny", "--db", db_s},
+      {"campaign", "run", file.string(), "--db", db_s},  // nothing left to do
+  };
+  for (const auto& args : reads) {
+    const ProcessResult r = run_graspctl(args);
+    EXPECT_EQ(r.status, 0) << args[0] << " " << args[1] << ": " << r.err;
+    EXPECT_FALSE(has_wal_files(db)) << "after " << args[0] << " " << args[1];
+  }
+  // a refused command leaves none either
+  const ProcessResult refused =
+      run_graspctl({"query", "--db", db_s, "--sql", "DELETE FROM trials"});
+  EXPECT_EQ(refused.status, 2);
+  EXPECT_FALSE(has_wal_files(db)) << "after a refused query";
+  // a resumed campaign: one result taken away, run again
+  {
+    Database d = Database::open(db, Database::Mode::kReadWrite);
+    d.exec("DELETE FROM results WHERE trial_id = (SELECT max(trial_id) FROM results)");
+  }
+  EXPECT_FALSE(has_wal_files(db));
+  const ProcessResult resumed =
+      run_graspctl({"campaign", "run", file.string(), "--db", db_s, "--jobs", "2"});
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.err.find("3 of 4 trials done, resuming"), std::string::npos) << resumed.err;
+  EXPECT_FALSE(has_wal_files(db)) << "after the resumed campaign run";
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM results"), 4);
+  EXPECT_FALSE(has_wal_files(db));
 }
 
 TEST(CampaignCli, CtrlCStopsAfterTheTrialsInProgress) {
