@@ -28,7 +28,8 @@ struct FingerContactRecord {
   bool finger_is_body1 = true;
   bool with_object = false;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
-  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // from the finger towards the other geom
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();       // from the finger towards the other geom
+  Eigen::Vector3d link_origin = Eigen::Vector3d::Zero();  // the link body's position in the step
   dJointFeedback* feedback = nullptr;
 };
 
@@ -532,12 +533,23 @@ void Scene::collide() noexcept {
       dContact& ct = contact[static_cast<std::size_t>(i)];
       ct.surface.mode = dContactApprox1;
       ct.surface.mu = mu;
-      if (soft)
+      if (soft) {
+        // the soft-finger contact: the skin's patch resists spinning about the normal (uniform
+        // pressure on a disc of radius a: M <= (2/3) mu a N) and, by its hysteresis, rolling;
+        // both limits are proportional to the normal force (Approx1). ODE counts a row for every
+        // coefficient >= 0 but fills only those > 0, so an absent one is given as -1 (no row).
+        const auto row = [](double coefficient) { return coefficient > 0.0 ? coefficient : -1.0; };
+        ct.surface.mode |= dContactRolling | dContactAxisDep;
+        ct.surface.mu2 = mu;
+        ct.surface.rho = row(c.physics->finger_rolling_resistance);
+        ct.surface.rho2 = ct.surface.rho;
+        ct.surface.rhoN = row(2.0 / 3.0 * mu * c.physics->finger_patch_radius);
         set_softness(ct.surface, c.physics->finger_contact_stiffness,
                      c.physics->finger_contact_damping, c.physics->step);
-      else
+      } else {
         set_softness(ct.surface, c.physics->rigid_contact_stiffness,
                      c.physics->rigid_contact_damping, c.physics->step);
+      }
       dJointID j = dJointCreateContact(im.world.get(), im.contacts.get(), &ct);
       dJointAttach(j, ba, bb);
       ++c.contacts;
@@ -553,6 +565,7 @@ void Scene::collide() noexcept {
         r.finger_is_body1 = side == 0;
         r.with_object = other->owner == Owner::kObject;
         r.position = to_eigen(ct.geom.pos);
+        r.link_origin = to_eigen(dBodyGetPosition(side == 0 ? ba : bb));
         // ODE's normal points into geom 1 (from b towards a)
         const Eigen::Vector3d n_ba = to_eigen(ct.geom.normal);
         r.normal = side == 0 ? -n_ba : n_ba;
@@ -568,7 +581,7 @@ void Scene::collide() noexcept {
 }
 
 void Scene::add_load(int finger, int link, const Eigen::Vector3d& position,
-                     const Eigen::Vector3d& f) noexcept {
+                     const Eigen::Vector3d& f, const Eigen::Vector3d& couple) noexcept {
   const Impl& m = *impl_;
   const auto& lb = m.links[static_cast<std::size_t>(finger)];
   const FingerModel& fm = hand_->finger(finger);
@@ -583,7 +596,7 @@ void Scene::add_load(int finger, int link, const Eigen::Vector3d& position,
   const Eigen::Vector3d p2 = distal * Eigen::Vector3d(0, 0, -fm.links[2].com * fm.links[2].length);
   const Eigen::Vector3d abduction_axis = (palm_pose() * fm.palm_T_base).linear().col(0);
   auto moment = [&](const Eigen::Vector3d& axis, const Eigen::Vector3d& anchor) {
-    return axis.dot((position - anchor).cross(f));
+    return axis.dot((position - anchor).cross(f) + couple);
   };
   contact_torque_(0, finger) += moment(abduction_axis, p0);
   contact_torque_(1, finger) += moment(proximal.linear().col(1), p0);
@@ -601,7 +614,12 @@ void Scene::measure_contacts() noexcept {
   for (const FingerContactRecord& r : m.records) {
     const Eigen::Vector3d f =
         r.finger_is_body1 ? to_eigen(r.feedback->f1) : to_eigen(r.feedback->f2);
-    add_load(r.finger, r.link, r.position, f);
+    // ODE's torque is about the link's origin; what the force's lever does not explain there is
+    // the contact's couple (spinning and rolling friction)
+    const Eigen::Vector3d t =
+        r.finger_is_body1 ? to_eigen(r.feedback->t1) : to_eigen(r.feedback->t2);
+    const Eigen::Vector3d couple = t - (r.position - r.link_origin).cross(f);
+    add_load(r.finger, r.link, r.position, f, couple);
     if (r.with_object) {
       const auto fi = static_cast<std::size_t>(r.finger);
       finger_contacts_[fi].touching = true;
@@ -611,7 +629,7 @@ void Scene::measure_contacts() noexcept {
   // an operator's push on a fingertip loads the finger's joints like a contact
   for (int f = 0; f < hand_->finger_count(); ++f) {
     const Eigen::Vector3d& push = external_force_[static_cast<std::size_t>(f)];
-    if (mounted(f) && !push.isZero()) add_load(f, 2, fingertip(f), push);
+    if (mounted(f) && !push.isZero()) add_load(f, 2, fingertip(f), push, Eigen::Vector3d::Zero());
   }
 }
 

@@ -33,8 +33,12 @@ struct PhysicsParams {
   double table_friction = 0.5;              //!< table surface Coulomb coefficient [-]
   double finger_contact_stiffness = 3.0e4;  //!< soft fingertip skin [N/m]
   double finger_contact_damping = 30.0;     //!< [N s/m]
-  double rigid_contact_stiffness = 2.0e5;   //!< object on table [N/m]
-  double rigid_contact_damping = 300.0;     //!< [N s/m]
+  //! radius of the skin's contact patch: the spinning friction of a soft-finger contact [m]
+  double finger_patch_radius = 0.003;
+  //! rolling resistance of the skin, as a lever arm of the normal force [m]
+  double finger_rolling_resistance = 0.0002;
+  double rigid_contact_stiffness = 2.0e5;  //!< object on table [N/m]
+  double rigid_contact_damping = 300.0;    //!< [N s/m]
   //! fraction of the distal coupling error the tendon corrects per step [-]
   double tendon_correction = 0.2;
   double tendon_max_torque = 5.0;  //!< strongest pull of the tendon [Nm]
@@ -151,8 +155,9 @@ class Scene {
   void collide() noexcept;
   void measure_contacts() noexcept;
   void read_tendons() noexcept;
-  void add_load(int finger, int link, const Eigen::Vector3d& position,
-                const Eigen::Vector3d& force) noexcept;
+  //! a force at a point and a couple (both in the world) on a finger link, into its joints' loads
+  void add_load(int finger, int link, const Eigen::Vector3d& position, const Eigen::Vector3d& force,
+                const Eigen::Vector3d& couple) noexcept;
   bool check_sane() const noexcept;
 
   const HandModel* hand_;

@@ -38,6 +38,17 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
   }
 }
 
+// from the side the stick hangs from the two fingertips' contact line, and the soft fingertips'
+// spinning and rolling friction keep it from swinging about that line during the lift
+TEST(TrialCli, ZeroOffsetSideGraspSucceedsWithBothStrategies) {
+  for (const char* strategy : {"adaptive", "non-adaptive"}) {
+    const auto j = trial_json({"--object", "glue_stick", "--form", "2", "--approach", "side",
+                               "--strategy", strategy, "--offset", "0,0", "--seed", "2"});
+    EXPECT_EQ(j["outcome"], "success") << strategy << ": " << j.dump();
+    EXPECT_GT(j["metrics"]["lift_height_mm"].get<double>(), 80.0);
+  }
+}
+
 // Five fingers round the bottle are planned closer than l_safe: with a collision spring pushing
 // the index off its line during the approach, the first contact threw it round the bottle, it
 // never touched, and nothing squeezed ("not_lifted"). The collision springs are now slack along

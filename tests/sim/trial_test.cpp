@@ -60,6 +60,28 @@ TEST(Trial, ReplaysExactlyAlsoInThreads) {
   EXPECT_FALSE(same_bits(first, run_trial(other)));
 }
 
+// Held from the side, the glue stick hangs from two fingertips whose contact line passes beside
+// its centre of mass: point contacts let it swing about that line during the lift. The skin's
+// patch resists spinning and rolling (PhysicsParams::finger_patch_radius,
+// finger_rolling_resistance), as a soft fingertip does.
+TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
+  TrialSpec spec;
+  spec.object = "glue_stick";
+  spec.form = 2;
+  spec.approach = Approach::kSide;
+  spec.strategy = Strategy::kAdaptive;
+  TrialOptions point;
+  point.physics.finger_patch_radius = 0.0;
+  point.physics.finger_rolling_resistance = 0.0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    spec.seed = seed;
+    const TrialResult soft = run_trial(spec);
+    const TrialResult bare = run_trial(spec, point);
+    ASSERT_EQ(soft.outcome, Outcome::kSuccess) << "seed " << seed << ": " << soft.failure_reason;
+    EXPECT_LT(soft.metrics.lift_rotation, 0.5 * bare.metrics.lift_rotation) << "seed " << seed;
+  }
+}
+
 TEST(Trial, BadInputIsRefusedBeforeAnythingRuns) {
   TrialSpec s;
   s.object = "teapot";
