@@ -235,6 +235,13 @@ void HandEmulator::cycle() noexcept {
   if ((stepped != BackendStatus::kOk || got != BackendStatus::kOk || !all_finite(state_)) &&
       mode_ != HandMode::kFault) {
     ++counters_.hand_faults;
+    // what the fault was, if it is the one that ends the enabled mode (not a consequence of a
+    // limp or stopped hand), before the frames that report it go out
+    if (mode_ == HandMode::kEnabled && served_fault_.load() == FaultCode::kNone) {
+      const FaultCode code = hand_.fault().code;
+      served_fault_.store(code == FaultCode::kNone ? FaultCode::kHandFault : code,
+                          std::memory_order_release);
+    }
     set_mode(HandMode::kFault, HandFault::kSensor, hand_.fault().message.data());
   }
   send_state();

@@ -67,6 +67,12 @@ class HandEmulator {
   const EmulatorCounters& counters() const noexcept { return counters_; }
   //! Hand cycle counter (the sequence number of the last state sent).
   std::uint32_t state_seq() const noexcept { return seq_; }
+  //! The served hand's own fault code (HandBackend::fault(); kNumerical for a simulation that
+  //! blew up) when a fault of the served hand first ended the enabled mode, else kNone. The
+  //! protocol carries such a fault as HandFault::kSensor; this tells the host's side, where it
+  //! knows the hand behind the bus, what it was. Readable from any thread: it is set before the
+  //! fault frame goes out.
+  FaultCode served_fault() const noexcept { return served_fault_.load(std::memory_order_acquire); }
 
  private:
   void send(const Frame& frame) noexcept;
@@ -102,6 +108,7 @@ class HandEmulator {
   bool classic_enable_ = true;
   TorqueCommand classic_;
   EmulatorCounters counters_;
+  std::atomic<FaultCode> served_fault_{FaultCode::kNone};
 };
 
 }  // namespace graspctl::can

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "controller/errors.hpp"
+#include "sim/ode_support.hpp"
 
 namespace graspctl::sim {
 
@@ -55,14 +56,23 @@ BackendStatus SimBackend::wait_next_cycle() noexcept {
   if (stopped_) return BackendStatus::kStopped;
   if (scene_.blown_up()) return BackendStatus::kFault;
   contact_sum_.setZero();
+  // ODE's message handler counts per thread: the messages of these steps are this thread's
+  // messages since now, whichever thread this is
+  const int messages_before = ode_messages_on_this_thread();
+  const auto count_messages = [&] {
+    solver_messages_.fetch_add(ode_messages_on_this_thread() - messages_before,
+                               std::memory_order_relaxed);
+  };
   for (int i = 0; i < steps_; ++i) {
     if (scene_.step(applied_) != PhysicsStatus::kOk) {
+      count_messages();
       set_fault(FaultCode::kNumerical,
                 "the simulation blew up (NaN, a runaway body or a torn joint)");
       return BackendStatus::kFault;
     }
     contact_sum_ += scene_.contact_torque();
   }
+  count_messages();
   ++sequence_;
   measure();
   return BackendStatus::kOk;

@@ -8,6 +8,7 @@
 //! the joint (averaged over the cycle's physics steps) + Gaussian noise (seeded). The external
 //! torque the contact detector looks for is therefore tau - tau_commanded.
 
+#include <atomic>
 #include <cstdint>
 #include <random>
 
@@ -46,6 +47,9 @@ class SimBackend final : public HandBackend {
   int clamped_commands() const noexcept { return clamped_; }
   //! Stops the backend: later calls return kStopped.
   void stop() noexcept { stopped_ = true; }
+  //! ODE messages (LCP warnings) raised by this backend's physics steps so far [-]. Counted on
+  //! whichever thread steps (a hand emulator's, through a CAN link); readable from any thread.
+  int solver_messages() const noexcept { return solver_messages_.load(std::memory_order_relaxed); }
 
  private:
   void measure() noexcept;
@@ -63,6 +67,7 @@ class SimBackend final : public HandBackend {
   FaultReport fault_;
   std::uint32_t sequence_ = 0;
   int clamped_ = 0;
+  std::atomic<int> solver_messages_{0};
   bool enabled_ = true;
   bool stopped_ = false;
 };

@@ -263,7 +263,6 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   int force_samples = 0;
   Clock::duration physics_time{};
   Clock::duration controller_time{};
-  const int solver_messages_before = sim::ode_messages_on_this_thread();
   std::string error;
 
   for (;;) {
@@ -421,7 +420,8 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   const Eigen::Isometry3d obj = scene.object_pose();
   const Eigen::Isometry3d palm_T_object = scene.palm_pose().inverse() * obj;
   m.simulated_time = t;
-  m.solver_messages = sim::ode_messages_on_this_thread() - solver_messages_before;
+  // counted by the simulated hand itself: a linked hand steps on its emulator's thread
+  m.solver_messages = simulated.solver_messages();
   m.lift_height = obj.translation().z() - object_start.translation().z();
   m.hold_slip = (palm_T_object.translation() - palm_T_object_hold.translation()).norm();
   m.final_tilt = relative_tilt(palm_T_object_close, palm_T_object);

@@ -28,6 +28,10 @@ double link_rate(const HandBackend& simulated, double asked) {
   return native;
 }
 
+// a link's fault message for a simulated hand that blew up
+constexpr const char* kBlowUpOverCan =
+    "the simulated hand blew up (NaN, a runaway body or a torn joint); over CAN: a sensor fault";
+
 // the CAN path in process: the frames are encoded and decoded as the driver and the emulator do,
 // and the simulated hand steps once per command, as the lockstep emulator steps it
 class WireLink final : public HandBackend {
@@ -109,7 +113,11 @@ class WireLink final : public HandBackend {
     const BackendStatus got = hand_.read(raw_);
     ++seq_;
     if (stepped != BackendStatus::kOk || got != BackendStatus::kOk || !all_finite(raw_)) {
-      set_fault(FaultCode::kHandFault, "the hand reports a fault: sensor (finger -1)");
+      // as CanLink::fault() reports it: a blow-up by its name, any other fault as the hand's
+      if (hand_.fault().code == FaultCode::kNumerical)
+        set_fault(FaultCode::kNumerical, kBlowUpOverCan);
+      else
+        set_fault(FaultCode::kHandFault, "the hand reports a fault: sensor (finger -1)");
       return BackendStatus::kFault;
     }
     publish();
@@ -215,6 +223,15 @@ CanLink::CanLink(HandBackend& simulated, const CanLinkConfig& config) : config_(
     stop_emulator();
     throw;
   }
+}
+
+FaultReport CanLink::fault() const noexcept {
+  FaultReport f = driver_->fault();
+  if (f.code == FaultCode::kHandFault && emulator_->served_fault() == FaultCode::kNumerical) {
+    f.code = FaultCode::kNumerical;
+    std::snprintf(f.message.data(), f.message.size(), "%s", kBlowUpOverCan);
+  }
+  return f;
 }
 
 CanLink::~CanLink() {

@@ -71,7 +71,9 @@ class CanLink final : public HandBackend {
     return driver_->write(command);
   }
   BackendStatus wait_next_cycle() noexcept override { return driver_->wait_next_cycle(); }
-  FaultReport fault() const noexcept override { return driver_->fault(); }
+  //! The driver's fault, except that a hand fault which the emulator's simulated hand raised by
+  //! blowing up is kNumerical (the protocol carries it as a sensor fault; the link knows better).
+  FaultReport fault() const noexcept override;
 
   //! Stops the emulator and waits for its thread: the hand's motors go limp and it falls silent,
   //! as a hand that loses power. The driver's watchdog then sees stale state. Idempotent.
@@ -106,7 +108,8 @@ HandLink can_link(CanLinkConfig config);
 //! CanLink carries them (both ends clamp to the torque limits, the time of a state is its counter
 //! times the period). A trial through it gives the very TrialResult that the same trial through
 //! a CanLink gives, which is how the tests tell the link's transport from its quantisation.
-//! A fault of the simulated hand is reported as the emulator reports it: kHandFault.
+//! A fault of the simulated hand is reported as a CanLink reports it: kNumerical for a blow-up,
+//! kHandFault for any other.
 HandLink wire_link(can::BusMode bus = can::BusMode::kFd);
 
 }  // namespace graspctl

@@ -11,6 +11,7 @@
 
 #include "controller/errors.hpp"
 #include "sim/object_catalogue.hpp"
+#include "sim/ode_support.hpp"
 #include "sim/scene.hpp"
 #include "sim/sim_backend.hpp"
 
@@ -318,6 +319,41 @@ TEST(SimBackend, BlowUpIsAFaultNotACrash) {
   HandState s;
   EXPECT_EQ(backend.read(s), BackendStatus::kFault);
   EXPECT_EQ(backend.write(cmd), BackendStatus::kFault);
+}
+
+TEST(SimBackend, CountsTheOdeMessagesOfItsOwnStepsOnWhicheverThreadSteps) {
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  Scene scene(setup);  // ODE is ready on this thread from here on
+  SimBackend backend(scene);
+  // a message on the thread that built the backend is not one of its steps'
+  const int here_before = ode_messages_on_this_thread();
+  dMessage(d_ERR_LCP, "a message of another world on this thread");
+  EXPECT_EQ(ode_messages_on_this_thread(), here_before + 1);
+  EXPECT_EQ(backend.solver_messages(), 0);
+  // another thread steps it (as a hand emulator does) and raises messages of its own between
+  // the cycles: the backend counts only what its steps raised there
+  constexpr int kCycles = 60;
+  int stepper_total = 0;
+  std::thread stepper([&] {
+    ensure_ode_thread();
+    const int before = ode_messages_on_this_thread();
+    TorqueCommand cmd;
+    cmd.finger_count = hand().finger_count();
+    for (int i = 0; i < kCycles; ++i) {
+      cmd.tau.row(1).setConstant(0.3);
+      backend.write(cmd);
+      backend.wait_next_cycle();
+      dMessage(d_ERR_LCP, "a message between two cycles");
+    }
+    stepper_total = ode_messages_on_this_thread() - before;
+  });
+  stepper.join();
+  EXPECT_EQ(stepper_total - kCycles, backend.solver_messages());
+  EXPECT_GE(backend.solver_messages(), 0);
+  EXPECT_EQ(ode_messages_on_this_thread(), here_before + 1);
 }
 
 TEST(SimBackend, CommandsAreClampedAndStopStops) {

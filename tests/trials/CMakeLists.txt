@@ -17,3 +17,7 @@ graspctl_test(hand_campaign_cli_tests
 graspctl_test(hand_trial_alloc_tests
   SOURCES hand_trial_alloc_test.cpp
   DEPENDS graspctl::trials graspctl_allocation_counter)
+# what trials through a hand link record (blow-ups, ODE messages)
+graspctl_test(link_records_tests
+  SOURCES link_records_test.cpp
+  DEPENDS graspctl::trials Threads::Threads)
