@@ -116,6 +116,7 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"fingers", fingers},
             {"lift_height_mm", m.lift_height * 1e3},
             {"hold_slip_mm", m.hold_slip * 1e3},
+            {"grasp_tilt_deg", number_or_null(m.grasp_tilt * 180.0 / M_PI)},
             {"final_tilt_deg", m.final_tilt * 180.0 / M_PI},
             {"lift_rotation_deg", m.lift_rotation * 180.0 / M_PI},
             {"simulated_time_s", m.simulated_time},
@@ -143,8 +144,9 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
   cmd->add_option("--at", args->at,
                   "When the snapshot is taken: SECONDS from the start, or a phase (settle, "
                   "approach, close, squeeze, lift, hold); default: the end");
-  cmd->add_option("--plot", args->plot,
-                  "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
+  cmd->add_option(
+      "--plot", args->plot,
+      "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
   cmd->add_option("--objects", args->objects, "Object catalogue file (default: the shipped one)");
   cmd->add_option("--hand", args->hand, "Hand model file (default: the shipped hand)");
   cmd->add_flag("--json", args->json, "Print the result as JSON");
@@ -212,9 +214,10 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
             m.grasp_force[fi]);
       }
       ctx.out << fmt::format(
-          "  lift {:.1f} mm, slip during the hold {:.1f} mm, final tilt {:.1f} deg, {:.2f} s "
-          "simulated\n",
-          m.lift_height * 1e3, m.hold_slip * 1e3, m.final_tilt * 180.0 / M_PI, m.simulated_time);
+          "  lift {:.1f} mm, slip during the hold {:.1f} mm, tilt {:.1f} deg when grasped and "
+          "{:.1f} deg at the end, {:.2f} s simulated\n",
+          m.lift_height * 1e3, m.hold_slip * 1e3, m.grasp_tilt * 180.0 / M_PI,
+          m.final_tilt * 180.0 / M_PI, m.simulated_time);
       if (!args->trace.empty()) ctx.out << "  trace: " << args->trace << "\n";
       if (!args->snapshot.empty()) ctx.out << "  snapshot: " << args->snapshot << "\n";
       if (!args->plot.empty()) ctx.out << "  plot: " << args->plot << "\n";

@@ -255,6 +255,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   Eigen::Isometry3d palm_T_object_close = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d palm_T_object_hold = Eigen::Isometry3d::Identity();
   Eigen::Isometry3d palm_T_object_lift = Eigen::Isometry3d::Identity();
+  bool lifted = false;  // the lift began
   Eigen::Isometry3d lift_from = world_T_pregrasp;
   Eigen::Vector3d object_at_close = Eigen::Vector3d::Zero();
   double max_rise = 0.0;
@@ -372,6 +373,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
       lift_from = palm_now;
       lift_start_z = obj.translation().z();
       palm_T_object_lift = palm_now.inverse() * obj;
+      lifted = true;
     };
     bool done = false;
     switch (stage) {
@@ -424,6 +426,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   m.solver_messages = simulated.solver_messages();
   m.lift_height = obj.translation().z() - object_start.translation().z();
   m.hold_slip = (palm_T_object.translation() - palm_T_object_hold.translation()).norm();
+  m.grasp_tilt = lifted ? relative_tilt(palm_T_object_close, palm_T_object_lift) : kNotSeen;
   m.final_tilt = relative_tilt(palm_T_object_close, palm_T_object);
   m.lift_rotation =
       Eigen::AngleAxisd(palm_T_object_lift.linear().transpose() * palm_T_object.linear()).angle();
@@ -445,7 +448,9 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
     result.failure_reason = error;
   } else if (m.lift_height >= options.min_lift_fraction * options.lift_height && holding >= 2 &&
              thumb_holds) {
-    if (m.final_tilt > options.max_tilt) {
+    // a grasp that caught the object tipped is not the planned grasp, even if the lift swings
+    // the object back upright in the hand
+    if (std::max(m.grasp_tilt, m.final_tilt) > options.max_tilt) {
       result.outcome = Outcome::kFailure;
       result.failure_reason = "tilted";
     } else if (m.lift_rotation > options.max_lift_rotation) {

@@ -60,7 +60,10 @@ struct TrialMetrics {
   std::array<double, kMaxFingers> grasp_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
   double lift_height = 0.0;  //!< object's height gained by the end of the hold
   double hold_slip = 0.0;    //!< object's motion relative to the palm during the hold
-  double final_tilt = 0.0;   //!< object's tilt at the end of the trial
+  //! object's tilt relative to the palm when the lift began, against its pose when the closing
+  //! began: the post-grasp pose by which the paper's Fig. 6 judges a grasp
+  double grasp_tilt = 0.0;
+  double final_tilt = 0.0;  //!< the same at the end of the trial
   //! object's rotation relative to the palm from the start of the lift to the end of the hold
   double lift_rotation = 0.0;
   double simulated_time = 0.0;  //!< [s]
@@ -152,7 +155,8 @@ struct TrialOptions {
 
   // the stability criterion at the end of the hold
   double min_lift_fraction = 0.8;  //!< the object rose at least this share of the lift [-]
-  //! the object turned at most this much relative to the palm since the closing began [rad]
+  //! the object turned at most this much relative to the palm since the closing began, both when
+  //! the lift began (the grasp as made) and at the end of the hold [rad]
   double max_tilt = 15.0 * std::numbers::pi / 180.0;
   //! and at most this much relative to the palm while it was lifted and held [rad]
   double max_lift_rotation = 15.0 * std::numbers::pi / 180.0;

@@ -83,6 +83,7 @@ TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGui
   m.approach_tilt = kNotSeen;
   m.lift_height = kNotSeen;
   m.hold_slip = kNotSeen;
+  m.grasp_tilt = kNotSeen;
   m.final_tilt = kNotSeen;
   m.lift_rotation = kNotSeen;
   m.solver_messages = 0;

@@ -51,6 +51,7 @@ inline bool same_result(const TrialResult& a, const TrialResult& b, std::string&
   num("first_contact_time", x.first_contact_time, y.first_contact_time);
   num("lift_height", x.lift_height, y.lift_height);
   num("hold_slip", x.hold_slip, y.hold_slip);
+  num("grasp_tilt", x.grasp_tilt, y.grasp_tilt);
   num("final_tilt", x.final_tilt, y.final_tilt);
   num("lift_rotation", x.lift_rotation, y.lift_rotation);
   num("simulated_time", x.simulated_time, y.simulated_time);
@@ -90,6 +91,7 @@ inline void expect_close_result(const TrialResult& a, const TrialResult& b, cons
   EXPECT_NEAR(x.approach_tilt, y.approach_tilt, tol.angle) << what;
   EXPECT_NEAR(x.lift_height, y.lift_height, tol.length) << what;
   EXPECT_NEAR(x.hold_slip, y.hold_slip, tol.length) << what;
+  EXPECT_NEAR(x.grasp_tilt, y.grasp_tilt, tol.angle) << what;
   EXPECT_NEAR(x.final_tilt, y.final_tilt, tol.angle) << what;
   EXPECT_NEAR(x.lift_rotation, y.lift_rotation, tol.angle) << what;
   EXPECT_NEAR(x.simulated_time, y.simulated_time, tol.duration) << what;

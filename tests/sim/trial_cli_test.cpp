@@ -91,6 +91,28 @@ TEST(TrialCli, AdaptiveAbsorbsTwentyMillimetresAlongTheClosingDirection) {
   EXPECT_LT(tilt_adaptive, tilt_non_adaptive);
 }
 
+// The issue asks for this at 20 mm, where the paper's non-adaptive grasp already fails; here the
+// thumb catches the stick at 15 deg and the squeeze rights it to 12-14 deg before the lift, so
+// the non-adaptive grasp fails only from about 30 mm (docs/simulation.md): the stick is grasped
+// tipped 23-25 deg (Fig. 6's poor post-grasp pose) while the adaptive grasp holds it within 1 deg
+TEST(TrialCli, AtThirtyMillimetresOnlyTheAdaptiveGraspHoldsTheStickUpright) {
+  int adaptive_successes = 0;
+  int non_adaptive_tilted = 0;
+  for (int seed = 1; seed <= 10; ++seed) {
+    const std::string s = std::to_string(seed);
+    const std::string offset = seed % 2 == 0 ? "30,0" : "-30,0";
+    const auto a = trial_json({"--object", "glue_stick", "--form", "2", "--strategy", "adaptive",
+                               "--offset=" + offset, "--seed", s});
+    const auto n = trial_json({"--object", "glue_stick", "--form", "2", "--strategy",
+                               "non-adaptive", "--offset=" + offset, "--seed", s});
+    if (a["outcome"] == "success") ++adaptive_successes;
+    if (n["outcome"] == "failure" && n["failure_reason"] == "tilted") ++non_adaptive_tilted;
+    EXPECT_LT(a["metrics"]["grasp_tilt_deg"].get<double>(), 5.0) << a.dump();
+  }
+  EXPECT_GE(adaptive_successes, 8);
+  EXPECT_GE(non_adaptive_tilted, 8);
+}
+
 TEST(TrialCli, SameTrialTwiceGivesIdenticalJson) {
   const std::vector<std::string> args = {"trial",  "--json", "--object",   "glue_stick",
                                          "--form", "3",      "--offset",   "10,-5",

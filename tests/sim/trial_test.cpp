@@ -22,8 +22,9 @@ bool same_bits(const TrialResult& a, const TrialResult& b) {
               eq(x.approach_tilt, y.approach_tilt) &&
               x.first_contact_finger == y.first_contact_finger &&
               eq(x.first_contact_time, y.first_contact_time) && eq(x.lift_height, y.lift_height) &&
-              eq(x.hold_slip, y.hold_slip) && eq(x.final_tilt, y.final_tilt) &&
-              eq(x.lift_rotation, y.lift_rotation) && eq(x.simulated_time, y.simulated_time);
+              eq(x.hold_slip, y.hold_slip) && eq(x.grasp_tilt, y.grasp_tilt) &&
+              eq(x.final_tilt, y.final_tilt) && eq(x.lift_rotation, y.lift_rotation) &&
+              eq(x.simulated_time, y.simulated_time);
   for (int f = 0; f < kMaxFingers; ++f) {
     same =
         same && eq(x.contact_time[f], y.contact_time[f]) && eq(x.grasp_force[f], y.grasp_force[f]);
