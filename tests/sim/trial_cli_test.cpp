@@ -92,9 +92,9 @@ TEST(TrialCli, AdaptiveAbsorbsTwentyMillimetresAlongTheClosingDirection) {
 }
 
 // The issue asks for this at 20 mm, where the paper's non-adaptive grasp already fails; here the
-// thumb catches the stick at 15 deg and the squeeze rights it to 12-14 deg before the lift, so
+// thumb catches the stick at 15 deg and the squeeze rights it to 10-12 deg before the lift, so
 // the non-adaptive grasp fails only from about 30 mm (docs/simulation.md): the stick is grasped
-// tipped 23-25 deg (Fig. 6's poor post-grasp pose) while the adaptive grasp holds it within 1 deg
+// tipped about 20 deg (Fig. 6's poor post-grasp pose) while the adaptive grasp holds it upright
 TEST(TrialCli, AtThirtyMillimetresOnlyTheAdaptiveGraspHoldsTheStickUpright) {
   int adaptive_successes = 0;
   int non_adaptive_tilted = 0;
