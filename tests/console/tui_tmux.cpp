@@ -1,9 +1,6 @@
 #include "tests/console/tui_tmux.hpp"
 
-#include <fcntl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
@@ -24,29 +21,6 @@ std::string quote(const std::string& s) {
   return out + "'";
 }
 
-// Runs a program with no descriptors but /dev/null on 0-2 and waits for it. tmux new-session forks
-// the server, which keeps whatever descriptors it inherits: a pipe held by it would never close.
-int spawn_quietly(const std::vector<std::string>& argv) {
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const int null = open("/dev/null", O_RDWR);
-    dup2(null, STDIN_FILENO);
-    dup2(null, STDOUT_FILENO);
-    dup2(null, STDERR_FILENO);
-    close_range(3, ~0U, 0);
-    std::vector<char*> args;
-    for (const std::string& a : argv)
-      args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execvp(args[0], args.data());
-    _exit(127);
-  }
-  int wstatus = 0;
-  waitpid(pid, &wstatus, 0);
-  return WIFEXITED(wstatus) ? WEXITSTATUS(wstatus) : 128 + WTERMSIG(wstatus);
-}
-
 }  // namespace
 
 std::string graspctl_command(const std::vector<std::string>& args) {
@@ -60,33 +34,33 @@ TmuxConsole::TmuxConsole(const std::filesystem::path& dir, int cols, int rows,
                          const std::string& command)
     : socket_(dir / "tmux.sock") {
   // -f /dev/null: no user configuration
-  const int status = spawn_quietly({"tmux",
-                                    "-f",
-                                    "/dev/null",
-                                    "-S",
-                                    socket_.string(),
-                                    "new-session",
-                                    "-d",
-                                    "-s",
-                                    "console",
-                                    "-x",
-                                    std::to_string(cols),
-                                    "-y",
-                                    std::to_string(rows),
-                                    "-e",
-                                    "LANG=C.UTF-8",
-                                    "-e",
-                                    "LC_ALL=C.UTF-8",
-                                    "sh",
-                                    "-c",
-                                    command});
+  const int status = run_process_quietly({"tmux",
+                                          "-f",
+                                          "/dev/null",
+                                          "-S",
+                                          socket_.string(),
+                                          "new-session",
+                                          "-d",
+                                          "-s",
+                                          "console",
+                                          "-x",
+                                          std::to_string(cols),
+                                          "-y",
+                                          std::to_string(rows),
+                                          "-e",
+                                          "LANG=C.UTF-8",
+                                          "-e",
+                                          "LC_ALL=C.UTF-8",
+                                          "sh",
+                                          "-c",
+                                          command});
   if (status != 0) throw std::runtime_error("tmux new-session failed");
   // remain-on-exit keeps the last screen readable after the command ends
   run({"set-option", "-t", "console", "remain-on-exit", "on"});
 }
 
 TmuxConsole::~TmuxConsole() {
-  spawn_quietly({"tmux", "-S", socket_.string(), "kill-server"});
+  run_process_quietly({"tmux", "-S", socket_.string(), "kill-server"});
 }
 
 std::string TmuxConsole::run(const std::vector<std::string>& args) const {
@@ -114,16 +88,37 @@ std::string TmuxConsole::screen(bool escapes) {
 bool TmuxConsole::wait_for(const std::function<bool(const std::string&)>& pred,
                            std::chrono::milliseconds deadline, bool escapes) {
   const auto end = std::chrono::steady_clock::now() + deadline;
+  // most screens come within a redraw or two: read again soon at first, then every 40 ms
+  std::chrono::milliseconds pause(10);
   for (;;) {
-    if (pred(screen(escapes))) return true;
+    last_ = screen(escapes);
+    if (pred(last_)) return true;
     if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(40));
+    std::this_thread::sleep_for(pause);
+    pause = std::min(2 * pause, std::chrono::milliseconds(40));
   }
 }
 
 bool TmuxConsole::wait_for_text(const std::string& text, std::chrono::milliseconds deadline) {
   return wait_for([&](const std::string& s) { return s.find(text) != std::string::npos; },
                   deadline);
+}
+
+bool TmuxConsole::wait_for_all(const std::vector<std::string>& present,
+                               const std::vector<std::string>& absent,
+                               std::chrono::milliseconds deadline) {
+  return wait_for(
+      [&](const std::string& s) {
+        return std::all_of(present.begin(), present.end(),
+                           [&](const std::string& p) { return s.find(p) != std::string::npos; }) &&
+               std::none_of(absent.begin(), absent.end(),
+                            [&](const std::string& a) { return s.find(a) != std::string::npos; });
+      },
+      deadline);
+}
+
+bool TmuxConsole::wait_for_end(std::chrono::milliseconds deadline) {
+  return wait_for([&](const std::string&) { return pane_format("pane_dead") == "1"; }, deadline);
 }
 
 void TmuxConsole::resize(int cols, int rows) {

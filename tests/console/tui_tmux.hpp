@@ -34,6 +34,15 @@ class TmuxConsole {
   //! Polls until the screen contains text.
   bool wait_for_text(const std::string& text,
                      std::chrono::milliseconds deadline = std::chrono::seconds(10));
+  //! Polls until one screen contains every one of present and none of absent: a frame that the
+  //! terminal has only half drawn, or a state on its way, does not count.
+  bool wait_for_all(const std::vector<std::string>& present,
+                    const std::vector<std::string>& absent = {},
+                    std::chrono::milliseconds deadline = std::chrono::seconds(10));
+  //! Polls until the pane's command has ended (the pane is dead).
+  bool wait_for_end(std::chrono::milliseconds deadline = std::chrono::seconds(10));
+  //! The screen that the last wait read last (the one that satisfied it, if it held).
+  const std::string& last_screen() const { return last_; }
   //! Resizes the window (and so the console's terminal).
   void resize(int cols, int rows);
   //! A format variable of the pane, e.g. "alternate_on", "cursor_flag", "pane_dead".
@@ -42,6 +51,7 @@ class TmuxConsole {
  private:
   std::string run(const std::vector<std::string>& args) const;
   std::filesystem::path socket_;
+  std::string last_;
 };
 
 //! The command line that starts the graspctl under test in a UTF-8 locale, quoted for sh.

@@ -2,9 +2,11 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <cstring>
@@ -18,45 +20,76 @@ extern char** environ;
 namespace graspctl::test {
 namespace {
 
-// In the child after fork: stdin from stdin_fd (-1: /dev/null), stdout and stderr into the write
-// ends of the pipes, every other descriptor the parent made closed; then into cwd, the extra
-// environment entries added, and argv[0] in place of this process (exit status 127 when it
-// cannot start).
-[[noreturn]] void exec_child(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
-                             const std::vector<std::string>& env, int stdin_fd,
-                             const int (&out_pipe)[2], const int (&err_pipe)[2], int parent_fd) {
-  const int in = stdin_fd >= 0 ? stdin_fd : open("/dev/null", O_RDONLY);
-  dup2(in, STDIN_FILENO);
-  dup2(out_pipe[1], STDOUT_FILENO);
-  dup2(err_pipe[1], STDERR_FILENO);
-  // only the duplicates on stdin, stdout and stderr stay open in the child
-  if (in != STDIN_FILENO) close(in);
-  if (parent_fd >= 0) close(parent_fd);
-  close(out_pipe[0]);
-  close(err_pipe[0]);
-  close(out_pipe[1]);
-  close(err_pipe[1]);
-  if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(127);
-  for (const std::string& e : env)
-    putenv(const_cast<char*>(e.c_str()));
-  std::vector<char*> args;
+// What the child runs, made before the fork: after it, in a process with threads, only
+// async-signal-safe calls are safe, so the child neither allocates nor changes its environment.
+struct ChildCommand {
+  std::vector<std::string> env;  // this process's environment with the extra entries
+  std::vector<char*> argv;       // null-terminated, into the caller's strings
+  std::vector<char*> envp;       // null-terminated, into env
+  std::string cwd;               // empty: stay where the parent is
+};
+
+// The command for argv in cwd, its environment this process's with each extra "NAME=value"
+// entry put in place of NAME's, or added.
+ChildCommand child_command(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
+                           const std::vector<std::string>& extra_env) {
+  ChildCommand c;
+  for (char** e = environ; *e != nullptr; ++e)
+    c.env.emplace_back(*e);
+  for (const std::string& entry : extra_env) {
+    const std::string name = entry.substr(0, entry.find('=')) + "=";
+    const auto same = std::find_if(c.env.begin(), c.env.end(),
+                                   [&](const std::string& e) { return e.rfind(name, 0) == 0; });
+    if (same != c.env.end()) {
+      *same = entry;
+    } else {
+      c.env.push_back(entry);
+    }
+  }
   for (const std::string& a : argv)
-    args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  execvp(args[0], args.data());
+    c.argv.push_back(const_cast<char*>(a.c_str()));
+  c.argv.push_back(nullptr);
+  for (std::string& e : c.env)
+    c.envp.push_back(e.data());
+  c.envp.push_back(nullptr);
+  c.cwd = cwd.string();
+  return c;
+}
+
+// In the child after fork: stdio[0], [1] and [2] on stdin, stdout and stderr, and every other
+// descriptor closed, those this process made and those it inherited (a program that forks a
+// server, as tmux does, would keep them open for the server's life); then into the command's
+// directory and the command in place of this process (exit status 127 when it cannot start).
+[[noreturn]] void exec_child(const ChildCommand& command, const std::array<int, 3>& stdio) {
+  for (int i = 0; i < 3; ++i) {
+    const int fd = stdio[static_cast<std::size_t>(i)];
+    // a duplicate is open across exec; a descriptor already in place has its close-on-exec off
+    if (fd != i) {
+      dup2(fd, i);
+    } else {
+      fcntl(i, F_SETFD, 0);
+    }
+  }
+  close_range(3, ~0U, 0);
+  if (!command.cwd.empty() && chdir(command.cwd.c_str()) != 0) _exit(127);
+  execvpe(command.argv[0], command.argv.data(), command.envp.data());
   _exit(127);
 }
 
-// Forks and runs argv[0] through exec_child; the parent keeps the read ends of the pipes.
+// Forks and runs argv[0] through exec_child, stdin from stdin_fd (-1: /dev/null), stdout and
+// stderr into pipes whose read ends the parent keeps.
 pid_t spawn(const std::vector<std::string>& argv, const std::filesystem::path& cwd,
-            const std::vector<std::string>& env, int stdin_fd, int parent_fd, int& out_fd,
-            int& err_fd) {
+            const std::vector<std::string>& env, int stdin_fd, int& out_fd, int& err_fd) {
+  const ChildCommand command = child_command(argv, cwd, env);
+  const int null = stdin_fd >= 0 ? -1 : open("/dev/null", O_RDONLY | O_CLOEXEC);
   int out_pipe[2];
   int err_pipe[2];
-  if (pipe(out_pipe) != 0 || pipe(err_pipe) != 0) throw std::runtime_error("pipe failed");
+  if (pipe2(out_pipe, O_CLOEXEC) != 0 || pipe2(err_pipe, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe failed");
   const pid_t pid = fork();
   if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) exec_child(argv, cwd, env, stdin_fd, out_pipe, err_pipe, parent_fd);
+  if (pid == 0) exec_child(command, {stdin_fd >= 0 ? stdin_fd : null, out_pipe[1], err_pipe[1]});
+  if (null >= 0) close(null);
   close(out_pipe[1]);
   close(err_pipe[1]);
   out_fd = out_pipe[0];
@@ -122,11 +155,22 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
                           const std::vector<std::string>& env) {
   int out_fd = -1;
   int err_fd = -1;
-  const pid_t pid = spawn(argv, cwd, env, -1, -1, out_fd, err_fd);
+  const pid_t pid = spawn(argv, cwd, env, -1, out_fd, err_fd);
   ProcessResult result;
   collect_output(out_fd, err_fd, -1, result);
   result.status = wait_for_exit(pid);
   return result;
+}
+
+int run_process_quietly(const std::vector<std::string>& argv) {
+  const ChildCommand command = child_command(argv, {}, {});
+  const int null = open("/dev/null", O_RDWR | O_CLOEXEC);
+  if (null < 0) throw std::runtime_error("cannot open /dev/null");
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) exec_child(command, {null, null, null});
+  close(null);
+  return wait_for_exit(pid);
 }
 
 ProcessResult run_graspctl(const std::vector<std::string>& args, const std::filesystem::path& cwd,
@@ -147,7 +191,7 @@ ProcessResult run_process_with_operator(const std::vector<std::string>& argv,
   if (slave < 0) throw std::runtime_error("cannot open " + slave_name);
   int out_fd = -1;
   int err_fd = -1;
-  const pid_t pid = spawn(argv, cwd, env, slave, master, out_fd, err_fd);
+  const pid_t pid = spawn(argv, cwd, env, slave, out_fd, err_fd);
   ProcessResult result;
   std::size_t step = 0;
   std::size_t seen = 0;  // stderr before this has answered earlier steps
@@ -158,6 +202,7 @@ ProcessResult run_process_with_operator(const std::vector<std::string>& argv,
       if (at == std::string::npos) return;
       seen = at + prompt.size();
       write_all(master, steps[step].text);
+      if (steps[step].signal != 0) kill(pid, steps[step].signal);
       ++step;
     }
   };

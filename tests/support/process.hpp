@@ -20,16 +20,24 @@ ProcessResult run_process(const std::vector<std::string>& argv,
                           const std::filesystem::path& cwd = {},
                           const std::vector<std::string>& env = {});
 
+// Runs argv[0] with stdin, stdout and stderr on /dev/null and no other descriptor of this process,
+// and waits for it; returns its exit status (128 + signal number when killed by a signal). For a
+// program that leaves a server behind (tmux new-session): the server keeps every descriptor it
+// inherits, so a pipe it held would never close.
+int run_process_quietly(const std::vector<std::string>& argv);
+
 // Runs the graspctl binary under test with the arguments.
 ProcessResult run_graspctl(const std::vector<std::string>& args,
                            const std::filesystem::path& cwd = {},
                            const std::vector<std::string>& env = {});
 
-// One thing typed at a terminal: once the program's stderr shows wait_for (searched after where
-// the previous step's prompt was found; empty: at once), text is typed.
+// One thing done at a terminal: once the program's stderr shows wait_for (searched after where
+// the previous step's prompt was found; empty: at once), text is typed, then signal (0: none) is
+// sent to the program, as Ctrl-C at the operator's terminal sends SIGINT.
 struct TerminalStep {
   std::string wait_for;
   std::string text;
+  int signal = 0;
 };
 
 // Runs argv[0] like run_process, but with a terminal on its stdin: a pseudo-terminal whose other
