@@ -43,13 +43,13 @@ class ConsoleTest : public ::testing::Test {
     return graspctl_command(args);
   }
   // a shell around the console that records the terminal modes before and after it, and how it
-  // ended
+  // ended; MODES-NOTED shows once the modes after it are in their file
   std::string wrapped() const {
     const std::string before = (dir_ / "stty-before").string();
     const std::string after = (dir_ / "stty-after").string();
     // the shell only notes a Ctrl-C (the console in the foreground gets it too) and goes on
     return "trap : INT; stty -a > '" + before + "'; echo SHELL-BEFORE-CONSOLE; " + console() +
-           "; echo EXIT=$?; stty -a > '" + after + "'; sleep 600";
+           "; echo EXIT=$?; stty -a > '" + after + "'; echo MODES-NOTED; sleep 600";
   }
   void expect_terminal_restored(TmuxConsole& t) {
     EXPECT_EQ(t.pane_format("alternate_on"), "0") << "still on the alternate screen";
@@ -64,9 +64,7 @@ class ConsoleTest : public ::testing::Test {
   // the console of wrapped() ended with the shell's line exit_line ("EXIT=0"), the shell noted
   // the modes after it, and the terminal is as it was
   void expect_ended_and_restored(TmuxConsole& t, const std::string& exit_line) {
-    ASSERT_TRUE(t.wait_for_text(exit_line)) << t.screen();
-    ASSERT_TRUE(
-        t.wait_for([&](const std::string&) { return !read_file(dir_ / "stty-after").empty(); }));
+    ASSERT_TRUE(t.wait_for_all({exit_line, "MODES-NOTED"})) << t.screen();
     expect_terminal_restored(t);
   }
   // from the campaign list to the query table of all of fig5-mini's trials
@@ -75,11 +73,13 @@ class ConsoleTest : public ::testing::Test {
     t.keys({"4"});
     ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
   }
-  // types a new filter into the query table and waits for its count line
-  void filter_query(TmuxConsole& t, const std::string& filter, const std::string& count_line) {
+  // types a new filter into the query table and waits for its count line, with none of absent
+  // left on the screen
+  void filter_query(TmuxConsole& t, const std::string& filter, const std::string& count_line,
+                    const std::vector<std::string>& absent = {}) {
     t.type("/" + filter);
     t.keys({"Enter"});
-    ASSERT_TRUE(t.wait_for_text(count_line)) << t.screen();
+    ASSERT_TRUE(t.wait_for_all({count_line}, absent)) << t.screen();
   }
   // sends the console the signal, to the process id it logged
   void signal_console(int signal) {
@@ -92,15 +92,12 @@ class ConsoleTest : public ::testing::Test {
 
 TEST_F(ConsoleTest, CampaignListAppearsWithProgressAndResults) {
   TmuxConsole t(dir_.path(), 110, 30, console());
-  ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
-  const std::string s = t.screen();
-  EXPECT_NE(s.find("fig5-mini"), std::string::npos) << s;
-  EXPECT_NE(s.find("glue stick from the top"), std::string::npos) << s;
-  EXPECT_NE(s.find("50/50"), std::string::npos) << s;
-  EXPECT_NE(s.find("8/20"), std::string::npos) << s;
-  // 25 cells: adaptive fails in the 4 corners, non-adaptive succeeds in the 9 central cells
-  EXPECT_NE(s.find("adaptive 21/25  non_adaptive 9/25"), std::string::npos) << s;
-  EXPECT_NE(s.find("adaptive 0/8"), std::string::npos) << s;
+  // all on one screen: 25 cells, adaptive fails in the 4 corners, non-adaptive succeeds in the 9
+  // central cells; the key bar drawn too
+  ASSERT_TRUE(t.wait_for_all({"side-mini", "fig5-mini", "glue stick from the top", "50/50", "8/20",
+                              "adaptive 21/25  non_adaptive 9/25", "adaptive 0/8", "qQuit"}))
+      << t.screen();
+  const std::string s = t.last_screen();
   // the key bar on the last line
   std::istringstream lines(s);
   std::string line;
@@ -123,8 +120,8 @@ TEST_F(ConsoleTest, TabShiftTabAndHelp) {
   t.keys({"BTab", "BTab", "BTab"});
   ASSERT_TRUE(t.wait_for_text("Results so far")) << t.screen();
   t.keys({"F1"});
-  ASSERT_TRUE(t.wait_for_text("graspctl console: keys")) << t.screen();
-  EXPECT_NE(t.screen().find("run or resume the campaign"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"graspctl console: keys", "run or resume the campaign"}))
+      << t.screen();
   t.keys({"x"});  // any key closes the help
   ASSERT_TRUE(t.wait_for([](const std::string& s) {
     return s.find("graspctl console: keys") == std::string::npos;
@@ -138,18 +135,20 @@ TEST_F(ConsoleTest, CampaignFilterNarrowsTheList) {
   ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
   t.type("/side");
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("1 of 2 campaigns")) << t.screen();
-  EXPECT_EQ(t.screen().find("fig5-mini"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"1 of 2 campaigns", "side-mini"}, {"fig5-mini"})) << t.screen();
 }
 
 TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
   TmuxConsole t(dir_.path(), 100, 30, console());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   t.keys({"Enter"});  // the first campaign, fig5-mini, under the cursor
-  ASSERT_TRUE(t.wait_for_text("map 1 of 1: glue_stick, form 2, top, step 5 mm")) << t.screen();
-  const std::string plain = t.screen();
   // both succeed in 9 cells, only adaptive in 12, neither in 4; the legend adds one of each
-  // glyph and the cursor sits on the centre cell
+  // glyph and the cursor sits on the centre cell; counted on a screen with the whole map drawn
+  // (its cursor line is the last), so that a half-drawn frame is not counted
+  const std::string cursor_line = "cursor x +0 mm, y +0 mm: adaptive 1/1, non-adaptive 1/1";
+  ASSERT_TRUE(t.wait_for_all({"map 1 of 1: glue_stick, form 2, top, step 5 mm", cursor_line}))
+      << t.screen();
+  const std::string plain = t.last_screen();
   EXPECT_EQ(count(plain, "██"), 9 + 12 + 3) << plain;
   EXPECT_EQ(count(plain, "··"), 4 + 1) << plain;
   const std::string sgr = t.screen(true);
@@ -158,24 +157,20 @@ TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
   const std::regex red("\x1b\\[[0-9;]*31m[^\x1b]*██");
   EXPECT_TRUE(std::regex_search(sgr, green)) << sgr;
   EXPECT_TRUE(std::regex_search(sgr, red)) << sgr;
-  EXPECT_NE(plain.find("cursor x +0 mm, y +0 mm: adaptive 1/1, non-adaptive 1/1"),
-            std::string::npos)
-      << plain;
   // to x = +10 mm, y = 0: only the adaptive strategy succeeds there
   t.keys({"Right", "Right"});
   ASSERT_TRUE(t.wait_for_text("cursor x +10 mm, y +0 mm: adaptive 1/1, non-adaptive 0/1"))
       << t.screen();
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("2 of 50 trials of fig5-mini")) << t.screen();
-  EXPECT_NE(t.screen().find("offset_x_mm=10"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"2 of 50 trials of fig5-mini", "offset_x_mm=10"})) << t.screen();
 }
 
 TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
   TmuxConsole t(dir_.path(), 100, 30, console());
   ASSERT_NO_FATAL_FAILURE(open_query_table(t));
   // adaptive fails in 4 cells, non-adaptive in 16
-  ASSERT_NO_FATAL_FAILURE(filter_query(t, "outcome=failure", "20 of 50 trials of fig5-mini"));
-  EXPECT_EQ(t.screen().find("success"), std::string::npos) << t.screen();
+  ASSERT_NO_FATAL_FAILURE(
+      filter_query(t, "outcome=failure", "20 of 50 trials of fig5-mini", {"success"}));
   t.type("/");
   t.keys({"End"});
   t.type(" strategy=non_adaptive");
@@ -186,8 +181,9 @@ TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
   t.type(" colour=red");
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("no column 'colour'")) << t.screen();
+  // the count showed behind the prompt too: the prompt gone is what says the Escape was read
   t.keys({"Escape"});
-  ASSERT_TRUE(t.wait_for_text("16 of 50 trials of fig5-mini")) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"16 of 50 trials of fig5-mini"}, {"Filter: "})) << t.screen();
   t.keys({"Escape"});  // clears the filter
   ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
 }
@@ -219,10 +215,12 @@ TEST_F(ConsoleTest, ResizeToASmallerSizeRedrawsWithoutGarbage) {
   ASSERT_TRUE(small.wait_for_text("fig5-mini")) << small.screen();
   small.keys({"Enter"});
   ASSERT_TRUE(small.wait_for_text("map 1 of 1")) << small.screen();
+  // the fresh screen once it has settled: two reads alike with the map's cursor line drawn
   std::string expected;
   ASSERT_TRUE(small.wait_for([&](const std::string& s) {
+    const bool settled = s == expected && s.find("cursor x +0 mm") != std::string::npos;
     expected = s;
-    return s.find("cursor x +0 mm") != std::string::npos;
+    return settled;
   })) << small.screen();
   EXPECT_TRUE(big.wait_for([&](const std::string& s) { return s == expected; }))
       << "resized:\n"
@@ -289,7 +287,7 @@ TEST(ConsoleCli, MissingDatabaseIsShownNotCreated) {
   TmuxConsole t(dir.path(), 100, 30, cmd);
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
   EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
   // the default log file goes beside the database
   EXPECT_TRUE(std::filesystem::exists(dir / "graspctl-console.log"));
@@ -302,29 +300,26 @@ namespace graspctl::test {
 namespace {
 
 // two short simulated trials at zero offset, one per strategy
-constexpr const char* kTinyCampaign = R"(name = "tiny"
-label = "two trials from the console"
-backend = "sim"
-seed = 7
-repetitions = 1
-strategies = ["adaptive", "non_adaptive"]
+const GlueStickCampaign kTinyCampaign{.name = "tiny",
+                                      .label = "two trials from the console",
+                                      .strategies = R"(["adaptive", "non_adaptive"])"};
 
-[[grasps]]
-object = "glue_stick"
-forms = [2]
-approaches = ["top"]
+// 400 simulated trials of the tiny campaign's first, at zero offset: more than the machine runs
+// while a test presses a few keys, so that the campaign is still running at each of them however
+// fast the machine is
+const GlueStickCampaign kLongCampaign{
+    .name = "long", .label = "a campaign that outlasts its test", .repetitions = 400};
 
-[grid]
-x_mm = [0, 0]
-y_mm = [0, 0]
-step_mm = 5
-)";
-
-// the console on a database that does not exist yet, the tiny campaign's file beside it
+// the console on a database that does not exist yet, the tiny and the long campaign's files
+// beside it
 class ConsoleRun : public ::testing::Test {
  protected:
-  void SetUp() override { std::ofstream(campaign_file()) << kTinyCampaign; }
+  void SetUp() override {
+    std::ofstream(campaign_file()) << campaign_file_text(kTinyCampaign);
+    std::ofstream(long_campaign_file()) << campaign_file_text(kLongCampaign);
+  }
   std::filesystem::path campaign_file() const { return dir_ / "tiny.toml"; }
+  std::filesystem::path long_campaign_file() const { return dir_ / "long.toml"; }
   std::filesystem::path db() const { return dir_ / "t.db"; }
   std::string console() const {
     return graspctl_command({"console", "--db", db().string(), "--poll-ms", "100"});
@@ -342,31 +337,36 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   // the plan is stored and the list shows it, then the trials run and the live pane shows one
   ASSERT_TRUE(t.wait_for_text("two trials from the console")) << t.screen();
   t.keys({"2"});
-  ASSERT_TRUE(t.wait_for_text("Trial: glue_stick form 2 top", std::chrono::seconds(60)))
+  ASSERT_TRUE(
+      t.wait_for_all({"Trial: glue_stick form 2 top", "grasp 1"}, {}, std::chrono::seconds(60)))
       << t.screen();
-  EXPECT_NE(t.screen().find("grasp 1"), std::string::npos) << t.screen();
-  ASSERT_TRUE(t.wait_for_text("2 of 2 stored", std::chrono::seconds(120))) << t.screen();
-  ASSERT_TRUE(t.wait_for_text("(finished)")) << t.screen();
+  // the run has ended (the title no longer says it runs), so that q quits without asking
+  ASSERT_TRUE(
+      t.wait_for_all({"2 of 2 stored", "(finished)"}, {"running tiny"}, std::chrono::seconds(120)))
+      << t.screen();
   t.keys({"1"});
   ASSERT_TRUE(t.wait_for_text("2/2")) << t.screen();
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("map 1 of 1: glue_stick, form 2, top")) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for_all({"map 1 of 1: glue_stick, form 2, top", "cursor x +0 mm, y +0 mm: adaptive "}))
+      << t.screen();
   // the one cell is drawn in a cell colour (green, red, blue or the dim neither) from the trials
   const std::regex cell("\x1b\\[[0-9;]*3[1247]m[^\x1b]*(██|▓▓|▒▒|··)");
   const std::string sgr = t.screen(true);
   EXPECT_TRUE(std::regex_search(sgr, cell)) << sgr;
-  EXPECT_NE(t.screen().find("cursor x +0 mm, y +0 mm: adaptive "), std::string::npos) << t.screen();
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
 }
 
 TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
   TmuxConsole t(dir_.path(), 110, 32, console());
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
   t.keys({"n"});
-  t.type(campaign_file().string());
+  ASSERT_TRUE(t.wait_for_text("New campaign from a preset name or a campaign file")) << t.screen();
+  // the two trials of the tiny campaign could end between two keys, and q would quit at once
+  t.type(long_campaign_file().string());
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("running tiny")) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("running long")) << t.screen();
   t.keys({"q"});
   ASSERT_TRUE(t.wait_for_text("Quit and stop it after the trials in progress? (y/n)"))
       << t.screen();
@@ -377,10 +377,14 @@ TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
   t.keys({"q"});
   ASSERT_TRUE(t.wait_for_text("(y/n)")) << t.screen();
   t.keys({"y"});
-  // it ends once the trials in progress are stored
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; },
-                         std::chrono::seconds(120)))
-      << t.screen();
+  // it ends once the trials in progress are stored, long before the campaign could have
+  ASSERT_TRUE(t.wait_for_end(std::chrono::seconds(120))) << t.screen();
+  const ProcessResult list = run_graspctl({"campaign", "list", "--db", db().string()});
+  ASSERT_EQ(list.status, 0) << list.err;
+  const std::regex done(R"(long +1 +sim +([0-9]+)/400 )");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(list.out, m, done)) << list.out;
+  EXPECT_LT(std::stoi(m[1]), 400) << list.out;
 }
 
 TEST_F(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
@@ -398,8 +402,10 @@ TEST_F(ConsoleRun, SingleTrialIsSetUpAndWatchedLive) {
   ASSERT_TRUE(t.wait_for_text("Trial: glue_stick form 2 top non_adaptive (+5, +0) mm seed 3",
                               std::chrono::seconds(30)))
       << t.screen();
-  ASSERT_TRUE(t.wait_for_text("outcome: ", std::chrono::seconds(60))) << t.screen();
-  EXPECT_NE(t.screen().find("Single trial: 1 of 1 done"), std::string::npos) << t.screen();
+  // the live view shows the outcome a moment before the count says the trial is done
+  ASSERT_TRUE(
+      t.wait_for_all({"outcome: ", "Single trial: 1 of 1 done"}, {}, std::chrono::seconds(60)))
+      << t.screen();
   // a single trial is watched, not stored: no database was made for it
   EXPECT_FALSE(std::filesystem::exists(db()));
 }

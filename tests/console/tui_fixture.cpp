@@ -1,5 +1,7 @@
 #include "tests/console/tui_fixture.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "storage/database.hpp"
@@ -96,6 +98,28 @@ void write_fixture_db(const std::filesystem::path& path) {
     if (n++ >= 8) break;
     store.store_result(t.id, result(false));
   }
+}
+
+std::string campaign_file_text(const GlueStickCampaign& c) {
+  return fmt::format(R"(name = "{}"
+label = "{}"
+backend = "{}"
+seed = {}
+repetitions = {}
+strategies = {}
+
+[[grasps]]
+object = "glue_stick"
+forms = [2]
+approaches = ["top"]
+
+[grid]
+x_mm = [{}, {}]
+y_mm = [{}, {}]
+step_mm = {}
+)",
+                     c.name, c.label, c.backend, c.seed, c.repetitions, c.strategies, c.x_min_mm,
+                     c.x_max_mm, c.y_min_mm, c.y_max_mm, c.step_mm);
 }
 
 }  // namespace graspctl::test

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string>
 
 namespace graspctl::test {
 
@@ -18,6 +19,25 @@ inline constexpr double kFixtureStepMm = 5.0;
 //! - "side-mini" (label "side grasp", backend sim): glue_stick, form 2, side, adaptive only, the
 //!   5 x 1 row at y = 0, 4 repetitions: 20 trials, of which the first 8 are finished (failures).
 void write_fixture_db(const std::filesystem::path& path);
+
+//! A campaign of the console's tests: the 2-finger top grasp of the glue stick.
+struct GlueStickCampaign {
+  std::string name;
+  std::string label;
+  std::string backend = "sim";
+  std::string strategies = R"(["adaptive"])";  //!< a TOML array
+  int seed = 7;
+  int repetitions = 1;
+  //! the grid [mm]
+  double x_min_mm = 0;
+  double x_max_mm = 0;
+  double y_min_mm = 0;
+  double y_max_mm = 0;
+  double step_mm = 5;
+};
+
+//! The campaign file (TOML) of c.
+std::string campaign_file_text(const GlueStickCampaign& c);
 
 //! Whether the adaptive / non-adaptive strategy succeeds in the fixture's cell (x, y) [mm].
 bool fixture_adaptive_succeeds(double x_mm, double y_mm);

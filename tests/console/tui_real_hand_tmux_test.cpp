@@ -25,25 +25,13 @@ using namespace std::chrono_literals;
 // a campaign on the hand emulator: n trials of the 2-finger glue stick from the top, the first
 // at +20 mm along x
 std::string emulator_campaign(int trials) {
-  std::string xs = "[20, " + std::to_string(20 + 10 * (trials - 1)) + "]";
-  return R"(name = "bench"
-label = "rehearsal on the hand emulator"
-backend = "emulator"
-seed = 11
-repetitions = 1
-strategies = ["adaptive"]
-
-[[grasps]]
-object = "glue_stick"
-forms = [2]
-approaches = ["top"]
-
-[grid]
-x_mm = )" +
-         xs + R"(
-y_mm = [0, 0]
-step_mm = 10
-)";
+  return campaign_file_text({.name = "bench",
+                             .label = "rehearsal on the hand emulator",
+                             .backend = "emulator",
+                             .seed = 11,
+                             .x_min_mm = 20,
+                             .x_max_mm = 20.0 + 10.0 * (trials - 1),
+                             .step_mm = 10});
 }
 
 struct StoredRow {
@@ -84,6 +72,11 @@ class RealHandConsole : public ::testing::Test {
     t.type((dir_ / "bench.toml").string());
     t.keys({"Enter"});
   }
+  // waits until the console's run has ended: the title says neither "running" nor "stopping"
+  // (a q before that asks first, an r is refused)
+  static bool wait_run_ended(TmuxConsole& t) {
+    return t.wait_for_all({"graspctl console"}, {"running bench", "stopping bench"});
+  }
   bool wait_rows(std::size_t n) {
     const auto deadline = std::chrono::steady_clock::now() + 30s;
     while (std::chrono::steady_clock::now() < deadline) {
@@ -104,23 +97,20 @@ TEST_F(RealHandConsole, GuideShowsTheOffsetRunsOnEnterAndStoresTheVerdict) {
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("operator ana.lab")) << t.screen();
   // the guide: the trial, the offset in mm and the drawing
-  ASSERT_TRUE(t.wait_for_text("PLACE THE OBJECT: glue_stick, form 2, approach top")) << t.screen();
-  std::string s = t.screen();
-  EXPECT_NE(s.find("x +20 mm, y +0 mm"), std::string::npos) << s;
-  EXPECT_NE(s.find("●"), std::string::npos) << s;
+  ASSERT_TRUE(t.wait_for_all(
+      {"PLACE THE OBJECT: glue_stick, form 2, approach top", "x +20 mm, y +0 mm", "●"}))
+      << t.screen();
   // nothing runs before the operator confirms
   EXPECT_TRUE(stored(db()).empty());
   t.keys({"Enter"});
   // the fingers close on the emulated hand, watched live; then the form asks for the verdict
-  ASSERT_TRUE(t.wait_for_text("Judge the trial", 30s)) << t.screen();
-  s = t.screen();
-  EXPECT_NE(s.find("glue_stick form 2 top adaptive (+20, +0) mm"), std::string::npos) << s;
-  EXPECT_NE(s.find("Measured: first contact"), std::string::npos) << s;
-  EXPECT_NE(s.find("Operator  ana.lab"), std::string::npos) << s;
+  ASSERT_TRUE(t.wait_for_all({"Judge the trial", "glue_stick form 2 top adaptive (+20, +0) mm",
+                              "Measured: first contact", "Operator  ana.lab"},
+                             {}, 30s))
+      << t.screen();
   // behind the form, the live view follows the hand's own cycles
-  ASSERT_TRUE(t.wait_for_text("Phase holding: waiting for the verdict")) << t.screen();
-  EXPECT_NE(t.screen().find("Trial: glue_stick form 2 top adaptive (+20, +0) mm"),
-            std::string::npos)
+  ASSERT_TRUE(t.wait_for_all({"Phase holding: waiting for the verdict",
+                              "Trial: glue_stick form 2 top adaptive (+20, +0) mm"}))
       << t.screen();
   t.keys({"f", "Down", "Right", "Right", "Down"});
   t.type("slid when shaken");
@@ -133,9 +123,11 @@ TEST_F(RealHandConsole, GuideShowsTheOffsetRunsOnEnterAndStoresTheVerdict) {
   EXPECT_EQ(rows[0].reason, "dropped");
   EXPECT_EQ(rows[0].note, "slid when shaken");
   EXPECT_EQ(rows[0].judged_by, "ana.lab");
-  ASSERT_TRUE(t.wait_for_text("1 of 1 stored")) << t.screen();
+  // the campaigns pane counts it from the database, and the run has ended
+  t.keys({"1"});
+  ASSERT_TRUE(t.wait_for_all({"bench", "   1/1", "adaptive 0/1"}, {"running bench"})) << t.screen();
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
 }
 
 TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
@@ -153,19 +145,18 @@ TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
   ASSERT_TRUE(wait_rows(1)) << t.screen();
   EXPECT_EQ(stored(db())[0].outcome, "error");
   EXPECT_EQ(stored(db())[0].reason, "emergency_stop");
-  // the campaign stopped: no new trial asks for its object; the banner stays until Enter
-  ASSERT_TRUE(t.wait_for_text("Enter: acknowledge")) << t.screen();
-  t.keys({"1"});
-  EXPECT_NE(t.screen().find("EMERGENCY STOP (F12)"), std::string::npos) << t.screen();
-  t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for([](const std::string& s) {
-    return s.find("EMERGENCY STOP (F12)") == std::string::npos;
-  })) << t.screen();
+  // the campaign stopped: its run ends, having stored no other trial
+  ASSERT_TRUE(wait_run_ended(t)) << t.screen();
   EXPECT_EQ(stored(db()).size(), 1U);
+  // the banner stays until Enter: the 1 typed before it is swallowed, so the map pane stays
+  ASSERT_TRUE(t.wait_for_text("Enter: acknowledge")) << t.screen();
+  t.keys({"1", "Enter"});
+  ASSERT_TRUE(t.wait_for_all({"graspctl console"}, {"EMERGENCY STOP (F12)"})) << t.screen();
+  EXPECT_NE(t.last_screen().find("pPNG"), std::string::npos) << t.last_screen();
+  EXPECT_EQ(t.last_screen().find("Results so far"), std::string::npos) << t.last_screen();
   // resumed, the next trial is placed and closes; while the verdict form is open, F12 again
   t.keys({"1", "r"});
-  ASSERT_TRUE(t.wait_for_text("PLACE THE OBJECT", 30s)) << t.screen();
-  EXPECT_NE(t.screen().find("x +30 mm, y +0 mm"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"PLACE THE OBJECT", "x +30 mm, y +0 mm"}, {}, 30s)) << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("Judge the trial", 30s)) << t.screen();
   t.keys({"s", "Down"});
@@ -180,12 +171,11 @@ TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
   EXPECT_EQ(rows[1].note, "");  // the half-typed verdict was never given
   // the form went with the trial
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for([](const std::string& s) {
-    return s.find("EMERGENCY STOP (F12)") == std::string::npos &&
-           s.find("Judge the trial") == std::string::npos;
-  })) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"graspctl console"}, {"EMERGENCY STOP (F12)", "Judge the trial"}))
+      << t.screen();
+  ASSERT_TRUE(wait_run_ended(t)) << t.screen();
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
   const std::string log = read_file(dir_ / "console.log");
   EXPECT_NE(log.find("EMERGENCY STOP (F12)"), std::string::npos) << log;
   EXPECT_NE(log.find("emergency stop acknowledged"), std::string::npos) << log;
@@ -215,16 +205,15 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   TmuxConsole t(dir.path(), 100, 30, cmd);
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("map 1 of 1: glue_stick, form 2, top")) << t.screen();
-  EXPECT_NE(t.screen().find("pPNG"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"map 1 of 1: glue_stick, form 2, top", "pPNG"})) << t.screen();
   t.keys({"p"});
-  ASSERT_TRUE(t.wait_for_text("Write the map glue_stick/2/top as PNG to:")) << t.screen();
   // the default: beside the database, named after the campaign and the setting
   const auto png = dir / "fig5-mini-glue_stick-2f-top.png";
-  EXPECT_NE(t.screen().find(png.filename().string()), std::string::npos) << t.screen();
+  ASSERT_TRUE(
+      t.wait_for_all({"Write the map glue_stick/2/top as PNG to:", png.filename().string()}))
+      << t.screen();
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("Wrote ", 30s)) << t.screen();
-  EXPECT_NE(t.screen().find("(1024x1024)"), std::string::npos) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"Wrote ", "(1024x1024)"}, {}, 30s)) << t.screen();
   const std::string bytes = read_file(png);
   std::uint32_t w = 0;
   std::uint32_t h = 0;
@@ -244,14 +233,11 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   t.keys({"-N", "120", "BSpace"});
   t.type((dir / "no-such-dir" / "m.png").string());
   t.keys({"Enter"});
-  ASSERT_TRUE(t.wait_for_text("no-such-dir", 30s)) << t.screen();
-  ASSERT_TRUE(
-      t.wait_for([](const std::string& s) { return s.find("Writing ") == std::string::npos; }, 30s))
-      << t.screen();
+  // the path shows in the prompt as it is typed: the error's own words say the job has ended
+  ASSERT_TRUE(t.wait_for_all({"cannot write "}, {"Writing ", "Wrote "}, 30s)) << t.screen();
   EXPECT_FALSE(std::filesystem::exists(dir / "no-such-dir"));
-  EXPECT_EQ(t.screen().find("Wrote "), std::string::npos) << t.screen();
   t.keys({"q"});
-  ASSERT_TRUE(t.wait_for([&](const std::string&) { return t.pane_format("pane_dead") == "1"; }));
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
 }
 
 }  // namespace
