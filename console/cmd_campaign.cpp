@@ -43,13 +43,16 @@ constexpr int kExitInterrupted = 130;
 std::atomic<bool> g_stop{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
-// on a real hand: the fingers are closing or squeezing now, and the stop flag of its trial
+// on a real hand: the fingers are closing or squeezing now; the operator has given the go and
+// the trial has not yet run a closing cycle (the fingers are about to move); the emergency-stop
+// flag of its trial
 std::atomic<bool> g_hand_moving{false};
+std::atomic<bool> g_closing_ordered{false};
 std::atomic<bool> g_emergency_stop{false};
 
 extern "C" void on_stop_signal(int) {
-  // Ctrl-C while a real hand's fingers move stops the hand at once
-  if (g_hand_moving.load()) g_emergency_stop.store(true);
+  // Ctrl-C while a real hand's fingers move, or from the go on, stops the hand at once
+  if (g_hand_moving.load() || g_closing_ordered.load()) g_emergency_stop.store(true);
   // a second Ctrl-C quits at once: only the trials in progress are lost
   if (g_stop.exchange(true)) _exit(kExitInterrupted);
 }
@@ -60,6 +63,7 @@ class StopSignals {
   StopSignals() {
     g_stop = false;
     g_hand_moving = false;
+    g_closing_ordered = false;
     g_emergency_stop = false;
     struct sigaction sa {};
     sa.sa_handler = on_stop_signal;
@@ -167,6 +171,7 @@ class TerminalGuide final : public TrialGuide {
   void place(const TrialSpec& spec) override {
     std::lock_guard lock(mutex_);
     ++trial_;
+    g_closing_ordered.store(false);
     place_answer_.store(GuideAnswer::kWait);
     err_ << fmt::format(
                 "trial {}: {}, {}-finger {} grasp, {}: place the object at x = {:.1f} mm, y = "
@@ -179,12 +184,19 @@ class TerminalGuide final : public TrialGuide {
     if (closed_) answer_stop();
   }
   GuideAnswer placed() noexcept override {
-    if (stop_.load(std::memory_order_relaxed)) return GuideAnswer::kStop;
+    // a Ctrl-C after the go is an emergency stop, which the trial ends itself with in its next
+    // cycle (stored as an error); before the go it stops the run here, the trial not stored.
+    // The handler sets the emergency flag before the stop flag, so seeing the stop means seeing
+    // the emergency too.
+    if (stop_.load() && !g_emergency_stop.load()) return GuideAnswer::kStop;
     return place_answer_.load(std::memory_order_acquire);
   }
   void on_cycle(const TrialCycle& cycle) noexcept override {
-    g_hand_moving.store(cycle.stage == TrialStage::kClose || cycle.stage == TrialStage::kSqueeze,
-                        std::memory_order_relaxed);
+    const bool moving = cycle.stage == TrialStage::kClose || cycle.stage == TrialStage::kSqueeze;
+    g_hand_moving.store(moving);
+    // the first closing cycle takes over from the go; until then the go alone counts, so that a
+    // Ctrl-C between the two is an emergency stop too
+    if (moving) g_closing_ordered.store(false);
   }
   void judge(const TrialResult& measured) override {
     std::lock_guard lock(mutex_);
@@ -271,6 +283,8 @@ class TerminalGuide final : public TrialGuide {
           answer_stop();
         } else if (line.empty()) {
           awaiting_ = Awaiting::kNothing;
+          // before the trial can see the go: from here on Ctrl-C is an emergency stop
+          g_closing_ordered.store(true);
           err_ << "  running: the fingers close\n" << std::flush;
           place_answer_.store(GuideAnswer::kGo, std::memory_order_release);
         } else {

@@ -1,6 +1,6 @@
 graspctl_test(console_tests
-  SOURCES cli_test.cpp
-  DEPENDS graspctl_test_support
+  SOURCES cli_test.cpp campaign_interrupt_test.cpp
+  DEPENDS graspctl_test_support graspctl::storage
   LABELS integration)
 
 # the ncurses console: its parts on their own, and the whole console under tmux
