@@ -38,6 +38,7 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "grasp_forces_n",
     "lift_height_mm",
     "hold_slip_mm",
+    "grasp_tilt_deg",
     "final_tilt_deg",
     "simulated_time_s",
     "solver_messages",

@@ -40,6 +40,8 @@ CampaignInfo read_campaign(const Statement& s, int first = 0) {
 // a join of the two tables names both lists unqualified
 constexpr std::string_view kTrialColumns =
     "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed";
+constexpr int kTrialColumnCount = 10;
+static_assert(std::ranges::count(kTrialColumns, ',') + 1 == kTrialColumnCount);
 
 PlannedTrial read_trial(const Statement& s, int first = 0) {
   PlannedTrial t;
@@ -59,7 +61,12 @@ PlannedTrial read_trial(const Statement& s, int first = 0) {
 constexpr std::string_view kResultColumns =
     "outcome, failure_reason, wall_time_s, approach_displacement_mm, approach_tilt_deg, "
     "first_contact_finger, first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm, "
-    "hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages, note, judged_by, finished_at";
+    "hold_slip_mm, grasp_tilt_deg, final_tilt_deg, simulated_time_s, solver_messages, note, "
+    "judged_by, finished_at";
+// the place of finished_at in kResultColumns (read_result reads the ones before it)
+constexpr int kFinishedAtColumn = 17;
+static_assert(std::ranges::count(kResultColumns.substr(0, kResultColumns.find("finished_at")),
+                                 ',') == kFinishedAtColumn);
 
 StoredResult read_result(const Statement& s, int first) {
   StoredResult r;
@@ -74,11 +81,12 @@ StoredResult read_result(const Statement& s, int first) {
   r.grasp_forces_n = s.column_text(first + 8);
   r.lift_height_mm = s.column_double(first + 9);
   r.hold_slip_mm = s.column_double(first + 10);
-  r.final_tilt_deg = s.column_double(first + 11);
-  r.simulated_time_s = s.column_double(first + 12);
-  r.solver_messages = static_cast<int>(s.column_int(first + 13));
-  r.note = s.column_text(first + 14);
-  r.judged_by = s.column_text(first + 15);
+  r.grasp_tilt_deg = s.column_double(first + 11);
+  r.final_tilt_deg = s.column_double(first + 12);
+  r.simulated_time_s = s.column_double(first + 13);
+  r.solver_messages = static_cast<int>(s.column_int(first + 14));
+  r.note = s.column_text(first + 15);
+  r.judged_by = s.column_text(first + 16);
   return r;
 }
 
@@ -246,19 +254,19 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
   Statement s = db_.prepare(
       "INSERT INTO results (trial_id, outcome, failure_reason, wall_time_s, "
       "approach_displacement_mm, approach_tilt_deg, first_contact_finger, first_contact_time_s, "
-      "contact_times_s, grasp_forces_n, lift_height_mm, hold_slip_mm, final_tilt_deg, "
-      "simulated_time_s, solver_messages, note, judged_by) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, "
-      "?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17)");
+      "contact_times_s, grasp_forces_n, lift_height_mm, hold_slip_mm, grasp_tilt_deg, "
+      "final_tilt_deg, simulated_time_s, solver_messages, note, judged_by) VALUES (?1, ?2, ?3, ?4, "
+      "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)");
   s.bind(1, trial_id).bind(2, r.outcome);
   s.bind_text_or_null(3, r.failure_reason);
   s.bind(4, r.wall_time_s).bind(5, r.approach_displacement_mm).bind(6, r.approach_tilt_deg);
   s.bind(7, r.first_contact_finger).bind(8, r.first_contact_time_s);
   s.bind_text_or_null(9, r.contact_times_s);
   s.bind_text_or_null(10, r.grasp_forces_n);
-  s.bind(11, r.lift_height_mm).bind(12, r.hold_slip_mm).bind(13, r.final_tilt_deg);
-  s.bind(14, r.simulated_time_s).bind(15, r.solver_messages);
-  s.bind_text_or_null(16, r.note);
-  s.bind_text_or_null(17, r.judged_by);
+  s.bind(11, r.lift_height_mm).bind(12, r.hold_slip_mm).bind(13, r.grasp_tilt_deg);
+  s.bind(14, r.final_tilt_deg).bind(15, r.simulated_time_s).bind(16, r.solver_messages);
+  s.bind_text_or_null(17, r.note);
+  s.bind_text_or_null(18, r.judged_by);
   s.run();
   tx.commit();
   return true;
@@ -278,9 +286,9 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
   while (s.step()) {
     TrialRecord rec;
     rec.trial = read_trial(s);
-    if (s.column_int(10) != 0) {
-      rec.result = read_result(s, 11);
-      rec.finished_at = s.column_text(27);
+    if (s.column_int(kTrialColumnCount) != 0) {
+      rec.result = read_result(s, kTrialColumnCount + 1);
+      rec.finished_at = s.column_text(kTrialColumnCount + 1 + kFinishedAtColumn);
     }
     out.push_back(std::move(rec));
   }

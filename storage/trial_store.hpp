@@ -58,6 +58,9 @@ struct StoredResult {
   std::string grasp_forces_n;   //!< JSON array per finger [N], null where not in contact
   double lift_height_mm = 0.0;
   double hold_slip_mm = 0.0;
+  //! the object's tilt relative to the palm when the lift began, against its pose when the
+  //! closing began [deg]; NaN (NULL) when the lift never began and on a real hand
+  double grasp_tilt_deg = 0.0;
   double final_tilt_deg = 0.0;
   double simulated_time_s = 0.0;
   int solver_messages = 0;

@@ -87,6 +87,7 @@ StoredResult to_stored_result(const TrialResult& result, double wall_time_s) {
   r.grasp_forces_n = finger_array(m.grasp_force, 1.0);
   r.lift_height_mm = m.lift_height * kMm;
   r.hold_slip_mm = m.hold_slip * kMm;
+  r.grasp_tilt_deg = m.grasp_tilt * kDeg;  // NaN (stored as NULL) when the lift never began
   r.final_tilt_deg = m.final_tilt * kDeg;
   r.simulated_time_s = m.simulated_time;
   r.solver_messages = m.solver_messages;

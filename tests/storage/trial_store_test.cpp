@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <random>
@@ -164,9 +165,9 @@ TEST(Database, Version1FileMigratesAndKeepsItsRows) {
   EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
   {
     Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), 2);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
     TrialStore store(db);
-    // the old rows are all there, the new column is NULL on them
+    // the old rows are all there, the new columns are NULL on them
     const auto trials = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
     ASSERT_EQ(trials.size(), 2u);
     ASSERT_TRUE(trials[0].result.has_value());
@@ -175,6 +176,7 @@ TEST(Database, Version1FileMigratesAndKeepsItsRows) {
     EXPECT_EQ(trials[0].result->note, "an old note");
     EXPECT_EQ(trials[0].result->lift_height_mm, 0.5);
     EXPECT_TRUE(trials[0].result->judged_by.empty());
+    EXPECT_TRUE(std::isnan(trials[0].result->grasp_tilt_deg));
     EXPECT_FALSE(trials[0].finished_at.empty());
     EXPECT_FALSE(trials[1].result.has_value());
     EXPECT_EQ(store.progress(1).done, 1);
@@ -196,6 +198,182 @@ TEST(Database, Version1FileMigratesAndKeepsItsRows) {
   const auto kept = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
   EXPECT_EQ(kept[1].result->judged_by, "bea");
   EXPECT_EQ(kept[1].result->note, "held");
+}
+
+// a database file as a graspctl of schema version 2 wrote it: a simulated trial with all its
+// metrics, a judged real-hand trial, and a trial not finished
+void write_version2_file(const std::filesystem::path& path) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  const std::string sql = std::string(schema::migration(1)) + std::string(schema::migration(2)) +
+                          fmt::format(R"sql(
+PRAGMA application_id = {};
+PRAGMA user_version = 2;
+INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
+  VALUES (1, 'sim', 1, 'ana', 'sim', 'grid', 10.0, '{{}}'),
+         (2, 'hand', 1, 'ana', 'emulator', 'grid', 10.0, '{{}}');
+INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'non_adaptive', 30.0, 0.0, 0, 7);
+INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'adaptive', 30.0, 0.0, 0, 7);
+INSERT INTO trials VALUES (3, 2, 0, 'glue_stick', 2, 'top', 'adaptive', 0.0, 0.0, 0, 5);
+INSERT INTO results (trial_id, outcome, failure_reason, finished_at, wall_time_s,
+                     approach_displacement_mm, approach_tilt_deg, first_contact_finger,
+                     first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm,
+                     hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages)
+  VALUES (1, 'failure', 'tilted', '2026-01-02T03:04:05.678Z', 0.75, 12.5, 3.25, 1, 0.42,
+          '[0.45,0.42,null,null,null]', '[1.5,1.25,null,null,null]', 99.5, 0.25, 21.5, 3.5, 2);
+INSERT INTO results (trial_id, outcome, note, judged_by, first_contact_finger)
+  VALUES (3, 'success', 'held', 'bea', 0);
+)sql",
+                                      kApplicationId);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
+  const std::string error = message != nullptr ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(raw);
+  ASSERT_EQ(rc, SQLITE_OK) << error;
+}
+
+// the rows of a query on a file of any version, read without graspctl's checks or migration
+QueryResult raw_rows(const std::filesystem::path& path, const char* sql) {
+  QueryResult out;
+  sqlite3* raw = nullptr;
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK &&
+      sqlite3_prepare_v2(raw, sql, -1, &s, nullptr) == SQLITE_OK) {
+    for (int i = 0; i < sqlite3_column_count(s); ++i)
+      out.columns.emplace_back(sqlite3_column_name(s, i));
+    while (sqlite3_step(s) == SQLITE_ROW) {
+      std::vector<SqlValue>& row = out.rows.emplace_back();
+      for (int i = 0; i < sqlite3_column_count(s); ++i) {
+        switch (sqlite3_column_type(s, i)) {
+          case SQLITE_NULL:
+            row.emplace_back(nullptr);
+            break;
+          case SQLITE_INTEGER:
+            row.emplace_back(static_cast<std::int64_t>(sqlite3_column_int64(s, i)));
+            break;
+          case SQLITE_FLOAT:
+            row.emplace_back(sqlite3_column_double(s, i));
+            break;
+          default:
+            row.emplace_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, i))));
+        }
+      }
+    }
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(raw);
+  return out;
+}
+
+// a query's rows without one of its columns, which must be there and NULL in every row
+QueryResult without_null_column(QueryResult q, const std::string& column) {
+  const auto it = std::find(q.columns.begin(), q.columns.end(), column);
+  EXPECT_NE(it, q.columns.end()) << column;
+  if (it == q.columns.end()) return q;
+  const auto k = it - q.columns.begin();
+  q.columns.erase(it);
+  for (std::vector<SqlValue>& row : q.rows) {
+    EXPECT_EQ(row[static_cast<std::size_t>(k)], SqlValue(nullptr)) << column;
+    row.erase(row.begin() + k);
+  }
+  return q;
+}
+
+TEST(Database, Version2FileMigratesToVersion3AndKeepsEveryRow) {
+  TempDir dir;
+  const auto path = dir / "v2.db";
+  write_version2_file(path);
+  constexpr const char* kTables[] = {
+      "SELECT * FROM campaigns ORDER BY id", "SELECT * FROM trials ORDER BY id",
+      "SELECT * FROM results ORDER BY trial_id", "SELECT * FROM trial_results ORDER BY trial_id"};
+  std::vector<QueryResult> before;
+  for (const char* sql : kTables)
+    before.push_back(raw_rows(path, sql));
+  ASSERT_EQ(before[2].rows.size(), 2u);
+  ASSERT_EQ(before[3].rows.size(), 2u);
+  // a reader does not migrate: it asks for a writer first, and leaves the file at version 2
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 2);
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(db.schema_version(), 3);
+  }
+  // campaigns and trials are as they were; results and the view have the new column, NULL on
+  // every old row, and everything else as it was
+  EXPECT_EQ(raw_rows(path, kTables[0]).rows, before[0].rows);
+  EXPECT_EQ(raw_rows(path, kTables[1]).rows, before[1].rows);
+  const QueryResult results = raw_rows(path, kTables[2]);
+  const QueryResult after_results = without_null_column(results, "grasp_tilt_deg");
+  EXPECT_EQ(after_results.columns, before[2].columns);
+  EXPECT_EQ(after_results.rows, before[2].rows);
+  const QueryResult view = raw_rows(path, kTables[3]);
+  const QueryResult after_view = without_null_column(view, "grasp_tilt_deg");
+  EXPECT_EQ(after_view.columns, before[3].columns);
+  EXPECT_EQ(after_view.rows, before[3].rows);
+  // the view's columns are the documented ones, the tilt when grasped beside the final tilt
+  EXPECT_EQ(view.columns, trial_results_columns());
+  const auto grasp = std::find(view.columns.begin(), view.columns.end(), "grasp_tilt_deg");
+  ASSERT_NE(grasp, view.columns.end());
+  EXPECT_EQ(*(grasp + 1), "final_tilt_deg");
+
+  // the migrated file takes a version 3 result and reads its rows back
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    TrialStore store(db);
+    StoredResult r = result("success");
+    r.grasp_tilt_deg = 4.5;
+    r.final_tilt_deg = 2.25;
+    EXPECT_TRUE(store.store_result(2, r));
+    const auto cell = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 30.0, 0.0);
+    ASSERT_EQ(cell.size(), 2u);
+    ASSERT_TRUE(cell[0].result && cell[1].result);
+    EXPECT_EQ(cell[0].result->failure_reason, "tilted");
+    EXPECT_DOUBLE_EQ(cell[0].result->final_tilt_deg, 21.5);
+    EXPECT_TRUE(std::isnan(cell[0].result->grasp_tilt_deg));
+    EXPECT_EQ(cell[0].finished_at, "2026-01-02T03:04:05.678Z");
+    EXPECT_DOUBLE_EQ(cell[1].result->grasp_tilt_deg, 4.5);
+    EXPECT_DOUBLE_EQ(cell[1].result->final_tilt_deg, 2.25);
+  }
+  Database ro = Database::open(path, Database::Mode::kReadOnly);
+  const QueryResult q = TrialStore(ro).query(std::nullopt, {});
+  ASSERT_EQ(q.rows.size(), 3u);
+  EXPECT_EQ(q.columns, trial_results_columns());
+}
+
+TEST(TrialStore, TheTiltWhenGraspedRoundTripsAndNaNIsNull) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  const auto pending = store.planned_trials(c.id, true);
+  ASSERT_GE(pending.size(), 4u);
+  // pending[0] and [1] are adaptive at x = -5, [2] and [3] non-adaptive there
+  StoredResult tilted = result("failure");
+  tilted.failure_reason = "tilted";
+  tilted.grasp_tilt_deg = 17.125;
+  tilted.final_tilt_deg = 3.5;
+  StoredResult not_lifted = result("failure");
+  not_lifted.grasp_tilt_deg = std::nan("");
+  not_lifted.final_tilt_deg = 1.0;
+  ASSERT_TRUE(store.store_result(pending[0].id, tilted));
+  ASSERT_TRUE(store.store_result(pending[1].id, not_lifted));
+  Statement s = db.prepare(
+      "SELECT grasp_tilt_deg, final_tilt_deg FROM trial_results ORDER BY position LIMIT 2");
+  ASSERT_TRUE(s.step());
+  EXPECT_EQ(s.column_value(0), SqlValue(17.125));
+  EXPECT_EQ(s.column_value(1), SqlValue(3.5));
+  ASSERT_TRUE(s.step());
+  EXPECT_TRUE(s.is_null(0));
+  EXPECT_EQ(s.column_value(1), SqlValue(1.0));
+  // and back through the read API
+  const auto cell = store.trials_of_cell(c.id, {"glue_stick", 2, "top"}, -5.0, 0.0);
+  ASSERT_EQ(cell.size(), 4u);
+  ASSERT_TRUE(cell[0].result && cell[1].result);
+  EXPECT_EQ(cell[0].result->grasp_tilt_deg, 17.125);
+  EXPECT_EQ(cell[0].result->final_tilt_deg, 3.5);
+  EXPECT_TRUE(std::isnan(cell[1].result->grasp_tilt_deg));
+  EXPECT_FALSE(cell[0].finished_at.empty());
+  EXPECT_EQ(store.query("a", {{"grasp_tilt_deg", "17.125"}}).rows.size(), 1u);
 }
 
 TEST(Database, ReadOnlyConnectionCannotWrite) {
