@@ -450,7 +450,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
              thumb_holds) {
     // a grasp that caught the object tipped is not the planned grasp, even if the lift swings
     // the object back upright in the hand
-    if (std::max(m.grasp_tilt, m.final_tilt) > options.max_tilt) {
+    if (m.grasp_tilt > options.max_tilt || m.final_tilt > options.max_tilt) {
       result.outcome = Outcome::kFailure;
       result.failure_reason = "tilted";
     } else if (m.lift_rotation > options.max_lift_rotation) {
