@@ -44,6 +44,7 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
                                                ? db.parent_path() / "graspctl-console.log"
                                                : std::filesystem::path(opts->log);
     tui::Log log(log_path);
+    const tui::CloseReportsToLog close_reports(log);
     tui::AppConfig config;
     config.db_label = db.string();
     config.data = [db] { return std::make_unique<tui::StorageSource>(db); };

@@ -31,4 +31,18 @@ class Log {
   std::unique_ptr<std::FILE, FileCloser> file_;
 };
 
+//! While it lives, a database connection that cannot close (storage's set_close_report) reports
+//! to this log instead of the standard error stream, which curses owns: a line there would be
+//! drawn over the screen and lost. One at a time; the previous receiver is restored at the end.
+class CloseReportsToLog {
+ public:
+  explicit CloseReportsToLog(Log& log) noexcept;
+  CloseReportsToLog(const CloseReportsToLog&) = delete;
+  CloseReportsToLog& operator=(const CloseReportsToLog&) = delete;
+  ~CloseReportsToLog();
+
+ private:
+  void (*previous_)(const char*) = nullptr;
+};
+
 }  // namespace graspctl::tui

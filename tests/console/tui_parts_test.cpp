@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <clocale>
+#include <optional>
 #include <random>
 #include <thread>
 
@@ -10,8 +11,10 @@
 #include "console/tui/canvas.hpp"
 #include "console/tui/filter.hpp"
 #include "console/tui/list_view.hpp"
+#include "console/tui/log.hpp"
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
+#include "storage/database.hpp"
 #include "tests/support/process.hpp"
 
 namespace graspctl::tui {
@@ -158,6 +161,37 @@ class FakeSource final : public DataSource {
     return Table{{"campaign", "outcome"}, {{campaign, "success"}, {campaign, "failure"}}};
   }
 };
+
+// curses owns the screen: a connection that cannot close reports to the console's log, and
+// only while the console runs
+TEST(Log, ClosesThatFailGoToTheLogWhileTheConsoleRuns) {
+  test::TempDir dir;
+  const auto read_log = [&] { return test::read_file(dir / "console.log"); };
+  const auto leak_a_statement = [&] {
+    std::optional<Database> db = Database::open(dir / "t.db", Database::Mode::kCreate);
+    Statement left = db->prepare("SELECT 42");
+    EXPECT_TRUE(left.step());
+    db.reset();  // closes with a statement still open: reported
+  };
+  int reported_elsewhere = 0;
+  static int* counter = nullptr;
+  counter = &reported_elsewhere;
+  const CloseReport before = set_close_report([](const char*) { ++*counter; });
+  {
+    Log log(dir / "console.log");
+    const CloseReportsToLog to_log(log);
+    leak_a_statement();
+  }
+  const std::string text = read_log();
+  EXPECT_NE(text.find("storage: "), std::string::npos) << text;
+  EXPECT_NE(text.find("statement still open: SELECT 42"), std::string::npos) << text;
+  EXPECT_EQ(reported_elsewhere, 0);
+  // afterwards the previous receiver has them again
+  leak_a_statement();
+  EXPECT_EQ(reported_elsewhere, 2);
+  EXPECT_EQ(read_log(), text);
+  set_close_report(before);
+}
 
 TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
   test::TempDir dir;
