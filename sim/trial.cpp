@@ -13,7 +13,6 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
-#include "sim/ode_support.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl {
