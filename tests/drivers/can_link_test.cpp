@@ -141,6 +141,8 @@ class Probed final : public HandBackend {
   }
   ~Probed() override {
     if (probe_.at_end) probe_.at_end(probe_);
+    // the sniffer is a node of the link's bus, which goes with the link: it must not outlive it
+    probe_.sniffer.reset();
     probe_.link = nullptr;
     probe_.simulated = nullptr;
   }
