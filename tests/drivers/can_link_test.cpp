@@ -24,18 +24,6 @@
 namespace graspctl {
 namespace {
 
-TrialSpec glue_stick(double offset_x, double offset_y, std::uint64_t seed) {
-  TrialSpec s;
-  s.object = "glue_stick";
-  s.form = 2;
-  s.approach = Approach::kTop;
-  s.strategy = Strategy::kAdaptive;
-  s.offset_x = offset_x;
-  s.offset_y = offset_y;
-  s.seed = seed;
-  return s;
-}
-
 TrialOptions through(HandLink link) {
   TrialOptions o;
   o.hand_link = std::move(link);
@@ -51,7 +39,7 @@ constexpr Case kCases[] = {{0.0, 0.0, 3}, {0.012, -0.004, 11}};
 
 TEST(CanLink, TrialOnTheVirtualBusIsTheWireTrialAndEndsAsTheInProcessTrial) {
   for (const Case& c : kCases) {
-    const TrialSpec spec = glue_stick(c.offset_x, c.offset_y, c.seed);
+    const TrialSpec spec = test::glue_stick_spec(c.offset_x, c.offset_y, c.seed);
     const TrialResult can = run_trial(spec, through(can_link({})));
     EXPECT_NE(can.outcome, Outcome::kError) << can.failure_reason;
     EXPECT_GT(can.metrics.simulated_time, 2.0);
@@ -72,7 +60,7 @@ TEST(CanLink, TrialOnTheVirtualBusIsTheWireTrialAndEndsAsTheInProcessTrial) {
 TEST(CanLink, TrialsSideBySideOnABusyMachineStillReplayExactly) {
   // three links at once, six threads on a machine with fewer cores: every emulator and every
   // trial waits for a core now and then, which the lockstep and the deadlines must absorb
-  const TrialSpec spec = glue_stick(0.0, 0.0, 3);
+  const TrialSpec spec = test::glue_stick_spec(0.0, 0.0, 3);
   const TrialResult wire = run_trial(spec, through(wire_link()));
   std::vector<TrialResult> results(3);
   std::vector<std::thread> threads;
@@ -88,7 +76,7 @@ TEST(CanLink, TrialsSideBySideOnABusyMachineStillReplayExactly) {
 
 TEST(CanLink, ClassicCanTrialIsTheClassicWireTrial) {
   // classic CAN carries a two-finger hand at 200 Hz, not at the controller's default 1 kHz
-  TrialSpec spec = glue_stick(0.0, 0.0, 5);
+  TrialSpec spec = test::glue_stick_spec(0.0, 0.0, 5);
   CanLinkConfig classic;
   classic.bus = can::BusMode::kClassic;
   EXPECT_THROW(run_trial(spec, through(can_link(classic))), can::CanError);
@@ -102,7 +90,7 @@ TEST(CanLink, ClassicCanTrialIsTheClassicWireTrial) {
 }
 
 TEST(CanLink, BadConfigurationIsRefused) {
-  const TrialSpec spec = glue_stick(0.0, 0.0, 1);
+  const TrialSpec spec = test::glue_stick_spec(0.0, 0.0, 1);
   CanLinkConfig c;
   c.rate_hz = 500.0;  // the simulated hand runs at 1 kHz
   EXPECT_THROW(run_trial(spec, through(can_link(c))), ConfigError);
@@ -238,7 +226,7 @@ TEST(CanLink, BusOffHalfWayThroughTheClosingEndsTheTrialAndLeavesTheHandSafe) {
     EXPECT_EQ(p.link->emulator().counters().watchdog_trips, 0u);
     checked = true;
   };
-  const TrialResult r = run_trial(glue_stick(0.0, 0.0, 3), probed(probe, {}));
+  const TrialResult r = run_trial(test::glue_stick_spec(0.0, 0.0, 3), probed(probe, {}));
   ASSERT_GT(probe.fault_at, 0.0);
   EXPECT_TRUE(checked);
   EXPECT_EQ(r.outcome, Outcome::kError);
@@ -280,7 +268,7 @@ TEST(CanLink, StoppedEmulatorHalfWayThroughTheClosingEndsTheTrialAsStaleState) {
     EXPECT_TRUE(zero_torque(heard.back()));
     checked = true;
   };
-  const TrialResult r = run_trial(glue_stick(0.0, 0.0, 3), probed(probe, config));
+  const TrialResult r = run_trial(test::glue_stick_spec(0.0, 0.0, 3), probed(probe, config));
   ASSERT_GT(probe.fault_at, 0.0);
   EXPECT_TRUE(checked);
   EXPECT_EQ(r.outcome, Outcome::kError);

@@ -16,6 +16,19 @@
 
 namespace graspctl::test {
 
+// the 2-finger adaptive top grasp of the glue stick that the link tests run [m]
+inline TrialSpec glue_stick_spec(double offset_x, double offset_y, std::uint64_t seed) {
+  TrialSpec s;
+  s.object = "glue_stick";
+  s.form = 2;
+  s.approach = Approach::kTop;
+  s.strategy = Strategy::kAdaptive;
+  s.offset_x = offset_x;
+  s.offset_y = offset_y;
+  s.seed = seed;
+  return s;
+}
+
 inline bool same_double(double u, double v) {
   // NaN equals NaN, -0 differs from +0
   return std::bit_cast<std::uint64_t>(u) == std::bit_cast<std::uint64_t>(v);

@@ -133,11 +133,21 @@ TEST(Database, NewerSchemaIsRefused) {
   EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
 }
 
+// a database file written by SQLite alone, the way an older graspctl left it
+void write_raw_file(const std::filesystem::path& path, const std::string& sql) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
+  const std::string error = message != nullptr ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(raw);
+  ASSERT_EQ(rc, SQLITE_OK) << error;
+}
+
 // a database file as a graspctl of schema version 1 wrote it: two trials, one finished with a
 // note, one not
 void write_version1_file(const std::filesystem::path& path) {
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   const std::string sql = std::string(schema::migration(1)) + fmt::format(R"sql(
 PRAGMA application_id = {};
 PRAGMA user_version = 1;
@@ -149,12 +159,7 @@ INSERT INTO results (trial_id, outcome, failure_reason, lift_height_mm, note)
   VALUES (1, 'failure', 'tipped', 0.5, 'an old note');
 )sql",
                                                                           kApplicationId);
-  char* message = nullptr;
-  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
-  const std::string error = message != nullptr ? message : "";
-  sqlite3_free(message);
-  sqlite3_close(raw);
-  ASSERT_EQ(rc, SQLITE_OK) << error;
+  write_raw_file(path, sql);
 }
 
 TEST(Database, Version1FileMigratesAndKeepsItsRows) {
@@ -203,8 +208,6 @@ TEST(Database, Version1FileMigratesAndKeepsItsRows) {
 // a database file as a graspctl of schema version 2 wrote it: a simulated trial with all its
 // metrics, a judged real-hand trial, and a trial not finished
 void write_version2_file(const std::filesystem::path& path) {
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
   const std::string sql = std::string(schema::migration(1)) + std::string(schema::migration(2)) +
                           fmt::format(R"sql(
 PRAGMA application_id = {};
@@ -225,12 +228,7 @@ INSERT INTO results (trial_id, outcome, note, judged_by, first_contact_finger)
   VALUES (3, 'success', 'held', 'bea', 0);
 )sql",
                                       kApplicationId);
-  char* message = nullptr;
-  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
-  const std::string error = message != nullptr ? message : "";
-  sqlite3_free(message);
-  sqlite3_close(raw);
-  ASSERT_EQ(rc, SQLITE_OK) << error;
+  write_raw_file(path, sql);
 }
 
 // the rows of a query on a file of any version, read without graspctl's checks or migration

@@ -12,24 +12,12 @@
 namespace graspctl {
 namespace {
 
-TrialSpec glue_stick(double offset_x, double offset_y, std::uint64_t seed) {
-  TrialSpec s;
-  s.object = "glue_stick";
-  s.form = 2;
-  s.approach = Approach::kTop;
-  s.strategy = Strategy::kAdaptive;
-  s.offset_x = offset_x;
-  s.offset_y = offset_y;
-  s.seed = seed;
-  return s;
-}
-
 TEST(LinkRecords, ABlowUpBehindALinkEndsTheTrialAsABlowUp) {
   // the palm moves at up to about 0.15 m/s during the approach: a speed limit below that makes
   // the world "blow up" there, the way a runaway body does
   TrialOptions o;
   o.physics.max_speed = 0.1;
-  const TrialSpec spec = glue_stick(0.0, 0.0, 3);
+  const TrialSpec spec = test::glue_stick_spec(0.0, 0.0, 3);
   const TrialResult local = run_trial(spec, o);
   ASSERT_EQ(local.outcome, Outcome::kError);
   ASSERT_EQ(local.failure_reason, "blow_up");
