@@ -13,8 +13,18 @@ add_test(NAME drivers_qemu_vcan
   COMMAND "${PROJECT_SOURCE_DIR}/tests/qemu/run-qemu-test.sh" "$<TARGET_FILE:vcan_tests>"
     --gtest_color=no)
 set_tests_properties(drivers_qemu_vcan PROPERTIES
-  SKIP_RETURN_CODE 77 TIMEOUT 180 LABELS "integration;qemu"
+  SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "integration;qemu"
   ENVIRONMENT "GRASPCTL_DATA_DIR=${GRASPCTL_DATA_DIR}")
+
+# the runner's choice of accelerator, on a machine played by a stand-in qemu (tests/qemu/fake/):
+# a KVM that hangs the guest falls back to TCG and still runs the program on the guest's vcan0
+foreach(qemu_case kvm-hangs nothing-starts no-kvm forced-kvm bad-accel)
+  add_test(NAME qemu_runner_${qemu_case}
+    COMMAND "${PROJECT_SOURCE_DIR}/tests/qemu/test-run-qemu-test.sh" ${qemu_case}
+      "$<TARGET_FILE:vcan_tests>" --gtest_color=no --gtest_filter=Vcan.FdAndClassicFramesCrossTheKernelBus)
+  set_tests_properties(qemu_runner_${qemu_case} PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS "integration;qemu")
+endforeach()
 
 graspctl_test(drivers_cli_tests
   SOURCES hand_cli_test.cpp

@@ -5,7 +5,8 @@
 # in that order), brings up vcan0 for CAN FD (MTU 72), runs PROGRAM with ARGS and prints its exit
 # status as "GRASPCTL-QEMU-EXIT: N" before powering off. With GRASPCTL_DATA_DIR set, that folder
 # (the hand models, the object catalogue) goes in as /data, and the program sees
-# GRASPCTL_DATA_DIR=/data. PROGRAM goes in with every shared library
+# GRASPCTL_DATA_DIR=/data. The init's first line, "GRASPCTL-QEMU: init started", tells the runner
+# that the guest kernel booted. PROGRAM goes in with every shared library
 # that ldd lists, and the loader, at the same paths. Exit status 77 when something it needs is
 # missing (the reason on stdout), 1 on other errors.
 set -euo pipefail
@@ -77,6 +78,7 @@ args=""
 for a in "$@"; do args="$args '$a'"; done
 cat > "$root/init" <<INIT
 #!/bin/sh
+echo "GRASPCTL-QEMU: init started"
 mount -t proc proc /proc
 mount -t sysfs sys /sys
 mount -t devtmpfs dev /dev
