@@ -14,6 +14,7 @@
 #include "console/tui/log.hpp"
 #include "console/tui/storage_source.hpp"
 #include "console/tui/terminal.hpp"
+#include "storage/output_guard.hpp"
 
 namespace graspctl {
 namespace {
@@ -43,10 +44,13 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     const std::filesystem::path log_path = opts->log.empty()
                                                ? db.parent_path() / "graspctl-console.log"
                                                : std::filesystem::path(opts->log);
+    refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
+                                {CommandFile::Kind::kOutput, "--log", log_path}});
     tui::Log log(log_path);
     const tui::CloseReportsToLog close_reports(log);
     tui::AppConfig config;
     config.db_label = db.string();
+    config.db_path = db;
     config.data = [db] { return std::make_unique<tui::StorageSource>(db); };
     config.run = tui::make_campaign_runner(db);
     config.poll = std::chrono::milliseconds(opts->poll_ms);

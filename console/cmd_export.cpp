@@ -3,6 +3,7 @@
 // images) attach further subcommands to the same export command.
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <memory>
 #include <ostream>
 #include <string>
@@ -12,6 +13,7 @@
 #include "console/db_option.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
+#include "storage/output_guard.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl {
@@ -27,7 +29,10 @@ void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& 
   cmd->add_option("--campaign", *campaign, "The campaign (its latest revision)")->required();
   cmd->add_option("--out", *out, "The file to write")->required();
   cmd->callback([&ctx, db, campaign, out, format] {
-    Database database = Database::open(resolve_db_path(*db), Database::Mode::kReadOnly);
+    const std::filesystem::path db_path = resolve_db_path(*db);
+    refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db_path},
+                                {CommandFile::Kind::kOutput, "--out", *out}});
+    Database database = Database::open(db_path, Database::Mode::kReadOnly);
     const QueryResult rows = TrialStore(database).query(*campaign, {});
     write_file_atomically(*out, format == "csv" ? to_csv(rows) : to_json(rows));
     ctx.err << fmt::format("wrote {} rows of campaign {} to {}\n", rows.rows.size(), *campaign,

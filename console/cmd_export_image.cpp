@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <ostream>
@@ -13,19 +14,16 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "console/db_option.hpp"
 #include "console/tui/map_image.hpp"
 #include "controller/errors.hpp"
 #include "render/success_map.hpp"
 #include "storage/database.hpp"
+#include "storage/output_guard.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl {
 namespace {
-
-std::string default_db_path() {
-  if (const char* env = std::getenv("GRASPCTL_DB"); env != nullptr && *env != '\0') return env;
-  return "graspctl.db";
-}
 
 // "WxH" in pixels
 std::pair<int, int> parse_size(const std::string& text) {
@@ -50,6 +48,15 @@ struct MapOptions {
   std::string out;
   std::string size;
 };
+
+// the database of a map command, opened to read, once the output is known not to be one of its
+// files
+Database open_for_map(const MapOptions& o) {
+  const std::filesystem::path db = resolve_db_path(o.db);
+  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
+                              {CommandFile::Kind::kOutput, "--out", o.out}});
+  return Database::open(db, Database::Mode::kReadOnly);
+}
 
 // the campaign's settings that pass the filters; an unknown object, form or approach is an error
 // that lists what the campaign has
@@ -131,8 +138,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     const MapOptions& o = *map_opts;
     const auto [w, h] =
         o.size.empty() ? std::pair{kMapImageSize, kMapImageSize} : parse_size(o.size);
-    Database db =
-        Database::open(o.db.empty() ? default_db_path() : o.db, Database::Mode::kReadOnly);
+    Database db = open_for_map(o);
     const TrialStore store(db);
     const CampaignInfo campaign = store.require_campaign(o.campaign);
     const auto settings = select_settings(store.settings(campaign.id), o);
@@ -158,8 +164,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
   add_map_options(panel_cmd, *panel_opts, false);
   panel_cmd->callback([&ctx, panel_opts] {
     MapOptions o = *panel_opts;
-    Database db =
-        Database::open(o.db.empty() ? default_db_path() : o.db, Database::Mode::kReadOnly);
+    Database db = open_for_map(o);
     const TrialStore store(db);
     const CampaignInfo campaign = store.require_campaign(o.campaign);
     const auto all = store.settings(campaign.id);

@@ -16,6 +16,7 @@
 #include "controller/grasp_types.hpp"
 #include "sim/object_catalogue.hpp"
 #include "sim/trial.hpp"
+#include "storage/output_guard.hpp"
 
 namespace graspctl {
 namespace {
@@ -162,6 +163,12 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
                                     args->strategy));
     if (args->form != 2 && args->form != 3 && args->form != 5)
       throw ConfigError(fmt::format("--form: expected 2, 3 or 5, found {}", args->form));
+    refuse_outputs_over_inputs(
+        {{CommandFile::Kind::kInput, "the hand model (--hand)", args->hand},
+         {CommandFile::Kind::kInput, "the object catalogue (--objects)", args->objects},
+         {CommandFile::Kind::kOutput, "--trace", args->trace},
+         {CommandFile::Kind::kOutput, "--snapshot", args->snapshot},
+         {CommandFile::Kind::kOutput, "--plot", args->plot}});
     const HandModel hand_file =
         args->hand.empty() ? HandModel::default_model() : HandModel::from_file(args->hand);
     std::unique_ptr<sim::ObjectCatalogue> catalogue;

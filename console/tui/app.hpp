@@ -59,6 +59,7 @@ class Pane {
 //! Everything the console is built from.
 struct AppConfig {
   std::string db_label;                    //!< the database as the title bar names it
+  std::filesystem::path db_path;           //!< its file, which no export may replace
   DataSourceFactory data;                  //!< opens the database (in the database worker)
   CampaignRunFn run;                       //!< runs a campaign (in the run worker)
   std::chrono::milliseconds poll{500};     //!< how often the database is re-read

@@ -3,13 +3,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
+#include "storage/export.hpp"
+#include "storage/output_guard.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -153,40 +152,22 @@ bool QueryPane::handle(const Key& key) {
 
 void QueryPane::export_csv(const std::string& path) {
   if (path.empty()) throw ConfigError("type the path of the CSV file");
+  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", app_.config().db_path},
+                              {CommandFile::Kind::kOutput, "the CSV file", path}});
   const auto snap = app_.db().trials.get();
   const auto shown = rows(snap->table);
-  // a temporary file beside the target, renamed over it: never a half-written file
-  const std::filesystem::path target(path);
-  const std::filesystem::path tmp = target.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw ConfigError(fmt::format("cannot write {}: {}", tmp.string(), std::strerror(errno)));
-    }
-    for (std::size_t k = 0; k < snap->table.columns.size(); ++k) {
-      out << (k ? "," : "") << csv_field(snap->table.columns[k]);
-    }
-    out << "\n";
-    for (const auto* row : shown) {
-      for (std::size_t k = 0; k < row->size(); ++k)
-        out << (k ? "," : "") << csv_field((*row)[k]);
-      out << "\n";
-    }
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw ConfigError(fmt::format("cannot write {}", tmp.string()));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, target, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw ConfigError(fmt::format("cannot write {}: {}", target.string(), ec.message()));
-  }
-  app_.log().write(fmt::format("exported {} trials to {}", shown.size(), target.string()));
-  app_.message(fmt::format("Exported {} trials to {}.", shown.size(), target.string()));
+  std::string csv;
+  const auto line = [&csv](const std::vector<std::string>& fields) {
+    for (std::size_t k = 0; k < fields.size(); ++k)
+      csv += (k ? "," : "") + csv_field(fields[k]);
+    csv += "\n";
+  };
+  line(snap->table.columns);
+  for (const auto* row : shown)
+    line(*row);
+  write_file_atomically(path, csv);
+  app_.log().write(fmt::format("exported {} trials to {}", shown.size(), path));
+  app_.message(fmt::format("Exported {} trials to {}.", shown.size(), path));
 }
 
 std::vector<KeyHint> QueryPane::hints() const {

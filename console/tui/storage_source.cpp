@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "console/tui/map_image.hpp"
+#include "storage/output_guard.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl::tui {
@@ -102,6 +103,8 @@ Table StorageSource::trials(const std::string& campaign) {
 }
 
 std::string StorageSource::write_map(const MapImageRequest& request) {
+  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", path_},
+                              {CommandFile::Kind::kOutput, "the map", request.path}});
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(request.campaign);
   const GraspSetting setting{request.object, request.form, request.approach};

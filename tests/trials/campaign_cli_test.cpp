@@ -397,6 +397,90 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "graspctl.db"));
 }
 
+// the bytes of a file, to compare before and after
+std::string file_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(CampaignCli, NoOutputReplacesTheDatabaseOrAnotherFileOfTheCommand) {
+  TempDir dir;
+  const auto db = dir / "t.db";
+  const Campaign c = Campaign::from_toml(kTiny, "tiny.toml");
+  {
+    Database d = Database::open(db, Database::Mode::kCreate);
+    TrialStore store(d);
+    const CampaignInfo info = store.create_campaign(c.info(1), c.expand());
+    for (const PlannedTrial& t : store.planned_trials(info.id, true)) {
+      StoredResult r;
+      r.outcome = t.repetition == 0 ? "success" : "failure";
+      store.store_result(t.id, r);
+    }
+  }
+  const std::string db_s = db.string();
+  const std::string before = file_bytes(db);
+  std::filesystem::create_symlink(db, dir / "link.db");
+  std::filesystem::create_hard_link(db, dir / "hard.db");
+  std::filesystem::create_directory(dir / "sub");
+  const std::string hand = (dir / "hand.toml").string();
+  std::filesystem::copy_file(
+      std::filesystem::path(GRASPCTL_SOURCE_DIR) / "data/hands/dlr_hit2.toml", hand);
+  const std::string hand_before = file_bytes(hand);
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const auto exports = [&](const std::string& out, const std::string& expect) {
+    std::vector<Case> v;
+    for (const char* format : {"csv", "json"})
+      v.push_back({{"export", format, "--db", db_s, "--campaign", "tiny", "--out", out}, expect});
+    for (const char* format : {"map", "panel"})
+      v.push_back({{"export", format, "--db", db_s, "--campaign", "tiny", "--out", out}, expect});
+    return v;
+  };
+  std::vector<Case> cases;
+  const std::string db_itself = "that is the database " + db_s;
+  for (const std::string& out : {db_s, (dir / "sub" / ".." / "t.db").string(),
+                                 (dir / "link.db").string(), (dir / "hard.db").string()}) {
+    for (Case& k : exports(out, db_itself))
+      cases.push_back(std::move(k));
+  }
+  for (const char* suffix : {"-wal", "-shm", "-journal"}) {
+    for (Case& k : exports(db_s + suffix, fmt::format("the {} file that SQLite keeps beside the "
+                                                      "database {}",
+                                                      suffix, db_s)))
+      cases.push_back(std::move(k));
+  }
+  // relative to the working directory
+  cases.push_back({{"export", "csv", "--db", "t.db", "--campaign", "tiny", "--out", "./t.db"},
+                   "that is the database t.db"});
+  // the database named by GRASPCTL_DB alone is protected as well (run in the folder: t.db)
+  cases.push_back({{"export", "json", "--campaign", "tiny", "--out", "t.db"}, "the database"});
+  cases.push_back({{"trial", "--hand", hand, "--trace", hand}, "that is the hand model (--hand)"});
+  cases.push_back(
+      {{"trial", "--snapshot", (dir / "a.png").string(), "--plot", (dir / "a.png").string()},
+       "also the file of --plot; writing both would lose one"});
+  cases.push_back({{"console", "--db", db_s, "--log", (dir / "link.db").string()},
+                   "--log " + (dir / "link.db").string() + ": that is the database"});
+  for (const Case& k : cases) {
+    const ProcessResult r = run_graspctl(k.args, dir.path(), {"GRASPCTL_DB=t.db"});
+    const std::string what = fmt::format("{}", fmt::join(k.args, " "));
+    EXPECT_EQ(r.status, 2) << what << ": " << r.err;
+    EXPECT_NE(r.err.find(k.expect), std::string::npos) << what << ": " << r.err;
+    EXPECT_NE(r.err.find("Choose another file"), std::string::npos) << what << ": " << r.err;
+  }
+  EXPECT_EQ(file_bytes(db), before);
+  EXPECT_EQ(file_bytes(hand), hand_before);
+  for (const char* suffix : {"-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(db_s + suffix)) << suffix;
+  EXPECT_FALSE(std::filesystem::exists(dir / "a.png"));
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM results"), 8);
+  // an output beside the database is fine
+  const ProcessResult ok = run_graspctl(
+      {"export", "csv", "--db", db_s, "--campaign", "tiny", "--out", (dir / "t.csv").string()});
+  EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
 TEST(CampaignCli, ForeignAndNewerFilesAreRefusedUntouched) {
   TempDir dir;
   const auto text = dir / "notes.db";
