@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "controller/errors.hpp"
@@ -85,6 +86,30 @@ void set_softness(dSurfaceParameters& s, double kp, double kd, double h) {
   s.soft_cfm = 1.0 / (h * kp + kd);
 }
 
+// the radius of the sphere about a part's centre that holds the part [m]
+double bounding_radius(const ObjectPart& p) {
+  const double r = p.size.x();
+  switch (p.shape) {
+    case Shape::kBox:
+      return 0.5 * p.size.norm();
+    case Shape::kSphere:
+      return r;
+    case Shape::kCylinder:
+      return std::hypot(r, 0.5 * p.size.z());
+    case Shape::kCapsule:
+      return 0.5 * p.size.z() + r;
+  }
+  return 0.0;
+}
+
+// distance from point p to the segment from a to a + d [m]
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& d) {
+  const double dd = d.squaredNorm();
+  const double s = dd > 0.0 ? std::clamp((p - a).dot(d) / dd, 0.0, 1.0) : 0.0;
+  return (p - (a + s * d)).norm();
+}
+
 constexpr std::array<const char*, kLinksPerFinger> kLinkNames = {"proximal", "medial", "distal"};
 
 }  // namespace
@@ -98,6 +123,10 @@ struct Scene::Impl {
   JointGroupPtr contacts;
 
   dBodyID palm = nullptr;
+  // each finger hangs from a kinematic mount of its own that moves exactly as the palm does: a
+  // kinematic body joins the islands of everything jointed to it, so one shared palm would make
+  // ODE solve the fingers as one constraint system even while nothing else couples them
+  std::array<dBodyID, kMaxFingers> mount{};
   dBodyID object = nullptr;
   Eigen::Vector3d object_com = Eigen::Vector3d::Zero();  // base frame -> com offset
   double object_friction = 0.5;
@@ -223,6 +252,7 @@ void Scene::build_hand(const SceneSetup& setup) {
   dBodySetPosition(m.palm, world_T_body.translation().x(), world_T_body.translation().y(),
                    world_T_body.translation().z());
   set_rotation(m.palm, world_T_body.linear());
+  const dMass palm_mass = mass;
   m.tags.push_back({Owner::kPalm, -1, -1});
   dGeomID palm_geom = dCreateBox(m.space.get(), pm.size.x(), pm.size.y(), pm.size.z());
   dGeomSetBody(palm_geom, m.palm);
@@ -248,6 +278,13 @@ void Scene::build_hand(const SceneSetup& setup) {
                         q, fm.name, j, lim.lower, lim.upper));
     }
     m.mounted[static_cast<std::size_t>(f)] = true;
+    dBodyID mount = dBodyCreate(m.world.get());
+    dBodySetMass(mount, &palm_mass);
+    dBodySetKinematic(mount);
+    dBodySetPosition(mount, world_T_body.translation().x(), world_T_body.translation().y(),
+                     world_T_body.translation().z());
+    set_rotation(mount, world_T_body.linear());
+    m.mount[static_cast<std::size_t>(f)] = mount;
     // build at the straight posture, so that ODE's joint angles are zero there
     const auto frames = finger_frames(hand, f, setup.world_T_palm, Eigen::Vector3d::Zero());
     for (int l = 0; l < kLinksPerFinger; ++l) {
@@ -297,7 +334,7 @@ void Scene::build_hand(const SceneSetup& setup) {
     // abduction and base flexion: a universal joint (axis 1 on the palm, axis 2 on the link);
     // ODE measures its angles with the opposite sign to ours
     dJointID u = dJointCreateUniversal(m.world.get(), nullptr);
-    dJointAttach(u, m.palm, lb[0]);
+    dJointAttach(u, mount, lb[0]);
     dJointSetUniversalAnchor(u, base_p.x(), base_p.y(), base_p.z());
     dJointSetUniversalAxis1(u, base_x.x(), base_x.y(), base_x.z());
     dJointSetUniversalAxis2(u, base_y.x(), base_y.y(), base_y.z());
@@ -405,6 +442,10 @@ void Scene::build_object(const SceneSetup& setup) {
     dMassAdd(&total, &pm);
   }
   m.object_com = Eigen::Vector3d(total.c[0], total.c[1], total.c[2]);
+  object_bound_ = 0.0;
+  for (const ObjectPart& p : o.parts)
+    object_bound_ = std::max(
+        object_bound_, (p.base_T_part.translation() - m.object_com).norm() + bounding_radius(p));
   dMassTranslate(&total, -m.object_com.x(), -m.object_com.y(), -m.object_com.z());
   m.object = dBodyCreate(m.world.get());
   dBodySetMass(m.object, &total);
@@ -453,6 +494,21 @@ void Scene::move_palm_to(const Eigen::Isometry3d& target, int steps) noexcept {
   m.palm_target = target;
 }
 
+namespace {
+
+// the palm and every finger's mount move as one rigid body
+void set_palm_velocity(Scene::Impl& m, const Eigen::Vector3d& v, const Eigen::Vector3d& w) {
+  dBodySetLinearVel(m.palm, v.x(), v.y(), v.z());
+  dBodySetAngularVel(m.palm, w.x(), w.y(), w.z());
+  for (dBodyID mount : m.mount) {
+    if (mount == nullptr) continue;
+    dBodySetLinearVel(mount, v.x(), v.y(), v.z());
+    dBodySetAngularVel(mount, w.x(), w.y(), w.z());
+  }
+}
+
+}  // namespace
+
 void Scene::drive_palm() noexcept {
   Impl& m = *impl_;
   if (m.palm_steps_left > 0) {
@@ -460,13 +516,10 @@ void Scene::drive_palm() noexcept {
     const Eigen::Isometry3d palm = palm_pose();
     const Eigen::Vector3d r = to_eigen(dBodyGetPosition(m.palm)) - palm.translation();
     const Eigen::Vector3d v = m.palm_velocity + m.palm_angular_velocity.cross(r);
-    dBodySetLinearVel(m.palm, v.x(), v.y(), v.z());
-    dBodySetAngularVel(m.palm, m.palm_angular_velocity.x(), m.palm_angular_velocity.y(),
-                       m.palm_angular_velocity.z());
+    set_palm_velocity(m, v, m.palm_angular_velocity);
     --m.palm_steps_left;
   } else {
-    dBodySetLinearVel(m.palm, 0, 0, 0);
-    dBodySetAngularVel(m.palm, 0, 0, 0);
+    set_palm_velocity(m, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   }
 }
 
@@ -476,9 +529,20 @@ struct CollideContext {
   Scene::Impl* impl;
   const HandModel* hand;
   const PhysicsParams* physics;
-  int contacts = 0;
+  StepLoad load;
   bool object_on_table = false;
 };
+
+// the count of StepLoad that a contact between these two geoms adds to
+int& load_of(StepLoad& load, const GeomTag& a, const GeomTag& b) {
+  const auto is = [&](Owner x, Owner y) {
+    return (a.owner == x && b.owner == y) || (a.owner == y && b.owner == x);
+  };
+  if (is(Owner::kFinger, Owner::kObject)) return load.finger_object;
+  if (is(Owner::kPalm, Owner::kObject)) return load.palm_object;
+  if (is(Owner::kObject, Owner::kTable)) return load.object_table;
+  return load.finger_other;
+}
 
 }  // namespace
 
@@ -486,7 +550,9 @@ void Scene::collide() noexcept {
   Impl& m = *impl_;
   dJointGroupEmpty(m.contacts.get());
   m.records.clear();
-  CollideContext ctx{&m, hand_, &physics_};
+  CollideContext ctx{&m, hand_, &physics_, {}};
+  for (int f = 0; f < hand_->finger_count(); ++f)
+    ctx.load.fingers += mounted(f) ? 1 : 0;
   auto near = [](void* data, dGeomID a, dGeomID b) {
     auto& c = *static_cast<CollideContext*>(data);
     Scene::Impl& im = *c.impl;
@@ -552,7 +618,7 @@ void Scene::collide() noexcept {
       }
       dJointID j = dJointCreateContact(im.world.get(), im.contacts.get(), &ct);
       dJointAttach(j, ba, bb);
-      ++c.contacts;
+      ++load_of(c.load, *ta, *tb);
       // contacts on finger links feed the emulated joint torque sensors
       for (int side = 0; side < 2; ++side) {
         const GeomTag* t = side == 0 ? ta : tb;
@@ -576,7 +642,7 @@ void Scene::collide() noexcept {
     }
   };
   dSpaceCollide(m.space.get(), &ctx, near);
-  contact_count_ = ctx.contacts;
+  load_ = ctx.load;
   object_on_table_ = ctx.object_on_table;
 }
 
@@ -659,7 +725,7 @@ PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {
     // medial actuator carries coupling * the tendon's torque, as through a real tendon
     const double c = fm.distal_coupling;
     const double err = c * m.medial_q(f) - m.distal_q(f);
-    const double v_target = c * dq2 + physics_.tendon_correction * err / physics_.step;
+    const double v_target = c * dq2 + physics_.tendon_correction_rate * err;
     dJointSetHingeParam(m.distal_joint[fi], dParamVel, -v_target);
     (void)dq3;
     t2 -= c * m.tendon_torque[fi];
@@ -784,6 +850,45 @@ Eigen::Vector3d Scene::fingertip(int f) const noexcept {
   const LinkModel& lm = hand_->finger(f).links[2];
   return body_pose(impl_->links[static_cast<std::size_t>(f)][2]) *
          Eigen::Vector3d(0, 0, (1.0 - lm.com) * lm.length);
+}
+
+double Scene::hand_clearance(const Eigen::Vector3d& palm_path) const noexcept {
+  const Impl& m = *impl_;
+  if (m.object == nullptr) return std::numeric_limits<double>::infinity();
+  const Eigen::Vector3d com = object_com();
+  const Eigen::Vector3d palm_centre = to_eigen(dBodyGetPosition(m.palm));
+  double clearance = segment_distance(com, palm_centre, palm_path) -
+                     0.5 * hand_->palm().size.norm() - object_bound_;
+  for (int f = 0; f < hand_->finger_count(); ++f) {
+    if (!mounted(f)) continue;
+    const FingerModel& fm = hand_->finger(f);
+    // the farthest any point of the finger gets from its base joint: the links stretched out
+    double length = 0.0;
+    double thickness = fm.tip_radius;
+    for (const LinkModel& l : fm.links) {
+      length += l.length;
+      thickness = std::max(thickness, l.radius);
+    }
+    const double reach = length + thickness;
+    dVector3 base;
+    dJointGetUniversalAnchor(m.base_joint[static_cast<std::size_t>(f)], base);
+    clearance = std::min(clearance,
+                         segment_distance(com, to_eigen(base), palm_path) - reach - object_bound_);
+  }
+  return clearance;
+}
+
+double Scene::height_above_object() const noexcept {
+  const Impl& m = *impl_;
+  if (m.object == nullptr) return std::numeric_limits<double>::infinity();
+  double lowest = std::numeric_limits<double>::infinity();
+  for (const Impl::Drawn& d : m.drawn) {
+    if (d.body == "object") continue;
+    dReal aabb[6];
+    dGeomGetAABB(d.geom, aabb);
+    lowest = std::min(lowest, static_cast<double>(aabb[4]));
+  }
+  return lowest - (object_com().z() + object_bound_);
 }
 
 SceneSnapshot Scene::snapshot() const {

@@ -39,8 +39,9 @@ struct PhysicsParams {
   double finger_rolling_resistance = 0.0002;
   double rigid_contact_stiffness = 2.0e5;  //!< object on table [N/m]
   double rigid_contact_damping = 300.0;    //!< [N s/m]
-  //! fraction of the distal coupling error the tendon corrects per step [-]
-  double tendon_correction = 0.2;
+  //! how fast the tendon corrects the distal coupling error, as a rate [1/s] (400/s: a fifth of
+  //! the error per 0.5 ms step, a time constant of 2.5 ms)
+  double tendon_correction_rate = 400.0;
   double tendon_max_torque = 5.0;  //!< strongest pull of the tendon [Nm]
   double max_speed = 30.0;         //!< a body faster than this has blown up [m/s]
   double max_distance = 5.0;       //!< a body farther from the origin has blown up [m]
@@ -64,6 +65,31 @@ struct SceneSetup {
 struct FingerContact {
   bool touching = false;      //!< any link of the finger touches the object
   double normal_force = 0.0;  //!< sum of the normal forces on the object [N]
+};
+
+//! What the last step's constraint system held: the contact joints by the bodies they join, and
+//! the rows they add. A soft contact (a finger or the palm on anything) has 6 rows: the normal,
+//! two friction directions, two rolling and one spinning row; a rigid one (the object on the
+//! table) has 3. Each mounted finger's joints add kJointRowsPerFinger more (a universal joint 4,
+//! two hinges 5 each, the tendon's motor 1; a joint at a stop adds one row per stopped axis,
+//! not counted here).
+struct StepLoad {
+  static constexpr int kJointRowsPerFinger = 15;
+  static constexpr int kSoftContactRows = 6;
+  static constexpr int kRigidContactRows = 3;
+  int finger_object = 0;  //!< a finger's link or tip on the object
+  int finger_other = 0;   //!< a finger on the table or on another finger
+  int palm_object = 0;    //!< the palm on the object
+  int object_table = 0;   //!< the object on the table
+  int fingers = 0;        //!< mounted fingers
+  int contacts() const noexcept {
+    return finger_object + finger_other + palm_object + object_table;
+  }
+  int rows() const noexcept {
+    return fingers * kJointRowsPerFinger +
+           (finger_object + finger_other + palm_object) * kSoftContactRows +
+           object_table * kRigidContactRows;
+  }
 };
 
 //! A shape to draw: one primitive of a body at one moment. No ODE types, for renderers.
@@ -139,11 +165,23 @@ class Scene {
   }
   //! Fingertip centre of finger f in the world [m].
   Eigen::Vector3d fingertip(int f) const noexcept;
+  //! How far the hand stays from ever touching the object while the palm translates by
+  //! palm_path (world, from where it is now) with the fingers in any posture [m]: the least, over
+  //! the palm and each mounted finger, of the distance from the object's centre of mass to the
+  //! path of the finger's base joint (the palm's centre), minus the finger's reach (the palm's
+  //! half-diagonal) and the object's bounding radius. Positive: no joint motion and no part of
+  //! that path can bring any part of the hand to the object where it is. +inf without object.
+  double hand_clearance(const Eigen::Vector3d& palm_path) const noexcept;
+  //! How far the lowest point of the hand (any finger link, fingertip or palm corner) is above the
+  //! highest point the object can have (the top of its bounding sphere) [m]; +inf without object.
+  double height_above_object() const noexcept;
   //! Every shape with its pose and colour (allocates: not for the control cycle).
   SceneSnapshot snapshot() const;
 
   //! Number of contact joints created in the last step.
-  int contact_count() const noexcept { return contact_count_; }
+  int contact_count() const noexcept { return load_.contacts(); }
+  //! The contacts and rows of the last step's constraint system.
+  const StepLoad& step_load() const noexcept { return load_; }
 
   struct Impl;
 
@@ -166,7 +204,8 @@ class Scene {
   double time_ = 0.0;
   bool blown_up_ = false;
   bool object_on_table_ = false;
-  int contact_count_ = 0;
+  StepLoad load_;
+  double object_bound_ = 0.0;  //!< the object's bounding radius about its centre of mass [m]
   FingerMatrix q_initial_ = FingerMatrix::Zero();
   FingerMatrix contact_torque_ = FingerMatrix::Zero();
   std::array<FingerContact, kMaxFingers> finger_contacts_{};

@@ -1,3 +1,3 @@
 graspctl_benchmark(bench_sim
-  SOURCES trial_bench.cpp
+  SOURCES trial_bench.cpp step_cost_bench.cpp
   DEPENDS graspctl::sim)

@@ -95,6 +95,12 @@ TEST(Scene, PalmFollowsTheScriptedPathExactly) {
   scene.step(pd(q, dq, setup.q_initial));
   EXPECT_LT((scene.palm_pose().translation() - target.translation()).norm(), 1e-6);
   EXPECT_LT((scene.palm_pose().linear() - target.linear()).norm(), 1e-6);
+  // every finger rode along (each hangs from a mount of its own that moves as the palm does)
+  scene.joint_state(q, dq);
+  for (int f = 0; f < hand().finger_count(); ++f) {
+    const auto frames = finger_frames(hand(), f, scene.palm_pose(), q.col(f));
+    EXPECT_LT((scene.fingertip(f) - frames[3].translation()).norm(), 2e-4) << f;
+  }
   // it stays there
   for (int i = 0; i < 100; ++i) {
     scene.joint_state(q, dq);
@@ -122,6 +128,48 @@ TEST(Scene, EveryCatalogueObjectStandsStillOnTheTable) {
     EXPECT_TRUE(scene.object_on_table()) << o.id;
     EXPECT_LT(scene.object_velocity().norm(), 0.01) << o.id;
   }
+}
+
+// the rows of the last step's constraint system: the hand's joints, and a contact's rows by the
+// bodies it joins; the clearance says when no posture of the fingers can reach the object
+TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
+  const ObjectModel& stick = ObjectCatalogue::default_catalogue().get("glue_stick");
+  SceneSetup setup;
+  setup.hand = &hand();
+  setup.world_T_palm = palm_down(0.6);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  setup.fingers = {0, 1, 2};
+  setup.object = &stick;
+  Scene scene(setup);
+  FingerMatrix q, dq;
+  for (int i = 0; i < 50; ++i) {
+    scene.joint_state(q, dq);
+    ASSERT_EQ(scene.step(pd(q, dq, setup.q_initial)), PhysicsStatus::kOk);
+  }
+  const StepLoad& load = scene.step_load();
+  EXPECT_EQ(load.fingers, 3);
+  EXPECT_EQ(load.finger_object + load.finger_other + load.palm_object, 0);
+  EXPECT_GE(load.object_table, 1);
+  EXPECT_EQ(load.rows(),
+            3 * StepLoad::kJointRowsPerFinger + load.object_table * StepLoad::kRigidContactRows);
+  EXPECT_EQ(scene.contact_count(), load.object_table);
+  // 0.6 m up, the fingers (about 0.12 m long) cannot reach the stick, and the whole hand is
+  // above it; a path down to it can reach it
+  EXPECT_GT(scene.hand_clearance(Eigen::Vector3d::Zero()), 0.2);
+  EXPECT_GT(scene.height_above_object(), 0.3);
+  EXPECT_LT(scene.hand_clearance(Eigen::Vector3d(0, 0, -0.55)), 0.0);
+  // straight fingers pressed onto the table add soft rows
+  SceneSetup low = setup;
+  low.world_T_palm = palm_down(0.08);
+  low.q_initial = posture(0.0, 0.0, 0.0);
+  Scene pressed(low);
+  for (int i = 0; i < 200 && pressed.step_load().finger_other == 0; ++i) {
+    pressed.joint_state(q, dq);
+    ASSERT_EQ(pressed.step(pd(q, dq, low.q_initial)), PhysicsStatus::kOk);
+  }
+  EXPECT_GT(pressed.step_load().finger_other, 0);
+  EXPECT_LT(pressed.hand_clearance(Eigen::Vector3d::Zero()), 0.0);
+  EXPECT_LT(pressed.height_above_object(), 0.0);
 }
 
 TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
