@@ -121,7 +121,8 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"final_tilt_deg", m.final_tilt * 180.0 / M_PI},
             {"lift_rotation_deg", m.lift_rotation * 180.0 / M_PI},
             {"simulated_time_s", m.simulated_time},
-            {"solver_messages", m.solver_messages}}}};
+            {"solver_messages", m.solver_messages},
+            {"ended_when_decided", m.ended_when_decided}}}};
 }
 
 }  // namespace

@@ -58,6 +58,47 @@ double world_tilt(const Eigen::Isometry3d& t) {
   return std::acos(std::clamp(t.linear()(2, 2), -1.0, 1.0));
 }
 
+// A trial can end before its script does once its outcome can no longer change: the object has
+// lain still, touched by nothing, for kSettledTime, and the hand can no longer come to it. Either
+// no posture of the fingers anywhere along the rest of the arm's path reaches it
+// (Scene::hand_clearance > 0), or, once the lift has begun, the whole hand is above the object's
+// highest point (Scene::height_above_object > kAboveObject): the arm only rises or holds from
+// then on, and the controller, past its closing, only closes the fingers further, which lifts
+// their lowest points towards the palm. The object will lie there to the end, and every metric
+// that decides the outcome keeps its value.
+constexpr double kSettledTime = 0.05;    // [s]
+constexpr double kStillSpeed = 1e-3;     // [m/s]
+constexpr double kStillRotation = 0.02;  // [rad/s]
+constexpr double kAboveObject = 0.005;   // [m]
+
+// counts how long the object has been left alone, at rest and out of the hand's reach
+class SettledWatch {
+ public:
+  // out_of_reach(): whether the hand can no longer come to the object where it is now (asked
+  // only while the object rests untouched)
+  template <typename OutOfReach>
+  bool decided(const sim::Scene& scene, OutOfReach out_of_reach, double dt) {
+    const sim::StepLoad& load = scene.step_load();
+    const bool alone = load.finger_object == 0 && load.palm_object == 0 &&
+                       scene.object_velocity().norm() < kStillSpeed &&
+                       scene.object_angular_velocity().norm() < kStillRotation && out_of_reach();
+    settled_for_ = alone ? settled_for_ + dt : 0.0;
+    return settled_for_ >= kSettledTime - 1e-9;
+  }
+
+ private:
+  double settled_for_ = 0.0;
+};
+
+// what is left of the arm's path from the palm's position now [m]: the lift, from here (before
+// it) or from where it began (during it); nothing in the hold
+Eigen::Vector3d remaining_palm_path(TrialStage stage, const Eigen::Isometry3d& lift_from,
+                                    const Eigen::Isometry3d& palm, const Eigen::Vector3d& lift) {
+  if (stage == TrialStage::kHold) return Eigen::Vector3d::Zero();
+  if (stage == TrialStage::kLift) return lift_from.translation() + lift - palm.translation();
+  return lift;
+}
+
 // one trace row per cycle, in SI units
 class Trace {
  public:
@@ -264,6 +305,10 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
   Clock::duration physics_time{};
   Clock::duration controller_time{};
   std::string error;
+  SettledWatch settled;
+  ClosingRest closing_rest(plan, options.closing_rest);
+  bool decided = false;  // ended once the outcome could no longer change
+  const Eigen::Vector3d lift_path(0, 0, options.lift_height);
 
   for (;;) {
     if (options.stop != nullptr && options.stop->load(std::memory_order_relaxed)) {
@@ -396,7 +441,8 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
         if (controller.phase() == GraspPhase::kGrasped) {
           stage = TrialStage::kSqueeze;
           stage_start = t;
-        } else if (in_stage >= options.closing_timeout) {
+        } else if (closing_rest.update(state, in_stage, dt) ||
+                   in_stage >= options.closing_timeout) {
           begin_lift();
         }
         break;
@@ -415,11 +461,39 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
         break;
     }
     if (done) break;
+    if (options.end_when_decided && stage >= TrialStage::kClose) {
+      const Eigen::Vector3d path = remaining_palm_path(stage, lift_from, palm_now, lift_path);
+      const bool lifting = stage == TrialStage::kLift || stage == TrialStage::kHold;
+      const auto out_of_reach = [&] {
+        return scene.hand_clearance(path) > 0.0 ||
+               (lifting && scene.height_above_object() > kAboveObject);
+      };
+      if (settled.decided(scene, out_of_reach, dt)) {
+        decided = true;
+        break;
+      }
+    }
   }
+  m.ended_when_decided = decided;
 
-  // the outcome, from where the object ended up relative to the hand
+  // the outcome, from where the object ended up relative to the hand; a trial that ended once
+  // decided is judged with the palm where the script would have taken it, around an object that
+  // lies where it is: the lift would begin (or began) with it there, and the hold end so
   const Eigen::Isometry3d obj = scene.object_pose();
-  const Eigen::Isometry3d palm_T_object = scene.palm_pose().inverse() * obj;
+  Eigen::Isometry3d palm_end = scene.palm_pose();
+  if (decided) {
+    if (stage != TrialStage::kLift && stage != TrialStage::kHold) {
+      lift_from = palm_end;
+      palm_T_object_lift = palm_end.inverse() * obj;
+      lifted = true;
+    }
+    if (stage != TrialStage::kHold) {
+      palm_end = lift_from;
+      palm_end.translation() += lift_path;
+      palm_T_object_hold = palm_end.inverse() * obj;
+    }
+  }
+  const Eigen::Isometry3d palm_T_object = palm_end.inverse() * obj;
   m.simulated_time = t;
   // counted by the simulated hand itself: a linked hand steps on its emulator's thread
   m.solver_messages = simulated.solver_messages();

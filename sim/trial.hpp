@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "controller/closing_rest.hpp"
 #include "controller/contact_detector.hpp"
 #include "controller/controller_params.hpp"
 #include "controller/grasp_plan.hpp"
@@ -68,6 +69,9 @@ struct TrialMetrics {
   double lift_rotation = 0.0;
   double simulated_time = 0.0;  //!< [s]
   int solver_messages = 0;      //!< ODE messages (LCP warnings) during the trial
+  //! the trial ended before its script did, once its outcome could no longer change (the object
+  //! left alone at rest out of the hand's reach); simulated_time is then the time it ran
+  bool ended_when_decided = false;
 };
 
 //! Wall-clock time a trial took, split by what it did [s]. Not part of the outcome: it differs
@@ -135,6 +139,9 @@ struct TrialOptions {
   std::filesystem::path trace_csv;                  //!< every cycle as CSV; empty: no trace
   std::function<void(const TrialCycle&)> observer;  //!< called after every cycle; may be empty
   const std::atomic<bool>* stop = nullptr;  //!< when it turns true the trial ends ("stopped")
+  //! end the trial once its outcome can no longer change (the object left alone at rest out of
+  //! the hand's reach) instead of running the script to its end; the outcome is the same
+  bool end_when_decided = true;
   HandLink hand_link;          //!< empty: the controller talks to the simulated hand directly
   sim::PhysicsParams physics;  //!< the world's parameters
 
@@ -143,10 +150,12 @@ struct TrialOptions {
   double approach_distance = 0.08;  //!< the arm starts this far back from the pre-grasp pose [m]
   double approach_time = 1.0;       //!< [s]
   double closing_timeout = 4.0;     //!< the arm lifts anyway after this long [s]
-  double squeeze_wait = 0.4;        //!< kGrasped to lift [s]
-  double lift_height = 0.1;         //!< [m]
-  double lift_time = 1.0;           //!< [s]
-  double hold_time = 1.0;           //!< [s]
+  //! the arm lifts as soon as the closing has come to rest (every finger of the form still)
+  ClosingRestParams closing_rest;
+  double squeeze_wait = 0.4;  //!< kGrasped to lift [s]
+  double lift_height = 0.1;   //!< [m]
+  double lift_time = 1.0;     //!< [s]
+  double hold_time = 1.0;     //!< [s]
 
   // variability from the seed
   double placement_jitter = 0.0007;          //!< standard deviation per axis of the placement [m]

@@ -122,5 +122,74 @@ TEST(Trial, StopFlagEndsTheTrialAsAnError) {
   EXPECT_LT(cycles, 110);
 }
 
+// A trial that ends once its outcome can no longer change (the object left alone, at rest, out of
+// the hand's reach) has the outcome and failure reason of the whole script, and the metrics that
+// decide them: adaptive 2-finger grasps of the glue stick that leave it standing (from the top at
+// (30, -10) mm, from the side at -40 and +30 mm) end early; one that holds it runs to the end.
+TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
+  struct Case {
+    Approach approach;
+    double x, y;
+    std::uint64_t seed;
+    bool ends_early;
+  };
+  const Case cases[] = {{Approach::kTop, 0.030, -0.010, 3218973206728188221U, true},
+                        {Approach::kSide, -0.040, 0.0, 1U, true},
+                        {Approach::kSide, 0.030, 0.0, 3192799963659727253U, true},
+                        {Approach::kTop, 0.030, 0.0, 1U, false}};
+  for (const Case& c : cases) {
+    TrialSpec spec;
+    spec.object = "glue_stick";
+    spec.form = 2;
+    spec.approach = c.approach;
+    spec.offset_x = c.x;
+    spec.offset_y = c.y;
+    spec.seed = c.seed;
+    TrialOptions whole;
+    whole.end_when_decided = false;
+    const TrialResult full = run_trial(spec, whole);
+    const TrialResult quick = run_trial(spec);
+    const std::string what = std::to_string(c.x) + ", " + std::to_string(c.y);
+    EXPECT_FALSE(full.metrics.ended_when_decided) << what;
+    EXPECT_EQ(quick.metrics.ended_when_decided, c.ends_early) << what;
+    EXPECT_EQ(quick.outcome, full.outcome) << what;
+    EXPECT_EQ(quick.failure_reason, full.failure_reason) << what;
+    if (!c.ends_early) {
+      EXPECT_TRUE(same_bits(quick, full)) << what;
+      continue;
+    }
+    EXPECT_EQ(quick.outcome, Outcome::kFailure) << what;
+    EXPECT_LT(quick.metrics.simulated_time, full.metrics.simulated_time - 0.5) << what;
+    EXPECT_NEAR(quick.metrics.lift_height, full.metrics.lift_height, 0.002) << what;
+    EXPECT_EQ(quick.metrics.approach_displacement, full.metrics.approach_displacement) << what;
+    EXPECT_NEAR(quick.metrics.final_tilt, full.metrics.final_tilt, 0.02) << what;
+    EXPECT_NEAR(quick.metrics.grasp_tilt, full.metrics.grasp_tilt, 0.02) << what;
+  }
+}
+
+// The arm lifts once the closing has come to rest (every finger of the form still for 0.3 s)
+// instead of waiting out the closing timeout; without the rest test it waits.
+TEST(Trial, LiftsOnceTheClosingHasComeToRest) {
+  TrialSpec spec;
+  spec.object = "glue_stick";
+  spec.form = 2;
+  spec.approach = Approach::kSide;
+  spec.strategy = Strategy::kNonAdaptive;
+  spec.offset_x = -0.040;
+  spec.offset_y = 0.010;
+  spec.seed = 5803475431779060663U;
+  TrialOptions wait;
+  wait.closing_rest.duration = 0.0;
+  wait.end_when_decided = false;
+  const TrialResult waited = run_trial(spec, wait);
+  TrialOptions rest = wait;
+  rest.closing_rest = ClosingRestParams{};
+  const TrialResult rested = run_trial(spec, rest);
+  // settle 0.2 + approach 1 + the whole closing timeout 4 + lift 1 + hold 1
+  EXPECT_NEAR(waited.metrics.simulated_time, 7.2, 0.01);
+  EXPECT_LT(rested.metrics.simulated_time, 6.0);
+  EXPECT_EQ(rested.outcome, waited.outcome);
+}
+
 }  // namespace
 }  // namespace graspctl
