@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -103,7 +104,11 @@ RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campa
   TrialStore store(db);
   const CampaignProgress at_start = store.progress(campaign_id);
   const auto params = controller_overrides(at_start.campaign);
-  const std::vector<PlannedTrial> pending = store.planned_trials(campaign_id, true);
+  // the trials with the most fingers first (they cost the most per step), so that the last
+  // trials to run are short ones and no worker waits long for the others at the end
+  std::vector<PlannedTrial> pending = store.planned_trials(campaign_id, true);
+  std::stable_sort(pending.begin(), pending.end(),
+                   [](const PlannedTrial& a, const PlannedTrial& b) { return a.form > b.form; });
 
   // a real hand is one hand: its trials run one after the other
   const bool one_hand = is_real_hand(at_start.campaign.backend);
