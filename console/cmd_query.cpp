@@ -35,7 +35,7 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
                   "read-only)");
   auto* json_flag = cmd->add_flag("--json", *json, "As JSON");
   cmd->add_flag("--csv", *csv, "As CSV")->excludes(json_flag);
-  cmd->callback([&ctx, db, campaign, filters, sql, json, csv] {
+  cmd->callback([&ctx, cmd, db, campaign, filters, sql, json, csv] {
     std::vector<ColumnFilter> conditions;
     for (const std::string& f : *filters) {
       const auto eq = f.find('=');
@@ -43,6 +43,8 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
         throw ConfigError(fmt::format("query: '{}' is not a filter (expected column=value)", f));
       conditions.push_back({f.substr(0, eq), f.substr(eq + 1)});
     }
+    if (cmd->count("--sql") > 0 && sql->find_first_not_of(" \t\r\n;") == std::string::npos)
+      throw ConfigError("query: --sql is empty (expected one SQL statement that only reads)");
     if (!sql->empty() && (!conditions.empty() || !campaign->empty()))
       throw ConfigError(
           "query: --sql takes no --campaign or column=value filters (put them in "

@@ -1,9 +1,11 @@
 #include "storage/database.hpp"
 
 #include <fmt/format.h>
+
 #include <sqlite3.h>
 #include <strings.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -343,7 +345,8 @@ void Database::exec(std::string_view sql) {
 
 Statement Database::prepare(std::string_view sql) const {
   sqlite3_stmt* stmt = nullptr;
-  const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
+  const char* tail = nullptr;
+  const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, &tail);
   Statement owner(db_, stmt, path_);
   if (rc == SQLITE_AUTH && read_only_)
     throw StorageError(fmt::format(
@@ -353,6 +356,18 @@ Statement Database::prepare(std::string_view sql) const {
   if (rc != SQLITE_OK) throw StorageError(fmt::format("database {}: {}", path_, errmsg(db_)));
   if (stmt == nullptr)
     throw StorageError(fmt::format("database {}: the SQL text holds no statement", path_));
+  // one statement only: what follows it may be blanks, semicolons and comments, nothing that
+  // would be silently left unrun
+  const std::string_view rest = sql.substr(static_cast<std::size_t>(tail - sql.data()));
+  sqlite3_stmt* next = nullptr;
+  const int next_rc =
+      sqlite3_prepare_v2(db_, rest.data(), static_cast<int>(rest.size()), &next, nullptr);
+  sqlite3_finalize(next);
+  if (next != nullptr || next_rc != SQLITE_OK)
+    throw StorageError(fmt::format(
+        "database {}: the SQL text holds more than one statement; give one (after the first "
+        "comes: {})",
+        path_, rest.substr(std::min(rest.size(), rest.find_first_not_of(" \t\r\n;")))));
   return owner;
 }
 

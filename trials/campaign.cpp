@@ -182,6 +182,8 @@ std::vector<Approach> read_approaches(const Reader& r) {
 }
 
 void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
+  if (r.has("object") && r.has("objects"))
+    r.fail("objects", "give either object = \"ID\" or objects = [...], not both");
   const auto objects_node = r.node("objects");
   std::vector<std::string> objects =
       objects_node ? read_strings(r, "objects") : std::vector<std::string>{r.string("object")};
@@ -263,9 +265,10 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   c.backend = r.string_or("backend", "sim");
   static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
   if (!std::regex_match(c.backend, kBackend))
-    r.fail("backend", fmt::format("expected \"sim\", \"emulator\" or \"can:IFACE\" (a CAN interface "
-                                  "name), found \"{}\"",
-                                  c.backend));
+    r.fail("backend",
+           fmt::format("expected \"sim\", \"emulator\" or \"can:IFACE\" (a CAN interface "
+                       "name), found \"{}\"",
+                       c.backend));
   if (r.has("seed")) c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
   if (r.has("repetitions")) c.repetitions = static_cast<int>(r.integer("repetitions", 1, 1000));
 

@@ -656,6 +656,19 @@ TEST(TrialStore, ReadOnlySqlRefusesWrites) {
   EXPECT_EQ(std::get<std::int64_t>(r.rows[0][0]), 12);
   EXPECT_THROW(run_readonly_sql(db, "DELETE FROM trials"), StorageError);
   EXPECT_THROW(run_readonly_sql(db, "DROP VIEW trial_results"), StorageError);
+  // one statement only: a second one would be silently left unrun
+  for (const char* two : {"SELECT 1; DELETE FROM results", "SELECT 1; SELECT 2", "SELECT 1; SELEKT",
+                          "SELECT 1 -- note\n; SELECT 2"}) {
+    try {
+      run_readonly_sql(db, two);
+      ADD_FAILURE() << "ran " << two;
+    } catch (const StorageError& e) {
+      EXPECT_NE(std::string(e.what()).find("more than one statement"), std::string::npos)
+          << e.what();
+    }
+  }
+  // blanks, semicolons and comments after the one statement are fine
+  EXPECT_EQ(run_readonly_sql(db, "SELECT 7 AS n;  -- the answer\n;").rows.size(), 1u);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 12);
 }
 

@@ -198,6 +198,14 @@ TEST(Campaign, MistakesAreRefusedWithFileLineAndColumn) {
        "grasps: missing"},
       {"duplicate grasp", replace(kFull, "[\"glue_stick\", \"mug\"]", "[\"mug\", \"mug\"]"),
        "listed twice"},
+      {"object and objects",
+       replace(kFull,
+               "objects = [\"glue_stick\", \"mug\"]\nforms = [2, 3]\napproaches = [\"top\", "
+               "\"side\"]\n",
+               "") +
+           "[[grasps]]\nobject = \"glue_stick\"\nobjects = [\"mug\"]\nforms = [2]\n"
+           "approaches = [\"top\"]\n",
+       "grasps[0].objects: give either object = \"ID\" or objects = [...], not both"},
       {"too many trials",
        replace(replace(kFull, "repetitions = 3", "repetitions = 1000"), "step_mm = 5",
                "step_mm = 0.1"),
