@@ -24,6 +24,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
+#include "console/option_checks.hpp"
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
 #include "storage/database.hpp"
@@ -627,8 +628,9 @@ void add_campaign_commands(CLI::App& app, CliContext& ctx) {
   auto name = std::make_shared<std::string>();
   auto revision = std::make_shared<int>(0);
   auto show_json = std::make_shared<bool>(false);
-  show->add_option("name", *name, "The campaign")->required();
-  show->add_option("--revision", *revision, "A revision other than the latest");
+  show->add_option("name", *name, "The campaign")->required()->check(not_empty("a campaign name"));
+  show->add_option("--revision", *revision, "A revision other than the latest")
+      ->check(positive_whole_number());
   add_db_option(*show, show_db);
   show->add_flag("--json", *show_json, "As JSON");
   show->callback([&ctx, show_db, name, revision, show_json] {

@@ -11,6 +11,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
+#include "console/option_checks.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
 #include "storage/output_guard.hpp"
@@ -26,7 +27,9 @@ void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& 
   auto campaign = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
   add_db_option(*cmd, db);
-  cmd->add_option("--campaign", *campaign, "The campaign (its latest revision)")->required();
+  cmd->add_option("--campaign", *campaign, "The campaign (its latest revision)")
+      ->required()
+      ->check(not_empty("a campaign name"));
   cmd->add_option("--out", *out, "The file to write")->required();
   cmd->callback([&ctx, db, campaign, out, format] {
     const std::filesystem::path db_path = resolve_db_path(*db);

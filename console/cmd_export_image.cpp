@@ -15,6 +15,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
+#include "console/option_checks.hpp"
 #include "console/tui/map_image.hpp"
 #include "controller/errors.hpp"
 #include "render/success_map.hpp"
@@ -103,7 +104,9 @@ std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all,
 
 void add_map_options(CLI::App* cmd, MapOptions& o, bool filters) {
   cmd->add_option("--db", o.db, "The trial database (default: $GRASPCTL_DB, else graspctl.db)");
-  cmd->add_option("--campaign", o.campaign, "The campaign (its latest revision)")->required();
+  cmd->add_option("--campaign", o.campaign, "The campaign (its latest revision)")
+      ->required()
+      ->check(not_empty("a campaign name"));
   if (filters) {
     cmd->add_option("--object", o.object, "Only this object (catalogue id)");
     cmd->add_option("--form", o.form, "Only this finger form: 2, 3 or 5");

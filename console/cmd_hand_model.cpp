@@ -30,7 +30,8 @@ void add_hand_model_commands(CLI::App& app, CliContext& ctx) {
     }
     for (const FingerForm& form : model.forms()) {
       std::string names;
-      for (int i : form.fingers) names += (names.empty() ? "" : ", ") + model.finger(i).name;
+      for (int i : form.fingers)
+        names += (names.empty() ? "" : ", ") + model.finger(i).name;
       ctx.out << fmt::format("  form {}: {}\n", form.id, names);
     }
     ctx.status = kExitOk;

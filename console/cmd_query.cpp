@@ -11,6 +11,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
+#include "console/option_checks.hpp"
 #include "controller/errors.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
@@ -28,7 +29,8 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
   auto json = std::make_shared<bool>(false);
   auto csv = std::make_shared<bool>(false);
   add_db_option(*cmd, db);
-  cmd->add_option("--campaign", *campaign, "One campaign (its latest revision)");
+  cmd->add_option("--campaign", *campaign, "One campaign (its latest revision)")
+      ->check(not_empty("a campaign name"));
   cmd->add_option("filters", *filters, "Conditions column=value on columns of trial_results");
   cmd->add_option("--sql", *sql,
                   "One SQL statement that only reads (the database is opened "

@@ -8,6 +8,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
+#include "console/option_checks.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/statistics.hpp"
@@ -25,7 +26,8 @@ void add_summary_commands(CLI::App& app, CliContext& ctx) {
   auto json = std::make_shared<bool>(false);
   auto csv = std::make_shared<bool>(false);
   add_db_option(*cmd, db);
-  cmd->add_option("--campaign", *campaign, "One campaign (its latest revision); default: all");
+  cmd->add_option("--campaign", *campaign, "One campaign (its latest revision); default: all")
+      ->check(not_empty("a campaign name"));
   auto* json_flag = cmd->add_flag("--json", *json, "As JSON");
   cmd->add_flag("--csv", *csv, "As CSV")->excludes(json_flag);
   cmd->callback([&ctx, db, campaign, json, csv] {

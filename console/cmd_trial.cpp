@@ -11,6 +11,7 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "console/option_checks.hpp"
 #include "console/trial_pictures.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
@@ -137,7 +138,8 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
   cmd->add_option("--offset", args->offset,
                   "Object's offset from its expected position, x,y in mm (default 0,0; "
                   "write --offset=-20,0 for negative values)");
-  cmd->add_option("--seed", args->seed, "Seed of jitter, friction spread and sensor noise");
+  cmd->add_option("--seed", args->seed, "Seed of jitter, friction spread and sensor noise")
+      ->check(seed_value());
   cmd->add_option("--param", args->params, "Controller parameter override name=value (SI units)")
       ->allow_extra_args(false);
   cmd->add_option("--trace", args->trace, "Write every cycle to this CSV file");
