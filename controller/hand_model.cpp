@@ -2,16 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <set>
-#include <sstream>
-#include <toml++/toml.h>
 
 #include "controller/errors.hpp"
+#include "controller/text_file.hpp"
 
 namespace graspctl {
 namespace {
@@ -30,8 +29,8 @@ class Reader {
   [[noreturn]] void fail(std::string_view key, const std::string& what) const {
     const toml::node* node = table_.get(key);
     const auto& region = node != nullptr ? node->source() : table_.source();
-    throw ModelError(fmt::format("hand model {}:{}: {}: {}", source_, region.begin.line,
-                                 field(key), what));
+    throw ModelError(
+        fmt::format("hand model {}:{}: {}: {}", source_, region.begin.line, field(key), what));
   }
   std::string field(std::string_view key) const {
     return path_.empty() ? std::string(key) : fmt::format("{}.{}", path_, key);
@@ -43,7 +42,8 @@ class Reader {
     for (const auto& [key, node] : table_) {
       if (std::find(known.begin(), known.end(), key.str()) == known.end()) {
         std::string list;
-        for (auto k : known) list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
+        for (auto k : known)
+          list += fmt::format("{}{}", list.empty() ? "" : ", ", k);
         throw ModelError(fmt::format("hand model {}:{}: {}: unknown field (expected one of: {})",
                                      source_, node.source().begin.line, field(key.str()), list));
       }
@@ -105,20 +105,28 @@ class Reader {
   double positive(std::string_view key, bool allow_zero = false) const {
     double v = number(key);
     if (!std::isfinite(v) || v < 0.0 || (!allow_zero && v == 0.0))
-      fail(key, fmt::format("expected a {} number, found {}", allow_zero ? "non-negative" : "positive", v));
+      fail(key, fmt::format("expected a {} number, found {}",
+                            allow_zero ? "non-negative" : "positive", v));
     return v;
   }
 
  private:
   static std::string type_name(const toml::node& node) {
     switch (node.type()) {
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a number";
-      case toml::node_type::boolean: return "a boolean";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::table: return "a table";
-      default: return "a date or time";
+      case toml::node_type::string:
+        return "a string";
+      case toml::node_type::integer:
+        return "an integer";
+      case toml::node_type::floating_point:
+        return "a number";
+      case toml::node_type::boolean:
+        return "a boolean";
+      case toml::node_type::array:
+        return "an array";
+      case toml::node_type::table:
+        return "a table";
+      default:
+        return "a date or time";
     }
   }
 
@@ -202,11 +210,10 @@ Eigen::Isometry3d read_mount(const Reader& r) {
 }
 
 std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ModelError(fmt::format("hand model {}: cannot open the file", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  TextFile file = read_text_file(path);
+  if (!file.error.empty())
+    throw ModelError(fmt::format("hand model {}: {}", path.string(), file.error));
+  return std::move(file.text);
 }
 
 }  // namespace
@@ -351,7 +358,8 @@ HandModel HandModel::from_toml(std::string_view text, std::string_view source) {
     if (id == nullptr || !id->is_integer()) fr.fail("id", "expected an integer (2, 3 or 5)");
     form.id = static_cast<int>(*id->value<std::int64_t>());
     const toml::node* list = t->get("fingers");
-    if (list == nullptr || !list->is_array()) fr.fail("fingers", "expected an array of finger names");
+    if (list == nullptr || !list->is_array())
+      fr.fail("fingers", "expected an array of finger names");
     for (const toml::node& n : *list->as_array()) {
       auto fname = n.value<std::string>();
       if (!fname) fr.fail("fingers", "expected finger names (strings)");
@@ -390,21 +398,24 @@ int HandModel::finger_index(std::string_view name) const {
 }
 
 bool HandModel::has_form(int id) const noexcept {
-  return std::any_of(forms_.begin(), forms_.end(), [id](const FingerForm& f) { return f.id == id; });
+  return std::any_of(forms_.begin(), forms_.end(),
+                     [id](const FingerForm& f) { return f.id == id; });
 }
 
 const FingerForm& HandModel::form(int id) const {
   for (const FingerForm& f : forms_)
     if (f.id == id) return f;
   std::string list;
-  for (const FingerForm& f : forms_) list += fmt::format("{}{}", list.empty() ? "" : ", ", f.id);
+  for (const FingerForm& f : forms_)
+    list += fmt::format("{}{}", list.empty() ? "" : ", ", f.id);
   throw ConfigError(fmt::format("form: expected one of {} fingers, found {}", list, id));
 }
 
 double HandModel::total_mass() const noexcept {
   double m = palm_.mass;
   for (const FingerModel& f : fingers_)
-    for (const LinkModel& l : f.links) m += l.mass;
+    for (const LinkModel& l : f.links)
+      m += l.mass;
   return m;
 }
 

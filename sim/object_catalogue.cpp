@@ -5,12 +5,11 @@
 #include <toml++/toml.h>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <numbers>
-#include <sstream>
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "controller/text_file.hpp"
 
 namespace graspctl::sim {
 namespace {
@@ -281,12 +280,10 @@ ObjectCatalogue ObjectCatalogue::from_toml(std::string_view text, std::string_vi
 }
 
 ObjectCatalogue ObjectCatalogue::from_file(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in)
-    throw ConfigError(fmt::format("object catalogue {}: cannot open the file", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return from_toml(ss.str(), path.string());
+  const TextFile file = read_text_file(path);
+  if (!file.error.empty())
+    throw ConfigError(fmt::format("object catalogue {}: {}", path.string(), file.error));
+  return from_toml(file.text, path.string());
 }
 
 const ObjectCatalogue& ObjectCatalogue::default_catalogue() {

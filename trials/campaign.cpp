@@ -5,15 +5,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <regex>
 #include <set>
-#include <sstream>
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "controller/text_file.hpp"
 
 namespace graspctl {
 namespace {
@@ -220,13 +219,10 @@ std::pair<double, double> read_range(const Reader& r, std::string_view key) {
 }
 
 std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    throw ConfigError(
-        fmt::format("campaign {}: cannot read the file (does it exist?)", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  TextFile file = read_text_file(path);
+  if (!file.error.empty())
+    throw ConfigError(fmt::format("campaign {}: {}", path.string(), file.error));
+  return std::move(file.text);
 }
 
 }  // namespace

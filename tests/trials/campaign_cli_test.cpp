@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <spawn.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -361,6 +362,9 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
   std::string far = kTiny;
   far.replace(far.find("x_mm = [0, 10]"), 14, "x_mm = [0, 90]");
   std::string bad_param = kTiny + std::string("[controller]\nno_such_gain = 1.0\n");
+  std::filesystem::create_directory(dir / "folder.toml");
+  ASSERT_EQ(::mkfifo((dir / "fifo.toml").c_str(), 0600), 0);
+  std::ofstream(dir / "huge.toml") << std::string((4U << 20U) + 1, '#');
   const std::vector<Case> cases = {
       {{"campaign", "run", write("a.toml", unknown_key), "--db", db_s}, "a.toml:7:1: sed"},
       {{"campaign", "run", write("b.toml", empty_grid), "--db", db_s}, "grid is empty"},
@@ -369,7 +373,17 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
       {{"campaign", "run", write("d.toml", unknown_object), "--db", db_s}, "teapot"},
       {{"campaign", "run", write("e.toml", far), "--db", db_s}, "reach"},
       {{"campaign", "run", write("f.toml", bad_param), "--db", db_s}, "no_such_gain"},
-      {{"campaign", "run", (dir / "missing.toml").string(), "--db", db_s}, "cannot read"},
+      {{"campaign", "run", (dir / "missing.toml").string(), "--db", db_s}, "no such file"},
+      // not files to read: never opened (a FIFO would block), never read to the end
+      {{"campaign", "run", (dir / "folder.toml").string(), "--db", db_s},
+       "folder.toml: is a folder, not a file"},
+      {{"campaign", "run", (dir / "fifo.toml").string(), "--db", db_s}, "not a regular file"},
+      {{"campaign", "run", "/dev/zero", "--db", db_s}, "/dev/zero: is not a regular file"},
+      {{"campaign", "run", (dir / "huge.toml").string(), "--db", db_s}, "more than the 4 MiB"},
+      {{"hand-model", "--file", "/dev/zero"}, "hand model /dev/zero: is not a regular file"},
+      {{"hand-model", "--file", (dir / "folder.toml").string()}, "is a folder"},
+      {{"trial", "--objects", "/dev/zero"}, "object catalogue /dev/zero: is not a regular file"},
+      {{"trial", "--objects", (dir / "fifo.toml").string()}, "not a regular file"},
       {{"campaign", "run", "--preset", "no-such", "--db", db_s}, "presets: demo"},
       {{"campaign", "run", "--db", db_s}, "--preset"},
       {{"campaign", "run", "--preset", "demo", "--jobs", "-1", "--db", db_s}, "--jobs"},
