@@ -883,7 +883,9 @@ double Scene::height_above_object() const noexcept {
   if (m.object == nullptr) return std::numeric_limits<double>::infinity();
   double lowest = std::numeric_limits<double>::infinity();
   for (const Impl::Drawn& d : m.drawn) {
-    if (d.body == "object") continue;
+    // the hand's geoms: by their tag, not by the drawn name (no string compare per cycle)
+    const auto* tag = static_cast<const GeomTag*>(dGeomGetData(d.geom));
+    if (tag == nullptr || tag->owner == Owner::kObject) continue;
     dReal aabb[6];
     dGeomGetAABB(d.geom, aabb);
     lowest = std::min(lowest, static_cast<double>(aabb[4]));

@@ -43,6 +43,19 @@ TrialSpec offset_spec() {
   return s;
 }
 
+// a 2-finger grasp of the glue stick
+TrialSpec stick_spec(Approach approach, Strategy strategy, double x, double y, std::uint64_t seed) {
+  TrialSpec s;
+  s.object = "glue_stick";
+  s.form = 2;
+  s.approach = approach;
+  s.strategy = strategy;
+  s.offset_x = x;
+  s.offset_y = y;
+  s.seed = seed;
+  return s;
+}
+
 TEST(Trial, ReplaysExactlyAlsoInThreads) {
   const TrialSpec spec = offset_spec();
   const TrialResult first = run_trial(spec);
@@ -66,11 +79,7 @@ TEST(Trial, ReplaysExactlyAlsoInThreads) {
 // patch resists spinning and rolling (PhysicsParams::finger_patch_radius,
 // finger_rolling_resistance), as a soft fingertip does.
 TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
-  TrialSpec spec;
-  spec.object = "glue_stick";
-  spec.form = 2;
-  spec.approach = Approach::kSide;
-  spec.strategy = Strategy::kAdaptive;
+  TrialSpec spec = stick_spec(Approach::kSide, Strategy::kAdaptive, 0.0, 0.0, 1);
   TrialOptions point;
   point.physics.finger_patch_radius = 0.0;
   point.physics.finger_rolling_resistance = 0.0;
@@ -138,13 +147,7 @@ TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
                         {Approach::kSide, 0.030, 0.0, 3192799963659727253U, true},
                         {Approach::kTop, 0.030, 0.0, 1U, false}};
   for (const Case& c : cases) {
-    TrialSpec spec;
-    spec.object = "glue_stick";
-    spec.form = 2;
-    spec.approach = c.approach;
-    spec.offset_x = c.x;
-    spec.offset_y = c.y;
-    spec.seed = c.seed;
+    const TrialSpec spec = stick_spec(c.approach, Strategy::kAdaptive, c.x, c.y, c.seed);
     TrialOptions whole;
     whole.end_when_decided = false;
     const TrialResult full = run_trial(spec, whole);
@@ -170,14 +173,8 @@ TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
 // The arm lifts once the closing has come to rest (every finger of the form still for 0.3 s)
 // instead of waiting out the closing timeout; without the rest test it waits.
 TEST(Trial, LiftsOnceTheClosingHasComeToRest) {
-  TrialSpec spec;
-  spec.object = "glue_stick";
-  spec.form = 2;
-  spec.approach = Approach::kSide;
-  spec.strategy = Strategy::kNonAdaptive;
-  spec.offset_x = -0.040;
-  spec.offset_y = 0.010;
-  spec.seed = 5803475431779060663U;
+  const TrialSpec spec =
+      stick_spec(Approach::kSide, Strategy::kNonAdaptive, -0.040, 0.010, 5803475431779060663U);
   TrialOptions wait;
   wait.closing_rest.duration = 0.0;
   wait.end_when_decided = false;
