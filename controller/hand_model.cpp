@@ -7,7 +7,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
+#include <optional>
 #include <set>
+#include <string>
 
 #include "controller/errors.hpp"
 #include "controller/text_file.hpp"
@@ -216,6 +218,51 @@ std::string read_text(const std::filesystem::path& path) {
   return std::move(file.text);
 }
 
+// The element of the array root[key] whose field `field` prints as `value` ("fingers", "name",
+// "thumb" or "forms", "id", "2").
+const toml::table* element_by(const toml::table& root, std::string_view key, std::string_view field,
+                              std::string_view value) {
+  const toml::array* arr = root[key].as_array();
+  if (arr == nullptr) return nullptr;
+  for (const toml::node& n : *arr) {
+    const toml::table* t = n.as_table();
+    if (t == nullptr) continue;
+    const toml::node* f = t->get(field);
+    if (f == nullptr) continue;
+    if (auto s = f->value<std::string>(); s && *s == value) return t;
+    if (auto i = f->value<std::int64_t>(); i && std::to_string(*i) == value) return t;
+  }
+  return nullptr;
+}
+
+// The line of the field that a model check names ("fingers[thumb].joints.abduction.lower_deg",
+// "forms[2].id", "palm"): a finger's field is looked up in its own table, else in
+// finger_defaults, from which it inherits it.
+std::optional<std::size_t> field_line(const toml::table& root, std::string_view field) {
+  auto line_of = [](const toml::node& n) {
+    return static_cast<std::size_t>(n.source().begin.line);
+  };
+  const std::size_t open = field.find('[');
+  const std::size_t close = field.find(']');
+  if (open == std::string_view::npos || close == std::string_view::npos || close < open) {
+    const toml::node_view<const toml::node> n = toml::at_path(root, field);
+    if (n) return line_of(*n.node());
+    return std::nullopt;
+  }
+  const std::string_view array = field.substr(0, open);
+  const std::string_view key = field.substr(open + 1, close - open - 1);
+  const std::string_view rest =
+      close + 1 < field.size() && field[close + 1] == '.' ? field.substr(close + 2) : "";
+  const toml::table* element = element_by(root, array, array == "forms" ? "id" : "name", key);
+  if (element == nullptr) return std::nullopt;
+  if (rest.empty()) return line_of(*element);
+  if (const auto own = toml::at_path(*element, rest)) return line_of(*own.node());
+  if (array == "fingers")
+    if (const auto inherited = toml::at_path(root, fmt::format("finger_defaults.{}", rest)))
+      return line_of(*inherited.node());
+  return line_of(*element);
+}
+
 }  // namespace
 
 HandModel::HandModel(std::string name, PalmModel palm, std::vector<FingerModel> fingers,
@@ -253,10 +300,12 @@ void HandModel::validate() const {
       const JointLimits& l = f.joints[static_cast<std::size_t>(j)];
       const std::string jw = fmt::format("{}.joints.{}", where, kJointNames[j]);
       if (!(l.lower < l.upper))
-        fail(fmt::format("{}: lower_deg must be below upper_deg (found {} and {} deg)", jw,
+        fail(fmt::format("{}.lower_deg: must be below upper_deg (found {:g} and {:g} deg)", jw,
                          l.lower / kDeg, l.upper / kDeg));
       if (l.lower < -std::numbers::pi || l.upper > std::numbers::pi)
-        fail(jw + ": limits must lie within -180 and 180 deg");
+        fail(fmt::format("{}.{}: limits must lie within -180 and 180 deg (found {:g} and {:g})", jw,
+                         l.lower < -std::numbers::pi ? "lower_deg" : "upper_deg", l.lower / kDeg,
+                         l.upper / kDeg));
       if (!(l.max_torque > 0.0)) fail(jw + ".max_torque: expected a positive torque in Nm");
       if (!(l.max_velocity > 0.0)) fail(jw + ".max_velocity_deg: expected a positive speed");
       if (l.armature < 0.0) fail(jw + ".armature: expected a non-negative inertia in kg m^2");
@@ -278,7 +327,8 @@ void HandModel::validate() const {
         fail(lw + ".inertia: the moments violate the triangle inequality (not a rigid body)");
     }
     if (!(f.tip_radius > 0.0 && f.tip_radius < 0.05))
-      fail(where + ".tip_radius: expected 0 < radius < 0.05 m");
+      fail(fmt::format("{}.tip_radius: expected 0 < radius < 0.05 m, found {}", where,
+                       f.tip_radius));
     if (!(f.distal_coupling > 0.0)) fail(where + ".distal_coupling: expected a positive ratio");
     if (!(f.friction > 0.0)) fail(where + ".friction: expected a positive coefficient");
   }
@@ -286,10 +336,10 @@ void HandModel::validate() const {
   std::set<int> ids;
   for (const FingerForm& form : forms_) {
     const std::string where = fmt::format("forms[{}]", form.id);
-    if (!ids.insert(form.id).second) fail(where + ": the id is used twice");
+    if (!ids.insert(form.id).second) fail(where + ".id: the id is used twice");
     if (form.id != static_cast<int>(form.fingers.size()))
-      fail(fmt::format("{}: a form's id is its number of fingers, but it lists {}", where,
-                       form.fingers.size()));
+      fail(fmt::format("{}.id: a form's id is its number of fingers, but it lists {} fingers",
+                       where, form.fingers.size()));
     if (form.fingers.size() < 2) fail(where + ": a form needs the thumb and at least one finger");
     if (form.fingers.front() != thumb_) fail(where + ": the thumb must come first");
     std::set<int> seen;
@@ -378,6 +428,8 @@ HandModel HandModel::from_toml(std::string_view text, std::string_view source) {
     std::string msg = e.what();
     const std::string prefix = "hand model: ";
     if (msg.rfind(prefix, 0) == 0) msg = msg.substr(prefix.size());
+    const std::optional<std::size_t> line = field_line(root, msg.substr(0, msg.find(": ")));
+    if (line) throw ModelError(fmt::format("hand model {}:{}: {}", source, *line, msg));
     throw ModelError(fmt::format("hand model {}: {}", source, msg));
   }
 }

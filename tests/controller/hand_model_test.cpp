@@ -58,9 +58,11 @@ TEST(HandModel, ShippedHandHasFiveFingersAndTheThumbOpposes) {
   }
   // the thumb sits closest to the index finger
   const Eigen::Vector3d thumb_p = m.finger(m.thumb()).palm_T_base.translation();
-  const double to_index = (m.finger(m.finger_index("index")).palm_T_base.translation() - thumb_p).norm();
+  const double to_index =
+      (m.finger(m.finger_index("index")).palm_T_base.translation() - thumb_p).norm();
   for (const char* other : {"middle", "ring", "little"}) {
-    EXPECT_LT(to_index, (m.finger(m.finger_index(other)).palm_T_base.translation() - thumb_p).norm());
+    EXPECT_LT(to_index,
+              (m.finger(m.finger_index(other)).palm_T_base.translation() - thumb_p).norm());
   }
   EXPECT_GT(m.total_mass(), 1.0);
   EXPECT_LT(m.total_mass(), 2.0);
@@ -70,7 +72,8 @@ TEST(HandModel, FormsHaveTheRightFingers) {
   const HandModel& m = HandModel::default_model();
   auto names = [&](int id) {
     std::string out;
-    for (int f : m.form(id).fingers) out += m.finger(f).name + " ";
+    for (int f : m.form(id).fingers)
+      out += m.finger(f).name + " ";
     return out;
   };
   EXPECT_EQ(names(2), "thumb index ");
@@ -101,7 +104,8 @@ TEST(HandModel, JointLimitsMatchThePublishedHand) {
     EXPECT_NEAR(f.links[0].length, 0.055, 1e-12);
     EXPECT_NEAR(f.links[1].length, 0.025, 1e-12);
     EXPECT_DOUBLE_EQ(f.distal_coupling, 1.0);
-    for (const JointLimits& j : f.joints) EXPECT_GT(j.max_torque, 0.0);
+    for (const JointLimits& j : f.joints)
+      EXPECT_GT(j.max_torque, 0.0);
   }
 }
 
@@ -114,7 +118,8 @@ TEST(HandModel, ClampingRespectsEveryTorqueLimit) {
     TorqueCommand cmd;
     cmd.finger_count = m.finger_count();
     for (int f = 0; f < m.finger_count(); ++f)
-      for (int j = 0; j < kDofPerFinger; ++j) cmd.tau(j, f) = tau(rng);
+      for (int j = 0; j < kDofPerFinger; ++j)
+        cmd.tau(j, f) = tau(rng);
     const TorqueCommand before = cmd;
     const int clamped = clamp_to_limits(m, cmd);
     int expected = 0;
@@ -145,18 +150,23 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
     std::string from, to, expect;
   };
   const Case cases[] = {
-      {"length = 0.055", "length = -0.055", "finger_defaults.links.proximal.length: expected a positive"},
+      {"length = 0.055", "length = -0.055",
+       "finger_defaults.links.proximal.length: expected a positive"},
       {"length = 0.055", "lenght = 0.055", "lenght: unknown field"},
       {"mass = 1.20", "mass = \"heavy\"", "palm.mass: expected a number"},
       {"open_distance = 0.120", "", "open_distance: missing"},
-      {"upper_deg = 85.0", "upper_deg = -5.0", "base_flexion: lower_deg must be below upper_deg"},
+      {"upper_deg = 85.0", "upper_deg = -5.0",
+       "base_flexion.lower_deg: must be below upper_deg (found 0 and -5 deg)"},
       {"max_torque = 1.0", "max_torque = 0.0", "base_flexion.max_torque"},
-      {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [6.26e-6, 6.26e-6]", "inertia: expected an array of 3"},
-      {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [1e-6, 1e-6, 9e-6]", "triangle inequality"},
+      {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [6.26e-6, 6.26e-6]",
+       "inertia: expected an array of 3"},
+      {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [1e-6, 1e-6, 9e-6]",
+       "triangle inequality"},
       {"thumb = true\n", "", "no finger is marked as the thumb"},
-      {"fingers = [\"thumb\", \"index\", \"middle\"]", "fingers = [\"thumb\", \"index\", \"pinky\"]",
-       "no finger is called 'pinky'"},
-      {"fingers = [\"thumb\", \"index\"]", "fingers = [\"index\", \"thumb\"]", "thumb must come first"},
+      {"fingers = [\"thumb\", \"index\", \"middle\"]",
+       "fingers = [\"thumb\", \"index\", \"pinky\"]", "no finger is called 'pinky'"},
+      {"fingers = [\"thumb\", \"index\"]", "fingers = [\"index\", \"thumb\"]",
+       "thumb must come first"},
       {"id = 2", "id = 4", "forms[4]"},
       {"position = [-0.040, 0.035, 0.0]", "position = [-0.040, 0.025]", "fingers[0].position"},
       {"name = \"index\"", "name = \"thumb\"", "fingers[1].name: 'thumb' names two fingers"},
@@ -164,8 +174,8 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
   };
   for (const Case& c : cases) {
     const std::string msg = load_error(edited(c.from, c.to));
-    EXPECT_NE(msg.find(c.expect), std::string::npos) << "edit '" << c.from << "' -> '" << c.to
-                                                       << "' gave: '" << msg << "'";
+    EXPECT_NE(msg.find(c.expect), std::string::npos)
+        << "edit '" << c.from << "' -> '" << c.to << "' gave: '" << msg << "'";
     EXPECT_NE(msg.find("test.toml"), std::string::npos) << msg;
   }
 }
@@ -179,10 +189,34 @@ TEST(HandModel, ErrorsNameTheLine) {
   EXPECT_NE(msg.find(fmt::format("test.toml:{}:", line)), std::string::npos) << msg;
 }
 
+// the checks of the model as a whole name the line of the field they refuse: in the finger's
+// own table where it sets the field, else in finger_defaults, from which it inherits it
+TEST(HandModel, ModelChecksNameTheLineOfTheField) {
+  struct Case {
+    std::string from, to, field;
+  };
+  const Case cases[] = {
+      {"lower_deg = 0.0", "lower_deg = 90.0", "fingers[thumb].joints.base_flexion.lower_deg"},
+      {"tip_radius = 0.009", "tip_radius = nan", "fingers[thumb].tip_radius"},
+      {"name = \"little\"\n", "name = \"little\"\ntip_radius = 0.2\n",
+       "fingers[little].tip_radius"},
+      {"id = 2", "id = 0", "forms[0].id"},
+  };
+  for (const Case& c : cases) {
+    const std::string text = edited(c.from, c.to);
+    const std::string msg = load_error(text);
+    const auto pos = text.find(c.to.substr(c.to.rfind('\n', c.to.size() - 2) + 1));
+    ASSERT_NE(pos, std::string::npos) << c.to;
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+    EXPECT_NE(msg.find(fmt::format("test.toml:{}: {}", line, c.field)), std::string::npos)
+        << "edit '" << c.from << "' -> '" << c.to << "' gave: '" << msg << "'";
+  }
+}
+
 TEST(HandModel, PerFingerOverridesApply) {
-  const std::string text =
-      edited("name = \"little\"\n", "name = \"little\"\ntip_radius = 0.007\n"
-                                    "links.proximal.length = 0.045\n");
+  const std::string text = edited("name = \"little\"\n",
+                                  "name = \"little\"\ntip_radius = 0.007\n"
+                                  "links.proximal.length = 0.045\n");
   const HandModel m = HandModel::from_toml(text, "test.toml");
   const FingerModel& little = m.finger(m.finger_index("little"));
   EXPECT_DOUBLE_EQ(little.tip_radius, 0.007);
