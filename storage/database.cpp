@@ -4,11 +4,14 @@
 
 #include <sqlite3.h>
 #include <strings.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
 #include <system_error>
 #include <utility>
 
@@ -53,6 +56,51 @@ void close_connection(sqlite3* db, const std::string& path) noexcept {
 
 // A reader's guard beside query_only: the pragma cannot be switched off, and no other file can be
 // attached (which could create one), through that connection.
+// The file's size against the size its SQLite header records (bytes 16-17: the page size, 1
+// meaning 65536; bytes 28-31: the page count); empty when the header cannot tell.
+std::string truncation(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (f == nullptr) return {};
+  unsigned char h[100] = {};
+  const std::size_t got = std::fread(h, 1, sizeof h, f);
+  std::fclose(f);
+  if (got < sizeof h) return {};
+  const std::uint64_t page = h[16] * 256U + h[17] == 1 ? 65536U : h[16] * 256U + h[17];
+  const std::uint64_t pages = (std::uint64_t{h[28]} << 24U) | (std::uint64_t{h[29]} << 16U) |
+                              (std::uint64_t{h[30]} << 8U) | h[31];
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(path, ec);
+  if (ec || pages == 0 || size >= page * pages) return {};
+  return fmt::format("truncated: the file has {} bytes, its header records {} pages of {} bytes",
+                     size, pages, page);
+}
+
+// Why the first read of a freshly opened file failed, in the words a user can act on.
+std::string first_read_failure(sqlite3* db, const std::string& path) {
+  const int code = sqlite3_extended_errcode(db);
+  switch (code & 0xFF) {
+    case SQLITE_NOTADB:
+      return "not a graspctl database (not an SQLite database file at all)";
+    case SQLITE_CORRUPT: {
+      const std::string cut = truncation(path);
+      return fmt::format("damaged ({})", cut.empty() ? errmsg(db) : cut);
+    }
+    case SQLITE_CANTOPEN:
+    case SQLITE_READONLY:
+    case SQLITE_PERM: {
+      const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+      if (::access(dir.c_str(), W_OK) != 0)
+        return fmt::format(
+            "cannot read it: its directory {} is not writable, and SQLite must create {}-wal and "
+            "{}-shm there to read a database in WAL mode (copy it somewhere writable)",
+            dir.string(), path, path);
+      return fmt::format("cannot read it: {}", errmsg(db));
+    }
+    default:
+      return fmt::format("cannot read it: {}", errmsg(db));
+  }
+}
+
 int reader_authorizer(void* /*unused*/, int action, const char* arg1, const char* arg2,
                       const char* /*schema*/, const char* /*trigger*/) {
   if (action == SQLITE_ATTACH) return SQLITE_DENY;
@@ -271,8 +319,7 @@ void Database::configure(Mode mode) {
     version = scalar_int("PRAGMA user_version").value_or(0);
     objects = scalar_int("SELECT count(*) FROM sqlite_schema").value_or(0);
   } catch (const StorageError&) {
-    throw StorageError(fmt::format(
-        "database {}: not a graspctl database (not an SQLite database file at all)", path_));
+    throw StorageError(fmt::format("database {}: {}", path_, first_read_failure(db_, path_)));
   }
   const bool empty = objects == 0 && version == 0 && app_id == 0;
   if (!empty && app_id != kApplicationId)

@@ -106,6 +106,33 @@ TEST(Database, TextFileIsNotADatabaseAndStaysAsItWas) {
   EXPECT_EQ(test::read_file(path), "these are my notes, not a database\n");
 }
 
+// a database cut short (a copy that did not finish) is named as truncated, not as a foreign file,
+// and is left as it was
+TEST(Database, TruncatedFileIsNamedAsTruncatedAndLeftAsItWas) {
+  TempDir dir;
+  const auto path = dir / "cut.db";
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    db.exec(
+        "CREATE TABLE pad (x); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n "
+        "WHERE i < 200) INSERT INTO pad SELECT randomblob(1000) FROM n");
+  }
+  const auto full = std::filesystem::file_size(path);
+  std::filesystem::resize_file(path, full / 2);
+  for (auto mode : {Database::Mode::kReadOnly, Database::Mode::kReadWrite}) {
+    try {
+      Database::open(path, mode);
+      ADD_FAILURE() << "opened a truncated file";
+    } catch (const StorageError& e) {
+      EXPECT_NE(std::string(e.what()).find(
+                    fmt::format("damaged (truncated: the file has {} bytes", full / 2)),
+                std::string::npos)
+          << e.what();
+    }
+    EXPECT_EQ(std::filesystem::file_size(path), full / 2);
+  }
+}
+
 TEST(Database, ForeignSqliteDatabaseIsRefused) {
   TempDir dir;
   const auto path = dir / "other.db";
