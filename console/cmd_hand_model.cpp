@@ -20,9 +20,10 @@ void add_hand_model_commands(CLI::App& app, CliContext& ctx) {
     const HandModel model =
         file->empty() ? HandModel::default_model() : HandModel::from_file(*file);
     ctx.out << fmt::format(
-        "{}: {} fingers, {} actuated joints, {} joints, {:.3f} kg, open {:.0f} mm\n", model.name(),
-        model.finger_count(), model.dof_count(), model.joint_count(), model.total_mass(),
-        model.open_distance() * 1e3);
+        "{}: {} fingers, {} actuated joints, {} joints, {:.3f} kg, open {:.0f} mm between the "
+        "fingertips\n",
+        model.name(), model.finger_count(), model.dof_count(), model.joint_count(),
+        model.total_mass(), model.open_gap() * 1e3);
     for (const FingerModel& f : model.fingers()) {
       ctx.out << fmt::format("  {:<7} {} links {:.0f}/{:.0f}/{:.0f} mm\n", f.name,
                              f.is_thumb ? "thumb " : "finger", f.links[0].length * 1e3,

@@ -107,6 +107,22 @@ bool segment_reachable(const FingerModel& f, const Eigen::Vector3d& from, const 
   return true;
 }
 
+// How far past its grasp point a finger can still follow its straight line, up to cap [m].
+double line_reserve(const FingerModel& f, const Eigen::Vector3d& open, const Eigen::Vector3d& grasp,
+                    const Eigen::Vector3d& q_grasp, double cap) {
+  constexpr double kStep = 0.002;
+  const Eigen::Vector3d dir = (grasp - open).normalized();
+  Eigen::Vector3d q = q_grasp;
+  double s = 0.0;
+  while (s + kStep <= cap + 1e-12) {
+    const IkResult r = solve_ik(f, grasp + (s + kStep) * dir, &q);
+    if (r.error > 1e-5) break;
+    q = r.q;
+    s += kStep;
+  }
+  return s;
+}
+
 [[noreturn]] void fail(const std::string& what) {
   throw ConfigError("grasp plan: " + what);
 }
@@ -164,15 +180,12 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   y_fingers /= plan.form_size - 1;
   const double x_c = 0.5 * (finger(thumb).palm_T_base.translation().x() + x_fingers);
   const double y_c = y_fingers;
-  const double half_open = 0.5 * model.open_distance();
-
   for (int f : form.fingers) {
-    const double reach = object.radius + finger(f).tip_radius;
-    if (half_open - reach < kClearance)
+    if (0.5 * model.open_gap() - object.radius < kClearance)
       fail(
           fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
                       "(the open fingertips need {:.0f} mm of clearance)",
-                      object.radius * 1e3, model.open_distance() * 1e3, form_id, kClearance * 1e3));
+                      object.radius * 1e3, model.open_gap() * 1e3, form_id, kClearance * 1e3));
   }
 
   // non-thumb fingers in the order of their base y, then their fan angles about the closing axis
@@ -237,11 +250,19 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   struct Option {
     double depth;
     Eigen::Vector3d open, grasp, q_open, q_grasp;
+    double reserve = 0.0;  // how far past the grasp point the finger can follow its line [m]
   };
+  // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
+  const double min_depth = approach == Approach::kTop
+                               ? object.height - object.grasp_height + kClearance
+                               : object.radius + kClearance;
+  // the shallowest option that can be chosen; shallower ones need no reserve
+  const double least_depth = approach == Approach::kTop ? min_depth - kMaxDepthSpread : min_depth;
   std::array<std::vector<Option>, kMaxFingers> options;
   for (int f : form.fingers) {
     const FingerModel& fin = finger(f);
     const auto fs = static_cast<std::size_t>(f);
+    const double half_open = model.open_half_width(f);
     const double x_open = f == thumb ? x_c - half_open : x_c + half_open;
     const double base_y = fin.palm_T_base.translation().y();
     for (int t = 0; t <= 10 && options[fs].empty(); ++t) {
@@ -252,7 +273,10 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
         Option o{d, Eigen::Vector3d(x_open, lat, d), Eigen::Vector3d(*gx, lat, d), {}, {}};
         // the open point is the hardest to reach (the finger nearly straight): try it alone first
         if (solve_ik(fin, o.open).error > 1e-5) continue;
-        if (segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) options[fs].push_back(o);
+        if (!segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) continue;
+        if (d >= least_depth - 1e-9)
+          o.reserve = line_reserve(fin, o.open, o.grasp, o.q_grasp, 2.0 * half_open);
+        options[fs].push_back(o);
       }
     }
     if (options[fs].empty())
@@ -266,12 +290,29 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   // reference (the middle of the fingers' reachable depths, kept below the object's top); side:
   // every finger must meet the cross-section at the same depth from the palm
   std::array<const Option*, kMaxFingers> chosen{};
-  // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
-  const double min_depth = approach == Approach::kTop
-                               ? object.height - object.grasp_height + kClearance
-                               : object.radius + kClearance;
+  // finger f's option nearest to depth d
+  auto nearest = [&](int f, double d) -> const Option& {
+    const auto& o = options[static_cast<std::size_t>(f)];
+    return *std::min_element(o.begin(), o.end(), [&](const Option& a, const Option& b) {
+      return std::abs(a.depth - d) < std::abs(b.depth - d);
+    });
+  };
+  // the controller takes up an error of the object's position along the lines (the paper's 60 -
+  // 15 = 45 mm), as far as the drawn fingers can follow them past their grasp points: a depth
+  // is as good as the finger that can follow its line least far there
+  auto least_reserve = [&](double d, double spread) {
+    double least = std::numeric_limits<double>::infinity();
+    for (int f : form.fingers) {
+      const Option& n = nearest(f, d);
+      if (std::abs(n.depth - d) > spread + 1e-9) return -1.0;
+      least = std::min(least, n.reserve);
+    }
+    return least;
+  };
   double depth = 0.0;
   if (approach == Approach::kTop) {
+    // each finger at its own reachable depth near a common reference, below the object's top,
+    // where the fingers can follow their lines farthest (the shallowest of equals)
     std::vector<double> middles;
     for (int f : form.fingers) {
       const auto& o = options[static_cast<std::size_t>(f)];
@@ -279,13 +320,17 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
     }
     std::sort(middles.begin(), middles.end());
     depth = std::max(middles[middles.size() / 2], min_depth);
-    for (int f : form.fingers) {
-      const auto& o = options[static_cast<std::size_t>(f)];
-      chosen[static_cast<std::size_t>(f)] =
-          &*std::min_element(o.begin(), o.end(), [&](const Option& a, const Option& b) {
-            return std::abs(a.depth - depth) < std::abs(b.depth - depth);
-          });
+    double best = -1.0;
+    for (double d = std::ceil(min_depth / kDepthStep - 1e-9) * kDepthStep; d <= kDepthMax + 1e-12;
+         d += kDepthStep) {
+      const double r = least_reserve(d, kMaxDepthSpread);
+      if (r > best + 1e-9) {
+        best = r;
+        depth = d;
+      }
     }
+    for (int f : form.fingers)
+      chosen[static_cast<std::size_t>(f)] = &nearest(f, depth);
   } else {
     std::vector<double> common;
     for (const Option& o : options[static_cast<std::size_t>(thumb)]) {
@@ -303,7 +348,9 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
           fmt::format("object radius: {:.1f} mm cannot be grasped from the side with form {}: no "
                       "depth from the palm (at least {:.1f} mm) is reachable by every finger",
                       object.radius * 1e3, form_id, min_depth * 1e3));
-    depth = common[common.size() / 2];
+    depth = *std::max_element(common.begin(), common.end(), [&](double a, double b) {
+      return least_reserve(a, 0.0) < least_reserve(b, 0.0);
+    });
     for (int f : form.fingers) {
       const auto& o = options[static_cast<std::size_t>(f)];
       chosen[static_cast<std::size_t>(f)] = &*std::find_if(

@@ -85,8 +85,9 @@ struct GraspPlan {
 };
 
 //! Plans a grasp of the expected object with finger form form_id from approach. Open postures
-//! put the thumb's and the other fingers' tips model.open_distance() apart along the closing
-//! direction, all at the grasp depth, within joint limits. Throws ConfigError when the form does
+//! leave model.open_gap() between the thumb's and the other fingers' tip surfaces along the
+//! closing direction, within joint limits, at the depth from the palm where the fingers can
+//! follow their lines farthest past their grasp points. Throws ConfigError when the form does
 //! not exist or the object cannot be grasped with it.
 GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
                      const ExpectedObject& object);

@@ -266,12 +266,12 @@ std::optional<std::size_t> field_line(const toml::table& root, std::string_view 
 }  // namespace
 
 HandModel::HandModel(std::string name, PalmModel palm, std::vector<FingerModel> fingers,
-                     std::vector<FingerForm> forms, double open_distance)
+                     std::vector<FingerForm> forms, double open_gap)
     : name_(std::move(name)),
       palm_(std::move(palm)),
       fingers_(std::move(fingers)),
       forms_(std::move(forms)),
-      open_distance_(open_distance) {
+      open_gap_(open_gap) {
   for (int i = 0; i < finger_count(); ++i) {
     if (fingers_[static_cast<std::size_t>(i)].is_thumb) {
       if (thumb_ >= 0) throw ModelError("hand model: fingers: more than one finger is a thumb");
@@ -286,9 +286,9 @@ void HandModel::validate() const {
   if (fingers_.size() < 2 || fingers_.size() > kMaxFingers)
     fail(fmt::format("fingers: expected 2 to {} fingers, found {}", kMaxFingers, fingers_.size()));
   if (thumb_ < 0) fail("fingers: no finger is marked as the thumb");
-  if (!(open_distance_ > 0.0 && open_distance_ < 1.0))
-    fail(fmt::format("open_distance: expected a distance in metres between 0 and 1, found {}",
-                     open_distance_));
+  if (!(open_gap_ > 0.0 && open_gap_ < 1.0))
+    fail(fmt::format("open_gap: expected a distance in metres between 0 and 1, found {}",
+                     open_gap_));
   if (!(palm_.mass > 0.0) || !(palm_.size.minCoeff() > 0.0))
     fail("palm: expected a positive mass and three positive edge lengths");
   std::set<std::string> names;
@@ -359,9 +359,13 @@ HandModel HandModel::from_toml(std::string_view text, std::string_view source) {
                                  e.source().begin.column, e.description()));
   }
   Reader r(source, root, "");
-  r.only({"name", "open_distance", "palm", "finger_defaults", "fingers", "forms"});
+  if (r.has("open_distance"))
+    r.fail("open_distance",
+           "replaced by open_gap, the gap between the fingertips' surfaces (the paper's 120 mm): "
+           "write open_gap = open_distance - 2 tip_radius");
+  r.only({"name", "open_gap", "palm", "finger_defaults", "fingers", "forms"});
   std::string name = r.string("name");
-  double open_distance = r.positive("open_distance");
+  double open_gap = r.positive("open_gap");
 
   Reader palm_r = r.sub("palm");
   palm_r.only({"size", "mass"});
@@ -422,7 +426,7 @@ HandModel HandModel::from_toml(std::string_view text, std::string_view source) {
   }
 
   try {
-    return HandModel(std::move(name), palm, std::move(fingers), std::move(forms), open_distance);
+    return HandModel(std::move(name), palm, std::move(fingers), std::move(forms), open_gap);
   } catch (const ModelError& e) {
     // the constructor's checks do not know the file; say which file it was
     std::string msg = e.what();
@@ -447,6 +451,10 @@ int HandModel::finger_index(std::string_view name) const {
   for (int i = 0; i < finger_count(); ++i)
     if (fingers_[static_cast<std::size_t>(i)].name == name) return i;
   throw ModelError(fmt::format("hand model {}: no finger is called '{}'", name_, name));
+}
+
+double HandModel::open_half_width(int f) const noexcept {
+  return 0.5 * open_gap_ + fingers_[static_cast<std::size_t>(f)].tip_radius;
 }
 
 bool HandModel::has_form(int id) const noexcept {

@@ -29,12 +29,12 @@ enum class Dof : int { kAbduction = 0, kBaseFlexion = 1, kMedialFlexion = 2 };
 
 //! Limits of one actuated joint.
 struct JointLimits {
-  double lower = 0.0;       //!< lowest position [rad]
-  double upper = 0.0;       //!< highest position [rad]
-  double max_torque = 0.0;  //!< largest torque the actuator may be commanded [Nm]
+  double lower = 0.0;         //!< lowest position [rad]
+  double upper = 0.0;         //!< highest position [rad]
+  double max_torque = 0.0;    //!< largest torque the actuator may be commanded [Nm]
   double max_velocity = 0.0;  //!< largest speed the joint is rated for [rad/s]
-  double armature = 0.0;    //!< reflected rotor inertia of the actuator [kg m^2]
-  double damping = 0.0;     //!< viscous joint friction [Nm s/rad]
+  double armature = 0.0;      //!< reflected rotor inertia of the actuator [kg m^2]
+  double damping = 0.0;       //!< viscous joint friction [Nm s/rad]
 };
 
 //! One rigid link of a finger, a capsule along its own z axis from its joint.
@@ -47,19 +47,19 @@ struct LinkModel {
 };
 
 //! One finger. Its base frame sits on the palm at palm_T_base: z points along the straight finger,
-//! x is the direction in which flexion bends it, y completes the right-handed frame. Abduction turns
-//! the finger about the base x axis; both flexion joints (and the coupled distal one) turn about the
-//! y axis of the abducted finger. The fingertip centre is the end of the distal link; the fingertip
-//! is a sphere of tip_radius around it.
+//! x is the direction in which flexion bends it, y completes the right-handed frame. Abduction
+//! turns the finger about the base x axis; both flexion joints (and the coupled distal one) turn
+//! about the y axis of the abducted finger. The fingertip centre is the end of the distal link; the
+//! fingertip is a sphere of tip_radius around it.
 struct FingerModel {
-  std::string name;                            //!< "thumb", "index", ...
-  bool is_thumb = false;                       //!< the thumb opposes every other finger
+  std::string name;       //!< "thumb", "index", ...
+  bool is_thumb = false;  //!< the thumb opposes every other finger
   Eigen::Isometry3d palm_T_base = Eigen::Isometry3d::Identity();  //!< mounting on the palm
   std::array<JointLimits, kDofPerFinger> joints{};  //!< abduction, base flexion, medial flexion
   std::array<LinkModel, kLinksPerFinger> links{};   //!< proximal, medial, distal
-  double tip_radius = 0.0;                     //!< fingertip sphere [m]
-  double distal_coupling = 1.0;                //!< distal angle = coupling * medial angle [-]
-  double friction = 1.0;                       //!< Coulomb friction coefficient of the skin [-]
+  double tip_radius = 0.0;                          //!< fingertip sphere [m]
+  double distal_coupling = 1.0;                     //!< distal angle = coupling * medial angle [-]
+  double friction = 1.0;  //!< Coulomb friction coefficient of the skin [-]
 };
 
 //! The palm, a box in the palm frame (origin at the centre of the palm's inner face, z pointing out
@@ -80,7 +80,7 @@ struct FingerForm {
 class HandModel {
  public:
   HandModel(std::string name, PalmModel palm, std::vector<FingerModel> fingers,
-            std::vector<FingerForm> forms, double open_distance);
+            std::vector<FingerForm> forms, double open_gap);
 
   //! Loads and validates a hand model file (TOML). Errors name the file, line and field.
   static HandModel from_file(const std::filesystem::path& path);
@@ -108,8 +108,12 @@ class HandModel {
   //! The form with that id; throws ConfigError listing the forms that exist.
   const FingerForm& form(int id) const;
 
-  //! Thumb-to-fingers fingertip distance of the open pre-grasp posture [m].
-  double open_distance() const noexcept { return open_distance_; }
+  //! Gap between the thumb's and the other fingers' fingertip surfaces in the open pre-grasp
+  //! posture, along the closing direction (the paper's 120 mm) [m].
+  double open_gap() const noexcept { return open_gap_; }
+  //! How far finger f's fingertip centre stands from the middle of the opening in the open
+  //! posture: half the gap plus its tip radius [m].
+  double open_half_width(int f) const noexcept;
   //! Total mass of palm and fingers [kg].
   double total_mass() const noexcept;
 
@@ -120,7 +124,7 @@ class HandModel {
   PalmModel palm_;
   std::vector<FingerModel> fingers_;
   std::vector<FingerForm> forms_;
-  double open_distance_ = 0.0;
+  double open_gap_ = 0.0;
   int thumb_ = -1;
 };
 

@@ -190,7 +190,10 @@ const char* to_string(TrialStage stage) noexcept {
 }
 
 double max_offset(const HandModel& hand) noexcept {
-  return 0.5 * hand.open_distance();
+  double widest = 0.0;
+  for (int f = 0; f < hand.finger_count(); ++f)
+    widest = std::max(widest, hand.open_half_width(f));
+  return widest;
 }
 
 TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand,

@@ -83,11 +83,10 @@ TEST(Cli, HandModelShowsTheShippedHand) {
 TEST(Cli, BrokenHandModelFileIsRefusedWithExitStatus2) {
   TempDir dir;
   const auto file = dir / "hand.toml";
-  { std::ofstream(file) << "name = \"x\"\nopen_distance = \"wide\"\n"; }
+  { std::ofstream(file) << "name = \"x\"\nopen_gap = \"wide\"\n"; }
   const ProcessResult r = run_graspctl({"hand-model", "--file", file.string()});
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("hand.toml:2: open_distance: expected a number"), std::string::npos)
-      << r.err;
+  EXPECT_NE(r.err.find("hand.toml:2: open_gap: expected a number"), std::string::npos) << r.err;
 }
 
 }  // namespace

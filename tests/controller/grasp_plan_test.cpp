@@ -60,10 +60,12 @@ TEST(GraspPlan, OpenPostureIsTheOpenDistanceApartWithinTheLimits) {
       EXPECT_LT((fingertip_position(fm, fp.q_open) - fp.open_point).norm(), 1e-6);
       EXPECT_LT((fingertip_position(fm, fp.q_grasp) - fp.grasp_point).norm(), 1e-5);
       if (f != thumb) {
-        // 120 mm from the thumb along the closing direction
-        const double gap =
+        // the tip surfaces 120 mm apart along the closing direction
+        const double centres =
             fp.open_point.x() - p.fingers[static_cast<std::size_t>(thumb)].open_point.x();
-        EXPECT_NEAR(gap, hand().open_distance(), 1e-6) << fm.name;
+        EXPECT_NEAR(centres - fm.tip_radius - hand().finger(thumb).tip_radius, hand().open_gap(),
+                    1e-6)
+            << fm.name;
       }
     }
     EXPECT_EQ(p.open_posture().col(thumb), p.fingers[static_cast<std::size_t>(thumb)].q_open);
@@ -135,8 +137,8 @@ TEST(GraspPlan, TopViewShowsTheFootprintsAndTrajectoriesFromAbove) {
     EXPECT_LT((v.arrow_to - p.to_object(fp.grasp_point).head<2>()).norm(), 1e-15);
     EXPECT_EQ(v.footprint_radius, hand().finger(f).tip_radius);
     if (fp.in_form) {
-      // open footprints are half the opening from the expected centre along x
-      EXPECT_NEAR(std::abs(v.footprint.x()), 0.5 * hand().open_distance(), 1e-6);
+      // open footprints are half the opening and a tip radius from the expected centre along x
+      EXPECT_NEAR(std::abs(v.footprint.x()), hand().open_half_width(f), 1e-6);
     }
   }
   // fingers outside the form are parked, and do not move

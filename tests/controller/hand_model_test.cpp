@@ -48,13 +48,14 @@ TEST(HandModel, ShippedHandHasFiveFingersAndTheThumbOpposes) {
   EXPECT_EQ(m.dof_count(), 15);
   EXPECT_EQ(m.joint_count(), 20);
   EXPECT_EQ(m.finger(m.thumb()).name, "thumb");
-  EXPECT_NEAR(m.open_distance(), 0.120, 1e-12);
-  // the thumb flexes towards the fingers and the fingers towards the thumb
+  EXPECT_NEAR(m.open_gap(), 0.120, 1e-12);  // the paper: 120 mm between the fingertips
+  // the thumb flexes towards the fingers (palm +x) and the fingers towards the thumb
   const Eigen::Vector3d thumb_x = m.finger(m.thumb()).palm_T_base.linear().col(0);
+  EXPECT_GT(thumb_x.x(), 0.5);
   for (int i = 0; i < m.finger_count(); ++i) {
     if (i == m.thumb()) continue;
     const Eigen::Vector3d x = m.finger(i).palm_T_base.linear().col(0);
-    EXPECT_LT(thumb_x.dot(x), -0.5) << m.finger(i).name;
+    EXPECT_LT(x.x(), -0.5) << m.finger(i).name;
   }
   // the thumb sits closest to the index finger
   const Eigen::Vector3d thumb_p = m.finger(m.thumb()).palm_T_base.translation();
@@ -154,7 +155,8 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
        "finger_defaults.links.proximal.length: expected a positive"},
       {"length = 0.055", "lenght = 0.055", "lenght: unknown field"},
       {"mass = 1.20", "mass = \"heavy\"", "palm.mass: expected a number"},
-      {"open_distance = 0.120", "", "open_distance: missing"},
+      {"open_gap = ", "open_distance = 0.138 #", "open_distance: replaced by open_gap"},
+      {"open_gap = ", "# open_gap = ", "open_gap: missing"},
       {"upper_deg = 85.0", "upper_deg = -5.0",
        "base_flexion.lower_deg: must be below upper_deg (found 0 and -5 deg)"},
       {"max_torque = 1.0", "max_torque = 0.0", "base_flexion.max_torque"},
@@ -168,7 +170,7 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
       {"fingers = [\"thumb\", \"index\"]", "fingers = [\"index\", \"thumb\"]",
        "thumb must come first"},
       {"id = 2", "id = 4", "forms[4]"},
-      {"position = [-0.040, 0.035, 0.0]", "position = [-0.040, 0.025]", "fingers[0].position"},
+      {"position = [-0.020, 0.035, 0.0]", "position = [-0.020, 0.025]", "fingers[0].position"},
       {"name = \"index\"", "name = \"thumb\"", "fingers[1].name: 'thumb' names two fingers"},
       {"[palm]", "[palm", "test.toml:"},
   };

@@ -53,16 +53,16 @@ TEST(TrialCli, ZeroOffsetSideGraspSucceedsWithBothStrategies) {
 // the index off its line during the approach, the first contact threw it round the bottle, it
 // never touched, and nothing squeezed ("not_lifted"). The collision springs are now slack along
 // the planned motion.
-// 15 mm across the closing direction the index's and middle finger's lines pass the bottle by:
-// after draw_timeout they give up, and the grasp closes on the thumb, ring and little finger;
+// 15 mm across the closing direction (-y) the little finger's line passes the bottle by: after
+// draw_timeout it gives up, and the grasp closes on the thumb, index, middle and ring finger;
 // with the drawing left endless the grasp is never declared and nothing squeezes
 TEST(TrialCli, FiveFingerAdaptiveGraspClosesOnTheFingersThatTouch) {
-  const std::vector<std::string> args = {"--object", "spray_bottle", "--form", "5",
-                                         "--offset", "0,15",         "--seed", "1"};
+  const std::vector<std::string> args = {"--object",       "spray_bottle", "--form", "5",
+                                         "--offset=0,-15", "--seed",       "1"};
   const auto j = trial_json(args);
   EXPECT_EQ(j["outcome"], "success") << j.dump();
-  EXPECT_TRUE(j["metrics"]["fingers"]["index"]["contact_time_s"].is_null()) << j.dump();
-  EXPECT_FALSE(j["metrics"]["fingers"]["ring"]["contact_time_s"].is_null()) << j.dump();
+  EXPECT_TRUE(j["metrics"]["fingers"]["little"]["contact_time_s"].is_null()) << j.dump();
+  EXPECT_FALSE(j["metrics"]["fingers"]["index"]["contact_time_s"].is_null()) << j.dump();
   std::vector<std::string> endless = args;
   endless.insert(endless.end(), {"--param", "draw_timeout=10"});
   EXPECT_EQ(trial_json(endless)["outcome"], "failure");
@@ -111,6 +111,32 @@ TEST(TrialCli, AtThirtyMillimetresOnlyTheAdaptiveGraspHoldsTheStickUpright) {
   }
   EXPECT_GE(adaptive_successes, 8);
   EXPECT_GE(non_adaptive_tilted, 8);
+}
+
+// The calibrated behaviour (docs/results.md), pinned at a few points of the calibration slice and
+// of the side grasp: the adaptive 2-finger grasp of the glue stick holds it to the paper's 45 mm
+// along the closing direction; the non-adaptive one holds it at 15 mm and not at 30 mm (the
+// paper: it fails from 15 mm); from the side only the adaptive grasp holds it at 40 mm.
+TEST(TrialCli, CalibratedTwoFingerGraspsHoldWhereThePaperSays) {
+  struct Point {
+    const char* approach;
+    const char* strategy;
+    const char* offset;
+    bool success;
+  };
+  const Point points[] = {
+      {"top", "adaptive", "0,0", true},       {"top", "adaptive", "15,0", true},
+      {"top", "adaptive", "30,0", true},      {"top", "adaptive", "45,0", true},
+      {"top", "non-adaptive", "0,0", true},   {"top", "non-adaptive", "15,0", true},
+      {"top", "non-adaptive", "30,0", false}, {"top", "non-adaptive", "45,0", false},
+      {"side", "adaptive", "40,0", true},     {"side", "non-adaptive", "40,0", false},
+  };
+  for (const Point& p : points) {
+    const auto j = trial_json({"--object", "glue_stick", "--form", "2", "--approach", p.approach,
+                               "--strategy", p.strategy, "--offset", p.offset, "--seed", "1"});
+    EXPECT_EQ(j["outcome"], p.success ? "success" : "failure")
+        << p.approach << " " << p.strategy << " " << p.offset << ": " << j.dump();
+  }
 }
 
 TEST(TrialCli, SameTrialTwiceGivesIdenticalJson) {

@@ -74,12 +74,12 @@ TEST(Trial, ReplaysExactlyAlsoInThreads) {
   EXPECT_FALSE(same_bits(first, run_trial(other)));
 }
 
-// Held from the side, the glue stick hangs from two fingertips whose contact line passes beside
-// its centre of mass: point contacts let it swing about that line during the lift. The skin's
-// patch resists spinning and rolling (PhysicsParams::finger_patch_radius,
-// finger_rolling_resistance), as a soft fingertip does.
+// Lifted from the top, the glue stick hangs from two fingertips: point contacts let it turn about
+// their contact line during the lift (by 35 deg at zero offset, seed 1). The skin's patch resists
+// spinning and rolling (PhysicsParams::finger_patch_radius, finger_rolling_resistance), as a soft
+// fingertip does, and holds it within a degree or two.
 TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
-  TrialSpec spec = stick_spec(Approach::kSide, Strategy::kAdaptive, 0.0, 0.0, 1);
+  TrialSpec spec = stick_spec(Approach::kTop, Strategy::kAdaptive, 0.0, 0.0, 1);
   TrialOptions point;
   point.physics.finger_patch_radius = 0.0;
   point.physics.finger_rolling_resistance = 0.0;
@@ -134,7 +134,8 @@ TEST(Trial, StopFlagEndsTheTrialAsAnError) {
 // A trial that ends once its outcome can no longer change (the object left alone, at rest, out of
 // the hand's reach) has the outcome and failure reason of the whole script, and the metrics that
 // decide them: adaptive 2-finger grasps of the glue stick that leave it standing (from the top at
-// (30, -10) mm, from the side at -40 and +30 mm) end early; one that holds it runs to the end.
+// (0, 35) mm, missed, and at (45, 20) mm, touched and left; from the side at -50 mm) end early;
+// one that holds it runs to the end.
 TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
   struct Case {
     Approach approach;
@@ -142,9 +143,9 @@ TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
     std::uint64_t seed;
     bool ends_early;
   };
-  const Case cases[] = {{Approach::kTop, 0.030, -0.010, 3218973206728188221U, true},
-                        {Approach::kSide, -0.040, 0.0, 1U, true},
-                        {Approach::kSide, 0.030, 0.0, 3192799963659727253U, true},
+  const Case cases[] = {{Approach::kTop, 0.0, 0.035, 1U, true},
+                        {Approach::kTop, 0.045, 0.020, 1U, true},
+                        {Approach::kSide, -0.050, 0.0, 1U, true},
                         {Approach::kTop, 0.030, 0.0, 1U, false}};
   for (const Case& c : cases) {
     const TrialSpec spec = stick_spec(c.approach, Strategy::kAdaptive, c.x, c.y, c.seed);
