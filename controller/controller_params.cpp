@@ -5,95 +5,142 @@
 #include <array>
 #include <cmath>
 
+#include "controller/contact_detector.hpp"
 #include "controller/errors.hpp"
 
 namespace graspctl {
 namespace {
 
-// how a parameter is stored and what it means
+// how a parameter is stored
 enum class Kind { kReal, kCount, kMode };
 
 struct Field {
-  std::string_view name;
+  ControllerParamInfo info;
   Kind kind;
   double ControllerParams::*real;
   int ControllerParams::*count;
-  std::string_view unit;
-  std::string_view meaning;
 };
 
-constexpr Field real(std::string_view name, double ControllerParams::*member, std::string_view unit,
-                     std::string_view meaning) {
-  return {name, Kind::kReal, member, nullptr, unit, meaning};
+constexpr ParameterRange closed(double min, double max) {
+  return {min, max, false, false};
 }
-constexpr Field count(std::string_view name, int ControllerParams::*member,
-                      std::string_view meaning) {
-  return {name, Kind::kCount, nullptr, member, "cycles", meaning};
+// above 0, at most max
+constexpr ParameterRange above_zero(double max) {
+  return {0.0, max, true, false};
 }
 
+constexpr Field real(std::string_view name, double ControllerParams::*member, std::string_view unit,
+                     std::string_view meaning, ParameterRange range, std::string_view source) {
+  return {{name, unit, meaning, range, false, source}, Kind::kReal, member, nullptr};
+}
+constexpr Field count(std::string_view name, int ControllerParams::*member,
+                      std::string_view meaning, ParameterRange range, std::string_view source) {
+  return {{name, "cycles", meaning, range, true, source}, Kind::kCount, nullptr, member};
+}
+
+// the ranges: where the physics or the control law bounds a value, that bound; elsewhere a
+// choice (most often up to ten times the default), said as such
 constexpr std::array kFields = {
     real("grasp_stiffness", &ControllerParams::grasp_stiffness, "N/m",
-         "stiffness of the grasp springs, thumb to every finger (eq. 2)"),
+         "stiffness of the grasp springs, thumb to every finger (eq. 2)", above_zero(2200.0),
+         "positive; chosen bound: ten times the paper's 220 N/m (at 2200 N/m the 0.02 m of "
+         "preload and squeeze ask 44 N, far beyond the about 10 N a fingertip's joint torque "
+         "limits give)"),
     real("grasp_damping", &ControllerParams::grasp_damping, "Ns/m",
-         "damping along a grasp spring when damping_mode = 1"),
+         "damping along a grasp spring when damping_mode = 1", closed(0.0, 1000.0),
+         "chosen bound: ten times the paper's 100 Ns/m (the controller applies at most m_u / "
+         "cycle, about 5-10 Ns/m at 1 kHz on this hand)"),
     real("grasp_damping_ratio", &ControllerParams::grasp_damping_ratio, "-",
-         "xi of double diagonalization for the grasp springs (eq. 9)"),
+         "xi of double diagonalization for the grasp springs (eq. 9)", closed(0.0, 5.0),
+         "0: undamped; chosen bound: 5, heavily overdamped (1 is critical)"),
     real("collision_stiffness", &ControllerParams::collision_stiffness, "N/m",
-         "stiffness of the collision springs between adjacent fingers (eq. 15)"),
+         "stiffness of the collision springs between adjacent fingers (eq. 15)",
+         closed(0.0, 1600.0),
+         "0: no collision springs; chosen bound: ten times the paper's 160 N/m"),
     real("collision_damping", &ControllerParams::collision_damping, "Ns/m",
-         "damping along a collision spring when damping_mode = 1"),
+         "damping along a collision spring when damping_mode = 1", closed(0.0, 800.0),
+         "chosen bound: ten times the paper's 80 Ns/m"),
     real("collision_damping_ratio", &ControllerParams::collision_damping_ratio, "-",
-         "xi of double diagonalization for the collision springs"),
+         "xi of double diagonalization for the collision springs", closed(0.0, 5.0),
+         "0: undamped; chosen bound: 5, heavily overdamped (1 is critical)"),
     real("safe_distance", &ControllerParams::safe_distance, "m",
-         "l_safe: collision springs repel only below it (eq. 15)"),
-    Field{"damping_mode", Kind::kMode, nullptr, nullptr, "-",
-          "0: double diagonalization with the damping ratios, 1: given in Ns/m"},
-    real("cycle_period", &ControllerParams::cycle_period, "s", "control cycle"),
+         "l_safe: collision springs repel only below it (eq. 15)", {0.0, 0.2, true, true},
+         "positive; chosen bound: below 0.2 m (the open hand spans 0.12 m: beyond that every "
+         "collision spring repels at every posture)"),
+    Field{
+        {"damping_mode", "-", "0: double diagonalization with the damping ratios, 1: given in Ns/m",
+         closed(0.0, 1.0), true, "one of the two modes"},
+        Kind::kMode,
+        nullptr,
+        nullptr},
+    real("cycle_period", &ControllerParams::cycle_period, "s", "control cycle", closed(1e-5, 0.02),
+         "100 kHz to 50 Hz around the paper's 1 kHz (the simulation also needs a whole number of "
+         "0.5 ms physics steps)"),
     real("contact_threshold", &ControllerParams::contact_threshold, "Nm",
-         "filtered external joint torque that counts as contact"),
+         "filtered external joint torque that counts as contact", above_zero(0.1),
+         "positive; chosen bound: half the about 0.2 Nm a drawn finger's 2.2 N preload gives at "
+         "a joint (docs/controller.md), so that contacts stay detectable"),
     count("contact_window", &ControllerParams::contact_window,
-          "moving average of the external torque estimate"),
+          "moving average of the external torque estimate", closed(1.0, kMaxContactWindow),
+          "1 (no averaging) to the detector's buffer of 64 cycles (64 ms at 1 kHz)"),
     count("contact_debounce", &ControllerParams::contact_debounce,
-          "consecutive filtered samples above the threshold"),
+          "consecutive filtered samples above the threshold", closed(1.0, 1000.0),
+          "chosen bound: 1 to 1000 cycles (1 s at 1 kHz)"),
     real("torque_feedback_gain", &ControllerParams::torque_feedback_gain, "-",
-         "K_tau of eq. (14) and (18), 1 <= K_tau < 2"),
+         "K_tau of eq. (14) and (18), 1 <= K_tau < 2", {1.0, 2.0, false, true},
+         "stability bound: the feedback of the one-cycle-late estimate converges only for "
+         "K_tau < 2; eq. (14) needs K_tau >= 1"),
     real("impedance_stiffness", &ControllerParams::impedance_stiffness, "N/m",
-         "Cartesian stiffness of a fingertip along its trajectory"),
+         "Cartesian stiffness of a fingertip along its trajectory", above_zero(3000.0),
+         "positive; chosen bound: ten times the default 300 N/m"),
     real("impedance_damping", &ControllerParams::impedance_damping, "Ns/m",
-         "Cartesian damping of a fingertip"),
+         "Cartesian damping of a fingertip", closed(0.0, 40.0),
+         "chosen bound: ten times the default 4 Ns/m"),
     real("closing_speed", &ControllerParams::closing_speed, "m/s",
-         "speed of the desired point along a trajectory"),
+         "speed of the desired point along a trajectory", above_zero(1.0),
+         "positive; chosen bound: 1 m/s, crossing the 0.12 m opening in about 0.1 s"),
     real("squeeze_depth", &ControllerParams::squeeze_depth, "m",
-         "how far past the planned surface point a trajectory ends"),
+         "how far past the planned surface point a trajectory ends", closed(0.0, 0.05),
+         "geometric bound: at most 0.05 m, under half the 0.12 m opening"),
     real("joint_stiffness", &ControllerParams::joint_stiffness, "Nm/rad",
-         "joint impedance holding the open posture"),
+         "joint impedance holding the open posture", above_zero(20.0),
+         "positive; chosen bound: ten times the default 2 Nm/rad"),
     real("joint_damping", &ControllerParams::joint_damping, "Nm s/rad",
-         "joint damping of the open posture"),
+         "joint damping of the open posture", closed(0.0, 0.1),
+         "chosen bound: ten times the default 0.01 Nm s/rad"),
     real("compliant_damping", &ControllerParams::compliant_damping, "Nm s/rad",
-         "joint damping of a finger in compliant contact (k_p = 0)"),
+         "joint damping of a finger in compliant contact (k_p = 0)", closed(0.0, 0.05),
+         "chosen bound: ten times the default 0.005 Nm s/rad"),
     real("contact_preload", &ControllerParams::contact_preload, "m",
-         "grasp rest lengths below the planned distances while fingers are drawn"),
+         "grasp rest lengths below the planned distances while fingers are drawn",
+         closed(0.0, 0.05), "geometric bound: at most 0.05 m, under half the 0.12 m opening"),
     real("drawing_speed", &ControllerParams::drawing_speed, "m/s",
-         "rest lengths shrink at this speed while fingers are drawn (0: at once)"),
+         "rest lengths shrink at this speed while fingers are drawn (0: at once)", closed(0.0, 1.0),
+         "0: at once, as in the paper; chosen bound: 1 m/s"),
     real("guide_stiffness", &ControllerParams::guide_stiffness, "N/m",
-         "keeps a spring-driven finger on its planned line, acting across it (0: off)"),
+         "keeps a spring-driven finger on its planned line, acting across it (0: off)",
+         closed(0.0, 5000.0), "0: off, as in the paper; chosen bound: 5000 N/m"),
     real("draw_timeout", &ControllerParams::draw_timeout, "s",
-         "a finger drawn this long without touching has missed the object"),
+         "a finger drawn this long without touching has missed the object", above_zero(10.0),
+         "positive; chosen bound: 10 s, beyond the trial's 4 s closing timeout"),
     real("squeeze", &ControllerParams::squeeze, "m",
-         "further reduction of the rest lengths once every finger is in contact"),
-    real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp"),
+         "further reduction of the rest lengths once every finger is in contact", closed(0.0, 0.05),
+         "geometric bound: at most 0.05 m, under half the 0.12 m opening"),
+    real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp",
+         closed(0.0, 10.0),
+         "0: at once; chosen bound: 10 s, far beyond the trial's 0.4 s squeeze wait"),
 };
 
 const Field* find(std::string_view name) noexcept {
   for (const Field& f : kFields)
-    if (f.name == name) return &f;
+    if (f.info.name == name) return &f;
   return nullptr;
 }
 
 [[noreturn]] void unknown(std::string_view name) {
   std::string list;
   for (const Field& f : kFields)
-    list += fmt::format("{}{}", list.empty() ? "" : ", ", f.name);
+    list += fmt::format("{}{}", list.empty() ? "" : ", ", f.info.name);
   throw ConfigError(
       fmt::format("controller parameter '{}': unknown (valid names: {})", name, list));
 }
@@ -145,7 +192,7 @@ std::vector<std::string_view> ControllerParams::names() {
   std::vector<std::string_view> out;
   out.reserve(kFields.size());
   for (const Field& f : kFields)
-    out.push_back(f.name);
+    out.push_back(f.info.name);
   return out;
 }
 
@@ -153,64 +200,41 @@ std::string ControllerParams::describe() {
   const ControllerParams defaults;
   std::string out;
   for (const Field& f : kFields)
-    out += fmt::format("{:<24} {:>9g} {:<9} {}\n", f.name, defaults.get(f.name), f.unit, f.meaning);
+    out += fmt::format("{:<24} {:>9g} {:<9} {}\n", f.info.name, defaults.get(f.info.name),
+                       f.info.unit, f.info.meaning);
   return out;
 }
 
+const std::vector<ControllerParamInfo>& ControllerParams::info() {
+  static const std::vector<ControllerParamInfo> all = [] {
+    std::vector<ControllerParamInfo> out;
+    out.reserve(kFields.size());
+    for (const Field& f : kFields)
+      out.push_back(f.info);
+    return out;
+  }();
+  return all;
+}
+
+bool ParameterRange::contains(double value) const noexcept {
+  const bool above = min_open ? value > min : value >= min;
+  const bool below = max_open ? value < max : value <= max;
+  return above && below;
+}
+
+std::string ParameterRange::text() const {
+  return fmt::format("{}{}, {}{}", min_open ? "(" : "[", min, max, max_open ? ")" : "]");
+}
+
 void ControllerParams::validate() const {
-  auto fail = [](std::string_view name, std::string_view expected, double found) {
-    throw ConfigError(
-        fmt::format("controller parameter {}: expected {}, found {}", name, expected, found));
-  };
-  // every real must be finite first: a NaN would pass the range checks below
-  for (const Field& f : kFields)
-    if (f.kind == Kind::kReal && !std::isfinite(this->*(f.real)))
-      fail(f.name, "a finite number", this->*(f.real));
-  auto positive = [&](std::string_view name, double v) {
-    if (!(v > 0.0)) fail(name, "a positive number", v);
-  };
-  auto non_negative = [&](std::string_view name, double v) {
-    if (!(v >= 0.0)) fail(name, "a number >= 0", v);
-  };
-  positive("grasp_stiffness", grasp_stiffness);
-  non_negative("grasp_damping", grasp_damping);
-  non_negative("grasp_damping_ratio", grasp_damping_ratio);
-  non_negative("collision_stiffness", collision_stiffness);
-  non_negative("collision_damping", collision_damping);
-  non_negative("collision_damping_ratio", collision_damping_ratio);
-  if (!(safe_distance > 0.0 && safe_distance < 0.2))
-    fail("safe_distance", "a distance between 0 and 0.2 m", safe_distance);
-  if (!(cycle_period >= 1e-5 && cycle_period <= 0.02))
-    fail("cycle_period", "a period from 1e-5 to 0.02 s", cycle_period);
-  positive("contact_threshold", contact_threshold);
-  if (contact_window < 1 || contact_window > 64)
-    fail("contact_window", "1 to 64 cycles", contact_window);
-  if (contact_debounce < 1 || contact_debounce > 1000)
-    fail("contact_debounce", "1 to 1000 cycles", contact_debounce);
-  // the torque feedback acts on the estimate of the previous cycle: quasi-statically the command
-  // follows tau_k = tau_c - (K_tau - 1) tau_(k-1), which only converges for K_tau < 2
-  if (!(torque_feedback_gain >= 1.0 && torque_feedback_gain < 2.0))
-    fail("torque_feedback_gain", "K_tau with 1 <= K_tau < 2", torque_feedback_gain);
-  positive("impedance_stiffness", impedance_stiffness);
-  non_negative("impedance_damping", impedance_damping);
-  if (!(closing_speed > 0.0 && closing_speed <= 1.0))
-    fail("closing_speed", "a speed above 0 and at most 1 m/s", closing_speed);
-  if (!(squeeze_depth >= 0.0 && squeeze_depth <= 0.05))
-    fail("squeeze_depth", "0 to 0.05 m", squeeze_depth);
-  positive("joint_stiffness", joint_stiffness);
-  non_negative("joint_damping", joint_damping);
-  non_negative("compliant_damping", compliant_damping);
-  if (!(contact_preload >= 0.0 && contact_preload <= 0.05))
-    fail("contact_preload", "0 to 0.05 m", contact_preload);
-  if (!(drawing_speed >= 0.0 && drawing_speed <= 1.0))
-    fail("drawing_speed", "0 to 1 m/s", drawing_speed);
-  if (!(guide_stiffness >= 0.0 && guide_stiffness <= 5000.0))
-    fail("guide_stiffness", "0 to 5000 N/m", guide_stiffness);
-  if (!(draw_timeout > 0.0 && draw_timeout <= 10.0))
-    fail("draw_timeout", "more than 0 and at most 10 s", draw_timeout);
-  if (!(squeeze >= 0.0 && squeeze <= 0.05)) fail("squeeze", "0 to 0.05 m", squeeze);
-  if (!(squeeze_time >= 0.0 && squeeze_time <= 10.0))
-    fail("squeeze_time", "0 to 10 s", squeeze_time);
+  // every value within the range its field declares (a NaN is in none)
+  for (const Field& f : kFields) {
+    const double v = get(f.info.name);
+    if (!f.info.range.contains(v))
+      throw ConfigError(fmt::format("controller parameter {}: expected a value in {}{}, found {}",
+                                    f.info.name, f.info.range.text(),
+                                    f.info.unit == "-" ? "" : " " + std::string(f.info.unit), v));
+  }
 }
 
 }  // namespace graspctl

@@ -1,6 +1,7 @@
 #pragma once
-//! Every parameter of the grasp controller, with the paper's defaults, validation that names the
-//! offending parameter, and access by name for campaign files and `--param name=value`.
+//! Every parameter of the grasp controller, with the paper's defaults, the range each may take and
+//! why, validation that names the offending parameter, and access by name for campaign files and
+//! `--param name=value`.
 
 #include <cstdint>
 #include <string>
@@ -8,6 +9,29 @@
 #include <vector>
 
 namespace graspctl {
+
+//! The values a parameter may take: an interval from min to max, either end closed or open.
+struct ParameterRange {
+  double min = 0.0;
+  double max = 0.0;
+  bool min_open = false;  //!< min itself is outside the range
+  bool max_open = false;  //!< max itself is outside the range
+  //! Whether value lies in the range (false for NaN).
+  bool contains(double value) const noexcept;
+  //! The range as an interval: "[0, 0.05]", "(0, 1]", "[1, 2)".
+  std::string text() const;
+};
+
+//! What one controller parameter is: its name, unit, meaning, range and why the range is what it
+//! is (for listings, the docs and the registry of a trial's parameters).
+struct ControllerParamInfo {
+  std::string_view name;     //!< the field's name, as set() takes it
+  std::string_view unit;     //!< SI: "N/m", "s", "-" for a ratio, "cycles" for a count
+  std::string_view meaning;  //!< one line
+  ParameterRange range;      //!< what validate() accepts
+  bool whole = false;        //!< a count or a mode: whole numbers only
+  std::string_view source;   //!< why the range: a physical bound, a stability bound, a choice
+};
 
 //! How the damping along each virtual spring is chosen.
 enum class DampingMode : std::uint8_t {
@@ -77,7 +101,8 @@ struct ControllerParams {
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]
 
-  //! Throws ConfigError naming the first invalid parameter, what was expected and what was found.
+  //! Throws ConfigError naming the first parameter outside its range (see info()), the range and
+  //! the value found.
   void validate() const;
 
   //! Sets the parameter called name. Throws ConfigError listing the valid names for an unknown
@@ -90,6 +115,8 @@ struct ControllerParams {
   static std::vector<std::string_view> names();
   //! One line per parameter: name, unit and meaning (for --help and the docs).
   static std::string describe();
+  //! Every parameter's name, unit, meaning, range and the range's source, in declaration order.
+  static const std::vector<ControllerParamInfo>& info();
 };
 
 }  // namespace graspctl
