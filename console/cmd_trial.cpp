@@ -140,7 +140,10 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
                   "write --offset=-20,0 for negative values)");
   cmd->add_option("--seed", args->seed, "Seed of jitter, friction spread and sensor noise")
       ->check(seed_value());
-  cmd->add_option("--param", args->params, "Controller parameter override name=value (SI units)")
+  cmd->add_option(
+         "--param", args->params,
+         "Parameter override name=value (SI units): a controller parameter, or any qualified name "
+         "of graspctl parameters (physics.table_friction=0.3)")
       ->allow_extra_args(false);
   cmd->add_option("--trace", args->trace, "Write every cycle to this CSV file");
   cmd->add_option("--snapshot", args->snapshot,

@@ -14,6 +14,7 @@
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
 #include "sim/sim_backend.hpp"
+#include "sim/trial_parameters.hpp"
 
 namespace graspctl {
 namespace {
@@ -204,22 +205,27 @@ TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand,
         fmt::format("offset ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm "
                     "along each axis)",
                     spec.offset_x * 1e3, spec.offset_y * 1e3, reach * 1e3));
-  for (const auto& [name, value] : spec.params)
-    t.params.set(name, value);
+  // every override is checked (name, range) here, before anything runs; the controller's act on
+  // its parameters, the others on the world, which only run_trial builds
+  apply_trial_parameters(spec.params, {&t.params});
   t.params.validate();
   t.plan = plan_grasp(hand, spec.form, spec.approach, sim::expected_object(*t.object));
   return t;
 }
 
-TrialResult run_trial(const TrialSpec& spec, const TrialOptions& options) {
+TrialResult run_trial(const TrialSpec& spec, const TrialOptions& given) {
   const Clock::time_point wall_start = Clock::now();
-  const HandModel& hand = options.hand != nullptr ? *options.hand : HandModel::default_model();
+  const HandModel& hand = given.hand != nullptr ? *given.hand : HandModel::default_model();
   const sim::ObjectCatalogue& objects =
-      options.objects != nullptr ? *options.objects : sim::ObjectCatalogue::default_catalogue();
+      given.objects != nullptr ? *given.objects : sim::ObjectCatalogue::default_catalogue();
 
   // bad input is refused before anything runs
   const TrialPlan prepared = plan_trial(spec, hand, objects);
-  const sim::ObjectModel& object = *prepared.object;
+  // the overrides of the world, the script and the object act on copies of their own; the grasp
+  // is planned for the catalogue's object, the one the hand expects
+  TrialOptions options = given;
+  sim::ObjectModel object = *prepared.object;
+  apply_trial_parameters(spec.params, {nullptr, &options.physics, &options, &object});
   const ControllerParams& params = prepared.params;
   const GraspPlan& plan = prepared.plan;
   const ExpectedObject expected = sim::expected_object(object);

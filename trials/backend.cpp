@@ -17,6 +17,7 @@
 #include "sim/held_hand.hpp"
 #include "sim/object_catalogue.hpp"
 #include "sim/trial.hpp"
+#include "sim/trial_parameters.hpp"
 #include "trials/can_link.hpp"
 
 namespace graspctl {
@@ -101,8 +102,7 @@ TrialResult run_on_emulator(std::mutex& mutex, const RealHandSetup& setup, const
   held_setup.offset_y = spec.offset_y;
   held_setup.seed = spec.seed;
   ControllerParams params;
-  for (const auto& [name, value] : spec.params)
-    params.set(name, value);
+  apply_trial_parameters(spec.params, {&params});
   held_setup.cycle_period = params.cycle_period;
   sim::HeldHand held(held_setup);
   WallClockHand paced(held.backend());

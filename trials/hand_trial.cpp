@@ -13,6 +13,7 @@
 #include "controller/kinematics.hpp"
 #include "drivers/can_hand_backend.hpp"
 #include "sim/object_catalogue.hpp"
+#include "sim/trial_parameters.hpp"
 
 namespace graspctl {
 namespace {
@@ -64,6 +65,12 @@ TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGui
   // for the object where it is expected, and the operator places it at the offset, so that the
   // controller meets it where it really is, as in the simulation
   const TrialPlan prepared = plan_trial(spec, hand, sim::ObjectCatalogue::default_catalogue());
+  // the world, the script's simulated parts and the object are the real ones here: only the
+  // controller's parameters can be honoured
+  if (const auto world = world_parameters(spec.params); !world.empty())
+    throw ConfigError(fmt::format(
+        "real-hand trial: {} cannot be honoured on a hand, which takes controller parameters only",
+        fmt::join(world, ", ")));
   const ControllerParams& params = prepared.params;
   const GraspPlan& plan = prepared.plan;
   if (!(options.settle_time >= 0 && options.closing_timeout > 0 && options.squeeze_wait >= 0 &&

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <thread>
 
@@ -90,6 +91,39 @@ TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
     ASSERT_EQ(soft.outcome, Outcome::kSuccess) << "seed " << seed << ": " << soft.failure_reason;
     EXPECT_LT(soft.metrics.lift_rotation, 0.5 * bare.metrics.lift_rotation) << "seed " << seed;
   }
+}
+
+// A trial's named parameters act on its own world: the non-adaptive 2-finger grasp 20 mm off
+// pushes the glue stick over the table before it closes, so the table's and the object's friction
+// change how far it travels, and the object's mass how high the lift takes it. The same values
+// given by name as the defaults change nothing, to the last bit.
+TEST(Trial, NamedParametersChangeTheWorldOfTheTrial) {
+  const TrialSpec base = stick_spec(Approach::kTop, Strategy::kNonAdaptive, 0.02, 0.0, 1);
+  const TrialResult plain = run_trial(base);
+  ASSERT_NE(plain.outcome, Outcome::kError) << plain.failure_reason;
+  ASSERT_GT(plain.metrics.approach_displacement, 0.005) << "the grasp no longer pushes the stick";
+  auto with = [&](std::vector<std::pair<std::string, double>> params) {
+    TrialSpec s = base;
+    s.params = std::move(params);
+    return run_trial(s);
+  };
+  const TrialResult slippery_table = with({{"physics.table_friction", 0.1}});
+  EXPECT_FALSE(same_bits(plain, slippery_table));
+  EXPECT_GT(
+      std::abs(slippery_table.metrics.approach_displacement - plain.metrics.approach_displacement),
+      1e-3);
+  const TrialResult slippery_object = with({{"object.friction", 0.3}});
+  EXPECT_FALSE(same_bits(plain, slippery_object));
+  EXPECT_GT(
+      std::abs(slippery_object.metrics.approach_displacement - plain.metrics.approach_displacement),
+      1e-3);
+  const TrialResult heavy = with({{"object.mass", 0.3}});
+  EXPECT_FALSE(same_bits(plain, heavy));
+  EXPECT_NE(heavy.metrics.lift_height, plain.metrics.lift_height);
+  EXPECT_TRUE(same_bits(plain, with({{"physics.table_friction", 0.5}, {"trial.hold_time", 1.0}})));
+  // out of range or a criterion: refused before anything runs
+  EXPECT_THROW(with({{"physics.table_friction", 2.0}}), ConfigError);
+  EXPECT_THROW(with({{"trial.max_tilt", 0.1}}), ConfigError);
 }
 
 TEST(Trial, BadInputIsRefusedBeforeAnythingRuns) {

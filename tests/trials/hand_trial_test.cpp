@@ -306,6 +306,16 @@ TEST(HandTrial, MisusesAreRefused) {
   bad = glue_stick(0.0);
   bad.params = {{"grasp_stiffness", -1.0}};
   EXPECT_THROW(run(bad), ConfigError);
+  // a hand honours the controller's parameters only: the world's are refused, not ignored
+  bad.params = {{"controller.closing_speed", 0.05}, {"physics.table_friction", 0.3}};
+  try {
+    run(bad);
+    ADD_FAILURE() << "a world parameter was taken on a hand";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("physics.table_friction cannot be honoured on a hand"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_EQ(guide.places, 0);
   // the sim path is unchanged for its callers
   EXPECT_NO_THROW(trial_function("sim"));

@@ -1,0 +1,276 @@
+#include "sim/trial_parameters.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "controller/contact_detector.hpp"
+#include "controller/errors.hpp"
+
+namespace graspctl {
+namespace {
+
+constexpr ParameterRange closed(double min, double max) {
+  return {min, max, false, false};
+}
+
+// the success criterion's thresholds: they judge a trial, they are not parameters of the model
+constexpr std::array<std::string_view, 4> kCriteria = {
+    "trial.min_lift_fraction", "trial.max_tilt", "trial.max_lift_rotation", "trial.max_hold_slip"};
+
+TrialParameter physics(std::string_view field, double sim::PhysicsParams::*member,
+                       std::string_view unit, std::string_view meaning, ParameterRange range,
+                       std::string_view source) {
+  TrialParameter p;
+  p.name = fmt::format("physics.{}", field);
+  p.group = ParameterGroup::kPhysics;
+  p.unit = unit;
+  p.meaning = meaning;
+  p.range = range;
+  p.default_value = sim::PhysicsParams{}.*member;
+  p.source = source;
+  p.physics = member;
+  return p;
+}
+
+TrialParameter option(std::string_view field, double TrialOptions::*member, std::string_view unit,
+                      std::string_view meaning, ParameterRange range, std::string_view source) {
+  TrialParameter p;
+  p.name = fmt::format("trial.{}", field);
+  p.group = ParameterGroup::kTrial;
+  p.unit = unit;
+  p.meaning = meaning;
+  p.range = range;
+  p.default_value = TrialOptions{}.*member;
+  p.source = source;
+  p.option = member;
+  return p;
+}
+
+TrialParameter object(std::string_view field, double sim::ObjectModel::*member,
+                      std::string_view unit, std::string_view meaning, ParameterRange range,
+                      std::string_view source) {
+  TrialParameter p;
+  p.name = fmt::format("object.{}", field);
+  p.group = ParameterGroup::kObject;
+  p.unit = unit;
+  p.meaning = meaning;
+  p.range = range;
+  p.source = source;
+  p.object = member;
+  return p;
+}
+
+std::vector<TrialParameter> build() {
+  std::vector<TrialParameter> out;
+  const ControllerParams defaults;
+  for (const ControllerParamInfo& c : ControllerParams::info()) {
+    TrialParameter p;
+    p.name = fmt::format("controller.{}", c.name);
+    p.group = ParameterGroup::kController;
+    p.unit = c.unit;
+    p.meaning = c.meaning;
+    p.range = c.range;
+    p.whole = c.whole;
+    p.default_value = defaults.get(c.name);
+    p.source = c.source;
+    p.controller_name = c.name;
+    out.push_back(std::move(p));
+  }
+  using sim::PhysicsParams;
+  out.push_back(physics(
+      "table_friction", &PhysicsParams::table_friction, "-",
+      "Coulomb coefficient of the table's surface (spread by the seed)", closed(0.05, 1.5),
+      "typical dry friction coefficients: about 0.05-0.1 (PTFE) to about 1 and more (rubber); "
+      "the catalogue's surfaces are 0.5-1.1"));
+  out.push_back(
+      physics("finger_contact_stiffness", &PhysicsParams::finger_contact_stiffness, "N/m",
+              "stiffness of the fingertip skin's contacts", closed(3e3, 2e5),
+              "modelling range: at 3e3 N/m a 5 N grasp force sinks the skin 1.7 mm; 2e5 N/m is the "
+              "simulation's rigid contact (object on table)"));
+  out.push_back(physics(
+      "finger_contact_damping", &PhysicsParams::finger_contact_damping, "Ns/m",
+      "damping of the fingertip skin's contacts", closed(3.0, 300.0),
+      "modelling range: a tenth of the default 30 Ns/m up to the rigid contact's 300 Ns/m"));
+  out.push_back(physics(
+      "finger_patch_radius", &PhysicsParams::finger_patch_radius, "m",
+      "radius of the skin's contact patch: spinning friction up to (2/3) mu a N",
+      closed(0.0, 0.009),
+      "0: a point contact; physical bound: the patch is no wider than the fingertip (radius "
+      "9 mm on the shipped hand)"));
+  out.push_back(physics(
+      "finger_rolling_resistance", &PhysicsParams::finger_rolling_resistance, "m",
+      "rolling resistance of the skin, as a lever arm of the normal force", closed(0.0, 0.009),
+      "0: none; physical bound: the centre of pressure stays within the patch, so the lever is "
+      "at most the patch radius, at most the fingertip's 9 mm"));
+  out.push_back(option(
+      "squeeze_wait", &TrialOptions::squeeze_wait, "s",
+      "from the grasp being declared to the start of the lift", closed(0.0, 5.0),
+      "script choice: 0 lifts at once; 5 s is far beyond the controller's 0.3 s squeeze ramp"));
+  out.push_back(
+      option("lift_time", &TrialOptions::lift_time, "s", "duration of the 0.1 m minimum-jerk lift",
+             closed(0.25, 5.0),
+             "physical bound: at 0.25 s the lift's peak acceleration (5.77 h / T^2) is 9.2 m/s^2, "
+             "about 1 g; chosen bound: 5 s, a slow arm"));
+  out.push_back(
+      option("hold_time", &TrialOptions::hold_time, "s", "the arm holds still after the lift",
+             closed(0.2, 10.0),
+             "at least 0.2 s: the grasp forces are averaged over the hold's last 0.1 s; chosen "
+             "bound: 10 s"));
+  out.push_back(
+      option("torque_noise", &TrialOptions::torque_noise, "Nm",
+             "standard deviation of the joint torque sensors' noise", closed(0.0, 0.05),
+             "0: ideal sensors; the default 0.005 Nm reads the paper's 'less than 0.01 Nm' as two "
+             "sigma; chosen bound: ten times the default"));
+  out.push_back(option("placement_jitter", &TrialOptions::placement_jitter, "m",
+                       "standard deviation per axis of where the object really stands",
+                       closed(0.0, 0.005),
+                       "0: placed exactly; chosen bound: 5 mm, one cell of the paper's maps"));
+  out.push_back(option(
+      "friction_spread", &TrialOptions::friction_spread, "-",
+      "relative standard deviation of the object's and the table's friction", closed(0.0, 0.3),
+      "0: no spread; physical bound: the factors are clipped at 3 sigma, so at 0.3 every "
+      "friction keeps at least a tenth of its value"));
+  out.push_back(
+      option("closing_timeout", &TrialOptions::closing_timeout, "s",
+             "the arm lifts anyway once the fingers have closed this long", closed(0.5, 20.0),
+             "script choice: at the default closing speed the fingers close in about 1 s"));
+  using sim::ObjectModel;
+  out.push_back(object(
+      "friction", &ObjectModel::friction, "-",
+      "Coulomb coefficient of the object's surface instead of the catalogue's (spread by the "
+      "seed)",
+      closed(0.05, 1.5),
+      "typical dry friction coefficients: about 0.05-0.1 (PTFE) to about 1 and more (rubber); "
+      "the catalogue's surfaces are 0.5-1.1"));
+  out.push_back(object(
+      "mass", &ObjectModel::mass, "kg",
+      "total mass of the object instead of the catalogue's, spread over its parts by volume",
+      closed(0.005, 2.0),
+      "the catalogue's objects weigh 12-300 g; chosen bound: 2 kg, far more than grasp forces "
+      "of a few N can hold"));
+  return out;
+}
+
+std::string with_unit(std::string text, std::string_view unit) {
+  if (unit != "-") text += fmt::format(" {}", unit);
+  return text;
+}
+
+[[noreturn]] void unknown(std::string_view name) {
+  const auto& all = trial_parameters();
+  const auto dot = name.find('.');
+  if (dot == std::string_view::npos) {
+    std::string list;
+    for (const ControllerParamInfo& c : ControllerParams::info())
+      list += fmt::format("{}{}", list.empty() ? "" : ", ", c.name);
+    throw ConfigError(fmt::format(
+        "parameter '{}': unknown (a name without a group is a controller parameter: {}; the "
+        "others are physics.NAME, trial.NAME and object.NAME, see graspctl parameters)",
+        name, list));
+  }
+  if (std::find(kCriteria.begin(), kCriteria.end(), name) != kCriteria.end())
+    throw ConfigError(fmt::format(
+        "parameter '{}': a threshold of the success criterion, not a parameter of the model; "
+        "it cannot be overridden or swept",
+        name));
+  const std::string_view group = name.substr(0, dot);
+  std::string list;
+  for (const TrialParameter& p : all)
+    if (group == to_string(p.group)) list += fmt::format("{}{}", list.empty() ? "" : ", ", p.name);
+  if (list.empty())
+    throw ConfigError(fmt::format(
+        "parameter '{}': unknown group '{}' (expected controller.NAME, physics.NAME, trial.NAME "
+        "or object.NAME; graspctl parameters lists them all)",
+        name, group));
+  throw ConfigError(
+      fmt::format("parameter '{}': unknown (the {} parameters: {})", name, group, list));
+}
+
+}  // namespace
+
+const char* to_string(ParameterGroup group) noexcept {
+  switch (group) {
+    case ParameterGroup::kController:
+      return "controller";
+    case ParameterGroup::kPhysics:
+      return "physics";
+    case ParameterGroup::kTrial:
+      return "trial";
+    case ParameterGroup::kObject:
+      return "object";
+  }
+  return "unknown";
+}
+
+const std::vector<TrialParameter>& trial_parameters() {
+  static const std::vector<TrialParameter> all = build();
+  return all;
+}
+
+const TrialParameter* find_trial_parameter(std::string_view name) noexcept {
+  const bool bare = name.find('.') == std::string_view::npos;
+  for (const TrialParameter& p : trial_parameters()) {
+    if (bare ? p.controller_name == name && !p.controller_name.empty() : p.name == name) return &p;
+  }
+  return nullptr;
+}
+
+std::string range_text(const TrialParameter& parameter) {
+  return with_unit(parameter.range.text(), parameter.unit);
+}
+
+const TrialParameter& require_trial_parameter(std::string_view name) {
+  const TrialParameter* p = find_trial_parameter(name);
+  if (p == nullptr) unknown(name);
+  return *p;
+}
+
+const TrialParameter& check_trial_parameter(std::string_view name, double value) {
+  const TrialParameter* p = &require_trial_parameter(name);
+  if (!std::isfinite(value))
+    throw ConfigError(
+        fmt::format("parameter {}: expected a finite number, found {}", p->name, value));
+  if (p->whole && value != std::floor(value))
+    throw ConfigError(
+        fmt::format("parameter {}: expected a whole number, found {}", p->name, value));
+  if (!p->range.contains(value))
+    throw ConfigError(
+        fmt::format("parameter {}: {} is outside its range {}", p->name, value, range_text(*p)));
+  return *p;
+}
+
+void apply_trial_parameters(const ParameterValues& values, const ParameterTargets& targets) {
+  for (const auto& [name, value] : values) {
+    const TrialParameter& p = check_trial_parameter(name, value);
+    switch (p.group) {
+      case ParameterGroup::kController:
+        if (targets.controller != nullptr) targets.controller->set(p.controller_name, value);
+        break;
+      case ParameterGroup::kPhysics:
+        if (targets.physics != nullptr) targets.physics->*(p.physics) = value;
+        break;
+      case ParameterGroup::kTrial:
+        if (targets.options != nullptr) targets.options->*(p.option) = value;
+        break;
+      case ParameterGroup::kObject:
+        if (targets.object != nullptr) targets.object->*(p.object) = value;
+        break;
+    }
+  }
+}
+
+std::vector<std::string> world_parameters(const ParameterValues& values) {
+  std::vector<std::string> out;
+  for (const auto& [name, value] : values) {
+    const TrialParameter* p = find_trial_parameter(name);
+    const std::string shown = p != nullptr ? p->name : name;
+    if ((p == nullptr || !p->on_hand()) && std::find(out.begin(), out.end(), shown) == out.end())
+      out.push_back(shown);
+  }
+  return out;
+}
+
+}  // namespace graspctl
