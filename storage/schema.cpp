@@ -135,6 +135,32 @@ JOIN trials t ON t.id = r.trial_id
 JOIN campaigns c ON c.id = t.campaign_id;
 )sql";
 
+// version 4: a planned trial records the values of the parameters its campaign sweeps, as
+// canonical JSON ('{}' when nothing is swept: every trial of versions 1 to 3), and the view shows
+// them after the seed. The view is written out in full again, for the reason version 2 gives
+constexpr std::string_view kVersion4 = R"sql(
+ALTER TABLE trials ADD COLUMN params TEXT NOT NULL DEFAULT '{}';
+
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+SELECT c.name AS campaign, c.revision AS revision, c.label AS label, c.operator AS operator,
+       c.backend AS backend, t.id AS trial_id, t.position AS position, t.object AS object,
+       t.form AS form, t.approach AS approach, t.strategy AS strategy,
+       t.offset_x_mm AS offset_x_mm, t.offset_y_mm AS offset_y_mm, t.repetition AS repetition,
+       t.seed AS seed, t.params AS params, r.outcome AS outcome,
+       r.failure_reason AS failure_reason, r.finished_at AS finished_at,
+       r.wall_time_s AS wall_time_s, r.approach_displacement_mm AS approach_displacement_mm,
+       r.approach_tilt_deg AS approach_tilt_deg, r.first_contact_finger AS first_contact_finger,
+       r.first_contact_time_s AS first_contact_time_s, r.contact_times_s AS contact_times_s,
+       r.grasp_forces_n AS grasp_forces_n, r.lift_height_mm AS lift_height_mm,
+       r.hold_slip_mm AS hold_slip_mm, r.grasp_tilt_deg AS grasp_tilt_deg,
+       r.final_tilt_deg AS final_tilt_deg, r.simulated_time_s AS simulated_time_s,
+       r.solver_messages AS solver_messages, r.note AS note, r.judged_by AS judged_by
+FROM results r
+JOIN trials t ON t.id = r.trial_id
+JOIN campaigns c ON c.id = t.campaign_id;
+)sql";
+
 }  // namespace
 
 std::string_view migration(int to) {
@@ -145,6 +171,8 @@ std::string_view migration(int to) {
       return kVersion2;
     case 3:
       return kVersion3;
+    case 4:
+      return kVersion4;
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }

@@ -26,6 +26,7 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "offset_y_mm",
     "repetition",
     "seed",
+    "params",
     "outcome",
     "failure_reason",
     "finished_at",

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <tuple>
 
 #include "storage/schema.hpp"
@@ -39,8 +40,9 @@ CampaignInfo read_campaign(const Statement& s, int first = 0) {
 // no column of results has one of these names (nor one of kResultColumns a column of trials), so
 // a join of the two tables names both lists unqualified
 constexpr std::string_view kTrialColumns =
-    "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed";
-constexpr int kTrialColumnCount = 10;
+    "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed, "
+    "params";
+constexpr int kTrialColumnCount = 11;
 static_assert(std::ranges::count(kTrialColumns, ',') + 1 == kTrialColumnCount);
 
 PlannedTrial read_trial(const Statement& s, int first = 0) {
@@ -55,6 +57,7 @@ PlannedTrial read_trial(const Statement& s, int first = 0) {
   t.offset_y_mm = s.column_double(first + 7);
   t.repetition = static_cast<int>(s.column_int(first + 8));
   t.seed = s.column_int(first + 9);
+  t.params = s.column_text(first + 10);
   return t;
 }
 
@@ -173,11 +176,12 @@ CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
   const std::int64_t id = db_.scalar_int("SELECT last_insert_rowid()").value_or(0);
   Statement t = db_.prepare(
       "INSERT INTO trials (campaign_id, position, object, form, approach, strategy, offset_x_mm, "
-      "offset_y_mm, repetition, seed) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+      "offset_y_mm, repetition, seed, params) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
+      "?11)");
   for (const PlannedTrial& p : trials) {
     t.bind(1, id).bind(2, p.position).bind(3, p.object).bind(4, p.form).bind(5, p.approach);
     t.bind(6, p.strategy).bind(7, p.offset_x_mm).bind(8, p.offset_y_mm).bind(9, p.repetition);
-    t.bind(10, p.seed);
+    t.bind(10, p.seed).bind(11, p.params);
     t.run();
   }
   tx.commit();
@@ -278,10 +282,11 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
   Statement s = db_.prepare(fmt::format(
       "SELECT {}, r.trial_id IS NOT NULL, {} FROM trials t LEFT JOIN results r ON r.trial_id = "
       "t.id WHERE t.campaign_id = ?1 AND t.object = ?2 AND t.form = ?3 AND t.approach = ?4 AND "
-      "abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 ORDER BY t.position",
+      "t.params = ?8 AND abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 ORDER BY "
+      "t.position",
       kTrialColumns, kResultColumns));
   s.bind(1, campaign_id).bind(2, setting.object).bind(3, setting.form).bind(4, setting.approach);
-  s.bind(5, offset_x_mm).bind(6, offset_y_mm).bind(7, kOffsetTolMm);
+  s.bind(5, offset_x_mm).bind(6, offset_y_mm).bind(7, kOffsetTolMm).bind(8, setting.params);
   std::vector<TrialRecord> out;
   while (s.step()) {
     TrialRecord rec;
@@ -297,12 +302,13 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
 
 std::vector<GraspSetting> TrialStore::settings(std::int64_t campaign_id) const {
   Statement s = db_.prepare(
-      "SELECT object, form, approach FROM trials WHERE campaign_id = ?1 GROUP BY object, form, "
-      "approach ORDER BY min(position)");
+      "SELECT object, form, approach, params FROM trials WHERE campaign_id = ?1 GROUP BY object, "
+      "form, approach, params ORDER BY min(position)");
   s.bind(1, campaign_id);
   std::vector<GraspSetting> out;
   while (s.step())
-    out.push_back({s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)});
+    out.push_back(
+        {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2), s.column_text(3)});
   return out;
 }
 
@@ -312,23 +318,25 @@ std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
   const double step = p.campaign.grid_step_mm.value_or(0.0);
   Statement s = db_.prepare(
       "SELECT t.object, t.form, t.approach, t.offset_x_mm, t.offset_y_mm, t.strategy, r.outcome, "
-      "count(*) FROM trials t LEFT JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 "
-      "AND (?2 IS NULL OR (t.object = ?2 AND t.form = ?3 AND t.approach = ?4)) GROUP BY t.object, "
-      "t.form, t.approach, t.offset_x_mm, t.offset_y_mm, t.strategy, r.outcome ORDER BY "
-      "min(t.position)");
+      "count(*), t.params FROM trials t LEFT JOIN results r ON r.trial_id = t.id WHERE "
+      "t.campaign_id = ?1 AND (?2 IS NULL OR (t.object = ?2 AND t.form = ?3 AND t.approach = ?4 "
+      "AND t.params = ?5)) GROUP BY t.object, t.form, t.approach, t.params, t.offset_x_mm, "
+      "t.offset_y_mm, t.strategy, r.outcome ORDER BY min(t.position)");
   s.bind(1, campaign_id);
   if (only)
-    s.bind(2, only->object).bind(3, only->form).bind(4, only->approach);
+    s.bind(2, only->object).bind(3, only->form).bind(4, only->approach).bind(5, only->params);
   else
     s.bind(2, nullptr);
   // cells keyed by setting and offset, kept in plan order
   std::vector<MapCell> out;
-  std::map<std::tuple<std::string, int, std::string, double, double>, std::size_t> index;
+  std::map<std::tuple<std::string, int, std::string, std::string, double, double>, std::size_t>
+      index;
   while (s.step()) {
-    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)};
+    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
+                   s.column_text(8)};
     const double x = s.column_double(3);
     const double y = s.column_double(4);
-    auto key = std::make_tuple(g.object, g.form, g.approach, x, y);
+    auto key = std::make_tuple(g.object, g.form, g.approach, g.params, x, y);
     auto it = index.find(key);
     if (it == index.end()) {
       MapCell cell;
@@ -351,13 +359,14 @@ std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
 std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
     std::int64_t campaign_id) const {
   Statement s = db_.prepare(
-      "SELECT t.object, t.form, t.approach, t.strategy, r.outcome, count(*) FROM trials t LEFT "
-      "JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 GROUP BY t.object, t.form, "
-      "t.approach, t.strategy, r.outcome ORDER BY min(t.position), t.strategy");
+      "SELECT t.object, t.form, t.approach, t.strategy, r.outcome, count(*), t.params FROM trials "
+      "t LEFT JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 GROUP BY t.object, "
+      "t.form, t.approach, t.params, t.strategy, r.outcome ORDER BY min(t.position), t.strategy");
   s.bind(1, campaign_id);
   std::vector<std::pair<GraspSetting, StrategyTally>> out;
   while (s.step()) {
-    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)};
+    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
+                   s.column_text(6)};
     const std::string strategy = s.column_text(3);
     auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) {
       return e.first == g && e.second.strategy == strategy;
@@ -395,25 +404,46 @@ std::vector<std::pair<std::string, int>> TrialStore::judges(std::int64_t campaig
 
 std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const {
   Statement s = db_.prepare(
-      "SELECT a.object, a.form, a.approach, ra.outcome = 'success', rb.outcome = 'success' "
-      "FROM trials a JOIN results ra ON ra.trial_id = a.id "
+      "SELECT a.object, a.form, a.approach, ra.outcome = 'success', rb.outcome = 'success', "
+      "a.params FROM trials a JOIN results ra ON ra.trial_id = a.id "
       "JOIN trials b ON b.campaign_id = a.campaign_id AND b.object = a.object AND b.form = a.form "
-      "AND b.approach = a.approach AND b.offset_x_mm = a.offset_x_mm AND b.offset_y_mm = "
-      "a.offset_y_mm AND b.repetition = a.repetition AND b.strategy = 'non_adaptive' "
+      "AND b.approach = a.approach AND b.params = a.params AND b.offset_x_mm = a.offset_x_mm AND "
+      "b.offset_y_mm = a.offset_y_mm AND b.repetition = a.repetition AND b.strategy = "
+      "'non_adaptive' "
       "JOIN results rb ON rb.trial_id = b.id "
       "WHERE a.campaign_id = ?1 AND a.strategy = 'adaptive' AND ra.outcome != 'error' AND "
       "rb.outcome != 'error' ORDER BY a.position");
   s.bind(1, campaign_id);
   std::vector<Pair> out;
   while (s.step())
-    out.push_back({{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2)},
-                   s.column_int(3) != 0,
-                   s.column_int(4) != 0});
+    out.push_back(
+        {{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2), s.column_text(5)},
+         s.column_int(3) != 0,
+         s.column_int(4) != 0});
+  return out;
+}
+
+std::vector<std::pair<std::string, std::vector<double>>> TrialStore::swept_values(
+    std::int64_t campaign_id) const {
+  std::vector<std::pair<std::string, std::vector<double>>> out;
+  Statement s = db_.prepare(
+      "SELECT params FROM trials WHERE campaign_id = ?1 GROUP BY params ORDER BY min(position)");
+  s.bind(1, campaign_id);
+  while (s.step()) {
+    for (const auto& [name, value] : decode_params(s.column_text(0))) {
+      auto it =
+          std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == name; });
+      if (it == out.end()) it = out.emplace(out.end(), name, std::vector<double>{});
+      if (std::find(it->second.begin(), it->second.end(), value) == it->second.end())
+        it->second.push_back(value);
+    }
+  }
   return out;
 }
 
 QueryResult TrialStore::query(const std::optional<std::string>& campaign,
-                              const std::vector<ColumnFilter>& filters) const {
+                              const std::vector<ColumnFilter>& filters,
+                              const std::vector<ParamFilter>& params) const {
   const std::vector<std::string> known = trial_results_columns();
   std::string where;
   std::vector<SqlValue> values;
@@ -441,7 +471,52 @@ QueryResult TrialStore::query(const std::optional<std::string>& campaign,
                               where.empty() ? "" : " WHERE ", where));
   for (std::size_t i = 0; i < values.size(); ++i)
     s.bind(static_cast<int>(i + 1), values[i]);
-  return collect(s);
+  QueryResult out = collect(s);
+  if (params.empty()) return out;
+  // the swept values are JSON: compared as numbers, by name, here rather than as text in SQL
+  const auto column = std::find(out.columns.begin(), out.columns.end(), "params");
+  if (column == out.columns.end()) throw StorageError("query: trial_results has no column params");
+  const auto k = static_cast<std::size_t>(column - out.columns.begin());
+  std::erase_if(out.rows, [&](const std::vector<SqlValue>& row) {
+    const auto* text = std::get_if<std::string>(&row[k]);
+    return text == nullptr || !params_match(*text, params);
+  });
+  return out;
+}
+
+std::string encode_params(const std::vector<std::pair<std::string, double>>& values) {
+  nlohmann::json j = nlohmann::json::object();  // keys sorted
+  for (const auto& [name, value] : values)
+    j[name] = value;
+  return j.dump();
+}
+
+std::vector<std::pair<std::string, double>> decode_params(std::string_view json) {
+  const nlohmann::json j = nlohmann::json::parse(json, nullptr, false);
+  std::vector<std::pair<std::string, double>> out;
+  if (j.is_discarded() || !j.is_object())
+    throw StorageError(fmt::format("trial parameters '{}': not a JSON object", json));
+  for (const auto& [name, value] : j.items()) {
+    if (!value.is_number())
+      throw StorageError(fmt::format("trial parameters '{}': {} is not a number", json, name));
+    out.emplace_back(name, value.get<double>());
+  }
+  return out;
+}
+
+std::string params_label(std::string_view json) {
+  std::string out;
+  for (const auto& [name, value] : decode_params(json))
+    out += fmt::format("{}{}={}", out.empty() ? "" : ", ", name, value);
+  return out;
+}
+
+bool params_match(std::string_view json, const std::vector<ParamFilter>& filters) {
+  const auto values = decode_params(json);
+  return std::all_of(filters.begin(), filters.end(), [&](const ParamFilter& f) {
+    return std::any_of(values.begin(), values.end(),
+                       [&](const auto& v) { return v.first == f.name && v.second == f.value; });
+  });
 }
 
 QueryResult run_readonly_sql(const Database& db, std::string_view sql) {

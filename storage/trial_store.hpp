@@ -43,6 +43,9 @@ struct PlannedTrial {
   double offset_y_mm = 0.0;
   int repetition = 0;
   std::int64_t seed = 0;  //!< 0 .. 2^63-1
+  //! the values of the parameters its campaign sweeps, as canonical JSON (encode_params); "{}"
+  //! when the campaign sweeps nothing
+  std::string params = "{}";
 };
 
 //! The result of one finished trial (a row of results). NaN numbers are stored as NULL.
@@ -89,11 +92,13 @@ struct CampaignProgress {
   std::vector<StrategyTally> strategies;  //!< in the order adaptive, non_adaptive
 };
 
-//! One setting of a campaign: an object, a form and an approach.
+//! One setting of a campaign: an object, a form and an approach, and the values of the swept
+//! parameters (a campaign's [sweep] makes one setting per combination of values).
 struct GraspSetting {
   std::string object;
   int form = 2;
   std::string approach;
+  std::string params = "{}";  //!< the swept values as canonical JSON; "{}": nothing swept
   friend bool operator==(const GraspSetting&, const GraspSetting&) = default;
 };
 
@@ -118,6 +123,12 @@ struct TrialRecord {
 struct ColumnFilter {
   std::string column;
   std::string value;
+};
+
+//! A condition on a trial's swept values: the parameter called name has this value.
+struct ParamFilter {
+  std::string name;
+  double value = 0.0;
 };
 
 //! Rows of a query with their column names.
@@ -163,6 +174,10 @@ class TrialStore {
   //! random one gives one cell per placement, with step_mm 0).
   std::vector<MapCell> success_map(std::int64_t campaign_id,
                                    const std::optional<GraspSetting>& only = {}) const;
+  //! Every swept parameter of a campaign with the values its trials take, by name, each value
+  //! once, in plan order; empty when the campaign sweeps nothing.
+  std::vector<std::pair<std::string, std::vector<double>>> swept_values(
+      std::int64_t campaign_id) const;
   //! Per setting and strategy, the tallies.
   std::vector<std::pair<GraspSetting, StrategyTally>> tallies(std::int64_t campaign_id) const;
   //! The paired outcomes: for every finished pair of trials that differ only in strategy (same
@@ -179,9 +194,11 @@ class TrialStore {
 
   // ---- queries
   //! Rows of trial_results, for one campaign (its latest revision) or all, filtered by
-  //! column = value conditions on any column; throws StorageError for an unknown column.
+  //! column = value conditions on any column and by swept values (params_match); throws
+  //! StorageError for an unknown column.
   QueryResult query(const std::optional<std::string>& campaign,
-                    const std::vector<ColumnFilter>& filters) const;
+                    const std::vector<ColumnFilter>& filters,
+                    const std::vector<ParamFilter>& params = {}) const;
 
  private:
   Database& db_;
@@ -193,5 +210,16 @@ QueryResult run_readonly_sql(const Database& db, std::string_view sql);
 
 //! The columns of the view trial_results.
 std::vector<std::string> trial_results_columns();
+
+//! Swept values as the params column keeps them: a JSON object by name, keys sorted, numbers in
+//! their shortest exact form; "{}" for none. Equal values give equal text.
+std::string encode_params(const std::vector<std::pair<std::string, double>>& values);
+//! The values of a params column, by name in sorted order; throws StorageError for text that is
+//! not a JSON object of numbers.
+std::vector<std::pair<std::string, double>> decode_params(std::string_view json);
+//! For people: "controller.closing_speed=0.05, object.friction=0.3"; empty for "{}".
+std::string params_label(std::string_view json);
+//! Whether the swept values of json have every filter's name with that value.
+bool params_match(std::string_view json, const std::vector<ParamFilter>& filters);
 
 }  // namespace graspctl

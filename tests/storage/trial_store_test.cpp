@@ -264,21 +264,29 @@ QueryResult raw_rows(const std::filesystem::path& path, const char* sql) {
   return out;
 }
 
-// a query's rows without one of its columns, which must be there and NULL in every row
-QueryResult without_null_column(QueryResult q, const std::string& column) {
+// a query's rows without one of its columns, which must be there and hold value in every row
+QueryResult without_column(QueryResult q, const std::string& column, const SqlValue& value) {
   const auto it = std::find(q.columns.begin(), q.columns.end(), column);
   EXPECT_NE(it, q.columns.end()) << column;
   if (it == q.columns.end()) return q;
   const auto k = it - q.columns.begin();
   q.columns.erase(it);
   for (std::vector<SqlValue>& row : q.rows) {
-    EXPECT_EQ(row[static_cast<std::size_t>(k)], SqlValue(nullptr)) << column;
+    EXPECT_EQ(row[static_cast<std::size_t>(k)], value) << column;
     row.erase(row.begin() + k);
   }
   return q;
 }
 
-TEST(Database, Version2FileMigratesToVersion3AndKeepsEveryRow) {
+// the same for a column that must be NULL in every row
+QueryResult without_null_column(QueryResult q, const std::string& column) {
+  return without_column(std::move(q), column, SqlValue(nullptr));
+}
+
+// what a trial of a campaign without a sweep keeps in trials.params (version 4 on)
+const SqlValue kNothingSwept = std::string("{}");
+
+TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
   TempDir dir;
   const auto path = dir / "v2.db";
   write_version2_file(path);
@@ -295,18 +303,21 @@ TEST(Database, Version2FileMigratesToVersion3AndKeepsEveryRow) {
   EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 2);
   {
     Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), 3);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
   }
-  // campaigns and trials are as they were; results and the view have the new column, NULL on
-  // every old row, and everything else as it was
+  // campaigns are as they were; trials have their swept values, none; results and the view have
+  // the new columns, NULL (or nothing swept) on every old row, and everything else as it was
   EXPECT_EQ(raw_rows(path, kTables[0]).rows, before[0].rows);
-  EXPECT_EQ(raw_rows(path, kTables[1]).rows, before[1].rows);
+  const QueryResult trials = without_column(raw_rows(path, kTables[1]), "params", kNothingSwept);
+  EXPECT_EQ(trials.columns, before[1].columns);
+  EXPECT_EQ(trials.rows, before[1].rows);
   const QueryResult results = raw_rows(path, kTables[2]);
   const QueryResult after_results = without_null_column(results, "grasp_tilt_deg");
   EXPECT_EQ(after_results.columns, before[2].columns);
   EXPECT_EQ(after_results.rows, before[2].rows);
   const QueryResult view = raw_rows(path, kTables[3]);
-  const QueryResult after_view = without_null_column(view, "grasp_tilt_deg");
+  const QueryResult after_view =
+      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept);
   EXPECT_EQ(after_view.columns, before[3].columns);
   EXPECT_EQ(after_view.rows, before[3].rows);
   // the view's columns are the documented ones, the tilt when grasped beside the final tilt
@@ -337,6 +348,160 @@ TEST(Database, Version2FileMigratesToVersion3AndKeepsEveryRow) {
   const QueryResult q = TrialStore(ro).query(std::nullopt, {});
   ASSERT_EQ(q.rows.size(), 3u);
   EXPECT_EQ(q.columns, trial_results_columns());
+}
+
+// a database file as a graspctl of schema version 3 wrote it: a campaign of two trials, one
+// finished with every metric
+void write_version3_file(const std::filesystem::path& path) {
+  const std::string sql = std::string(schema::migration(1)) + std::string(schema::migration(2)) +
+                          std::string(schema::migration(3)) +
+                          fmt::format(R"sql(
+PRAGMA application_id = {};
+PRAGMA user_version = 3;
+INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
+  VALUES (1, 'three', 1, 'ana', 'sim', 'grid', 10.0, '{{}}');
+INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 10.0, 0.0, 0, 3);
+INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 10.0, 0.0, 0, 3);
+INSERT INTO results (trial_id, outcome, failure_reason, finished_at, wall_time_s,
+                     approach_displacement_mm, approach_tilt_deg, first_contact_finger,
+                     first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm,
+                     hold_slip_mm, grasp_tilt_deg, final_tilt_deg, simulated_time_s,
+                     solver_messages)
+  VALUES (1, 'success', NULL, '2026-02-03T04:05:06.789Z', 0.5, 0.25, 0.5, 0, 0.7,
+          '[0.7,0.72,null,null,null]', '[2.5,2.25,null,null,null]', 98.5, 0.5, 1.5, 2.5, 4.25, 0);
+)sql",
+                                      kApplicationId);
+  write_raw_file(path, sql);
+}
+
+TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
+  TempDir dir;
+  const auto path = dir / "v3.db";
+  write_version3_file(path);
+  const QueryResult trials_before = raw_rows(path, "SELECT * FROM trials ORDER BY id");
+  const QueryResult view_before = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
+  ASSERT_EQ(view_before.rows.size(), 1u);
+  // a reader asks for a writer first and leaves the file at version 3
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 3);
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(db.schema_version(), 4);
+    // the old trials are one setting that sweeps nothing, and keep working
+    TrialStore store(db);
+    const auto settings = store.settings(1);
+    ASSERT_EQ(settings.size(), 1u);
+    EXPECT_EQ(settings[0], (GraspSetting{"glue_stick", 2, "top", "{}"}));
+    EXPECT_TRUE(store.swept_values(1).empty());
+    EXPECT_EQ(store.planned_trials(1, true).at(0).params, "{}");
+    EXPECT_TRUE(store.store_result(2, result("failure")));
+    EXPECT_EQ(store.pairs(1).size(), 1u);
+  }
+  // every old row is as it was, with nothing swept in the new column, just after the seed
+  const QueryResult trials =
+      without_column(raw_rows(path, "SELECT * FROM trials ORDER BY id"), "params", kNothingSwept);
+  EXPECT_EQ(trials.columns, trials_before.columns);
+  EXPECT_EQ(trials.rows, trials_before.rows);
+  const QueryResult view = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
+  EXPECT_EQ(view.columns, trial_results_columns());
+  const auto seed = std::find(view.columns.begin(), view.columns.end(), "seed");
+  ASSERT_NE(seed, view.columns.end());
+  EXPECT_EQ(*(seed + 1), "params");
+  ASSERT_EQ(view.rows.size(), 2u);
+  QueryResult first = without_column(view, "params", kNothingSwept);
+  first.rows.resize(1);
+  EXPECT_EQ(first.rows, view_before.rows);
+}
+
+// a plan of small_plan()'s trials at two values of a swept parameter
+std::vector<PlannedTrial> swept_plan() {
+  std::vector<PlannedTrial> out;
+  int position = 0;
+  for (double friction : {0.3, 0.8}) {
+    for (PlannedTrial t : small_plan()) {
+      t.position = position++;
+      t.params = encode_params({{"physics.table_friction", friction}});
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+TEST(TrialStore, SweptValuesMakeSettingsOfTheirOwn) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(campaign_info("a"), swept_plan());
+  // at 0.3 everything succeeds; at 0.8 the non-adaptive trials fail
+  for (const PlannedTrial& t : store.planned_trials(c.id, true)) {
+    const bool high = decode_params(t.params).at(0).second == 0.8;
+    store.store_result(t.id, result(high && t.strategy == "non_adaptive" ? "failure" : "success"));
+  }
+  const std::string low = R"({"physics.table_friction":0.3})";
+  const std::string high = R"({"physics.table_friction":0.8})";
+  EXPECT_EQ(store.settings(c.id), (std::vector<GraspSetting>{{"glue_stick", 2, "top", low},
+                                                             {"glue_stick", 2, "top", high}}));
+  const auto swept = store.swept_values(c.id);
+  ASSERT_EQ(swept.size(), 1u);
+  EXPECT_EQ(swept[0].first, "physics.table_friction");
+  EXPECT_EQ(swept[0].second, (std::vector<double>{0.3, 0.8}));
+
+  const auto tallies = store.tallies(c.id);
+  ASSERT_EQ(tallies.size(), 4u);
+  EXPECT_EQ(tallies[0].first.params, low);
+  EXPECT_EQ(tallies[1].second.successes, 6);
+  EXPECT_EQ(tallies[3].first.params, high);
+  EXPECT_EQ(tallies[3].second.strategy, "non_adaptive");
+  EXPECT_EQ(tallies[3].second.failures, 6);
+
+  // pairs only within one value: 3 offsets x 2 repetitions at each
+  const auto pairs = store.pairs(c.id);
+  ASSERT_EQ(pairs.size(), 12u);
+  for (const auto& p : pairs)
+    EXPECT_EQ(p.non_adaptive_success, p.setting.params == low);
+
+  const auto map = store.success_map(c.id, GraspSetting{"glue_stick", 2, "top", high});
+  ASSERT_EQ(map.size(), 3u);
+  for (const MapCell& cell : map) {
+    EXPECT_EQ(cell.setting.params, high);
+    EXPECT_EQ(cell.adaptive.successes, 2);
+    EXPECT_EQ(cell.non_adaptive.successes, 0);
+  }
+  EXPECT_EQ(store.success_map(c.id).size(), 6u);
+  EXPECT_TRUE(store.success_map(c.id, GraspSetting{"glue_stick", 2, "top"}).empty());
+  EXPECT_EQ(store.trials_of_cell(c.id, {"glue_stick", 2, "top", low}, 0.0, 0.0).size(), 4u);
+
+  // rows of one value, compared as numbers
+  const QueryResult rows = store.query("a", {}, {{"physics.table_friction", 0.8}});
+  ASSERT_EQ(rows.rows.size(), 12u);
+  const auto k = static_cast<std::size_t>(
+      std::find(rows.columns.begin(), rows.columns.end(), "params") - rows.columns.begin());
+  for (const auto& row : rows.rows)
+    EXPECT_EQ(row.at(k), SqlValue(high));
+  EXPECT_TRUE(store.query("a", {}, {{"physics.table_friction", 0.5}}).rows.empty());
+  EXPECT_TRUE(store.query("a", {}, {{"object.mass", 0.3}}).rows.empty());
+  EXPECT_EQ(
+      store.query("a", {{"strategy", "adaptive"}}, {{"physics.table_friction", 0.3}}).rows.size(),
+      6u);
+}
+
+TEST(TrialStore, SweptValuesAreCanonicalJson) {
+  EXPECT_EQ(encode_params({}), "{}");
+  const std::string two =
+      encode_params({{"physics.table_friction", 0.3}, {"controller.squeeze", 0.01}});
+  EXPECT_EQ(two, R"({"controller.squeeze":0.01,"physics.table_friction":0.3})");  // keys sorted
+  EXPECT_EQ(encode_params({{"controller.squeeze", 0.01}, {"physics.table_friction", 0.3}}), two);
+  const auto back = decode_params(two);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0], (std::pair<std::string, double>{"controller.squeeze", 0.01}));
+  EXPECT_EQ(back[1].second, 0.3);
+  EXPECT_EQ(params_label(two), "controller.squeeze=0.01, physics.table_friction=0.3");
+  EXPECT_EQ(params_label("{}"), "");
+  EXPECT_TRUE(params_match(two, {{"physics.table_friction", 0.3}}));
+  EXPECT_TRUE(params_match(two, {}));
+  EXPECT_FALSE(params_match(two, {{"physics.table_friction", 0.30000000000000004}}));
+  EXPECT_FALSE(params_match("{}", {{"physics.table_friction", 0.3}}));
+  for (const char* bad : {"", "[1]", "{\"a\":\"x\"}", "{\"a\":"})
+    EXPECT_THROW(decode_params(bad), StorageError) << bad;
 }
 
 TEST(TrialStore, TheTiltWhenGraspedRoundTripsAndNaNIsNull) {
