@@ -7,6 +7,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "controller/controller_params.hpp"
 #include "controller/errors.hpp"
@@ -16,6 +17,7 @@
 #include "drivers/socketcan.hpp"
 #include "sim/held_hand.hpp"
 #include "sim/object_catalogue.hpp"
+#include "sim/scene.hpp"
 #include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
 #include "trials/can_link.hpp"
@@ -157,6 +159,24 @@ void check_campaign(const Campaign& campaign) {
     params.validate();
   } catch (const ConfigError& e) {
     throw ConfigError(fmt::format("{}: [controller]: {}", where, e.what()));
+  }
+  // a simulated control cycle is a whole number of physics steps: every cycle_period the
+  // campaign gives, fixed or swept
+  if (campaign.backend == "sim") {
+    std::vector<double> periods{params.cycle_period};
+    for (const auto& [name, values] : campaign.sweep)
+      if (name == "controller.cycle_period")
+        periods.insert(periods.end(), values.begin(), values.end());
+    const double step = sim::PhysicsParams{}.step;
+    for (double period : periods) {
+      const double ratio = period / step;
+      if (std::lround(ratio) < 1 ||
+          std::abs(ratio - static_cast<double>(std::lround(ratio))) > 1e-6)
+        throw ConfigError(fmt::format(
+            "{}: controller.cycle_period {} s is not a whole multiple of the simulation's physics "
+            "step of {} s",
+            where, period, step));
+    }
   }
 }
 

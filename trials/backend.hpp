@@ -35,7 +35,8 @@ bool is_real_hand(std::string_view backend) noexcept;
 //! exist in the catalogue (on every backend: the grasp is planned from the catalogue's dimensions
 //! of the expected object, so a real object needs its entry in data/objects.toml too), the hand
 //! has the forms, every offset is within the hand's reach and the controller overrides are known
-//! parameters with valid values. Throws ConfigError naming the problem.
+//! parameters with valid values, and on "sim" every control cycle (fixed or swept) is a whole
+//! number of physics steps. Throws ConfigError naming the problem.
 void check_campaign(const Campaign& campaign);
 
 //! The trial function of a backend. "sim" runs each trial in its own ODE world (sim/trial.hpp)

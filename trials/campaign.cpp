@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <regex>
@@ -13,6 +14,8 @@
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
+#include "sim/trial_parameters.hpp"
+#include "trials/backend.hpp"
 
 namespace graspctl {
 namespace {
@@ -218,6 +221,42 @@ std::pair<double, double> read_range(const Reader& r, std::string_view key) {
   return {lo, hi};
 }
 
+// one entry of the [sweep] table: a parameter's name, its list of values and where its key is
+struct SweepEntry {
+  std::string name;
+  const toml::node* values = nullptr;
+  toml::source_region region;
+};
+
+// the entries of [sweep], flattened: a dotted key (controller.closing_speed = [...]) is a nested
+// table to TOML, a quoted one ("controller.closing_speed" = [...]) one key with dots in it; both
+// name the same parameter. An empty nested table is an entry (and refused as not a list).
+void sweep_entries(const toml::table& table, const std::string& prefix,
+                   std::vector<SweepEntry>& out) {
+  for (const auto& [key, value] : table) {
+    const std::string name =
+        prefix.empty() ? std::string(key.str()) : fmt::format("{}.{}", prefix, key.str());
+    if (value.is_table() && !value.as_table()->empty()) {
+      sweep_entries(*value.as_table(), name, out);
+      continue;
+    }
+    out.push_back({name, &value, key.source().begin.line > 0 ? key.source() : value.source()});
+  }
+}
+
+// a ConfigError of the parameter registry, placed at a node of the file
+[[noreturn]] void fail_parameter(std::string_view source, const toml::source_region& region,
+                                 std::string_view table, const ConfigError& e) {
+  throw ConfigError(fmt::format("campaign {}: {}: {}", where(source, region), table, e.what()));
+}
+
+// a * b, or SIZE_MAX when it does not fit
+std::size_t times(std::size_t a, std::size_t b) noexcept {
+  if (a != 0 && b > std::numeric_limits<std::size_t>::max() / a)
+    return std::numeric_limits<std::size_t>::max();
+  return a * b;
+}
+
 std::string read_text(const std::filesystem::path& path) {
   TextFile file = read_text_file(path);
   if (!file.error.empty())
@@ -246,8 +285,8 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   }
   Reader r(source, root, "");
   r.only({"name", "label", "description", "operator", "backend", "seed", "repetitions",
-          "strategies", "objects", "forms", "approaches", "grasps", "grid", "random",
-          "controller"});
+          "strategies", "objects", "forms", "approaches", "grasps", "grid", "random", "controller",
+          "sweep"});
   Campaign c;
   c.name = r.string("name");
   static const std::regex kName("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
@@ -334,17 +373,104 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
       static const std::regex kParam("[a-z][a-z0-9_]*");
       if (!std::regex_match(std::string(key.str()), kParam))
         cr.fail(key.str(), "expected a controller parameter name");
-      c.controller.emplace_back(std::string(key.str()), cr.number_of(value, key.str()));
+      const double v = cr.number_of(value, key.str());
+      try {
+        check_trial_parameter(key.str(), v);
+      } catch (const ConfigError& e) {
+        fail_parameter(source, value.source(), "controller", e);
+      }
+      c.controller.emplace_back(std::string(key.str()), v);
     }
     std::sort(c.controller.begin(), c.controller.end());
   }
 
+  // [sweep]: parameters by qualified name, each with a list of values
+  if (r.has("sweep")) {
+    const toml::node* node = r.node("sweep");
+    if (!node->is_table())
+      r.fail("sweep", fmt::format("expected a table of parameter names, each with a list of "
+                                  "values, found {}",
+                                  type_name(*node)));
+    Reader sr(source, *node->as_table(), "sweep");
+    std::vector<SweepEntry> entries;
+    sweep_entries(*node->as_table(), "", entries);
+    // in the file's order (TOML tables iterate by key), so that of two entries of one name the
+    // later one is the one refused
+    std::stable_sort(entries.begin(), entries.end(), [](const SweepEntry& a, const SweepEntry& b) {
+      return std::make_pair(a.region.begin.line, a.region.begin.column) <
+             std::make_pair(b.region.begin.line, b.region.begin.column);
+    });
+    for (const SweepEntry& e : entries) {
+      const TrialParameter* p = nullptr;
+      try {
+        if (e.name.find('.') == std::string::npos)
+          throw ConfigError(
+              fmt::format("parameter '{}': a swept parameter is named with its group, for example "
+                          "controller.{} (graspctl parameters lists them)",
+                          e.name, e.name));
+        p = &require_trial_parameter(e.name);
+      } catch (const ConfigError& error) {
+        fail_parameter(source, e.region, "sweep", error);
+      }
+      if (is_real_hand(c.backend) && !p->on_hand())
+        sr.fail_at(e.region, e.name,
+                   fmt::format("backend '{}' is a hand, which honours controller parameters only "
+                               "(the world, the trial's script and the object are the real "
+                               "ones); sweep controller.NAME, or run the campaign on backend "
+                               "\"sim\"",
+                               c.backend));
+      if (p->group == ParameterGroup::kController) {
+        const auto set =
+            std::find_if(c.controller.begin(), c.controller.end(),
+                         [&](const auto& kv) { return kv.first == p->controller_name; });
+        if (set != c.controller.end()) {
+          const toml::node* fixed = r.sub("controller").node(p->controller_name);
+          sr.fail_at(e.region, e.name,
+                     fmt::format("also set in [controller] (line {}): give a parameter either a "
+                                 "value there or values to sweep here",
+                                 fixed != nullptr ? fixed->source().begin.line : 0));
+        }
+      }
+      for (const auto& [other, values] : c.sweep)
+        if (other == p->name) sr.fail_at(e.region, e.name, "listed twice");
+      if (!e.values->is_array())
+        sr.fail_at(e.values->source(), e.name,
+                   fmt::format("expected a list of numbers, for example [{}], found {}",
+                               p->default_value ? fmt::format("{}", *p->default_value) : "0.5",
+                               type_name(*e.values)));
+      const toml::array& list = *e.values->as_array();
+      if (list.empty())
+        sr.fail_at(e.values->source(), e.name, "the list is empty (expected at least one value)");
+      std::vector<double> values;
+      for (const toml::node& n : list) {
+        const double v = sr.number_of(n, e.name);
+        try {
+          check_trial_parameter(p->name, v);
+        } catch (const ConfigError& error) {
+          fail_parameter(source, n.source(), "sweep", error);
+        }
+        if (std::find(values.begin(), values.end(), v) != values.end())
+          sr.fail_at(n.source(), e.name, fmt::format("the value {} is listed twice", v));
+        values.push_back(v);
+      }
+      c.sweep.emplace_back(p->name, std::move(values));
+    }
+    std::sort(c.sweep.begin(), c.sweep.end());
+  }
+
   const std::size_t n = c.trial_count();
   if (n == 0) r.fail("grid", "the plan has no trials");
-  if (n > kMaxTrials)
-    r.fail(
-        r.has("grid") ? "grid" : "random",
-        fmt::format("the plan has {} trials, more than the {} a campaign may have", n, kMaxTrials));
+  if (n > kMaxTrials) {
+    const std::string count = n == std::numeric_limits<std::size_t>::max()
+                                  ? "more trials than can be counted"
+                                  : fmt::format("{} trials", n);
+    const std::string key = !c.sweep.empty() ? "sweep" : r.has("grid") ? "grid" : "random";
+    r.fail(key, fmt::format("the plan has {}{}, more than the {} a campaign may have", count,
+                            c.sweep.empty() ? ""
+                                            : fmt::format(" ({} combinations of swept values)",
+                                                          c.sweep_combinations_count()),
+                            kMaxTrials));
+  }
   return c;
 }
 
@@ -399,6 +525,10 @@ std::string Campaign::plan_json() const {
   j["controller"] = nlohmann::json::object();
   for (const auto& [k, v] : controller)
     j["controller"][k] = v;
+  // only when there is one, so that the plans of campaigns without a sweep read as they always
+  // did (a stored plan that changed its text would need a new revision)
+  for (const auto& [k, values] : sweep)
+    j["sweep"][k] = values;
   return j.dump();
 }
 
@@ -424,7 +554,34 @@ std::size_t Campaign::trial_count() const {
   } else {
     cells = static_cast<std::size_t>(std::get<RandomPlacement>(placement).count);
   }
-  return grasps.size() * static_cast<std::size_t>(repetitions) * cells * strategies.size();
+  std::size_t n = times(grasps.size(), static_cast<std::size_t>(repetitions));
+  n = times(n, cells);
+  n = times(n, strategies.size());
+  return times(n, sweep_combinations_count());
+}
+
+std::size_t Campaign::sweep_combinations_count() const {
+  std::size_t n = 1;
+  for (const auto& swept : sweep)
+    n = times(n, swept.second.size());
+  return n;
+}
+
+std::vector<std::vector<std::pair<std::string, double>>> Campaign::sweep_combinations() const {
+  // an odometer over the lists, the last name's digit turning fastest
+  std::vector<std::vector<std::pair<std::string, double>>> out;
+  std::vector<std::size_t> digit(sweep.size(), 0);
+  for (;;) {
+    std::vector<std::pair<std::string, double>> combination;
+    combination.reserve(sweep.size());
+    for (std::size_t k = 0; k < sweep.size(); ++k)
+      combination.emplace_back(sweep[k].first, sweep[k].second[digit[k]]);
+    out.push_back(std::move(combination));
+    std::size_t k = sweep.size();
+    while (k > 0 && ++digit[k - 1] == sweep[k - 1].second.size())
+      digit[--k] = 0;
+    if (k == 0) return out;
+  }
 }
 
 std::uint64_t trial_seed(std::uint64_t base, const CampaignGrasp& grasp, std::int64_t cell,
@@ -441,6 +598,7 @@ std::uint64_t trial_seed(std::uint64_t base, const CampaignGrasp& grasp, std::in
 std::vector<PlannedTrial> Campaign::expand() const {
   std::vector<PlannedTrial> out;
   out.reserve(trial_count());
+  const auto combinations = sweep_combinations();
   int position = 0;
   for (const CampaignGrasp& g : grasps) {
     // the offsets of this grasp: the grid's cells, or this grasp's random placements
@@ -460,22 +618,27 @@ std::vector<PlannedTrial> Campaign::expand() const {
                              std::round(r * std::sin(theta) * 100.0) / 100.0);
       }
     }
-    for (int rep = 0; rep < repetitions; ++rep)
-      for (std::size_t cell = 0; cell < offsets.size(); ++cell)
-        for (Strategy s : strategies) {
-          PlannedTrial t;
-          t.position = position++;
-          t.object = g.object;
-          t.form = g.form;
-          t.approach = to_string(g.approach);
-          t.strategy = to_string(s);
-          t.offset_x_mm = offsets[cell].first;
-          t.offset_y_mm = offsets[cell].second;
-          t.repetition = rep;
-          t.seed =
-              static_cast<std::int64_t>(trial_seed(seed, g, static_cast<std::int64_t>(cell), rep));
-          out.push_back(std::move(t));
-        }
+    for (const auto& combination : combinations) {
+      const std::string params = encode_params(combination);
+      for (int rep = 0; rep < repetitions; ++rep)
+        for (std::size_t cell = 0; cell < offsets.size(); ++cell)
+          for (Strategy s : strategies) {
+            PlannedTrial t;
+            t.position = position++;
+            t.object = g.object;
+            t.form = g.form;
+            t.approach = to_string(g.approach);
+            t.strategy = to_string(s);
+            t.offset_x_mm = offsets[cell].first;
+            t.offset_y_mm = offsets[cell].second;
+            t.repetition = rep;
+            // not of the swept values: every value meets the same conditions
+            t.seed = static_cast<std::int64_t>(
+                trial_seed(seed, g, static_cast<std::int64_t>(cell), rep));
+            t.params = params;
+            out.push_back(std::move(t));
+          }
+    }
   }
   return out;
 }

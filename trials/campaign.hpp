@@ -2,7 +2,8 @@
 //! A campaign: a labelled plan of grasp trials, written in a TOML file (docs/campaigns.md) or
 //! shipped as a preset (data/presets/NAME.toml). Loading checks every key and value and names the
 //! file, line and column of any error; expand() turns the plan into its trials, each with its own
-//! seed, in a fixed order.
+//! seed, in a fixed order. A [sweep] table makes every combination of the swept parameters'
+//! values a setting of its own (sim/trial_parameters.hpp names the parameters).
 
 #include <cstdint>
 #include <filesystem>
@@ -60,6 +61,9 @@ struct Campaign {
   std::uint64_t seed = 1;  //!< base seed, 0 .. 2^63-1
   //! controller parameter overrides by name, in SI units, sorted by name
   std::vector<std::pair<std::string, double>> controller;
+  //! swept parameters by qualified name ("physics.table_friction"), sorted by name, each with
+  //! its values (SI units) in the file's order
+  std::vector<std::pair<std::string, std::vector<double>>> sweep;
 
   //! Loads a campaign file; throws ConfigError naming the file, line and column.
   static Campaign from_file(const std::filesystem::path& path);
@@ -75,15 +79,25 @@ struct Campaign {
   std::string plan_json() const;
   //! The campaign's row (without id), for storage.
   CampaignInfo info(int revision) const;
-  //! Every trial of the plan, in order: per grasp, repetition, offset, then strategy (so the two
-  //! trials of a pair are neighbours). Paired trials share their seed.
+  //! Number of combinations of the swept values: 1 when nothing is swept (SIZE_MAX when too many
+  //! to count).
+  std::size_t sweep_combinations_count() const;
+  //! Every combination of the swept values, in order: the names sorted, the first name's values
+  //! changing slowest, each name's values in the file's order; one empty combination when nothing
+  //! is swept.
+  std::vector<std::vector<std::pair<std::string, double>>> sweep_combinations() const;
+  //! Every trial of the plan, in order: per grasp, combination of swept values, repetition,
+  //! offset, then strategy (so the two trials of a pair are neighbours). Paired trials share their
+  //! seed, and so do the trials that differ only in the swept values.
   std::vector<PlannedTrial> expand() const;
-  //! Number of trials expand() gives, without expanding.
+  //! Number of trials expand() gives, without expanding (at most SIZE_MAX: a product too large
+  //! to count is SIZE_MAX).
   std::size_t trial_count() const;
 };
 
-//! The seed of one trial from the base seed and what identifies its setting (not the strategy,
-//! so that both strategies meet the same placement jitter, friction and noise).
+//! The seed of one trial from the base seed and what identifies its grasp, offset and repetition
+//! (not the strategy, nor the swept values, so that both strategies and every swept value meet
+//! the same placement jitter, friction and noise).
 std::uint64_t trial_seed(std::uint64_t base, const CampaignGrasp& grasp, std::int64_t cell,
                          int repetition) noexcept;
 

@@ -70,7 +70,10 @@ TrialSpec to_trial_spec(const PlannedTrial& trial,
   spec.offset_x = trial.offset_x_mm / kMm;
   spec.offset_y = trial.offset_y_mm / kMm;
   spec.seed = static_cast<std::uint64_t>(trial.seed);
+  // the campaign's [controller] overrides, then the trial's own swept values on top
   spec.params = params;
+  for (auto& swept : decode_params(trial.params))
+    spec.params.push_back(std::move(swept));
   return spec;
 }
 

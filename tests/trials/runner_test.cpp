@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <set>
 
@@ -202,6 +203,49 @@ TEST(Runner, ChangedPlanNeedsANewRevision) {
   // the name now means revision 2, whose plan is the changed one
   EXPECT_FALSE(prepare_campaign(store, other, false).created);
   EXPECT_THROW(prepare_campaign(store, f.campaign, false), ConfigError);
+}
+
+// a sweep's values reach each trial on top of the campaign's [controller] overrides, and a
+// changed sweep is a changed plan
+TEST(Runner, EachTrialGetsItsSweptValuesOnTopOfTheControllerOverrides) {
+  TempDir dir;
+  const auto path = dir / "sweep.db";
+  const std::string text =
+      std::string(kPlan) +
+      "[sweep]\nphysics.table_friction = [0.3, 0.8]\ncontroller.squeeze = [0.02]\n";
+  const Campaign campaign = Campaign::from_toml(text, "sweep.toml");
+  CampaignInfo info;
+  {
+    Database db = Database::open(path, Database::Mode::kCreate);
+    TrialStore store(db);
+    info = prepare_campaign(store, campaign, false).info;
+    std::string changed = text;
+    changed.replace(changed.find("[0.3, 0.8]"), 10, "[0.3, 0.9]");
+    EXPECT_THROW(prepare_campaign(store, Campaign::from_toml(changed, "sweep.toml"), false),
+                 ConfigError);
+  }
+  std::mutex m;
+  std::map<double, int> by_friction;
+  const RunSummary s = run_campaign(
+      path, info.id,
+      [&](const TrialSpec& spec) {
+        std::lock_guard lock(m);
+        EXPECT_EQ(spec.params.size(), 3u);
+        if (spec.params.size() == 3u) {
+          EXPECT_EQ(spec.params[0], (std::pair<std::string, double>{"grasp_stiffness", 250.0}));
+          EXPECT_EQ(spec.params[1], (std::pair<std::string, double>{"controller.squeeze", 0.02}));
+          EXPECT_EQ(spec.params[2].first, "physics.table_friction");
+          ++by_friction[spec.params[2].second];
+        }
+        return rule(spec);
+      },
+      RunOptions{.jobs = 2, .stop = nullptr, .on_progress = {}});
+  EXPECT_EQ(s.ran, static_cast<int>(campaign.trial_count()));
+  EXPECT_EQ(by_friction, (std::map<double, int>{{0.3, s.ran / 2}, {0.8, s.ran / 2}}));
+  Database db = Database::open(path, Database::Mode::kReadOnly);
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trial_results WHERE params = "
+                          "'{\"controller.squeeze\":0.02,\"physics.table_friction\":0.8}'"),
+            s.ran / 2);
 }
 
 }  // namespace
