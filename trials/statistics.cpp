@@ -93,6 +93,52 @@ nlohmann::json tally_json(const StrategyTally& t, const Interval& ci) {
           {"ci95", {ci.lower, ci.upper}}};
 }
 
+// the tallies of one strategy added into another
+void add(StrategyTally& total, const StrategyTally& t) {
+  total.planned += t.planned;
+  total.successes += t.successes;
+  total.failures += t.failures;
+  total.errors += t.errors;
+}
+
+void add(PairedCounts& counts, const TrialStore::Pair& p) {
+  if (p.adaptive_success && p.non_adaptive_success)
+    ++counts.both;
+  else if (p.adaptive_success)
+    ++counts.adaptive_only;
+  else if (p.non_adaptive_success)
+    ++counts.non_adaptive_only;
+  else
+    ++counts.neither;
+}
+
+std::string sentence(const StrategyTally& adaptive, const Interval& adaptive_ci,
+                     const StrategyTally& non_adaptive, const Interval& non_adaptive_ci,
+                     const PairedCounts& paired) {
+  return fmt::format(
+      "{} versus {}, exact McNemar p = {} ({} pairs, {} only adaptive, {} only "
+      "non-adaptive)",
+      tally_text("adaptive", adaptive, adaptive_ci),
+      tally_text("non-adaptive", non_adaptive, non_adaptive_ci), p_text(paired.p_value()),
+      paired.pairs(), paired.adaptive_only, paired.non_adaptive_only);
+}
+
+nlohmann::json paired_json(const PairedCounts& p) {
+  return {{"pairs", p.pairs()},
+          {"both", p.both},
+          {"adaptive_only", p.adaptive_only},
+          {"non_adaptive_only", p.non_adaptive_only},
+          {"neither", p.neither},
+          {"mcnemar_p", p.p_value()}};
+}
+
+// a setting for people: "glue_stick, 2 fingers, top" and its swept values, if any
+std::string setting_text(const GraspSetting& g) {
+  const std::string swept = params_label(g.params);
+  return fmt::format("{}, {} fingers, {}{}", g.object, g.form, g.approach,
+                     swept.empty() ? "" : ", " + swept);
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -163,19 +209,38 @@ ToleratedOffsets tolerated_offsets(const std::vector<MapCell>& cells, bool adapt
 CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign) {
   CampaignSummary s;
   s.progress = store.progress(campaign.id);
+  // a campaign with a [sweep] is summarised per combination of swept values too
+  const auto swept = store.swept_values(campaign.id);
+  auto value_of = [&](const std::string& params) -> ValueSummary* {
+    if (swept.empty()) return nullptr;
+    auto it = std::find_if(s.values.begin(), s.values.end(),
+                           [&](const ValueSummary& v) { return v.params == params; });
+    if (it == s.values.end()) {
+      ValueSummary v;
+      v.params = params;
+      s.values.push_back(std::move(v));
+      it = s.values.end() - 1;
+    }
+    return &*it;
+  };
   for (const auto& [setting, tally] : store.tallies(campaign.id)) {
     s.rows.push_back({setting, tally, wilson_interval(tally.successes, tally.attempts())});
-    StrategyTally& total = tally.strategy == "adaptive" ? s.adaptive : s.non_adaptive;
-    total.planned += tally.planned;
-    total.successes += tally.successes;
-    total.failures += tally.failures;
-    total.errors += tally.errors;
+    const bool adaptive = tally.strategy == "adaptive";
+    add(adaptive ? s.adaptive : s.non_adaptive, tally);
+    if (ValueSummary* v = value_of(setting.params))
+      add(adaptive ? v->adaptive : v->non_adaptive, tally);
+  }
+  for (ValueSummary& v : s.values) {
+    v.adaptive_ci = wilson_interval(v.adaptive.successes, v.adaptive.attempts());
+    v.non_adaptive_ci = wilson_interval(v.non_adaptive.successes, v.non_adaptive.attempts());
   }
   s.judges = store.judges(campaign.id);
   s.adaptive_ci = wilson_interval(s.adaptive.successes, s.adaptive.attempts());
   s.non_adaptive_ci = wilson_interval(s.non_adaptive.successes, s.non_adaptive.attempts());
 
   const auto pairs = store.pairs(campaign.id);
+  for (const auto& p : pairs)
+    if (ValueSummary* v = value_of(p.setting.params)) add(v->paired, p);
   const bool grid = campaign.placement == "grid";
   const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
   for (const GraspSetting& g : store.settings(campaign.id)) {
@@ -183,17 +248,8 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
     ss.setting = g;
     for (const auto& p : pairs) {
       if (!(p.setting == g)) continue;
-      PairedCounts* targets[] = {&ss.paired, &s.paired};
-      for (PairedCounts* t : targets) {
-        if (p.adaptive_success && p.non_adaptive_success)
-          ++t->both;
-        else if (p.adaptive_success)
-          ++t->adaptive_only;
-        else if (p.non_adaptive_success)
-          ++t->non_adaptive_only;
-        else
-          ++t->neither;
-      }
+      add(ss.paired, p);
+      add(s.paired, p);
     }
     if (grid) {
       const auto cells = store.success_map(campaign.id, g);
@@ -208,12 +264,11 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
 }
 
 std::string paired_sentence(const CampaignSummary& s) {
-  return fmt::format(
-      "{} versus {}, exact McNemar p = {} ({} pairs, {} only adaptive, {} only "
-      "non-adaptive)",
-      tally_text("adaptive", s.adaptive, s.adaptive_ci),
-      tally_text("non-adaptive", s.non_adaptive, s.non_adaptive_ci), p_text(s.paired.p_value()),
-      s.paired.pairs(), s.paired.adaptive_only, s.paired.non_adaptive_only);
+  return sentence(s.adaptive, s.adaptive_ci, s.non_adaptive, s.non_adaptive_ci, s.paired);
+}
+
+std::string paired_sentence(const ValueSummary& v) {
+  return sentence(v.adaptive, v.adaptive_ci, v.non_adaptive, v.non_adaptive_ci, v.paired);
 }
 
 std::string summary_text(const std::vector<CampaignSummary>& summaries) {
@@ -223,21 +278,24 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
     out += fmt::format("campaign {} (revision {}{}): {} of {} trials done, backend {}\n", c.name,
                        c.revision, c.label.empty() ? "" : ", " + c.label, s.progress.done,
                        s.progress.planned, c.backend);
-    out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}\n", "object", "form",
-                       "appr.", "strategy", "successes", "rate", "95% CI", "errors");
+    // a campaign with a sweep says each row's swept values in a last column
+    const bool swept = !s.values.empty();
+    out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}{}\n", "object",
+                       "form", "appr.", "strategy", "successes", "rate", "95% CI", "errors",
+                       swept ? "  swept values" : "");
     for (const SummaryRow& r : s.rows) {
       const std::string ci =
           r.tally.attempts() > 0
               ? fmt::format("{:.1f}-{:.1f}%", r.ci.lower * 100.0, r.ci.upper * 100.0)
               : "-";
-      out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}\n",
+      out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}{}\n",
                          r.setting.object, r.setting.form, r.setting.approach, r.tally.strategy,
                          fmt::format("{}/{}", r.tally.successes, r.tally.attempts()),
-                         percent(success_rate(r.tally)), ci, r.tally.errors);
+                         percent(success_rate(r.tally)), ci, r.tally.errors,
+                         swept ? "  " + params_label(r.setting.params) : "");
     }
     for (const SettingSummary& ss : s.settings) {
-      const std::string name = fmt::format("{}, {} fingers, {}", ss.setting.object, ss.setting.form,
-                                           ss.setting.approach);
+      const std::string name = setting_text(ss.setting);
       if (ss.area) {
         const auto inc = ss.area->increase_percent();
         out += fmt::format("  area {}: adaptive {:g} mm^2, non-adaptive {:g} mm^2, ratio {}{}\n",
@@ -254,8 +312,13 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
       line("adaptive", ss.adaptive_tolerated);
       line("non-adaptive", ss.non_adaptive_tolerated);
     }
-    if (s.adaptive.planned > 0 && s.non_adaptive.planned > 0)
-      out += "  " + paired_sentence(s) + "\n";
+    const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
+    if (both && swept) {
+      out += "  per swept value, over every grasp:\n";
+      for (const ValueSummary& v : s.values)
+        out += fmt::format("    {}: {}\n", params_label(v.params), paired_sentence(v));
+    }
+    if (both) out += "  " + paired_sentence(s) + "\n";
     if (!s.judges.empty()) {
       std::string who;
       for (const auto& [name, n] : s.judges)
@@ -288,6 +351,7 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
       row["object"] = r.setting.object;
       row["form"] = r.setting.form;
       row["approach"] = r.setting.approach;
+      row["params"] = nlohmann::json::parse(r.setting.params);
       row["strategy"] = r.tally.strategy;
       j["rows"].push_back(row);
     }
@@ -296,6 +360,7 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
       nlohmann::json e = {{"object", ss.setting.object},
                           {"form", ss.setting.form},
                           {"approach", ss.setting.approach},
+                          {"params", nlohmann::json::parse(ss.setting.params)},
                           {"pairs", ss.paired.pairs()},
                           {"adaptive_only", ss.paired.adaptive_only},
                           {"non_adaptive_only", ss.paired.non_adaptive_only},
@@ -312,13 +377,20 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
     }
     j["adaptive"] = tally_json(s.adaptive, s.adaptive_ci);
     j["non_adaptive"] = tally_json(s.non_adaptive, s.non_adaptive_ci);
-    j["paired"] = {{"pairs", s.paired.pairs()},
-                   {"both", s.paired.both},
-                   {"adaptive_only", s.paired.adaptive_only},
-                   {"non_adaptive_only", s.paired.non_adaptive_only},
-                   {"neither", s.paired.neither},
-                   {"mcnemar_p", s.paired.p_value()}};
-    if (s.adaptive.planned > 0 && s.non_adaptive.planned > 0) j["comparison"] = paired_sentence(s);
+    j["paired"] = paired_json(s.paired);
+    const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
+    if (both) j["comparison"] = paired_sentence(s);
+    // per combination of swept values, over every grasp (empty without a sweep)
+    j["sweep"] = nlohmann::json::array();
+    for (const ValueSummary& v : s.values) {
+      nlohmann::json e = {{"params", nlohmann::json::parse(v.params)},
+                          {"label", params_label(v.params)},
+                          {"adaptive", tally_json(v.adaptive, v.adaptive_ci)},
+                          {"non_adaptive", tally_json(v.non_adaptive, v.non_adaptive_ci)},
+                          {"paired", paired_json(v.paired)}};
+      if (both) e["comparison"] = paired_sentence(v);
+      j["sweep"].push_back(e);
+    }
     all.push_back(j);
   }
   return all.dump(2) + "\n";
@@ -328,7 +400,7 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
   std::string out =
       "campaign,revision,object,form,approach,strategy,successes,attempts,errors,planned,rate,"
       "ci95_lower,ci95_upper,area_mm2,tolerated_plus_x_mm,tolerated_minus_x_mm,"
-      "tolerated_plus_y_mm,tolerated_minus_y_mm\n";
+      "tolerated_plus_y_mm,tolerated_minus_y_mm,params\n";
   auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:g}", *v) : ""; };
   for (const CampaignSummary& s : summaries) {
     for (const SummaryRow& r : s.rows) {
@@ -341,14 +413,14 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
         tol = adaptive ? ss.adaptive_tolerated : ss.non_adaptive_tolerated;
       }
       const double rate = success_rate(r.tally);
-      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{},{},{},{},{}\n",
+      out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{},{},{},{},{},{}\n",
                          csv_field(s.progress.campaign.name), s.progress.campaign.revision,
                          csv_field(r.setting.object), r.setting.form, r.setting.approach,
                          r.tally.strategy, r.tally.successes, r.tally.attempts(), r.tally.errors,
                          r.tally.planned, std::isfinite(rate) ? fmt::format("{:.6f}", rate) : "",
                          r.ci.lower, r.ci.upper, num(area), tol ? num(tol->plus_x) : "",
                          tol ? num(tol->minus_x) : "", tol ? num(tol->plus_y) : "",
-                         tol ? num(tol->minus_y) : "");
+                         tol ? num(tol->minus_y) : "", csv_field(r.setting.params));
     }
   }
   return out;

@@ -2,7 +2,8 @@
 //! The statistics of the summaries: success rates with their 95% Wilson score intervals, the exact
 //! McNemar test on paired trials, the success area each strategy covers on a grid, and the
 //! largest offsets it tolerates along each axis; and the summary of a whole campaign built from
-//! them.
+//! them, per setting (object, form, approach and the swept parameters' values) and, for a
+//! campaign with a [sweep], per combination of swept values over all its grasps.
 
 #include <optional>
 #include <string>
@@ -81,6 +82,14 @@ struct SettingSummary {
   std::optional<ToleratedOffsets> adaptive_tolerated, non_adaptive_tolerated;  //!< grids only
 };
 
+//! What a summary says of one combination of swept values, over every grasp of the campaign.
+struct ValueSummary {
+  std::string params;  //!< the swept values as canonical JSON (GraspSetting::params)
+  StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};
+  Interval adaptive_ci, non_adaptive_ci;
+  PairedCounts paired;  //!< the pairs of this combination's trials
+};
+
 //! The summary of one campaign revision.
 struct CampaignSummary {
   CampaignProgress progress;
@@ -89,6 +98,8 @@ struct CampaignSummary {
   StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};  //!< over all settings
   Interval adaptive_ci, non_adaptive_ci;
   PairedCounts paired;  //!< over all settings
+  //! per combination of swept values, in plan order; empty when the campaign sweeps nothing
+  std::vector<ValueSummary> values;
   //! who judged the trials of a real-hand campaign, with how many each (empty: the physics)
   std::vector<std::pair<std::string, int>> judges;
 };
@@ -98,6 +109,8 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
 //! "adaptive 231/240 (96.3%, 95% CI 93.0-98.0%) versus non-adaptive 188/240 (78.3%, 95% CI
 //! ...), exact McNemar p = ..." for a summary with both strategies.
 std::string paired_sentence(const CampaignSummary& s);
+//! The same sentence for one combination of swept values.
+std::string paired_sentence(const ValueSummary& v);
 //! The whole summary as plain text for a terminal.
 std::string summary_text(const std::vector<CampaignSummary>& summaries);
 //! As JSON (one object per campaign).

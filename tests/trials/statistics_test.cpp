@@ -198,5 +198,100 @@ TEST_F(KnownGrid, TextJsonAndCsvAgree) {
   EXPECT_NE(csv.find("known,1,glue_stick,2,top,non_adaptive,5,30,0,30,"), std::string::npos) << csv;
 }
 
+// A sweep of two values over two grasps with chosen outcomes: each value is a setting of its own
+// per grasp, with its own pairs, areas and rows, and per value over both grasps the rates and
+// the exact McNemar test, in text, JSON and CSV.
+TEST(SweptSummary, EveryValueIsSummarisedWithItsOwnPairedTest) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const Campaign c = Campaign::from_toml(R"(name = "swept"
+objects = ["glue_stick", "mug"]
+forms = [2]
+approaches = ["top"]
+repetitions = 3
+[grid]
+x_mm = [0, 10]
+y_mm = [0, 0]
+step_mm = 10
+[sweep]
+controller.closing_speed = [0.05, 0.08]
+)",
+                                         "swept.toml");
+  const CampaignInfo info = store.create_campaign(c.info(1), c.expand());
+  // at 0.05 both strategies succeed everywhere; at 0.08 the non-adaptive one fails at x = 10 mm
+  for (const PlannedTrial& t : store.planned_trials(info.id, true)) {
+    const bool fast = decode_params(t.params).at(0).second == 0.08;
+    StoredResult r;
+    r.outcome = fast && t.strategy == "non_adaptive" && t.offset_x_mm > 0 ? "failure" : "success";
+    store.store_result(t.id, r);
+  }
+  const CampaignSummary s = summarize(store, info);
+  ASSERT_EQ(s.settings.size(), 4u);  // 2 grasps x 2 values
+  ASSERT_EQ(s.rows.size(), 8u);
+  ASSERT_EQ(s.values.size(), 2u);
+  const std::string slow = R"({"controller.closing_speed":0.05})";
+  const std::string fast = R"({"controller.closing_speed":0.08})";
+  EXPECT_EQ(s.values[0].params, slow);
+  EXPECT_EQ(s.values[1].params, fast);
+  // per value over both grasps: 2 grasps x 2 offsets x 3 repetitions = 12 pairs
+  EXPECT_EQ(s.values[0].paired.pairs(), 12);
+  EXPECT_EQ(s.values[0].paired.adaptive_only, 0);
+  EXPECT_EQ(s.values[0].paired.p_value(), 1.0);
+  EXPECT_EQ(s.values[1].paired.pairs(), 12);
+  EXPECT_EQ(s.values[1].paired.adaptive_only, 6);
+  EXPECT_NEAR(s.values[1].paired.p_value(), 2.0 / 64.0, 1e-15);
+  EXPECT_EQ(s.values[1].non_adaptive.successes, 6);
+  EXPECT_EQ(s.values[1].adaptive.successes, 12);
+  // per setting: the mug at 0.08 has its 3 discordant pairs
+  const SettingSummary& mug_fast = s.settings[3];
+  EXPECT_EQ(mug_fast.setting, (GraspSetting{"mug", 2, "top", fast}));
+  EXPECT_EQ(mug_fast.paired.adaptive_only, 3);
+  ASSERT_TRUE(mug_fast.area);
+  EXPECT_DOUBLE_EQ(mug_fast.area->adaptive_mm2, 200.0);
+  EXPECT_DOUBLE_EQ(mug_fast.area->non_adaptive_mm2, 100.0);
+  // over everything
+  EXPECT_EQ(s.paired.pairs(), 24);
+  EXPECT_EQ(s.paired.adaptive_only, 6);
+
+  const std::vector<CampaignSummary> all{s};
+  const std::string text = summary_text(all);
+  EXPECT_NE(text.find("swept values"), std::string::npos) << text;
+  EXPECT_NE(text.find("area mug, 2 fingers, top, controller.closing_speed=0.08: adaptive 200 mm^2"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("    controller.closing_speed=0.08: adaptive 12/12 (100.0%"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("exact McNemar p = 0.031"), std::string::npos) << text;
+  EXPECT_NE(text.find("(12 pairs, 6 only adaptive, 0 only non-adaptive)"), std::string::npos)
+      << text;
+  const auto j = nlohmann::json::parse(summary_json(all))[0];
+  ASSERT_EQ(j["sweep"].size(), 2u);
+  EXPECT_EQ(j["sweep"][1]["params"]["controller.closing_speed"], 0.08);
+  EXPECT_EQ(j["sweep"][1]["label"], "controller.closing_speed=0.08");
+  EXPECT_EQ(j["sweep"][1]["paired"]["adaptive_only"], 6);
+  EXPECT_NEAR(j["sweep"][1]["paired"]["mcnemar_p"].get<double>(), 2.0 / 64.0, 1e-15);
+  EXPECT_EQ(j["sweep"][0]["non_adaptive"]["successes"], 12);
+  EXPECT_EQ(j["settings"][3]["params"]["controller.closing_speed"], 0.08);
+  EXPECT_EQ(j["rows"][0]["params"]["controller.closing_speed"], 0.05);
+  const std::string csv = summary_csv(all);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 9);
+  EXPECT_NE(csv.find(R"(swept,1,mug,2,top,non_adaptive,3,6,0,6,0.500000,)"), std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find(R"(,"{""controller.closing_speed"":0.08}")"), std::string::npos) << csv;
+
+  // a campaign without a sweep has no per-value summary, and its text says nothing of one
+  Database plain_db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore plain(plain_db);
+  const Campaign p = Campaign::from_toml(
+      "name = \"plain\"\nobjects = [\"mug\"]\nforms = [2]\napproaches = [\"top\"]\n[grid]\n"
+      "x_mm = [0, 0]\ny_mm = [0, 0]\nstep_mm = 5\n",
+      "plain.toml");
+  const CampaignSummary ps = summarize(plain, plain.create_campaign(p.info(1), p.expand()));
+  EXPECT_TRUE(ps.values.empty());
+  EXPECT_EQ(summary_text({ps}).find("swept"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(summary_json({ps}))[0]["sweep"].empty());
+}
+
 }  // namespace
 }  // namespace graspctl
