@@ -1,7 +1,7 @@
 #include "console/cli.hpp"
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include <exception>
 #include <ostream>
@@ -21,9 +21,10 @@ std::string version_line() {
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
-  CLI::App app{"graspctl: operator console and trial manager for adaptive compliant grasping\n"
-               "with a multi-finger robot hand (simulated in ODE, or real over SocketCAN).",
-               "graspctl"};
+  CLI::App app{
+      "graspctl: operator console and trial manager for adaptive compliant grasping\n"
+      "with a multi-finger robot hand (simulated in ODE, or real over SocketCAN).",
+      "graspctl"};
   app.require_subcommand(0, 1);
   app.set_version_flag("--version", version_line(), "Print the version and the git commit");
   app.footer("Run 'graspctl COMMAND --help' for the options of one command.");
@@ -38,6 +39,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
   add_export_commands(app, ctx);
   add_trial_commands(app, ctx);
   add_experiment_commands(app, ctx);
+  add_parameter_commands(app, ctx);
   add_console_commands(app, ctx);
   add_export_image_commands(app, ctx);  // after any other export group: it attaches to theirs
 

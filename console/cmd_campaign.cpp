@@ -20,6 +20,7 @@
 #include <ostream>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
@@ -570,6 +571,12 @@ void show_command(CliContext& ctx, const std::string& db_option, const std::stri
                          plan["seed"].get<std::uint64_t>());
   for (const auto& [k, v] : plan["controller"].items())
     ctx.out << fmt::format("  controller:  {} = {}\n", k, v.get<double>());
+  if (plan.contains("sweep")) {
+    for (const auto& [k, values] : plan["sweep"].items()) {
+      std::vector<double> v = values.get<std::vector<double>>();
+      ctx.out << fmt::format("  sweep:       {} = {}\n", k, fmt::join(v, ", "));
+    }
+  }
   const double fraction =
       s.progress.planned > 0 ? 100.0 * s.progress.done / s.progress.planned : 100.0;
   ctx.out << fmt::format("  progress:    {} of {} trials done ({:.1f}%)\n", s.progress.done,
@@ -600,7 +607,7 @@ void add_campaign_commands(CLI::App& app, CliContext& ctx) {
   run->add_option("file", *file, "A campaign file (TOML, see docs/campaigns.md)");
   run->add_option("--preset", *preset,
                   "A shipped campaign: demo, paper-fig5, paper-side, "
-                  "paper-objects");
+                  "paper-objects, sweep-example");
   add_db_option(*run, db);
   run->add_option("--jobs,-j", *jobs,
                   "Worker threads (default: all cores; a real hand runs on one)");

@@ -1,5 +1,6 @@
-// graspctl export csv|json --campaign NAME --out FILE: a campaign's trial_results rows, written to
-// a temporary file and renamed, so that FILE is never half-written. Other export formats (the
+// graspctl export csv|json --campaign NAME [--param NAME=VALUE ...] --out FILE: a campaign's
+// trial_results rows (those of one combination of swept values, with --param), written to a
+// temporary file and renamed, so that FILE is never half-written. Other export formats (the
 // images) attach further subcommands to the same export command.
 #include <fmt/format.h>
 
@@ -12,6 +13,7 @@
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
+#include "console/param_filters.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
 #include "storage/output_guard.hpp"
@@ -26,17 +28,24 @@ void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& 
   auto db = std::make_shared<std::string>();
   auto campaign = std::make_shared<std::string>();
   auto out = std::make_shared<std::string>();
+  auto params = std::make_shared<std::vector<std::string>>();
   add_db_option(*cmd, db);
   cmd->add_option("--campaign", *campaign, "The campaign (its latest revision)")
       ->required()
       ->check(not_empty("a campaign name"));
+  cmd->add_option("--param", *params,
+                  "Only the trials of this swept value, NAME=VALUE (SI units); repeat for a "
+                  "sweep of several parameters")
+      ->allow_extra_args(false);
   cmd->add_option("--out", *out, "The file to write")->required();
-  cmd->callback([&ctx, db, campaign, out, format] {
+  cmd->callback([&ctx, db, campaign, out, params, format] {
     const std::filesystem::path db_path = resolve_db_path(*db);
     refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db_path},
                                 {CommandFile::Kind::kOutput, "--out", *out}});
     Database database = Database::open(db_path, Database::Mode::kReadOnly);
-    const QueryResult rows = TrialStore(database).query(*campaign, {});
+    const TrialStore store(database);
+    const auto filters = swept_value_filters(*params, store, store.require_campaign(*campaign));
+    const QueryResult rows = store.query(*campaign, {}, filters);
     write_file_atomically(*out, format == "csv" ? to_csv(rows) : to_json(rows));
     ctx.err << fmt::format("wrote {} rows of campaign {} to {}\n", rows.rows.size(), *campaign,
                            *out);

@@ -16,6 +16,7 @@
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
+#include "console/param_filters.hpp"
 #include "console/tui/map_image.hpp"
 #include "controller/errors.hpp"
 #include "render/success_map.hpp"
@@ -48,6 +49,7 @@ struct MapOptions {
   std::string approach;
   std::string out;
   std::string size;
+  std::vector<std::string> params;  //!< --param NAME=VALUE: one combination of swept values
 };
 
 // the database of a map command, opened to read, once the output is known not to be one of its
@@ -61,8 +63,8 @@ Database open_for_map(const MapOptions& o) {
 
 // the campaign's settings that pass the filters; an unknown object, form or approach is an error
 // that lists what the campaign has
-std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all,
-                                          const MapOptions& o) {
+std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all, const MapOptions& o,
+                                          const std::vector<ParamFilter>& params) {
   auto listed = [&](auto field) {
     std::vector<std::string> v;
     for (const GraspSetting& s : all) {
@@ -91,7 +93,7 @@ std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all,
   std::vector<GraspSetting> out;
   for (const GraspSetting& s : all) {
     if ((o.object.empty() || s.object == o.object) && (o.form == 0 || s.form == o.form) &&
-        (o.approach.empty() || s.approach == o.approach)) {
+        (o.approach.empty() || s.approach == o.approach) && params_match(s.params, params)) {
       out.push_back(s);
     }
   }
@@ -112,6 +114,10 @@ void add_map_options(CLI::App* cmd, MapOptions& o, bool filters) {
     cmd->add_option("--form", o.form, "Only this finger form: 2, 3 or 5");
   }
   cmd->add_option("--approach", o.approach, "Only this approach: top or side");
+  cmd->add_option("--param", o.params,
+                  "Only this swept value, NAME=VALUE (SI units); repeat for a sweep of several "
+                  "parameters")
+      ->allow_extra_args(false);
   cmd->add_option("--out", o.out, "The PNG file to write")->required();
   cmd->add_option("--size", o.size, "Picture size in pixels, WIDTHxHEIGHT");
 }
@@ -144,14 +150,17 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     Database db = open_for_map(o);
     const TrialStore store(db);
     const CampaignInfo campaign = store.require_campaign(o.campaign);
-    const auto settings = select_settings(store.settings(campaign.id), o);
+    const auto filters = swept_value_filters(o.params, store, campaign);
+    const auto settings = select_settings(store.settings(campaign.id), o, filters);
     if (settings.size() > 1) {
       std::vector<std::string> names;
       for (const auto& s : settings)
         names.push_back(setting_name(s));
-      throw ConfigError(fmt::format(
-          "campaign '{}' has {} settings ({}): choose one with --object, --form and --approach",
-          o.campaign, settings.size(), fmt::join(names, ", ")));
+      throw ConfigError(
+          fmt::format("campaign '{}' has {} settings ({}): choose one with --object, --form and "
+                      "--approach{}",
+                      o.campaign, settings.size(), fmt::join(names, ", "),
+                      store.swept_values(campaign.id).empty() ? "" : ", and --param NAME=VALUE"));
     }
     const render::CoveredAreas a =
         write_campaign_map(store, campaign, settings.front(), o.out, w, h);
@@ -173,7 +182,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     const auto all = store.settings(campaign.id);
     // one approach per panel: the one asked for, else the campaign's first
     if (o.approach.empty() && !all.empty()) o.approach = all.front().approach;
-    auto settings = select_settings(all, o);
+    auto settings = select_settings(all, o, swept_value_filters(o.params, store, campaign));
     std::stable_sort(settings.begin(), settings.end(),
                      [](const GraspSetting& a, const GraspSetting& b) { return a.form < b.form; });
     std::vector<render::SuccessMap> maps;

@@ -70,6 +70,15 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
                                      "form",        "approach",   "strategy", "offset_x_mm",
                                      "offset_y_mm", "repetition", "outcome",  "failure_reason",
                                      "finished_at"};
+      // the swept values of a campaign with a [sweep], beside the repetition
+      const auto params = std::find(result.columns.begin(), result.columns.end(), "params");
+      const auto p = static_cast<std::size_t>(params - result.columns.begin());
+      if (params != result.columns.end() &&
+          std::any_of(result.rows.begin(), result.rows.end(), [&](const auto& row) {
+            const auto* text = std::get_if<std::string>(&row[p]);
+            return text != nullptr && *text != "{}";
+          }))
+        shown.insert(std::find(shown.begin(), shown.end(), "outcome"), "params");
       // an operator's verdicts (real-hand trials) are shown with who gave them
       const auto judged = std::find(result.columns.begin(), result.columns.end(), "judged_by");
       const auto k = static_cast<std::size_t>(judged - result.columns.begin());

@@ -40,6 +40,9 @@ void add_experiment_commands(CLI::App& app, CliContext& ctx);
 std::vector<std::pair<std::string, double>> parse_param_overrides(
     const std::vector<std::string>& items);
 
+//! graspctl parameters: every named parameter of a trial with its range (cmd_parameters.cpp).
+void add_parameter_commands(CLI::App& app, CliContext& ctx);
+
 //! graspctl console: the full-screen ncurses operator console.
 void add_console_commands(CLI::App& app, CliContext& ctx);
 

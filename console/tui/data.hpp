@@ -43,13 +43,16 @@ struct MapCell {
   int non_adaptive_attempts = 0;
 };
 
-//! The success map of one object, form and approach of a campaign.
+//! The success map of one object, form and approach of a campaign (and one combination of its
+//! swept values, for a campaign with a [sweep]).
 struct SuccessMap {
   std::string object;
   int form = 0;
   std::string approach;
   double step_mm = 0.0;  //!< grid step; 0 for random placements
   std::vector<MapCell> cells;
+  std::string params = "{}";   //!< the swept values, canonical JSON (the params column)
+  std::string params_label{};  //!< the same for people; empty when nothing is swept
 };
 
 //! Rows of the trial_results view (or a part of it), every value as text.
@@ -58,7 +61,8 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
-//! A success map to write as PNG: one object, form and approach of a campaign.
+//! A success map to write as PNG: one object, form and approach of a campaign (and one
+//! combination of swept values).
 struct MapImageRequest {
   std::string campaign;
   std::string object;
@@ -67,6 +71,7 @@ struct MapImageRequest {
   std::filesystem::path path;  //!< the PNG file
   int width = 1024;            //!< [pixels]
   int height = 1024;           //!< [pixels]
+  std::string params = "{}";   //!< the swept values, canonical JSON
 };
 
 //! The database as the console reads it. An instance lives in one worker thread; its calls may
@@ -79,7 +84,7 @@ class DataSource {
   DataSource& operator=(const DataSource&) = delete;
 
   virtual std::vector<CampaignInfo> campaigns() = 0;
-  //! The maps of one campaign, one per object, form and approach.
+  //! The maps of one campaign, one per object, form and approach (and swept values).
   virtual std::vector<SuccessMap> maps(const std::string& campaign) = 0;
   //! The trial_results rows of one campaign (every campaign when the name is empty).
   virtual Table trials(const std::string& campaign) = 0;

@@ -22,15 +22,18 @@ std::string pretty_object(std::string id) {
 }  // namespace
 
 std::string setting_name(const GraspSetting& s) {
-  return fmt::format("{}/{}/{}", s.object, s.form, s.approach);
+  const std::string swept = params_label(s.params);
+  return fmt::format("{}/{}/{}{}", s.object, s.form, s.approach,
+                     swept.empty() ? "" : fmt::format(" ({})", swept));
 }
 
 render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo& campaign,
                                      const GraspSetting& setting) {
   const std::vector<MapCell> cells = store.success_map(campaign.id, setting);
   render::SuccessMap map;
-  map.title = fmt::format("{}, {} fingers, {}", pretty_object(setting.object), setting.form,
-                          setting.approach);
+  const std::string swept = params_label(setting.params);
+  map.title = fmt::format("{}, {} fingers, {}{}", pretty_object(setting.object), setting.form,
+                          setting.approach, swept.empty() ? "" : ", " + swept);
   int attempts = 0;
   for (const MapCell& c : cells) {
     render::MapCell m;

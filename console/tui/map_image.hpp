@@ -12,12 +12,13 @@
 
 namespace graspctl {
 
-//! "object/form/approach", as messages name a setting.
+//! "object/form/approach", as messages name a setting, and its swept values if it has any:
+//! "glue_stick/2/top (controller.closing_speed=0.05)".
 std::string setting_name(const GraspSetting& setting);
 
-//! One map of a campaign, titled "object, N fingers, approach". Throws ConfigError when the
-//! setting has no finished trial yet, when the campaign places objects at random (a map needs a
-//! grid), or when the database names an unknown approach or object.
+//! One map of a campaign, titled "object, N fingers, approach" (and the swept values). Throws
+//! ConfigError when the setting has no finished trial yet, when the campaign places objects at
+//! random (a map needs a grid), or when the database names an unknown approach or object.
 render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo& campaign,
                                      const GraspSetting& setting);
 

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 
@@ -154,8 +155,9 @@ void MapPane::draw(Canvas& c, int top, int height) {
   cy_ = std::clamp(cy_, 0, ny - 1);
 
   c.put(top, 1,
-        fmt::format("{}: map {} of {}: {}, form {}, {}{}", app_.campaign(), map_ + 1,
+        fmt::format("{}: map {} of {}: {}, form {}, {}{}{}", app_.campaign(), map_ + 1,
                     snap->maps.size(), m.object, m.form, m.approach,
+                    m.params_label.empty() ? "" : ", " + m.params_label,
                     m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
         kHeading);
   int x = c.put(top + 1, 1, "██", cell_style(CellClass::kBoth));
@@ -266,9 +268,11 @@ bool MapPane::handle(const Key& key) {
       app_.message("No trials at this offset.");
       return true;
     }
+    // the params column's canonical JSON has no spaces: one condition of the filter
     const std::string filter = fmt::format(
-        "object={} form={} approach={} offset_x_mm={:g} offset_y_mm={:g}", m.object, m.form,
-        m.approach, g.xs[static_cast<std::size_t>(cx_)], g.ys[static_cast<std::size_t>(cy_)]);
+        "object={} form={} approach={} offset_x_mm={:g} offset_y_mm={:g}{}", m.object, m.form,
+        m.approach, g.xs[static_cast<std::size_t>(cx_)], g.ys[static_cast<std::size_t>(cy_)],
+        m.params_label.empty() ? "" : " params=" + m.params);
     try {
       app_.pane(App::kQuery).set_filter(filter);
       app_.show(App::kQuery);
@@ -290,9 +294,15 @@ void MapPane::export_png() {
   const SuccessMap& m = snap->maps[static_cast<std::size_t>(
       std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
   MapImageRequest request{app_.campaign(), m.object, m.form, m.approach, {}};
-  const std::string name =
-      fmt::format("{}-{}-{}f-{}.png", request.campaign, m.object, m.form, m.approach);
-  app_.prompt(fmt::format("Write the map {}/{}/{} as PNG to: ", m.object, m.form, m.approach),
+  request.params = m.params;
+  // the swept values in the file's name, as letters, digits, '.', '_' and '-'
+  std::string swept = m.params_label;
+  for (char& ch : swept)
+    if (std::isalnum(static_cast<unsigned char>(ch)) == 0 && ch != '.' && ch != '-') ch = '_';
+  const std::string name = fmt::format("{}-{}-{}f-{}{}.png", request.campaign, m.object, m.form,
+                                       m.approach, swept.empty() ? "" : "-" + swept);
+  app_.prompt(fmt::format("Write the map {}/{}/{}{} as PNG to: ", m.object, m.form, m.approach,
+                          m.params_label.empty() ? "" : " (" + m.params_label + ")"),
               (app_.config().export_dir / name).string(),
               [this, request](const std::string& path) mutable {
                 if (path.empty()) throw ConfigError("type the path of the PNG file");

@@ -71,11 +71,16 @@ std::vector<SuccessMap> StorageSource::maps(const std::string& campaign) {
     if (cell.adaptive.done() + cell.non_adaptive.done() == 0) continue;
     auto it = std::find_if(out.begin(), out.end(), [&](const SuccessMap& m) {
       return m.object == cell.setting.object && m.form == cell.setting.form &&
-             m.approach == cell.setting.approach;
+             m.approach == cell.setting.approach && m.params == cell.setting.params;
     });
     if (it == out.end()) {
-      out.push_back(SuccessMap{
-          cell.setting.object, cell.setting.form, cell.setting.approach, cell.step_mm, {}});
+      out.push_back(SuccessMap{cell.setting.object,
+                               cell.setting.form,
+                               cell.setting.approach,
+                               cell.step_mm,
+                               {},
+                               cell.setting.params,
+                               params_label(cell.setting.params)});
       it = out.end() - 1;
     }
     it->cells.push_back(MapCell{cell.offset_x_mm, cell.offset_y_mm, cell.adaptive.successes,
@@ -107,7 +112,7 @@ std::string StorageSource::write_map(const MapImageRequest& request) {
                               {CommandFile::Kind::kOutput, "the map", request.path}});
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(request.campaign);
-  const GraspSetting setting{request.object, request.form, request.approach};
+  const GraspSetting setting{request.object, request.form, request.approach, request.params};
   const render::CoveredAreas a =
       write_campaign_map(store, info, setting, request.path, request.width, request.height);
   return fmt::format("Wrote {} ({}x{}): {} of {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2.",
