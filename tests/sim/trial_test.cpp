@@ -112,11 +112,10 @@ TEST(Trial, NamedParametersChangeTheWorldOfTheTrial) {
   EXPECT_GT(
       std::abs(slippery_table.metrics.approach_displacement - plain.metrics.approach_displacement),
       1e-3);
+  // a slippery stick slides between the pushing fingertips instead of being tipped by them
   const TrialResult slippery_object = with({{"object.friction", 0.3}});
   EXPECT_FALSE(same_bits(plain, slippery_object));
-  EXPECT_GT(
-      std::abs(slippery_object.metrics.approach_displacement - plain.metrics.approach_displacement),
-      1e-3);
+  EXPECT_GT(std::abs(slippery_object.metrics.grasp_tilt - plain.metrics.grasp_tilt), 0.01);
   const TrialResult heavy = with({{"object.mass", 0.3}});
   EXPECT_FALSE(same_bits(plain, heavy));
   EXPECT_NE(heavy.metrics.lift_height, plain.metrics.lift_height);
