@@ -297,6 +297,12 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
       return std::abs(a.depth - d) < std::abs(b.depth - d);
     });
   };
+  // from the top, an option this far below the reference touches the object so low that its tip
+  // meets the table
+  auto into_table = [&](int f, const Option& o, double d) {
+    return approach == Approach::kTop &&
+           o.depth - d > object.grasp_height - finger(f).tip_radius - kClearance - 1e-6;
+  };
   // the controller takes up an error of the object's position along the lines (the paper's 60 -
   // 15 = 45 mm), as far as the drawn fingers can follow them past their grasp points: a depth
   // is as good as the finger that can follow its line least far there
@@ -304,7 +310,7 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
     double least = std::numeric_limits<double>::infinity();
     for (int f : form.fingers) {
       const Option& n = nearest(f, d);
-      if (std::abs(n.depth - d) > spread + 1e-9) return -1.0;
+      if (std::abs(n.depth - d) > spread + 1e-9 || into_table(f, n, d)) return -1.0;
       least = std::min(least, n.reserve);
     }
     return least;
