@@ -180,13 +180,11 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   y_fingers /= plan.form_size - 1;
   const double x_c = 0.5 * (finger(thumb).palm_T_base.translation().x() + x_fingers);
   const double y_c = y_fingers;
-  for (int f : form.fingers) {
-    if (0.5 * model.open_gap() - object.radius < kClearance)
-      fail(
-          fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
-                      "(the open fingertips need {:.0f} mm of clearance)",
-                      object.radius * 1e3, model.open_gap() * 1e3, form_id, kClearance * 1e3));
-  }
+  if (0.5 * model.open_gap() - object.radius < kClearance)
+    fail(
+        fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
+                    "(the open fingertips need {:.0f} mm of clearance)",
+                    object.radius * 1e3, model.open_gap() * 1e3, form_id, kClearance * 1e3));
 
   // non-thumb fingers in the order of their base y, then their fan angles about the closing axis
   std::vector<int> others(form.fingers.begin() + 1, form.fingers.end());
@@ -286,9 +284,9 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
                       form_id, to_string(approach), fin.name));
   }
 
-  // top: the object is upright, so each finger may touch it at its own depth near a common
-  // reference (the middle of the fingers' reachable depths, kept below the object's top); side:
-  // every finger must meet the cross-section at the same depth from the palm
+  // top: the object is upright, so each finger may touch it at its own depth within
+  // kMaxDepthSpread of a common reference, kept below the object's top; side: every finger must
+  // meet the cross-section at the same depth from the palm
   std::array<const Option*, kMaxFingers> chosen{};
   // finger f's option nearest to depth d
   auto nearest = [&](int f, double d) -> const Option& {
@@ -317,8 +315,9 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   };
   double depth = 0.0;
   if (approach == Approach::kTop) {
-    // each finger at its own reachable depth near a common reference, below the object's top,
-    // where the fingers can follow their lines farthest (the shallowest of equals)
+    // the reference where the fingers can follow their lines farthest (the shallowest of
+    // equals); where no depth serves every finger, the middle of their reachable depths, which
+    // the check below then refuses naming grasp_height
     std::vector<double> middles;
     for (int f : form.fingers) {
       const auto& o = options[static_cast<std::size_t>(f)];
