@@ -115,6 +115,24 @@ TrialResult run_on_emulator(std::mutex& mutex, const RealHandSetup& setup, const
   return run_hand_trial(spec, link.driver(), *setup.guide, setup.trial);
 }
 
+// every grasp of the campaign can be planned (the plan depends on the expected object, form and
+// approach, not on the offset): refused here, before anything is stored, and not after the
+// trials of the grasps before it have run
+void check_grasp_plans(const Campaign& campaign, const std::string& where) {
+  for (const CampaignGrasp& g : campaign.grasps) {
+    TrialSpec spec;
+    spec.object = g.object;
+    spec.form = g.form;
+    spec.approach = g.approach;
+    try {
+      plan_trial(spec, HandModel::default_model(), sim::ObjectCatalogue::default_catalogue());
+    } catch (const ConfigError& e) {
+      throw ConfigError(fmt::format("{}: the {} {}-finger {} grasp cannot be planned: {}", where,
+                                    g.object, g.form, to_string(g.approach), e.what()));
+    }
+  }
+}
+
 }  // namespace
 
 bool is_real_hand(std::string_view backend) noexcept {
@@ -178,6 +196,7 @@ void check_campaign(const Campaign& campaign) {
             where, period, step));
     }
   }
+  check_grasp_plans(campaign, where);
 }
 
 TrialFunction trial_function(std::string_view backend, const RealHandSetup& real_hand) {

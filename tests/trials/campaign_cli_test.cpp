@@ -362,6 +362,13 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
   std::string far = kTiny;
   far.replace(far.find("x_mm = [0, 10]"), 14, "x_mm = [0, 90]");
   std::string bad_param = kTiny + std::string("[controller]\nno_such_gain = 1.0\n");
+  // the second grasp cannot be planned: refused before the first one's trials run
+  std::string unplannable = kTiny;
+  const std::string one_grasp = "objects = [\"glue_stick\"]\nforms = [2]\napproaches = [\"top\"]\n";
+  unplannable.erase(unplannable.find(one_grasp), one_grasp.size());
+  unplannable.insert(unplannable.find("[grid]"),
+                     "[[grasps]]\nobject = \"glue_stick\"\nforms = [2]\napproaches = [\"top\"]\n"
+                     "[[grasps]]\nobject = \"banana\"\nforms = [5]\napproaches = [\"top\"]\n");
   std::filesystem::create_directory(dir / "folder.toml");
   ASSERT_EQ(::mkfifo((dir / "fifo.toml").c_str(), 0600), 0);
   std::ofstream(dir / "huge.toml") << std::string((4U << 20U) + 1, '#');
@@ -373,6 +380,8 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
       {{"campaign", "run", write("d.toml", unknown_object), "--db", db_s}, "teapot"},
       {{"campaign", "run", write("e.toml", far), "--db", db_s}, "reach"},
       {{"campaign", "run", write("f.toml", bad_param), "--db", db_s}, "no_such_gain"},
+      {{"campaign", "run", write("g.toml", unplannable), "--db", db_s},
+       "the banana 5-finger top grasp cannot be planned: grasp plan: form 5"},
       {{"campaign", "run", (dir / "missing.toml").string(), "--db", db_s}, "no such file"},
       // not files to read: never opened (a FIFO would block), never read to the end
       {{"campaign", "run", (dir / "folder.toml").string(), "--db", db_s},
