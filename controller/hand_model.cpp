@@ -13,6 +13,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/text_file.hpp"
+#include "controller/toml_names.hpp"
 
 namespace graspctl {
 namespace {
@@ -56,7 +57,7 @@ class Reader {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "missing (expected a number)");
     if (auto v = node->value<double>()) return *v;
-    fail(key, fmt::format("expected a number, found {}", type_name(*node)));
+    fail(key, fmt::format("expected a number, found {}", toml_type_name(*node)));
   }
   double number_or(std::string_view key, double fallback) const {
     return has(key) ? number(key) : fallback;
@@ -65,13 +66,13 @@ class Reader {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "missing (expected a string)");
     if (auto v = node->value<std::string>()) return *v;
-    fail(key, fmt::format("expected a string, found {}", type_name(*node)));
+    fail(key, fmt::format("expected a string, found {}", toml_type_name(*node)));
   }
   bool boolean_or(std::string_view key, bool fallback) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) return fallback;
     if (auto v = node->value<bool>()) return *v;
-    fail(key, fmt::format("expected true or false, found {}", type_name(*node)));
+    fail(key, fmt::format("expected true or false, found {}", toml_type_name(*node)));
   }
   Eigen::Vector3d vector3(std::string_view key) const {
     const toml::node* node = table_.get(key);
@@ -92,7 +93,8 @@ class Reader {
       if (required) fail(key, "missing (expected a table)");
       return nullptr;
     }
-    if (!node->is_table()) fail(key, fmt::format("expected a table, found {}", type_name(*node)));
+    if (!node->is_table())
+      fail(key, fmt::format("expected a table, found {}", toml_type_name(*node)));
     return node->as_table();
   }
   Reader sub(std::string_view key, bool required = true) const {
@@ -113,25 +115,6 @@ class Reader {
   }
 
  private:
-  static std::string type_name(const toml::node& node) {
-    switch (node.type()) {
-      case toml::node_type::string:
-        return "a string";
-      case toml::node_type::integer:
-        return "an integer";
-      case toml::node_type::floating_point:
-        return "a number";
-      case toml::node_type::boolean:
-        return "a boolean";
-      case toml::node_type::array:
-        return "an array";
-      case toml::node_type::table:
-        return "a table";
-      default:
-        return "a date or time";
-    }
-  }
-
   std::string_view source_;
   const toml::table& table_;
   std::string path_;

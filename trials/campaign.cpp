@@ -14,6 +14,7 @@
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
+#include "controller/toml_names.hpp"
 #include "sim/trial_parameters.hpp"
 #include "trials/backend.hpp"
 
@@ -45,25 +46,6 @@ double unit(std::uint64_t x) noexcept {
 std::string where(std::string_view source, const toml::source_region& region) {
   return fmt::format("{}:{}:{}", source, std::max<std::uint32_t>(region.begin.line, 1),
                      std::max<std::uint32_t>(region.begin.column, 1));
-}
-
-std::string type_name(const toml::node& node) {
-  switch (node.type()) {
-    case toml::node_type::string:
-      return "a string";
-    case toml::node_type::integer:
-      return "an integer";
-    case toml::node_type::floating_point:
-      return "a number";
-    case toml::node_type::boolean:
-      return "a boolean";
-    case toml::node_type::array:
-      return "an array";
-    case toml::node_type::table:
-      return "a table";
-    default:
-      return "a date or time";
-  }
 }
 
 // reads typed fields of one table, naming file:line:column and the field in every error
@@ -102,7 +84,7 @@ class Reader {
     const toml::node* n = node(key);
     if (n == nullptr) return fallback;
     if (auto v = n->value_exact<std::string>()) return *v;
-    fail(key, fmt::format("expected a string, found {}", type_name(*n)));
+    fail(key, fmt::format("expected a string, found {}", toml_type_name(*n)));
   }
   std::string string(std::string_view key) const {
     if (!has(key)) fail(key, "missing (expected a string)");
@@ -112,7 +94,7 @@ class Reader {
     const toml::node* n = node(key);
     if (n == nullptr) fail(key, fmt::format("missing (expected an integer from {} to {})", lo, hi));
     auto v = n->value_exact<std::int64_t>();
-    if (!v) fail(key, fmt::format("expected an integer, found {}", type_name(*n)));
+    if (!v) fail(key, fmt::format("expected an integer, found {}", toml_type_name(*n)));
     if (*v < lo || *v > hi)
       fail(key, fmt::format("expected an integer from {} to {}, found {}", lo, hi, *v));
     return *v;
@@ -124,7 +106,7 @@ class Reader {
   }
   double number_of(const toml::node& n, std::string_view key) const {
     if (!n.is_number())
-      fail_at(n.source(), key, fmt::format("expected a number, found {}", type_name(n)));
+      fail_at(n.source(), key, fmt::format("expected a number, found {}", toml_type_name(n)));
     const double v = *n.value<double>();
     if (!std::isfinite(v)) fail_at(n.source(), key, "expected a finite number");
     return v;
@@ -132,14 +114,14 @@ class Reader {
   const toml::array& array(std::string_view key) const {
     const toml::node* n = node(key);
     if (n == nullptr) fail(key, "missing (expected an array)");
-    if (!n->is_array()) fail(key, fmt::format("expected an array, found {}", type_name(*n)));
+    if (!n->is_array()) fail(key, fmt::format("expected an array, found {}", toml_type_name(*n)));
     if (n->as_array()->empty()) fail(key, "the array is empty (expected at least one entry)");
     return *n->as_array();
   }
   Reader sub(std::string_view key) const {
     const toml::node* n = node(key);
     if (n == nullptr || !n->is_table())
-      fail(key, fmt::format("expected a table, found {}", n ? type_name(*n) : "nothing"));
+      fail(key, fmt::format("expected a table, found {}", n ? toml_type_name(*n) : "nothing"));
     return Reader(source_, *n->as_table(), field(key));
   }
   const toml::table& raw() const { return table_; }
@@ -155,7 +137,8 @@ std::vector<std::string> read_strings(const Reader& r, std::string_view key) {
   std::vector<std::string> out;
   for (const toml::node& n : r.array(key)) {
     auto v = n.value_exact<std::string>();
-    if (!v) r.fail_at(n.source(), key, fmt::format("expected strings, found {}", type_name(n)));
+    if (!v)
+      r.fail_at(n.source(), key, fmt::format("expected strings, found {}", toml_type_name(n)));
     out.push_back(*v);
   }
   return out;
@@ -390,7 +373,7 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     if (!node->is_table())
       r.fail("sweep", fmt::format("expected a table of parameter names, each with a list of "
                                   "values, found {}",
-                                  type_name(*node)));
+                                  toml_type_name(*node)));
     Reader sr(source, *node->as_table(), "sweep");
     std::vector<SweepEntry> entries;
     sweep_entries(*node->as_table(), "", entries);
@@ -437,7 +420,7 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
         sr.fail_at(e.values->source(), e.name,
                    fmt::format("expected a list of numbers, for example [{}], found {}",
                                p->default_value ? fmt::format("{}", *p->default_value) : "0.5",
-                               type_name(*e.values)));
+                               toml_type_name(*e.values)));
       const toml::array& list = *e.values->as_array();
       if (list.empty())
         sr.fail_at(e.values->source(), e.name, "the list is empty (expected at least one value)");
