@@ -20,31 +20,35 @@ constexpr ParameterRange closed(double min, double max) {
 constexpr std::array<std::string_view, 4> kCriteria = {
     "trial.min_lift_fraction", "trial.max_tilt", "trial.max_lift_rotation", "trial.max_hold_slip"};
 
-TrialParameter physics(std::string_view field, double sim::PhysicsParams::*member,
-                       std::string_view unit, std::string_view meaning, ParameterRange range,
-                       std::string_view source) {
+// what every parameter has, whatever it acts on
+TrialParameter described(ParameterGroup group, std::string_view prefix, std::string_view field,
+                         std::string_view unit, std::string_view meaning, ParameterRange range,
+                         std::string_view source) {
   TrialParameter p;
-  p.name = fmt::format("physics.{}", field);
-  p.group = ParameterGroup::kPhysics;
+  p.name = fmt::format("{}.{}", prefix, field);
+  p.group = group;
   p.unit = unit;
   p.meaning = meaning;
   p.range = range;
-  p.default_value = sim::PhysicsParams{}.*member;
   p.source = source;
+  return p;
+}
+
+TrialParameter physics(std::string_view field, double sim::PhysicsParams::*member,
+                       std::string_view unit, std::string_view meaning, ParameterRange range,
+                       std::string_view source) {
+  TrialParameter p =
+      described(ParameterGroup::kPhysics, "physics", field, unit, meaning, range, source);
+  p.default_value = sim::PhysicsParams{}.*member;
   p.physics = member;
   return p;
 }
 
 TrialParameter option(std::string_view field, double TrialOptions::*member, std::string_view unit,
                       std::string_view meaning, ParameterRange range, std::string_view source) {
-  TrialParameter p;
-  p.name = fmt::format("trial.{}", field);
-  p.group = ParameterGroup::kTrial;
-  p.unit = unit;
-  p.meaning = meaning;
-  p.range = range;
+  TrialParameter p =
+      described(ParameterGroup::kTrial, "trial", field, unit, meaning, range, source);
   p.default_value = TrialOptions{}.*member;
-  p.source = source;
   p.option = member;
   return p;
 }
@@ -52,13 +56,8 @@ TrialParameter option(std::string_view field, double TrialOptions::*member, std:
 TrialParameter object(std::string_view field, double sim::ObjectModel::*member,
                       std::string_view unit, std::string_view meaning, ParameterRange range,
                       std::string_view source) {
-  TrialParameter p;
-  p.name = fmt::format("object.{}", field);
-  p.group = ParameterGroup::kObject;
-  p.unit = unit;
-  p.meaning = meaning;
-  p.range = range;
-  p.source = source;
+  TrialParameter p =
+      described(ParameterGroup::kObject, "object", field, unit, meaning, range, source);
   p.object = member;
   return p;
 }
@@ -67,15 +66,10 @@ std::vector<TrialParameter> build() {
   std::vector<TrialParameter> out;
   const ControllerParams defaults;
   for (const ControllerParamInfo& c : ControllerParams::info()) {
-    TrialParameter p;
-    p.name = fmt::format("controller.{}", c.name);
-    p.group = ParameterGroup::kController;
-    p.unit = c.unit;
-    p.meaning = c.meaning;
-    p.range = c.range;
+    TrialParameter p = described(ParameterGroup::kController, "controller", c.name, c.unit,
+                                 c.meaning, c.range, c.source);
     p.whole = c.whole;
     p.default_value = defaults.get(c.name);
-    p.source = c.source;
     p.controller_name = c.name;
     out.push_back(std::move(p));
   }
