@@ -7,6 +7,7 @@
 #include <set>
 
 #include "controller/errors.hpp"
+#include "tests/trials/campaign_error.hpp"
 #include "trials/campaign.hpp"
 
 namespace graspctl {
@@ -33,16 +34,6 @@ step_mm = 5
 grasp_stiffness = 300.0
 safe_distance = 0.025
 )";
-
-// the message of the ConfigError that parsing text gives
-std::string error_of(const std::string& text) {
-  try {
-    Campaign::from_toml(text, "c.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(Campaign, EveryFieldIsRead) {
   const Campaign c = Campaign::from_toml(kFull, "c.toml");
@@ -212,7 +203,7 @@ TEST(Campaign, MistakesAreRefusedWithFileLineAndColumn) {
        "more than"},
   };
   for (const BadCase& c : cases) {
-    const std::string msg = error_of(c.text);
+    const std::string msg = test::campaign_error(c.text);
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.name << ": " << msg;
     EXPECT_EQ(msg.rfind("campaign c.toml:", 0), 0u) << c.name << ": " << msg;
   }
@@ -222,11 +213,13 @@ TEST(Campaign, RandomPlacementChecks) {
   const std::string base =
       "name = \"r\"\nobjects = [\"mug\"]\nforms = [3]\napproaches = "
       "[\"top\"]\n[random]\n";
-  EXPECT_NE(error_of(base + "count = 0\nradius_mm = 5\n").find("random.count"), std::string::npos);
-  EXPECT_NE(error_of(base + "count = 3\nradius_mm = -5\n").find("random.radius_mm"),
+  EXPECT_NE(test::campaign_error(base + "count = 0\nradius_mm = 5\n").find("random.count"),
             std::string::npos);
-  EXPECT_NE(error_of(base + "count = 3\nradius_mm = 5\nspread = 1\n").find("unknown key"),
+  EXPECT_NE(test::campaign_error(base + "count = 3\nradius_mm = -5\n").find("random.radius_mm"),
             std::string::npos);
+  EXPECT_NE(
+      test::campaign_error(base + "count = 3\nradius_mm = 5\nspread = 1\n").find("unknown key"),
+      std::string::npos);
   EXPECT_NO_THROW(Campaign::from_toml(base + "count = 3\nradius_mm = 5\n", "r.toml"));
 }
 

@@ -16,6 +16,7 @@
 #include "controller/errors.hpp"
 #include "sim/trial_parameters.hpp"
 #include "tests/controller/property.hpp"
+#include "tests/trials/campaign_error.hpp"
 #include "trials/campaign.hpp"
 
 namespace graspctl {
@@ -35,15 +36,6 @@ step_mm = 10
 [controller]
 grasp_stiffness = 250.0
 )";
-
-std::string error_of(const std::string& text) {
-  try {
-    Campaign::from_toml(text, "c.toml");
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
 
 TEST(Sweep, NamesAreSortedValuesKeptInOrderAndEveryCombinationExpanded) {
   const std::string text = std::string(kBase) + R"([sweep]
@@ -150,16 +142,17 @@ TEST(Sweep, EveryMistakeNamesTheFileLineAndColumn) {
        "c.toml:13:1:", "more than the 2000000 a campaign may have"},
   };
   for (const Case& c : cases) {
-    const std::string msg = error_of(std::string(kBase) + "[sweep]\n" + c.sweep + "\n");
+    const std::string msg = test::campaign_error(std::string(kBase) + "[sweep]\n" + c.sweep + "\n");
     EXPECT_EQ(msg.rfind("campaign " + c.where, 0), 0u) << c.sweep << ": " << msg;
     EXPECT_NE(msg.find(c.expect), std::string::npos) << c.sweep << ": " << msg;
   }
-  EXPECT_NE(error_of("sweep = 3\n" + std::string(kBase)).find("sweep: expected a table"),
-            std::string::npos);
+  EXPECT_NE(
+      test::campaign_error("sweep = 3\n" + std::string(kBase)).find("sweep: expected a table"),
+      std::string::npos);
   // [controller] values are checked where they stand, with the parameter's range
   std::string bad = kBase;
   bad.replace(bad.find("250.0"), 5, "9999.0");
-  const std::string msg = error_of(bad);
+  const std::string msg = test::campaign_error(bad);
   EXPECT_EQ(msg.rfind("campaign c.toml:12:19: controller:", 0), 0u) << msg;
   EXPECT_NE(msg.find("(0, 2200] N/m"), std::string::npos) << msg;
 }
@@ -171,7 +164,7 @@ TEST(Sweep, AHandSweepsTheControllerOnly) {
         head + kBase + "[sweep]\ncontroller.closing_speed = [0.03, 0.05]\n", "h.toml"));
     for (const char* world :
          {"physics.table_friction = [0.3]", "trial.hold_time = [2]", "object.mass = [0.1]"}) {
-      const std::string msg = error_of(head + kBase + "[sweep]\n" + world + "\n");
+      const std::string msg = test::campaign_error(head + kBase + "[sweep]\n" + world + "\n");
       EXPECT_NE(msg.find("c.toml:15:"), std::string::npos) << msg;
       EXPECT_NE(msg.find("is a hand, which honours controller parameters only"), std::string::npos)
           << msg;
