@@ -161,6 +161,34 @@ JOIN trials t ON t.id = r.trial_id
 JOIN campaigns c ON c.id = t.campaign_id;
 )sql";
 
+// version 5: who runs a campaign now, and which of its trials each runner has taken. A runner is
+// one process (its host, the boot of that host, its process id and the start time that tells it
+// from a later process of the same id) with a heartbeat; a claim holds one trial for one runner
+// until its result is stored. A runner that was killed leaves its rows behind; the next runner
+// proves them stale and deletes them, and the claims go with them (ON DELETE CASCADE). The index
+// serves the order in which runners take trials: most fingers first, then plan order
+constexpr std::string_view kVersion5 = R"sql(
+CREATE TABLE runners (
+  id           INTEGER PRIMARY KEY,
+  campaign_id  INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  host         TEXT NOT NULL,
+  boot_id      TEXT NOT NULL,
+  pid          INTEGER NOT NULL CHECK (pid > 0),
+  start_ticks  INTEGER NOT NULL CHECK (start_ticks >= 0),
+  started_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  heartbeat_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX runners_by_campaign ON runners (campaign_id);
+
+CREATE TABLE claims (
+  trial_id   INTEGER PRIMARY KEY REFERENCES trials (id) ON DELETE CASCADE,
+  runner_id  INTEGER NOT NULL REFERENCES runners (id) ON DELETE CASCADE,
+  claimed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX claims_by_runner ON claims (runner_id);
+CREATE INDEX trials_by_run_order ON trials (campaign_id, form DESC, position);
+)sql";
+
 }  // namespace
 
 std::string_view migration(int to) {
@@ -173,6 +201,8 @@ std::string_view migration(int to) {
       return kVersion3;
     case 4:
       return kVersion4;
+    case 5:
+      return kVersion5;
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }

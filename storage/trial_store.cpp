@@ -244,6 +244,21 @@ std::vector<PlannedTrial> TrialStore::planned_trials(std::int64_t campaign_id,
 
 bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
   Transaction tx(db_);
+  if (!insert_result(trial_id, r)) return false;  // the transaction rolls back: nothing changed
+  tx.commit();
+  return true;
+}
+
+PlannedTrial TrialStore::planned_trial(std::int64_t trial_id) const {
+  Statement s = db_.prepare(fmt::format("SELECT {} FROM trials WHERE id = ?1", kTrialColumns));
+  s.bind(1, trial_id);
+  if (!s.step())
+    throw StorageError(
+        fmt::format("database {}: no planned trial with id {}", db_.path(), trial_id));
+  return read_trial(s);
+}
+
+bool TrialStore::insert_result(std::int64_t trial_id, const StoredResult& r) {
   {
     Statement exists = db_.prepare(
         "SELECT (SELECT count(*) FROM trials WHERE id = ?1), "
@@ -253,7 +268,7 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
     if (exists.column_int(0) == 0)
       throw StorageError(
           fmt::format("database {}: no planned trial with id {}", db_.path(), trial_id));
-    if (exists.column_int(1) != 0) return false;  // the transaction rolls back: nothing changed
+    if (exists.column_int(1) != 0) return false;
   }
   Statement s = db_.prepare(
       "INSERT INTO results (trial_id, outcome, failure_reason, wall_time_s, "
@@ -272,7 +287,6 @@ bool TrialStore::store_result(std::int64_t trial_id, const StoredResult& r) {
   s.bind_text_or_null(17, r.note);
   s.bind_text_or_null(18, r.judged_by);
   s.run();
-  tx.commit();
   return true;
 }
 

@@ -163,6 +163,10 @@ class TrialStore {
   //! changes nothing) if that trial already has a result; throws StorageError if there is no such
   //! trial.
   bool store_result(std::int64_t trial_id, const StoredResult& result);
+  //! The same inside a write transaction the caller holds (a Transaction on this connection).
+  bool insert_result(std::int64_t trial_id, const StoredResult& result);
+  //! The planned trial with this id; throws StorageError if there is none.
+  PlannedTrial planned_trial(std::int64_t trial_id) const;
   //! The trials of one cell of a campaign (both strategies), with their results.
   std::vector<TrialRecord> trials_of_cell(std::int64_t campaign_id, const GraspSetting& setting,
                                           double offset_x_mm, double offset_y_mm) const;

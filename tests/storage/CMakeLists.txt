@@ -1,5 +1,5 @@
 graspctl_test(storage_tests
-  SOURCES trial_store_test.cpp output_guard_test.cpp
+  SOURCES trial_store_test.cpp output_guard_test.cpp runner_claims_test.cpp
   DEPENDS graspctl::storage graspctl_test_support fmt::fmt SQLite::SQLite3)
 # what the database records of trials that really ran (the simulation, the emulated real hand)
 graspctl_test(storage_record_tests

@@ -413,7 +413,7 @@ TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
   EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 3);
   {
     Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), 4);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
     // the old trials are one setting that sweeps nothing, and keep working
     TrialStore store(db);
     const auto settings = store.settings(1);
