@@ -119,8 +119,14 @@ class ProgressReporter {
            << std::flush;
     }
   }
+  //! A line of its own between the updates.
+  void note(const std::string& line) {
+    err_ << (drawn_ ? "\n" : "") << line << "\n" << std::flush;
+    drawn_ = false;
+  }
   void finish() {
     if (drawn_) err_ << "\n";
+    drawn_ = false;
   }
 
  private:
@@ -446,8 +452,10 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
                                r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")",
                                r.judged_by.empty() ? "-" : r.judged_by, p.done, p.planned));
       };
+      options.on_notice = [&](const std::string& line) { guide->say(line + "\n"); };
     } else {
       options.on_progress = [&](const RunProgress& p) { reporter.update(p); };
+      options.on_notice = [&](const std::string& line) { reporter.note(line); };
     }
     try {
       summary = run_campaign(db_path, prepared.info.id, trial, options);
@@ -464,9 +472,14 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
   if (summary.remaining > 0) {
     // an operator's stop at the guide's prompt is a normal end; Ctrl-C is an interruption
     const bool by_operator = guide != nullptr && guide->operator_stopped() && !interrupted;
+    std::string running_elsewhere;
+    for (const RunnerRecord& r : summary.others)
+      if (r.claims > 0)
+        running_elsewhere += fmt::format("; {} runs {} of them", describe(r), r.claims);
     ctx.err << fmt::format(
-        "stopped{}: {} of {} trials remain; run the same command again to resume\n",
-        by_operator ? " by the operator" : "", summary.remaining, summary.planned);
+        "stopped{}: {} of {} trials remain{}; run the same command again to resume\n",
+        by_operator ? " by the operator" : "", summary.remaining, summary.planned,
+        running_elsewhere);
     ctx.status = by_operator ? kExitOk : kExitInterrupted;
     return;
   }

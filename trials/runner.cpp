@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <stop_token>
 #include <thread>
 #include <vector>
 
@@ -36,16 +38,25 @@ std::string finger_array(const std::array<double, kMaxFingers>& values, double s
 }  // namespace
 
 PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, bool new_revision) {
-  const std::optional<CampaignInfo> stored = store.find_campaign(campaign.name);
-  if (!stored) return {store.create_campaign(campaign.info(1), campaign.expand()), true};
-  if (new_revision)
-    return {store.create_campaign(campaign.info(stored->revision + 1), campaign.expand()), true};
-  if (stored->plan != campaign.plan_json())
-    throw ConfigError(fmt::format(
-        "campaign '{}': revision {} is stored with a different plan; run with --new-revision to "
-        "store this plan as revision {}, or give the campaign another name",
-        campaign.name, stored->revision, stored->revision + 1));
-  return {*stored, false};
+  // another run may store the same revision between the look and the store: look again then
+  for (int attempt = 0;; ++attempt) {
+    const std::optional<CampaignInfo> stored = store.find_campaign(campaign.name);
+    const int revision = !stored ? 1 : stored->revision + 1;
+    if (stored && !new_revision) {
+      if (stored->plan != campaign.plan_json())
+        throw ConfigError(fmt::format(
+            "campaign '{}': revision {} is stored with a different plan; run with --new-revision "
+            "to store this plan as revision {}, or give the campaign another name",
+            campaign.name, stored->revision, stored->revision + 1));
+      return {*stored, false};
+    }
+    try {
+      return {store.create_campaign(campaign.info(revision), campaign.expand()), true};
+    } catch (const StorageError&) {
+      // stored by another run meanwhile: look again (a new revision then takes the next number)
+      if (attempt >= 2 || store.find_campaign(campaign.name, revision) == std::nullopt) throw;
+    }
+  }
 }
 
 std::vector<std::pair<std::string, double>> controller_overrides(const CampaignInfo& campaign) {
@@ -100,122 +111,243 @@ StoredResult to_stored_result(const TrialResult& result, double wall_time_s) {
   return r;
 }
 
-RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campaign_id,
-                        const TrialFunction& run_trial, const RunOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  Database db = Database::open(db_path, Database::Mode::kReadWrite);
-  TrialStore store(db);
-  const CampaignProgress at_start = store.progress(campaign_id);
-  const auto params = controller_overrides(at_start.campaign);
-  // the trials with the most fingers first (they cost the most per step), so that the last
-  // trials to run are short ones and no worker waits long for the others at the end
-  std::vector<PlannedTrial> pending = store.planned_trials(campaign_id, true);
-  std::stable_sort(pending.begin(), pending.end(),
-                   [](const PlannedTrial& a, const PlannedTrial& b) { return a.form > b.form; });
+namespace {
 
+// One run of one campaign: its workers share one connection, one registration as a runner and
+// the progress, all under one mutex; a heartbeat thread renews the registration.
+class CampaignRun {
+ public:
+  CampaignRun(const std::filesystem::path& db_path, std::int64_t campaign_id,
+              const TrialFunction& run_trial, const RunOptions& options)
+      : db_(Database::open(db_path, Database::Mode::kReadWrite)),
+        at_start_(TrialStore(db_).progress(campaign_id)),
+        params_(controller_overrides(at_start_.campaign)),
+        one_hand_(is_real_hand(at_start_.campaign.backend)),
+        claims_(db_, campaign_id, one_hand_),
+        run_trial_(run_trial),
+        options_(options) {}
+
+  RunSummary run();
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  int worker_count(int pending) const;
+  bool stop_requested() const {
+    return failed_ || stopped_by_trial_ ||
+           (options_.stop != nullptr && options_.stop->load(std::memory_order_relaxed));
+  }
+  void notice(const std::string& line);  // mutex_ held
+  void report_others();                  // mutex_ held
+  void worker();
+  bool wait_for_others();
+  void finish_trial(const PlannedTrial& planned, const TrialResult& result, double wall);
+  void fail(std::exception_ptr error);  // mutex_ held
+  void heartbeat(const std::stop_token& token);
+
+  Database db_;
+  CampaignProgress at_start_;
+  std::vector<std::pair<std::string, double>> params_;
+  bool one_hand_;
+  RunnerClaims claims_;
+  const TrialFunction& run_trial_;
+  const RunOptions& options_;
+  std::mutex mutex_;  // guards everything below, the connection and the claims
+  std::condition_variable_any beat_;
+  RunProgress progress_;
+  Clock::time_point start_ = Clock::now();
+  std::exception_ptr first_error_;
+  bool failed_ = false;
+  bool stopped_by_trial_ = false;
+  bool waiting_told_ = false;
+};
+
+int CampaignRun::worker_count(int pending) const {
   // a real hand is one hand: its trials run one after the other
-  const bool one_hand = is_real_hand(at_start.campaign.backend);
-  if (one_hand && options.jobs > 1)
+  if (one_hand_ && options_.jobs > 1)
     throw ConfigError(fmt::format(
         "campaign '{}': backend '{}' is one hand, which runs one trial at a time; asked for {} "
         "workers (use --jobs 1, or leave --jobs out)",
-        at_start.campaign.name, at_start.campaign.backend, options.jobs));
-  int jobs = options.jobs > 0 ? options.jobs
-                              : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
-  if (one_hand) jobs = 1;
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
+        at_start_.campaign.name, at_start_.campaign.backend, options_.jobs));
+  int jobs = options_.jobs > 0
+                 ? options_.jobs
+                 : static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
+  if (one_hand_) jobs = 1;
+  return std::max(1, std::min(jobs, pending));
+}
 
-  RunProgress progress;
-  progress.planned = at_start.planned;
-  progress.done = at_start.done;
-  progress.pending_at_start = static_cast<int>(pending.size());
-  progress.remaining = std::nan("");
-  const auto start = Clock::now();
+void CampaignRun::notice(const std::string& line) {
+  if (!options_.on_notice) return;
+  try {
+    options_.on_notice(line);
+  } catch (...) {
+    fail(std::current_exception());
+  }
+}
 
-  std::mutex mutex;  // guards next, progress, the connection and first_error
-  std::size_t next = 0;
-  std::exception_ptr first_error;
-  bool failed = false;
-  bool stopped_by_trial = false;
-  auto stop_requested = [&] {
-    return failed || stopped_by_trial ||
-           (options.stop != nullptr && options.stop->load(std::memory_order_relaxed));
-  };
+void CampaignRun::report_others() {
+  for (const TakenOver& gone : claims_.take_taken_over())
+    notice(fmt::format("taking over from {}: {}; its {} trial{} in progress run again here",
+                       describe(gone.runner), gone.reason, gone.runner.claims,
+                       gone.runner.claims == 1 ? "" : "s"));
+}
 
-  auto worker = [&] {
-    for (;;) {
-      std::size_t index = 0;
-      {
-        std::lock_guard lock(mutex);
-        if (stop_requested() || next >= pending.size()) return;
-        index = next++;
-        ++progress.in_progress;
-      }
-      const PlannedTrial& planned = pending[index];
-      TrialResult result;
-      const auto t0 = Clock::now();
-      try {
-        result = run_trial(to_trial_spec(planned, params));
-      } catch (...) {
-        std::lock_guard lock(mutex);
-        --progress.in_progress;
-        if (!first_error) first_error = std::current_exception();
-        failed = true;
-        return;
-      }
-      const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-      const StoredResult stored = to_stored_result(result, wall);
-      std::lock_guard lock(mutex);
-      --progress.in_progress;
-      if (result.outcome == Outcome::kError && result.failure_reason == "stopped") {
-        // the trial was stopped before it could end: nothing to store, and no new trial starts
-        stopped_by_trial = true;
-        return;
-      }
-      try {
-        if (store.store_result(planned.id, stored)) {
-          ++progress.done_this_run;
-          ++progress.done;
-          if (stored.outcome == "success") ++progress.successes;
-        }
-      } catch (...) {
-        if (!first_error) first_error = std::current_exception();
-        failed = true;
-        return;
-      }
-      progress.elapsed = std::chrono::duration<double>(Clock::now() - start).count();
-      progress.rate = progress.elapsed > 0 ? progress.done_this_run / progress.elapsed : 0.0;
-      const int left = progress.pending_at_start - progress.done_this_run;
-      progress.remaining = progress.rate > 0 ? left / progress.rate : std::nan("");
-      progress.last.trial = planned;
-      progress.last.result = stored;
-      if (options.on_progress) {
-        try {
-          options.on_progress(progress);
-        } catch (...) {
-          if (!first_error) first_error = std::current_exception();
-          failed = true;
-          return;
-        }
-      }
+void CampaignRun::fail(std::exception_ptr error) {
+  if (!first_error_) first_error_ = std::move(error);
+  failed_ = true;
+}
+
+// true when it is worth looking for a trial again: some are still running in another run, which
+// may store them or be found gone (its trials then free); false when the rest are this run's own
+bool CampaignRun::wait_for_others() {
+  {
+    std::lock_guard lock(mutex_);
+    if (claims_.claimed_by_others() == 0) return false;
+    if (!waiting_told_) {
+      waiting_told_ = true;
+      for (const RunnerRecord& r : claims_.others())
+        if (r.claims > 0)
+          notice(fmt::format("waiting for the {} trial{} that {} runs", r.claims,
+                             r.claims == 1 ? "" : "s", describe(r)));
     }
-  };
+  }
+  // in short steps, so that a stop (a signal handler's flag) is seen soon
+  for (int i = 0; i < 5 && !stop_requested(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return true;
+}
 
-  std::vector<std::thread> threads;
-  threads.reserve(static_cast<std::size_t>(jobs));
-  for (int i = 0; i < jobs; ++i)
-    threads.emplace_back(worker);
-  for (std::thread& t : threads)
-    t.join();
-  if (first_error) std::rethrow_exception(first_error);
+void CampaignRun::worker() {
+  for (;;) {
+    std::optional<PlannedTrial> planned;
+    {
+      std::lock_guard lock(mutex_);
+      if (stop_requested()) return;
+      try {
+        planned = claims_.claim_next();
+        report_others();
+      } catch (...) {
+        fail(std::current_exception());
+        return;
+      }
+      if (planned) ++progress_.in_progress;
+    }
+    if (!planned) {
+      bool again = false;
+      try {
+        again = wait_for_others();
+      } catch (...) {
+        std::lock_guard lock(mutex_);
+        fail(std::current_exception());
+        return;
+      }
+      if (!again) return;
+      continue;
+    }
+    TrialResult result;
+    const auto t0 = Clock::now();
+    try {
+      result = run_trial_(to_trial_spec(*planned, params_));
+    } catch (...) {
+      std::lock_guard lock(mutex_);
+      --progress_.in_progress;
+      fail(std::current_exception());
+      return;
+    }
+    finish_trial(*planned, result, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+}
 
+void CampaignRun::finish_trial(const PlannedTrial& planned, const TrialResult& result,
+                               double wall) {
+  const StoredResult stored = to_stored_result(result, wall);
+  std::lock_guard lock(mutex_);
+  --progress_.in_progress;
+  try {
+    if (result.outcome == Outcome::kError && result.failure_reason == "stopped") {
+      // the trial was stopped before it could end: nothing to store, and no new trial starts
+      stopped_by_trial_ = true;
+      claims_.release(planned.id);
+      return;
+    }
+    if (claims_.store(planned.id, stored)) {
+      ++progress_.done_this_run;
+      if (stored.outcome == "success") ++progress_.successes;
+    }
+    // done counts every stored trial, this run's and those of any other run
+    const auto [planned_count, unfinished] = claims_.planned_and_unfinished();
+    progress_.done = planned_count - unfinished;
+  } catch (...) {
+    fail(std::current_exception());
+    return;
+  }
+  progress_.elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
+  progress_.rate = progress_.elapsed > 0 ? progress_.done_this_run / progress_.elapsed : 0.0;
+  const int left = progress_.planned - progress_.done;
+  progress_.remaining = progress_.rate > 0 ? left / progress_.rate : std::nan("");
+  progress_.last.trial = planned;
+  progress_.last.result = stored;
+  if (!options_.on_progress) return;
+  try {
+    options_.on_progress(progress_);
+  } catch (...) {
+    fail(std::current_exception());
+  }
+}
+
+void CampaignRun::heartbeat(const std::stop_token& token) {
+  const auto period = std::chrono::duration<double>(kRunnerHeartbeatS);
+  std::unique_lock lock(mutex_);
+  while (!beat_.wait_for(lock, token, period, [] { return false; })) {
+    if (token.stop_requested()) return;
+    try {
+      claims_.heartbeat();
+    } catch (...) {
+      // a heartbeat that cannot be written now is written at the next store, or found stale
+    }
+  }
+}
+
+RunSummary CampaignRun::run() {
+  const auto [planned_count, unfinished] = claims_.planned_and_unfinished();
+  const int jobs = worker_count(unfinished);
+  progress_.planned = planned_count;
+  progress_.done = planned_count - unfinished;
+  progress_.pending_at_start = unfinished;
+  progress_.remaining = std::nan("");
+  {
+    std::lock_guard lock(mutex_);
+    report_others();
+    for (const RunnerRecord& r : claims_.others())
+      notice(
+          fmt::format("{} runs this campaign too ({} trial{} now); this run takes only the "
+                      "trials nobody runs",
+                      describe(r), r.claims, r.claims == 1 ? "" : "s"));
+  }
+  {
+    std::jthread beat([this](const std::stop_token& token) { heartbeat(token); });
+    std::vector<std::jthread> threads;
+    threads.reserve(static_cast<std::size_t>(jobs));
+    for (int i = 0; i < jobs; ++i)
+      threads.emplace_back([this] { worker(); });
+  }
+  if (first_error_) std::rethrow_exception(first_error_);
   RunSummary summary;
-  summary.planned = progress.planned;
-  summary.ran = progress.done_this_run;
-  summary.remaining = progress.planned - progress.done;
+  const auto [planned_end, unfinished_end] = claims_.planned_and_unfinished();
+  summary.planned = planned_end;
+  summary.ran = progress_.done_this_run;
+  summary.remaining = unfinished_end;
   summary.stopped = summary.remaining > 0;
-  summary.elapsed = std::chrono::duration<double>(Clock::now() - start).count();
+  summary.others = claims_.others();
+  summary.elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   return summary;
+}
+
+}  // namespace
+
+RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campaign_id,
+                        const TrialFunction& run_trial, const RunOptions& options) {
+  CampaignRun run(db_path, campaign_id, run_trial, options);
+  return run.run();
 }
 
 }  // namespace graspctl

@@ -4,6 +4,12 @@
 //! transaction. It can be stopped at any moment (a stop flag: the trials in progress finish and
 //! are stored, no new one starts) or killed (only the trials in progress are lost); running it
 //! again resumes. A trial is never stored twice (the database refuses a second result).
+//!
+//! Runs of one campaign share its trials: each takes a trial by a claim in the database
+//! (storage/runner_claims.hpp) and runs only trials nobody else has claimed; when none is free but
+//! some are still running elsewhere, it waits for them and takes over those of a runner that is
+//! gone (killed), so that every run ends with the campaign done (or stopped). A campaign on a real
+//! hand has one run at a time: a second is refused.
 
 #include <atomic>
 #include <cstdint>
@@ -12,6 +18,7 @@
 #include <string>
 
 #include "sim/trial.hpp"
+#include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/campaign.hpp"
 
@@ -46,15 +53,21 @@ struct RunOptions {
   const std::atomic<bool>* stop = nullptr;
   //! called after every stored trial, from the worker thread that stored it, one call at a time
   std::function<void(const RunProgress&)> on_progress;
+  //! called with a line (no newline) when the run meets another run of the campaign: one that
+  //! runs some of its trials, one whose trials it waits for, one found gone whose trials it takes
+  //! over; from any of the run's threads, one call at a time
+  std::function<void(const std::string&)> on_notice;
 };
 
 //! What a run did.
 struct RunSummary {
   int planned = 0;
   int ran = 0;        //!< trials run and stored by this run
-  int remaining = 0;  //!< trials still unfinished after it
+  int remaining = 0;  //!< trials without a result when it ended (whoever ran the others)
   bool stopped = false;
   double elapsed = 0.0;  //!< [s]
+  //! the other runs of the campaign still running when it ended, with the trials they run
+  std::vector<RunnerRecord> others;
 };
 
 //! What happened when a campaign's plan met the database.
@@ -82,8 +95,9 @@ StoredResult to_stored_result(const TrialResult& result, double wall_time_s);
 //! for a real-hand backend, see trials/backend.hpp; more is refused with ConfigError),
 //! writing through its own connection to the database file at db_path. Everything it needs
 //! (the trials, the controller overrides) comes from the database, so a campaign can be resumed
-//! without its file. Throws StorageError if the database cannot be opened or written, and
-//! rethrows the first exception of a trial function after the other workers have stopped.
+//! without its file. Throws StorageError if the database cannot be opened or written, or if the
+//! campaign is on a real hand and another run of it is alive, and rethrows the first exception
+//! of a trial function after the other workers have stopped.
 RunSummary run_campaign(const std::filesystem::path& db_path, std::int64_t campaign_id,
                         const TrialFunction& run_trial, const RunOptions& options);
 

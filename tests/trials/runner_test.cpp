@@ -146,7 +146,7 @@ TEST(Runner, StopFlagEndsTheRunAndASecondRunResumes) {
         seeds_second.insert(static_cast<std::int64_t>(spec.seed));
         return rule(spec);
       },
-      RunOptions{.jobs = 2, .stop = nullptr, .on_progress = {}});
+      RunOptions{.jobs = 2, .stop = nullptr, .on_progress = {}, .on_notice = {}});
   EXPECT_EQ(second.ran + first.ran, static_cast<int>(f.campaign.trial_count()));
   EXPECT_EQ(second.remaining, 0);
   EXPECT_EQ(f.scalar("SELECT count(*) FROM results"), f.campaign.trial_count());
@@ -171,7 +171,7 @@ TEST(Runner, AFailingTrialFunctionStopsTheRun) {
                      if (++n == 4) throw ConfigError("no object called 'glue_stick'");
                      return rule(spec);
                    },
-                   RunOptions{.jobs = 1, .stop = nullptr, .on_progress = {}}),
+                   RunOptions{.jobs = 1, .stop = nullptr, .on_progress = {}, .on_notice = {}}),
                ConfigError);
   EXPECT_EQ(f.scalar("SELECT count(*) FROM results"), 3);
   EXPECT_THROW(run_campaign(f.dir / "missing.db", f.info.id, rule, {}), StorageError);
@@ -239,7 +239,7 @@ TEST(Runner, EachTrialGetsItsSweptValuesOnTopOfTheControllerOverrides) {
         }
         return rule(spec);
       },
-      RunOptions{.jobs = 2, .stop = nullptr, .on_progress = {}});
+      RunOptions{.jobs = 2, .stop = nullptr, .on_progress = {}, .on_notice = {}});
   EXPECT_EQ(s.ran, static_cast<int>(campaign.trial_count()));
   EXPECT_EQ(by_friction, (std::map<double, int>{{0.3, s.ran / 2}, {0.8, s.ran / 2}}));
   Database db = Database::open(path, Database::Mode::kReadOnly);

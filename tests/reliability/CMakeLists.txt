@@ -1,0 +1,10 @@
+# The crash and fault suite and the table of bad inputs: the real graspctl binary on real database
+# files, killed, signalled, run twice at once, given damaged files and bad input
+# (docs/reliability.md says what each test shows).
+add_library(graspctl_reliability_child STATIC child.cpp)
+target_link_libraries(graspctl_reliability_child PUBLIC graspctl_test_support
+  PRIVATE graspctl_options fmt::fmt SQLite::SQLite3)
+graspctl_test(reliability_tests
+  SOURCES concurrency_test.cpp
+  DEPENDS graspctl_reliability_child fmt::fmt
+  LABELS integration reliability)
