@@ -28,6 +28,7 @@
 #include "console/option_checks.hpp"
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "sim/trial.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
@@ -43,6 +44,8 @@ namespace {
 constexpr int kExitInterrupted = 130;
 
 std::atomic<bool> g_stop{false};
+// a second Ctrl-C: the simulated trials in progress end at their next cycle, unstored
+std::atomic<bool> g_abort{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
 // on a real hand: the fingers are closing or squeezing now; the operator has given the go and
@@ -55,8 +58,10 @@ std::atomic<bool> g_emergency_stop{false};
 extern "C" void on_stop_signal(int) {
   // Ctrl-C while a real hand's fingers move, or from the go on, stops the hand at once
   if (g_hand_moving.load() || g_closing_ordered.load()) g_emergency_stop.store(true);
-  // a second Ctrl-C quits at once: only the trials in progress are lost
-  if (g_stop.exchange(true)) _exit(kExitInterrupted);
+  if (!g_stop.exchange(true)) return;
+  // a second Ctrl-C ends the trials in progress at once, unstored, and the run closes the
+  // database as ever (no -wal or -shm left behind); a third quits there and then
+  if (g_abort.exchange(true)) _exit(kExitInterrupted);
 }
 
 // installs the stop handlers for SIGINT and SIGTERM and restores the old ones when it goes
@@ -64,6 +69,7 @@ class StopSignals {
  public:
   StopSignals() {
     g_stop = false;
+    g_abort = false;
     g_hand_moving = false;
     g_closing_ordered = false;
     g_emergency_stop = false;
@@ -415,7 +421,14 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
     setup.guide = guide.get();
     setup.trial.emergency_stop = &g_emergency_stop;
   }
-  const TrialFunction trial = trial_function(campaign.backend, setup);
+  TrialFunction trial = trial_function(campaign.backend, setup);
+  // the simulated trials see the second Ctrl-C (g_abort) and end at their next cycle
+  if (campaign.backend == "sim")
+    trial = [](const TrialSpec& spec) {
+      TrialOptions options;
+      options.stop = &g_abort;
+      return run_trial(spec, options);
+    };
   const std::filesystem::path db_path = resolve_db_path(db_option);
 
   PreparedCampaign prepared;

@@ -7,10 +7,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
 #include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <system_error>
 #include <utility>
@@ -20,8 +22,24 @@
 namespace graspctl {
 namespace {
 
+// SQLite's message, with what it means where SQLite's words do not say it
 std::string errmsg(sqlite3* db) {
-  return db != nullptr ? sqlite3_errmsg(db) : "out of memory";
+  if (db == nullptr) return "out of memory";
+  std::string message = sqlite3_errmsg(db);
+  const int code = sqlite3_extended_errcode(db) & 0xFF;
+  const int system = sqlite3_system_errno(db);
+  if (code == SQLITE_CORRUPT)
+    message += " (the file is damaged: restore it from a copy)";
+  else if (code == SQLITE_FULL)
+    message +=
+        " (the disk is full, or a file-size limit was reached; what was stored before is "
+        "kept)";
+  else if (code == SQLITE_IOERR)
+    message += fmt::format(
+        " ({}: the disk may be full or failing, or a file-size limit reached; what was stored "
+        "before is kept)",
+        system != 0 ? std::strerror(system) : "a read or write of the file failed");
+  return message;
 }
 
 std::atomic<CloseReport> g_close_report{nullptr};
@@ -99,6 +117,43 @@ std::string first_read_failure(sqlite3* db, const std::string& path) {
     default:
       return fmt::format("cannot read it: {}", errmsg(db));
   }
+}
+
+// Why sqlite3_open_v2 failed: a file that cannot be created is mostly a folder that is missing
+// or not writable.
+std::string open_failure(sqlite3* db, const std::filesystem::path& path) {
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec))
+    return fmt::format("cannot create it: its folder {} does not exist", dir.string());
+  if (::access(dir.c_str(), W_OK) != 0)
+    return fmt::format("cannot create it: its folder {} is not writable", dir.string());
+  return fmt::format("cannot open it: {}", errmsg(db));
+}
+
+// A reader of a file it may not write, or in a folder it may not write, would make the -wal and
+// -shm files there (or fail for want of them) and could not remove them. When no -wal is beside
+// the file, no connection has it open in WAL mode, and everything is in the file itself: it is
+// read as it is (SQLite's immutable mode), which makes no file at all.
+bool read_as_is(sqlite3* db, const std::filesystem::path& path) {
+  std::error_code ec;
+  const bool may_write_file = sqlite3_db_readonly(db, "main") == 0;
+  const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
+  const bool may_write_dir = ::access(dir.c_str(), W_OK) == 0;
+  return (!may_write_file || !may_write_dir) &&
+         !std::filesystem::exists(path.string() + "-wal", ec);
+}
+
+// a path as the path of a file: URI (RFC 3986 percent-encoding of what is not a plain character)
+std::string uri_path(const std::filesystem::path& path) {
+  std::string out;
+  for (const unsigned char c : path.string()) {
+    if (std::isalnum(c) != 0 || std::strchr("/-._~", c) != nullptr)
+      out.push_back(static_cast<char>(c));
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
 }
 
 int reader_authorizer(void* /*unused*/, int action, const char* arg1, const char* arg2,
@@ -271,16 +326,14 @@ Database::~Database() {
 Database Database::open(const std::filesystem::path& path, Mode mode) {
   const std::string name = path.string();
   const bool memory = name == ":memory:";
-  if (!memory && mode != Mode::kCreate) {
-    std::error_code ec;
-    if (!std::filesystem::exists(path, ec))
-      throw StorageError(fmt::format(
-          "database {}: no such file (run 'graspctl campaign run' to create one, or name another "
-          "with --db)",
-          name));
-    if (std::filesystem::is_directory(path, ec))
-      throw StorageError(fmt::format("database {}: is a directory, not a database file", name));
-  }
+  std::error_code ec;
+  if (!memory && mode != Mode::kCreate && !std::filesystem::exists(path, ec))
+    throw StorageError(fmt::format(
+        "database {}: no such file (run 'graspctl campaign run' to create one, or name another "
+        "with --db)",
+        name));
+  if (!memory && std::filesystem::is_directory(path, ec))
+    throw StorageError(fmt::format("database {}: is a directory, not a database file", name));
   // a reader opens read-write too, so that it can clean up the WAL if it closes last
   // (database.hpp); query_only keeps it from writing
   int flags = SQLITE_OPEN_NOMUTEX;
@@ -297,8 +350,26 @@ Database Database::open(const std::filesystem::path& path, Mode mode) {
   const int rc = sqlite3_open_v2(name.c_str(), &raw, flags, nullptr);
   Database db(raw, name, mode == Mode::kReadOnly);
   if (rc != SQLITE_OK)
-    throw StorageError(fmt::format("database {}: cannot open it: {}", name, errmsg(raw)));
+    throw StorageError(fmt::format("database {}: {}", name, open_failure(raw, path)));
   sqlite3_extended_result_codes(raw, 1);
+  if (mode == Mode::kReadOnly && !memory && read_as_is(raw, path)) {
+    db = Database(nullptr, name, true);  // closes the first connection
+    raw = nullptr;
+    const std::string uri = "file:" + uri_path(std::filesystem::absolute(path)) + "?immutable=1";
+    const int again =
+        sqlite3_open_v2(uri.c_str(), &raw, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr);
+    db = Database(raw, name, true);
+    if (again != SQLITE_OK)
+      throw StorageError(fmt::format("database {}: cannot open it: {}", name, errmsg(raw)));
+    sqlite3_extended_result_codes(raw, 1);
+  }
+  // SQLite opens a file it may not write read-only by itself, and its first read would make the
+  // -wal and -shm files that a read-only connection cannot remove: a writer stops before that
+  if (!memory && mode != Mode::kReadOnly && sqlite3_db_readonly(raw, "main") == 1)
+    throw StorageError(fmt::format(
+        "database {}: cannot write it: the file is read-only for this user (permission denied); "
+        "nothing was changed (give write permission, or copy it somewhere writable)",
+        name));
   db.configure(mode);
   return db;
 }
@@ -333,11 +404,16 @@ void Database::configure(Mode mode) {
         "graspctl",
         path_, version, kSchemaVersion));
   if (!empty) {
-    Statement check = prepare("PRAGMA quick_check");
     std::string problems;
-    while (check.step()) {
-      const std::string line = check.column_text(0);
-      if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
+    try {
+      Statement check = prepare("PRAGMA quick_check");
+      while (check.step()) {
+        const std::string line = check.column_text(0);
+        if (line != "ok") problems += (problems.empty() ? "" : "; ") + line;
+      }
+    } catch (const StorageError&) {
+      // a page so damaged that the check itself cannot read it
+      problems = errmsg(db_);
     }
     if (!problems.empty())
       throw StorageError(fmt::format("database {}: damaged (quick_check: {})", path_, problems));
@@ -384,8 +460,8 @@ void Database::exec(std::string_view sql) {
   const std::string text(sql);
   char* message = nullptr;
   if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
-    const std::string what = message != nullptr ? message : errmsg(db_);
     sqlite3_free(message);
+    const std::string what = errmsg(db_);
     throw StorageError(fmt::format("database {}: {}", path_, what));
   }
 }
