@@ -30,6 +30,7 @@
 #include "controller/hand_model.hpp"
 #include "sim/trial.hpp"
 #include "storage/database.hpp"
+#include "storage/text_limits.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
@@ -325,11 +326,20 @@ class TerminalGuide final : public TrialGuide {
           err_ << fmt::format("  a failure needs a reason ({}): ", kReasons) << std::flush;
           return;
         }
+        if (const std::string problem = text_problem(kReasonLimit, line); !problem.empty()) {
+          err_ << fmt::format("  reason: {}; type it again: ", problem) << std::flush;
+          return;
+        }
         verdict_.reason = line;
         awaiting_ = Awaiting::kNote;
         err_ << "  note (Enter for none): " << std::flush;
         return;
       case Awaiting::kNote:
+        if (const std::string problem = text_problem(kNoteLimit, line); !problem.empty()) {
+          err_ << fmt::format("  note: {}; type it again (Enter for none): ", problem)
+               << std::flush;
+          return;
+        }
         verdict_.note = line;
         awaiting_ = Awaiting::kNothing;
         err_ << fmt::format("  judged by {}: {}{}; the fingers open\n", operator_,
@@ -377,9 +387,11 @@ class TerminalGuide final : public TrialGuide {
 
 // who judges the trials: --operator, else the campaign's operator, else $USER
 std::string operator_for(const std::string& option, const Campaign& campaign) {
-  if (!option.empty()) return option;
+  if (!option.empty()) return option;  // checked by run_command
   if (!campaign.operator_name.empty()) return campaign.operator_name;
-  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+  if (const char* user = std::getenv("USER");
+      user != nullptr && *user != '\0' && text_problem(kOperatorLimit, user).empty())
+    return user;
   return "operator";
 }
 
@@ -398,6 +410,8 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
       return l;
     }() + ")");
   if (jobs < 0) throw ConfigError(fmt::format("--jobs {}: expected 0 (all cores) or more", jobs));
+  if (const std::string problem = text_problem(kOperatorLimit, operator_option); !problem.empty())
+    throw ConfigError(fmt::format("--operator: {}", problem));
   // everything is checked before the database is touched, so bad input changes no file
   const Campaign campaign = file.empty() ? Campaign::preset(preset) : Campaign::from_file(file);
   check_campaign(campaign);

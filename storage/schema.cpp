@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "storage/database.hpp"
 
 namespace graspctl::schema {
@@ -206,6 +208,31 @@ std::string_view migration(int to) {
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }
+}
+
+ColumnType trial_results_column_type(std::string_view column) {
+  static constexpr std::string_view kIntegers[] = {"revision",
+                                                   "trial_id",
+                                                   "position",
+                                                   "form",
+                                                   "repetition",
+                                                   "seed",
+                                                   "first_contact_finger",
+                                                   "solver_messages"};
+  static constexpr std::string_view kReals[] = {
+      "offset_x_mm",       "offset_y_mm",          "wall_time_s",     "approach_displacement_mm",
+      "approach_tilt_deg", "first_contact_time_s", "lift_height_mm",  "hold_slip_mm",
+      "grasp_tilt_deg",    "final_tilt_deg",       "simulated_time_s"};
+  if (std::ranges::find(kIntegers, column) != std::end(kIntegers)) return ColumnType::kInteger;
+  if (std::ranges::find(kReals, column) != std::end(kReals)) return ColumnType::kReal;
+  return ColumnType::kText;
+}
+
+std::vector<std::string_view> trial_results_column_values(std::string_view column) {
+  if (column == "outcome") return {"success", "failure", "error"};
+  if (column == "strategy") return {"adaptive", "non_adaptive"};
+  if (column == "approach") return {"top", "side"};
+  return {};
 }
 
 }  // namespace graspctl::schema

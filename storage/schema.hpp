@@ -3,6 +3,7 @@
 //! describes every table, column and the view trial_results.
 
 #include <string_view>
+#include <vector>
 
 namespace graspctl::schema {
 
@@ -46,5 +47,13 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "note",
     "judged_by",
 };
+
+//! What a column of trial_results holds.
+enum class ColumnType { kInteger, kReal, kText };
+//! The type of a column of trial_results (kText for a text column and for a name it lacks).
+ColumnType trial_results_column_type(std::string_view column);
+//! The values a text column of trial_results may take ("outcome": success, failure, error), or
+//! an empty list for a free one.
+std::vector<std::string_view> trial_results_column_values(std::string_view column);
 
 }  // namespace graspctl::schema

@@ -1,6 +1,7 @@
 #include "storage/trial_store.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <charconv>
@@ -10,6 +11,7 @@
 #include <tuple>
 
 #include "storage/schema.hpp"
+#include "storage/text_limits.hpp"
 
 namespace graspctl {
 namespace {
@@ -116,15 +118,45 @@ QueryResult collect(Statement& s) {
   return out;
 }
 
-// a filter value that reads as a number compares as one
-SqlValue filter_value(const std::string& text) {
-  std::int64_t i = 0;
-  auto [pi, ei] = std::from_chars(text.data(), text.data() + text.size(), i);
-  if (ei == std::errc() && pi == text.data() + text.size()) return i;
-  double d = 0.0;
-  auto [pd, ed] = std::from_chars(text.data(), text.data() + text.size(), d);
-  if (ed == std::errc() && pd == text.data() + text.size() && std::isfinite(d)) return d;
+// a filter's value as its column's type: a whole number, a number, one of a column's words or a
+// text; anything else is refused, naming the filter and what the column holds
+SqlValue filter_value(const ColumnFilter& f) {
+  const std::string& text = f.value;
+  const auto fail = [&](std::string_view expected) {
+    throw StorageError(fmt::format("query: {}={}: {} holds {}; found '{}'", f.column, text,
+                                   f.column, expected, text));
+  };
+  switch (schema::trial_results_column_type(f.column)) {
+    case schema::ColumnType::kInteger: {
+      std::int64_t i = 0;
+      auto [p, e] = std::from_chars(text.data(), text.data() + text.size(), i);
+      if (e != std::errc() || p != text.data() + text.size())
+        fail(fmt::format("whole numbers (for example {}=2)", f.column));
+      return i;
+    }
+    case schema::ColumnType::kReal: {
+      double d = 0.0;
+      auto [p, e] = std::from_chars(text.data(), text.data() + text.size(), d);
+      if (e != std::errc() || p != text.data() + text.size() || !std::isfinite(d))
+        fail(fmt::format("numbers (for example {}=10 or {}=-2.5)", f.column, f.column));
+      return d;
+    }
+    case schema::ColumnType::kText:
+      break;
+  }
+  const std::vector<std::string_view> words = schema::trial_results_column_values(f.column);
+  if (!words.empty() && std::ranges::find(words, text) == words.end())
+    fail(fmt::format("one of: {}", fmt::join(words, ", ")));
   return text;
+}
+
+// the storage's own guard of a free text, behind the one at the edge that names the file or field
+void check_text(const Database& db, const std::string& what, const TextLimit& limit,
+                std::string_view text) {
+  const std::string problem = text_problem(limit, text);
+  if (!problem.empty())
+    throw StorageError(
+        fmt::format("database {}: {}: {}: {}", db.path(), what, limit.field, problem));
 }
 
 }  // namespace
@@ -162,6 +194,9 @@ CampaignInfo TrialStore::require_campaign(std::string_view name,
 
 CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
                                          const std::vector<PlannedTrial>& trials) {
+  check_text(db_, "campaign " + info.name, kLabelLimit, info.label);
+  check_text(db_, "campaign " + info.name, kDescriptionLimit, info.description);
+  check_text(db_, "campaign " + info.name, kOperatorLimit, info.operator_name);
   Transaction tx(db_);
   if (find_campaign(info.name, info.revision))
     throw StorageError(fmt::format("database {}: campaign '{}' revision {} exists already",
@@ -259,6 +294,10 @@ PlannedTrial TrialStore::planned_trial(std::int64_t trial_id) const {
 }
 
 bool TrialStore::insert_result(std::int64_t trial_id, const StoredResult& r) {
+  const std::string trial = fmt::format("trial {}", trial_id);
+  check_text(db_, trial, kReasonLimit, r.failure_reason);
+  check_text(db_, trial, kNoteLimit, r.note);
+  check_text(db_, trial, kOperatorLimit, r.judged_by);
   {
     Statement exists = db_.prepare(
         "SELECT (SELECT count(*) FROM trials WHERE id = ?1), "
@@ -477,7 +516,7 @@ QueryResult TrialStore::query(const std::optional<std::string>& campaign,
     }
     // the column name was checked against the fixed list above, so it is safe to splice
     where += fmt::format("{}{} = ?", where.empty() ? "" : " AND ", f.column);
-    values.push_back(filter_value(f.value));
+    values.push_back(filter_value(f));
   }
   Statement s =
       db_.prepare(fmt::format("SELECT * FROM trial_results{}{} ORDER BY campaign, "

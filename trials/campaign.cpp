@@ -16,6 +16,7 @@
 #include "controller/text_file.hpp"
 #include "controller/toml_names.hpp"
 #include "sim/trial_parameters.hpp"
+#include "storage/text_limits.hpp"
 #include "trials/backend.hpp"
 
 namespace graspctl {
@@ -85,6 +86,13 @@ class Reader {
     if (n == nullptr) return fallback;
     if (auto v = n->value_exact<std::string>()) return *v;
     fail(key, fmt::format("expected a string, found {}", toml_type_name(*n)));
+  }
+  //! a free text the database keeps, within its limit
+  std::string text_or(std::string_view key, const TextLimit& limit) const {
+    std::string text = string_or(key, "");
+    const std::string problem = text_problem(limit, text);
+    if (!problem.empty()) fail(key, problem);
+    return text;
   }
   std::string string(std::string_view key) const {
     if (!has(key)) fail(key, "missing (expected a string)");
@@ -277,9 +285,9 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     r.fail("name", fmt::format("'{}' is not a campaign name (1 to 64 letters, digits, '_', '.', "
                                "'-', starting with a letter or digit)",
                                c.name));
-  c.label = r.string_or("label", "");
-  c.description = r.string_or("description", "");
-  c.operator_name = r.string_or("operator", "");
+  c.label = r.text_or("label", kLabelLimit);
+  c.description = r.text_or("description", kDescriptionLimit);
+  c.operator_name = r.text_or("operator", kOperatorLimit);
   c.backend = r.string_or("backend", "sim");
   static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
   if (!std::regex_match(c.backend, kBackend))
