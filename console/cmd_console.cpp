@@ -1,5 +1,6 @@
 // graspctl console [--db PATH] [--log PATH] [--operator NAME]: the full-screen operator console.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <memory>
@@ -14,7 +15,9 @@
 #include "console/tui/log.hpp"
 #include "console/tui/storage_source.hpp"
 #include "console/tui/terminal.hpp"
+#include "controller/errors.hpp"
 #include "storage/output_guard.hpp"
+#include "storage/text_limits.hpp"
 
 namespace graspctl {
 namespace {
@@ -40,12 +43,20 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
   cmd->add_option("--poll-ms", opts->poll_ms, "How often the database is re-read [ms]")
       ->check(CLI::Range(50, 60000));
   cmd->callback([&ctx, opts] {
+    if (const std::string problem = text_problem(kOperatorLimit, opts->operator_name);
+        !problem.empty())
+      throw ConfigError(fmt::format("--operator: {}", problem));
     const std::filesystem::path db = resolve_db_path(*opts->db);
     const std::filesystem::path log_path = opts->log.empty()
                                                ? db.parent_path() / "graspctl-console.log"
                                                : std::filesystem::path(opts->log);
     refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
                                 {CommandFile::Kind::kOutput, "--log", log_path}});
+    // before the log file is made: a console that cannot start leaves no file behind
+    if (isatty(STDIN_FILENO) != 1 || isatty(STDOUT_FILENO) != 1)
+      throw ConfigError(
+          "graspctl console needs a terminal: standard input and output must be a tty (use "
+          "'graspctl campaign' and 'graspctl query' in scripts)");
     tui::Log log(log_path);
     const tui::CloseReportsToLog close_reports(log);
     tui::AppConfig config;

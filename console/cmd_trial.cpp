@@ -177,6 +177,12 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
          {CommandFile::Kind::kOutput, "--plot", args->plot}});
     const HandModel hand_file =
         args->hand.empty() ? HandModel::default_model() : HandModel::from_file(args->hand);
+    if (const double reach = max_offset(hand_file);
+        !(std::abs(ox) <= reach && std::abs(oy) <= reach))
+      throw ConfigError(fmt::format(
+          "--offset {}: ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm along "
+          "each axis)",
+          args->offset, ox * 1e3, oy * 1e3, reach * 1e3));
     std::unique_ptr<sim::ObjectCatalogue> catalogue;
     if (!args->objects.empty())
       catalogue =

@@ -58,6 +58,9 @@ class Fields {
   double positive(std::string_view key) const {
     const double v = number(key);
     if (v <= 0.0) fail(key, fmt::format("expected a positive number, found {}", v));
+    // a size in mm or a mass in g of an object a hand can hold: far below these
+    constexpr double kLargest = 1e4;
+    if (v > kLargest) fail(key, fmt::format("expected at most {:g}, found {:g}", kLargest, v));
     return v;
   }
   std::vector<double> numbers(std::string_view key, std::size_t min_n, std::size_t max_n) const {

@@ -15,6 +15,8 @@
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
 #include "controller/toml_names.hpp"
+#include "sim/object_catalogue.hpp"
+#include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
 #include "storage/text_limits.hpp"
 #include "trials/backend.hpp"
@@ -183,10 +185,22 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
   const auto forms = read_forms(r);
   const auto approaches = read_approaches(r);
   static const std::regex kId("[a-z0-9_]+");
-  for (const std::string& object : objects) {
+  const sim::ObjectCatalogue& catalogue = sim::ObjectCatalogue::default_catalogue();
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const std::string& object = objects[i];
+    // where this object is named: its element of objects = [...], or object = "..."
+    const auto fail_here = [&](const std::string& what) {
+      if (objects_node != nullptr) r.fail_at(r.array("objects")[i].source(), "objects", what);
+      r.fail("object", what);
+    };
     if (!std::regex_match(object, kId))
-      r.fail(objects_node ? "objects" : "object",
-             fmt::format("'{}' is not an object id (lowercase letters, digits, _)", object));
+      fail_here(fmt::format("'{}' is not an object id (lowercase letters, digits, _)", object));
+    if (!catalogue.contains(object)) {
+      std::string ids;
+      for (const auto& o : catalogue.objects())
+        ids += (ids.empty() ? "" : ", ") + o.id;
+      fail_here(fmt::format("no object called '{}' in the catalogue (objects: {})", object, ids));
+    }
     for (const auto& [form, region] : forms)
       for (Approach a : approaches) {
         CampaignGrasp g{object, form, a};
@@ -200,6 +214,11 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
   }
 }
 
+// how far off its expected place an object may stand for the shipped hand, along each axis [mm]
+double reach_mm() {
+  return max_offset(HandModel::default_model()) * 1e3;
+}
+
 std::pair<double, double> read_range(const Reader& r, std::string_view key) {
   const toml::array& a = r.array(key);
   if (a.size() != 2) r.fail(key, "expected [min, max] in mm");
@@ -209,6 +228,11 @@ std::pair<double, double> read_range(const Reader& r, std::string_view key) {
   if (std::abs(lo) > kMaxOffsetMm || std::abs(hi) > kMaxOffsetMm)
     r.fail(key,
            fmt::format("expected offsets within +-{} mm, found [{}, {}]", kMaxOffsetMm, lo, hi));
+  const double reach = reach_mm();
+  if (std::max(std::abs(lo), std::abs(hi)) > reach + 1e-9)
+    r.fail(key, fmt::format("offsets up to {:g} mm are beyond the hand's reach (at most {:.0f} mm "
+                            "along each axis)",
+                            std::max(std::abs(lo), std::abs(hi)), reach));
   return {lo, hi};
 }
 
@@ -355,6 +379,11 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
       rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
                                        kMaxOffsetMm, p.radius_mm));
+    if (p.radius_mm > reach_mm() + 1e-9)
+      rr.fail("radius_mm",
+              fmt::format("placements up to {:g} mm off are beyond the hand's reach (at most "
+                          "{:.0f} mm along each axis)",
+                          p.radius_mm, reach_mm()));
     c.placement = p;
   }
 
