@@ -5,7 +5,7 @@ add_library(graspctl_reliability_child STATIC child.cpp)
 target_link_libraries(graspctl_reliability_child PUBLIC graspctl_test_support
   PRIVATE graspctl_options fmt::fmt SQLite::SQLite3)
 graspctl_test(reliability_tests
-  SOURCES concurrency_test.cpp signal_test.cpp storage_fault_test.cpp
+  SOURCES crash_test.cpp concurrency_test.cpp signal_test.cpp storage_fault_test.cpp
     bad_input_test.cpp
   DEPENDS graspctl_reliability_child fmt::fmt
   LABELS integration reliability)

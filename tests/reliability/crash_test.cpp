@@ -1,0 +1,215 @@
+// SIGKILL at random (seeded) moments, through the binary on a real database file: 20 kills in a
+// row during a small campaign, during its schema migration and during an export, each followed by
+// a look at the file (PRAGMA integrity_check, at most one result per planned trial, every stored
+// row as an uninterrupted run stores it, times aside) and a resume, which ends the campaign
+// exactly as the uninterrupted run did.
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <chrono>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tests/reliability/child.hpp"
+#include "tests/support/process.hpp"
+
+namespace graspctl::test {
+namespace {
+
+constexpr int kKills = 20;
+
+// every stored row equals the reference's at its position, and no trial has two results
+void expect_stored_rows_match(const std::vector<std::string>& rows,
+                              const std::vector<std::string>& reference, int& stored) {
+  ASSERT_EQ(rows.size(), reference.size());
+  stored = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const char count = rows[i].back();
+    ASSERT_TRUE(count == '0' || count == '1') << "trial at position " << i << ": " << rows[i];
+    if (count == '1') {
+      ++stored;
+      EXPECT_EQ(rows[i], reference[i]) << "position " << i;
+    }
+  }
+}
+
+void sleep_for(double seconds) {
+  std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
+}
+
+// one campaign file and an uninterrupted run of it, shared by the tests of this file
+class Crash : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir;
+    std::ofstream(plan()) << short_campaign("crash", 5, 4);
+    const Timed t =
+        run_with_deadline({"campaign", "run", plan(), "--db", reference(), "--jobs", "2"});
+    ASSERT_EQ(t.status, 0) << t.err;
+    reference_seconds_ = t.seconds;
+    reference_rows_ = result_rows(reference());
+  }
+  static void TearDownTestSuite() {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  static std::string plan() { return (*dir_ / "crash.toml").string(); }
+  static std::string reference() { return (*dir_ / "reference.db").string(); }
+  std::vector<std::string> run_args(const std::string& db) const {
+    return {"campaign", "run", plan(), "--db", db, "--jobs", "2"};
+  }
+
+  static TempDir* dir_;
+  static double reference_seconds_;
+  static std::vector<std::string> reference_rows_;
+  TempDir here_;
+};
+
+TempDir* Crash::dir_ = nullptr;
+double Crash::reference_seconds_ = 0.0;
+std::vector<std::string> Crash::reference_rows_;
+
+TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
+  ASSERT_EQ(reference_rows_.size(), 40U);
+  const std::string db = (here_ / "killed.db").string();
+  // how long a run takes to start (a run with nothing to do) and a trial takes on a worker, here
+  // and now: the kills land anywhere from the start (the plan being stored) to two trials in
+  const Timed idle = run_with_deadline(run_args(reference()));
+  ASSERT_EQ(idle.status, 0) << idle.err;
+  const double trial_s = 2.0 * reference_seconds_ / 40.0;
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> moment(0.0, idle.seconds + 2.0 * trial_s);
+  int kills = 0;
+  int stored = 0;
+  std::vector<int> progress;
+  while (kills < kKills) {
+    Child run(run_args(db));
+    sleep_for(moment(rng));
+    run.signal(SIGKILL);
+    const std::optional<int> status = run.wait(std::chrono::seconds(30));
+    ASSERT_TRUE(status.has_value());
+    ASSERT_EQ(*status, 128 + SIGKILL) << "the campaign ended before kill " << kills + 1 << "\n"
+                                      << run.err();
+    ++kills;
+    if (!std::filesystem::exists(db)) continue;  // killed before the file was made
+    ASSERT_EQ(integrity(db), "ok") << "after kill " << kills;
+    ASSERT_NO_FATAL_FAILURE(expect_stored_rows_match(result_rows(db), reference_rows_, stored));
+    progress.push_back(stored);
+  }
+  ASSERT_LT(stored, 40) << "every kill must land before the campaign ends";
+  const Timed resume = run_with_deadline(run_args(db));
+  ASSERT_EQ(resume.status, 0) << resume.err;
+  EXPECT_NE(resume.err.find(fmt::format("{} of 40 trials done, resuming", stored)),
+            std::string::npos)
+      << resume.err;
+  EXPECT_EQ(result_rows(db), reference_rows_);
+  EXPECT_EQ(integrity(db), "ok");
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM runners"), 0);
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM claims"), 0);
+  std::cout << fmt::format(
+      "[ figures  ] {} kills within {:.2f} s of a start, results stored after each: {}; "
+      "reference run {:.1f} s, resume {:.1f} s\n",
+      kills, idle.seconds + 2.0 * trial_s, fmt::join(progress, " "), reference_seconds_,
+      resume.seconds);
+}
+
+// the reference file as a graspctl of schema version 4 left it (version 5 only added tables)
+void make_version4(const std::filesystem::path& db) {
+  sql_exec(db,
+           "DROP INDEX trials_by_run_order; DROP TABLE claims; DROP TABLE runners; PRAGMA "
+           "user_version = 4;");
+}
+
+TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
+  const std::filesystem::path db = here_ / "old.db";
+  std::filesystem::copy_file(reference(), db);
+  ASSERT_NO_FATAL_FAILURE(make_version4(db));
+  // how long a run that only migrates (every trial is done) takes
+  double migrating_run_s = 0.0;
+  {
+    const std::filesystem::path probe = here_ / "probe.db";
+    std::filesystem::copy_file(db, probe);
+    const Timed t = run_with_deadline(run_args(probe.string()));
+    ASSERT_EQ(t.status, 0) << t.err;
+    EXPECT_EQ(count_of(probe, "PRAGMA user_version"), 5);
+    migrating_run_s = t.seconds;
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> moment(0.0, 1.2 * migrating_run_s);
+  int migrated_before = 0;
+  for (int kill = 1; kill <= kKills; ++kill) {
+    Child run(run_args(db.string()));
+    // the migration comes after the campaign file is read and its grasps planned: the kills
+    // fall from the start to a little past the end of a run that only migrates
+    sleep_for(moment(rng));
+    run.signal(SIGKILL);
+    ASSERT_TRUE(run.wait(std::chrono::seconds(30)).has_value());
+    ASSERT_EQ(integrity(db), "ok") << "after kill " << kill;
+    const long long version = count_of(db, "PRAGMA user_version");
+    const long long tables =
+        count_of(db, "SELECT count(*) FROM sqlite_schema WHERE name IN ('runners', 'claims')");
+    ASSERT_TRUE((version == 4 && tables == 0) || (version == 5 && tables == 2))
+        << "version " << version << " with " << tables << " of its tables, kill " << kill;
+    if (version == 5) {
+      ++migrated_before;
+      // migrated: make it old again, so that the next kill meets a migration too
+      ASSERT_NO_FATAL_FAILURE(make_version4(db));
+    }
+    EXPECT_EQ(result_rows(db), reference_rows_) << "after kill " << kill;
+  }
+  const Timed resume = run_with_deadline(run_args(db.string()));
+  ASSERT_EQ(resume.status, 0) << resume.err;
+  EXPECT_EQ(count_of(db, "PRAGMA user_version"), 5);
+  EXPECT_EQ(result_rows(db), reference_rows_);
+  std::cout << fmt::format(
+      "[ figures  ] {} kills during a run that migrates ({:.2f} s whole): {} "
+      "after the migration's commit, {} before\n",
+      kKills, migrating_run_s, migrated_before, kKills - migrated_before);
+}
+
+TEST_F(Crash, TwentyKillsDuringAnExportLeaveTheDatabaseAndTheOutputWhole) {
+  const std::filesystem::path db = here_ / "export.db";
+  std::filesystem::copy_file(reference(), db);
+  const std::string database_bytes = read_file(db);
+  const std::filesystem::path out = here_ / "out" / "crash.json";
+  std::filesystem::create_directories(out.parent_path());
+  const std::vector<std::string> args = {"export",     "json",  "--db",  db.string(),
+                                         "--campaign", "crash", "--out", out.string()};
+  const Timed whole = run_with_deadline(args);
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  const std::string expected = read_file(out);
+  ASSERT_FALSE(expected.empty());
+  std::filesystem::remove(out);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> moment(0.0, whole.seconds);
+  int complete = 0;
+  for (int kill = 1; kill <= kKills; ++kill) {
+    Child run(args);
+    sleep_for(moment(rng));
+    run.signal(SIGKILL);
+    ASSERT_TRUE(run.wait(std::chrono::seconds(30)).has_value());
+    EXPECT_EQ(read_file(db), database_bytes) << "kill " << kill;
+    EXPECT_EQ(integrity(db), "ok");
+    if (std::filesystem::exists(out)) {
+      EXPECT_EQ(read_file(out), expected) << "kill " << kill;
+      ++complete;
+      std::filesystem::remove(out);
+    }
+    // a temporary file left by a kill is the only other file; it is never the output
+    for (const auto& e : std::filesystem::directory_iterator(out.parent_path()))
+      std::filesystem::remove(e.path());
+  }
+  std::cout << fmt::format(
+      "[ figures  ] {} kills during an export ({:.2f} s whole): {} left the "
+      "whole output, {} none\n",
+      kKills, whole.seconds, complete, kKills - complete);
+}
+
+}  // namespace
+}  // namespace graspctl::test
