@@ -170,7 +170,8 @@ std::vector<std::string> result_rows(const std::filesystem::path& db) {
       "v.first_contact_time_s, v.contact_times_s, v.grasp_forces_n, v.lift_height_mm, "
       "v.hold_slip_mm, v.grasp_tilt_deg, v.final_tilt_deg, v.simulated_time_s, "
       "v.solver_messages, v.note, v.judged_by, (SELECT count(*) FROM results r WHERE r.trial_id "
-      "= t.id) FROM trials t LEFT JOIN trial_results v ON v.trial_id = t.id ORDER BY t.campaign_id, "
+      "= t.id) FROM trials t LEFT JOIN trial_results v ON v.trial_id = t.id ORDER BY "
+      "t.campaign_id, "
       "t.position");
 }
 
