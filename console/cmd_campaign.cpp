@@ -28,7 +28,9 @@
 #include "console/option_checks.hpp"
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "sim/trial.hpp"
 #include "storage/database.hpp"
+#include "storage/text_limits.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
@@ -43,6 +45,8 @@ namespace {
 constexpr int kExitInterrupted = 130;
 
 std::atomic<bool> g_stop{false};
+// a second Ctrl-C: the simulated trials in progress end at their next cycle, unstored
+std::atomic<bool> g_abort{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
 
 // on a real hand: the fingers are closing or squeezing now; the operator has given the go and
@@ -55,8 +59,10 @@ std::atomic<bool> g_emergency_stop{false};
 extern "C" void on_stop_signal(int) {
   // Ctrl-C while a real hand's fingers move, or from the go on, stops the hand at once
   if (g_hand_moving.load() || g_closing_ordered.load()) g_emergency_stop.store(true);
-  // a second Ctrl-C quits at once: only the trials in progress are lost
-  if (g_stop.exchange(true)) _exit(kExitInterrupted);
+  if (!g_stop.exchange(true)) return;
+  // a second Ctrl-C ends the trials in progress at once, unstored, and the run closes the
+  // database as ever (no -wal or -shm left behind); a third quits there and then
+  if (g_abort.exchange(true)) _exit(kExitInterrupted);
 }
 
 // installs the stop handlers for SIGINT and SIGTERM and restores the old ones when it goes
@@ -64,6 +70,7 @@ class StopSignals {
  public:
   StopSignals() {
     g_stop = false;
+    g_abort = false;
     g_hand_moving = false;
     g_closing_ordered = false;
     g_emergency_stop = false;
@@ -119,8 +126,14 @@ class ProgressReporter {
            << std::flush;
     }
   }
+  //! A line of its own between the updates.
+  void note(const std::string& line) {
+    err_ << (drawn_ ? "\n" : "") << line << "\n" << std::flush;
+    drawn_ = false;
+  }
   void finish() {
     if (drawn_) err_ << "\n";
+    drawn_ = false;
   }
 
  private:
@@ -313,11 +326,20 @@ class TerminalGuide final : public TrialGuide {
           err_ << fmt::format("  a failure needs a reason ({}): ", kReasons) << std::flush;
           return;
         }
+        if (const std::string problem = text_problem(kReasonLimit, line); !problem.empty()) {
+          err_ << fmt::format("  reason: {}; type it again: ", problem) << std::flush;
+          return;
+        }
         verdict_.reason = line;
         awaiting_ = Awaiting::kNote;
         err_ << "  note (Enter for none): " << std::flush;
         return;
       case Awaiting::kNote:
+        if (const std::string problem = text_problem(kNoteLimit, line); !problem.empty()) {
+          err_ << fmt::format("  note: {}; type it again (Enter for none): ", problem)
+               << std::flush;
+          return;
+        }
         verdict_.note = line;
         awaiting_ = Awaiting::kNothing;
         err_ << fmt::format("  judged by {}: {}{}; the fingers open\n", operator_,
@@ -365,9 +387,11 @@ class TerminalGuide final : public TrialGuide {
 
 // who judges the trials: --operator, else the campaign's operator, else $USER
 std::string operator_for(const std::string& option, const Campaign& campaign) {
-  if (!option.empty()) return option;
+  if (!option.empty()) return option;  // checked by run_command
   if (!campaign.operator_name.empty()) return campaign.operator_name;
-  if (const char* user = std::getenv("USER"); user != nullptr && *user != '\0') return user;
+  if (const char* user = std::getenv("USER");
+      user != nullptr && *user != '\0' && text_problem(kOperatorLimit, user).empty())
+    return user;
   return "operator";
 }
 
@@ -386,6 +410,8 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
       return l;
     }() + ")");
   if (jobs < 0) throw ConfigError(fmt::format("--jobs {}: expected 0 (all cores) or more", jobs));
+  if (const std::string problem = text_problem(kOperatorLimit, operator_option); !problem.empty())
+    throw ConfigError(fmt::format("--operator: {}", problem));
   // everything is checked before the database is touched, so bad input changes no file
   const Campaign campaign = file.empty() ? Campaign::preset(preset) : Campaign::from_file(file);
   check_campaign(campaign);
@@ -409,7 +435,14 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
     setup.guide = guide.get();
     setup.trial.emergency_stop = &g_emergency_stop;
   }
-  const TrialFunction trial = trial_function(campaign.backend, setup);
+  TrialFunction trial = trial_function(campaign.backend, setup);
+  // the simulated trials see the second Ctrl-C (g_abort) and end at their next cycle
+  if (campaign.backend == "sim")
+    trial = [](const TrialSpec& spec) {
+      TrialOptions options;
+      options.stop = &g_abort;
+      return run_trial(spec, options);
+    };
   const std::filesystem::path db_path = resolve_db_path(db_option);
 
   PreparedCampaign prepared;
@@ -446,8 +479,10 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
                                r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")",
                                r.judged_by.empty() ? "-" : r.judged_by, p.done, p.planned));
       };
+      options.on_notice = [&](const std::string& line) { guide->say(line + "\n"); };
     } else {
       options.on_progress = [&](const RunProgress& p) { reporter.update(p); };
+      options.on_notice = [&](const std::string& line) { reporter.note(line); };
     }
     try {
       summary = run_campaign(db_path, prepared.info.id, trial, options);
@@ -464,9 +499,14 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
   if (summary.remaining > 0) {
     // an operator's stop at the guide's prompt is a normal end; Ctrl-C is an interruption
     const bool by_operator = guide != nullptr && guide->operator_stopped() && !interrupted;
+    std::string running_elsewhere;
+    for (const RunnerRecord& r : summary.others)
+      if (r.claims > 0)
+        running_elsewhere += fmt::format("; {} runs {} of them", describe(r), r.claims);
     ctx.err << fmt::format(
-        "stopped{}: {} of {} trials remain; run the same command again to resume\n",
-        by_operator ? " by the operator" : "", summary.remaining, summary.planned);
+        "stopped{}: {} of {} trials remain{}; run the same command again to resume\n",
+        by_operator ? " by the operator" : "", summary.remaining, summary.planned,
+        running_elsewhere);
     ctx.status = by_operator ? kExitOk : kExitInterrupted;
     return;
   }

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "storage/database.hpp"
 
 namespace graspctl::schema {
@@ -161,6 +163,34 @@ JOIN trials t ON t.id = r.trial_id
 JOIN campaigns c ON c.id = t.campaign_id;
 )sql";
 
+// version 5: who runs a campaign now, and which of its trials each runner has taken. A runner is
+// one process (its host, the boot of that host, its process id and the start time that tells it
+// from a later process of the same id) with a heartbeat; a claim holds one trial for one runner
+// until its result is stored. A runner that was killed leaves its rows behind; the next runner
+// proves them stale and deletes them, and the claims go with them (ON DELETE CASCADE). The index
+// serves the order in which runners take trials: most fingers first, then plan order
+constexpr std::string_view kVersion5 = R"sql(
+CREATE TABLE runners (
+  id           INTEGER PRIMARY KEY,
+  campaign_id  INTEGER NOT NULL REFERENCES campaigns (id) ON DELETE CASCADE,
+  host         TEXT NOT NULL,
+  boot_id      TEXT NOT NULL,
+  pid          INTEGER NOT NULL CHECK (pid > 0),
+  start_ticks  INTEGER NOT NULL CHECK (start_ticks >= 0),
+  started_at   TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now')),
+  heartbeat_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX runners_by_campaign ON runners (campaign_id);
+
+CREATE TABLE claims (
+  trial_id   INTEGER PRIMARY KEY REFERENCES trials (id) ON DELETE CASCADE,
+  runner_id  INTEGER NOT NULL REFERENCES runners (id) ON DELETE CASCADE,
+  claimed_at TEXT NOT NULL DEFAULT (strftime('%Y-%m-%dT%H:%M:%fZ', 'now'))
+);
+CREATE INDEX claims_by_runner ON claims (runner_id);
+CREATE INDEX trials_by_run_order ON trials (campaign_id, form DESC, position);
+)sql";
+
 }  // namespace
 
 std::string_view migration(int to) {
@@ -173,9 +203,36 @@ std::string_view migration(int to) {
       return kVersion3;
     case 4:
       return kVersion4;
+    case 5:
+      return kVersion5;
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }
+}
+
+ColumnType trial_results_column_type(std::string_view column) {
+  static constexpr std::string_view kIntegers[] = {"revision",
+                                                   "trial_id",
+                                                   "position",
+                                                   "form",
+                                                   "repetition",
+                                                   "seed",
+                                                   "first_contact_finger",
+                                                   "solver_messages"};
+  static constexpr std::string_view kReals[] = {
+      "offset_x_mm",       "offset_y_mm",          "wall_time_s",     "approach_displacement_mm",
+      "approach_tilt_deg", "first_contact_time_s", "lift_height_mm",  "hold_slip_mm",
+      "grasp_tilt_deg",    "final_tilt_deg",       "simulated_time_s"};
+  if (std::ranges::find(kIntegers, column) != std::end(kIntegers)) return ColumnType::kInteger;
+  if (std::ranges::find(kReals, column) != std::end(kReals)) return ColumnType::kReal;
+  return ColumnType::kText;
+}
+
+std::vector<std::string_view> trial_results_column_values(std::string_view column) {
+  if (column == "outcome") return {"success", "failure", "error"};
+  if (column == "strategy") return {"adaptive", "non_adaptive"};
+  if (column == "approach") return {"top", "side"};
+  return {};
 }
 
 }  // namespace graspctl::schema

@@ -15,7 +15,10 @@
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
 #include "controller/toml_names.hpp"
+#include "sim/object_catalogue.hpp"
+#include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
+#include "storage/text_limits.hpp"
 #include "trials/backend.hpp"
 
 namespace graspctl {
@@ -85,6 +88,13 @@ class Reader {
     if (n == nullptr) return fallback;
     if (auto v = n->value_exact<std::string>()) return *v;
     fail(key, fmt::format("expected a string, found {}", toml_type_name(*n)));
+  }
+  //! a free text the database keeps, within its limit
+  std::string text_or(std::string_view key, const TextLimit& limit) const {
+    std::string text = string_or(key, "");
+    const std::string problem = text_problem(limit, text);
+    if (!problem.empty()) fail(key, problem);
+    return text;
   }
   std::string string(std::string_view key) const {
     if (!has(key)) fail(key, "missing (expected a string)");
@@ -175,10 +185,22 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
   const auto forms = read_forms(r);
   const auto approaches = read_approaches(r);
   static const std::regex kId("[a-z0-9_]+");
-  for (const std::string& object : objects) {
+  const sim::ObjectCatalogue& catalogue = sim::ObjectCatalogue::default_catalogue();
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const std::string& object = objects[i];
+    // where this object is named: its element of objects = [...], or object = "..."
+    const auto fail_here = [&](const std::string& what) {
+      if (objects_node != nullptr) r.fail_at(r.array("objects")[i].source(), "objects", what);
+      r.fail("object", what);
+    };
     if (!std::regex_match(object, kId))
-      r.fail(objects_node ? "objects" : "object",
-             fmt::format("'{}' is not an object id (lowercase letters, digits, _)", object));
+      fail_here(fmt::format("'{}' is not an object id (lowercase letters, digits, _)", object));
+    if (!catalogue.contains(object)) {
+      std::string ids;
+      for (const auto& o : catalogue.objects())
+        ids += (ids.empty() ? "" : ", ") + o.id;
+      fail_here(fmt::format("no object called '{}' in the catalogue (objects: {})", object, ids));
+    }
     for (const auto& [form, region] : forms)
       for (Approach a : approaches) {
         CampaignGrasp g{object, form, a};
@@ -192,6 +214,11 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
   }
 }
 
+// how far off its expected place an object may stand for the shipped hand, along each axis [mm]
+double reach_mm() {
+  return max_offset(HandModel::default_model()) * 1e3;
+}
+
 std::pair<double, double> read_range(const Reader& r, std::string_view key) {
   const toml::array& a = r.array(key);
   if (a.size() != 2) r.fail(key, "expected [min, max] in mm");
@@ -201,6 +228,11 @@ std::pair<double, double> read_range(const Reader& r, std::string_view key) {
   if (std::abs(lo) > kMaxOffsetMm || std::abs(hi) > kMaxOffsetMm)
     r.fail(key,
            fmt::format("expected offsets within +-{} mm, found [{}, {}]", kMaxOffsetMm, lo, hi));
+  const double reach = reach_mm();
+  if (std::max(std::abs(lo), std::abs(hi)) > reach + 1e-9)
+    r.fail(key, fmt::format("offsets up to {:g} mm are beyond the hand's reach (at most {:.0f} mm "
+                            "along each axis)",
+                            std::max(std::abs(lo), std::abs(hi)), reach));
   return {lo, hi};
 }
 
@@ -277,9 +309,9 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     r.fail("name", fmt::format("'{}' is not a campaign name (1 to 64 letters, digits, '_', '.', "
                                "'-', starting with a letter or digit)",
                                c.name));
-  c.label = r.string_or("label", "");
-  c.description = r.string_or("description", "");
-  c.operator_name = r.string_or("operator", "");
+  c.label = r.text_or("label", kLabelLimit);
+  c.description = r.text_or("description", kDescriptionLimit);
+  c.operator_name = r.text_or("operator", kOperatorLimit);
   c.backend = r.string_or("backend", "sim");
   static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
   if (!std::regex_match(c.backend, kBackend))
@@ -347,6 +379,11 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
       rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
                                        kMaxOffsetMm, p.radius_mm));
+    if (p.radius_mm > reach_mm() + 1e-9)
+      rr.fail("radius_mm",
+              fmt::format("placements up to {:g} mm off are beyond the hand's reach (at most "
+                          "{:.0f} mm along each axis)",
+                          p.radius_mm, reach_mm()));
     c.placement = p;
   }
 
