@@ -116,9 +116,9 @@ SpringNetwork::SpringNetwork(std::span<const int> fingers, std::span<const doubl
     springs_[static_cast<std::size_t>(count_++)] =
         SpringSpec{SpringKind::kCollision,
                    fingers[static_cast<std::size_t>(i)],
-                   fingers[static_cast<std::size_t>(i + 1)],
+                   fingers[static_cast<std::size_t>(i) + 1],
                    safe_distances.empty() ? params.safe_distance
-                                          : safe_distances[static_cast<std::size_t>(i - 1)],
+                                          : safe_distances[static_cast<std::size_t>(i) - 1],
                    params.collision_stiffness,
                    params.collision_damping,
                    params.collision_damping_ratio};
