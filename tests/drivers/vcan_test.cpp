@@ -5,7 +5,9 @@
 // Where vcan0 does not exist, every test skips and says why.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <thread>
 
@@ -88,6 +90,19 @@ void pd(const HandState& s, TorqueCommand& cmd) {
       (4.0 * (0.4 - s.q.leftCols(n).array()) - 1.0 * s.dq.leftCols(n).array()).matrix();
 }
 
+// The worst oversleep of 1 ms sleeps over about 0.2 s [s]: how late this machine wakes a thread
+// now. No watchdog can fire sooner after its deadline than the scheduler lets it run; under a
+// loaded host (qemu without KVM shares its cores) that is tens of ms.
+double scheduling_lateness(const SteadyClock& clock) {
+  double worst = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const double t0 = clock.now();
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    worst = std::max(worst, clock.now() - t0 - 1e-3);
+  }
+  return worst;
+}
+
 TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
   REQUIRE_VCAN();
   for (const BusMode mode : {BusMode::kFd, BusMode::kClassic}) {
@@ -109,6 +124,7 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
     CanBackendConfig bc = default_config(mode);
     bc.rate_hz = ec.rate_hz;
     bc.state_timeout = 0.25;
+    const double lateness = scheduling_lateness(clock);
     auto backend = open_can_backend(std::string("can:") + kIface, HandModel::default_model(), bc);
     backend->start();
     constexpr int kCycles = 400;
@@ -126,7 +142,8 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
     EXPECT_EQ(backend->counters().malformed, 0u);
     EXPECT_EQ(emulator.counters().commands_lost, 0u);
 
-    // the emulator falls silent: the driver's watchdog must stop the run within its deadline
+    // the emulator falls silent: the driver's watchdog must stop the run within its deadline,
+    // give or take 20 ms and how late the machine woke threads before the run
     stop = true;
     serve.join();
     backend->read(s);
@@ -137,13 +154,14 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
     EXPECT_EQ(backend->fault().code, FaultCode::kStaleState);
     const double detected = backend->fault().time - backend->last_state_time();
     EXPECT_GE(detected, bc.state_timeout - 1e-3);
-    EXPECT_LE(detected, bc.state_timeout + 0.02)
-        << "watchdog late by " << detected - bc.state_timeout;
+    EXPECT_LE(detected, bc.state_timeout + 0.02 + lateness)
+        << "watchdog late by " << detected - bc.state_timeout << " s, threads woke up to "
+        << lateness << " s late";
     std::printf(
-        "vcan0 %s: %d cycles, watchdog fired %.1f ms after the last state (deadline %.1f ms)"
-        ", bus load %.1f %%\n",
+        "vcan0 %s: %d cycles, watchdog fired %.1f ms after the last state (deadline %.1f ms"
+        ", threads woke up to %.1f ms late), bus load %.1f %%\n",
         mode == BusMode::kFd ? "FD" : "classic", done, detected * 1e3, bc.state_timeout * 1e3,
-        backend->bus_load() * 100.0);
+        lateness * 1e3, backend->bus_load() * 100.0);
 
     // the same run in process: the hand went through the same motion, up to the quantisation
     test::TestHand reference(HandModel::default_model());
