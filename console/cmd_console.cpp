@@ -1,6 +1,10 @@
 // graspctl console [--db PATH] [--log PATH] [--operator NAME]: the full-screen operator console.
 #include <fmt/format.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -14,10 +18,24 @@
 #include "console/tui/log.hpp"
 #include "console/tui/storage_source.hpp"
 #include "console/tui/terminal.hpp"
+#include "controller/errors.hpp"
 #include "storage/output_guard.hpp"
 
 namespace graspctl {
 namespace {
+
+// why the database cannot be written, or "": the file (when it exists) and its folder (where
+// SQLite keeps its journal) must both be writable
+std::string write_problem(const std::filesystem::path& db, const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(db, ec) && access(db.c_str(), W_OK) != 0) {
+    return fmt::format("{} is not writable: {}", db.string(), std::strerror(errno));
+  }
+  if (access(dir.c_str(), W_OK) != 0) {
+    return fmt::format("its folder {} is not writable: {}", dir.string(), std::strerror(errno));
+  }
+  return {};
+}
 
 struct ConsoleOptions {
   std::shared_ptr<std::string> db = std::make_shared<std::string>();
@@ -41,9 +59,21 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
       ->check(CLI::Range(50, 60000));
   cmd->callback([&ctx, opts] {
     const std::filesystem::path db = resolve_db_path(*opts->db);
-    const std::filesystem::path log_path = opts->log.empty()
-                                               ? db.parent_path() / "graspctl-console.log"
-                                               : std::filesystem::path(opts->log);
+    const std::filesystem::path dir = db.parent_path().empty() ? "." : db.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) {
+      throw ConfigError(
+          fmt::format("--db {}: the folder {} does not exist", db.string(), dir.string()));
+    }
+    const std::string read_only = write_problem(db, dir);
+    // the log beside the database, or in the temporary folder when that folder is read-only
+    std::filesystem::path log_path = opts->log;
+    if (log_path.empty()) {
+      log_path = (read_only.empty() || access(dir.c_str(), W_OK) == 0
+                      ? dir
+                      : std::filesystem::temp_directory_path()) /
+                 "graspctl-console.log";
+    }
     refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
                                 {CommandFile::Kind::kOutput, "--log", log_path}});
     tui::Log log(log_path);
@@ -55,7 +85,8 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     config.run = tui::make_campaign_runner(db);
     config.poll = std::chrono::milliseconds(opts->poll_ms);
     config.operator_name = opts->operator_name;
-    config.export_dir = db.parent_path().empty() ? "." : db.parent_path();
+    config.read_only = read_only;
+    config.export_dir = dir;
     {
       // the terminal outlives the app: its workers end (and the log says so) before curses does
       tui::Terminal terminal;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <climits>
 #include <csignal>
 #include <cstdlib>
@@ -37,6 +38,76 @@ App::App(AppConfig config, Log& log)
   panes_.push_back(std::make_unique<LivePane>(*this));
   panes_.push_back(std::make_unique<MapPane>(*this));
   panes_.push_back(std::make_unique<QueryPane>(*this));
+  if (!config_.read_only.empty()) {
+    message("Read-only database: " + config_.read_only +
+                ". Running and creating campaigns (r, n) "
+                "is disabled.",
+            true);
+  }
+}
+
+std::string App::run_failure(const std::string& campaign) const {
+  const auto it = failures_.find(campaign);
+  return it == failures_.end() ? std::string() : it->second;
+}
+
+bool App::refuse_write(const std::string& action) {
+  if (config_.read_only.empty()) return false;
+  message(fmt::format("Cannot {}: the database is read-only ({}).", action, config_.read_only),
+          true);
+  return true;
+}
+
+namespace {
+
+// what runs, for messages: "Campaign demo", "Preset foo", "Single trial"
+std::string run_label(const RunProgress& p) {
+  std::string out =
+      p.campaign.empty() || p.campaign == "single trial" ? p.what : "campaign " + p.campaign;
+  if (!out.empty()) out[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(out[0])));
+  return out;
+}
+
+std::string run_status(const RunProgress& p, bool stopping) {
+  if (p.campaign == "single trial") {
+    return stopping ? "Stopping the single trial..." : "Single trial running.";
+  }
+  if (!p.started) return fmt::format("Starting {}: checking and storing its plan...", p.what);
+  return fmt::format("{} campaign {}: {} of {} trials stored (this run: {})",
+                     stopping ? "Stopping" : "Running", p.campaign, p.done, p.total,
+                     p.successes + p.failures + p.errors);
+}
+
+}  // namespace
+
+std::string plural(int n, std::string_view one, std::string_view many) {
+  return fmt::format("{} {}", n, n == 1 ? one : many);
+}
+
+void App::sync_run() {
+  const std::uint64_t v = runner_->progress.version();
+  if (v == run_seen_) return;
+  run_seen_ = v;
+  const auto p = runner_->progress.get();
+  const bool single = p->campaign == "single trial";
+  if (p->finished) {
+    start_shown_ = false;
+    if (!p->error.empty()) {
+      if (!p->campaign.empty() && !single) failures_[p->campaign] = p->error;
+      message(fmt::format("{} failed: {}", run_label(*p), p->error), true);
+    } else if (single) {
+      message(fmt::format("Single trial {}.", p->stopped ? "stopped" : "finished"));
+    } else {
+      failures_.erase(p->campaign);
+      message(fmt::format("{} {}: {} of {} trials stored.", run_label(*p),
+                          p->stopped ? "stopped" : "finished", p->done, p->total));
+    }
+  } else if (p->started && !start_shown_) {
+    start_shown_ = true;
+    message(single ? std::string("Single trial running.")
+                   : fmt::format("{} running: {} of {} trials stored so far.", run_label(*p),
+                                 p->done, p->total));
+  }
 }
 
 // the run worker first: it may still be storing a trial when the console ends
@@ -49,6 +120,9 @@ void App::message(std::string text, bool error) {
   if (error) log_.write("error shown: " + text);
   message_ = std::move(text);
   message_error_ = error;
+  message_until_ = error ? std::chrono::steady_clock::time_point::max()
+                         : std::chrono::steady_clock::now() + config_.message_life;
+  ++message_count_;
 }
 
 void App::show(PaneId pane) {
@@ -62,11 +136,43 @@ void App::select_campaign(const std::string& name) {
 }
 
 void App::prompt(std::string question, std::string initial,
-                 std::function<void(const std::string&)> done) {
+                 std::function<void(const std::string&)> done, PromptOptions options) {
   input_question_ = std::move(question);
-  input_ = widen(initial);
+  input_.start(std::move(initial), history_.of(options.history), options.candidates);
+  input_options_ = std::move(options);
   input_done_ = std::move(done);
+  input_messages_ = message_count_;
   mode_ = Mode::kInput;
+}
+
+std::string App::last_entry(const std::string& history) const {
+  const std::vector<std::string> entries = history_.of(history);
+  return entries.empty() ? std::string() : entries.back();
+}
+
+void App::choose(std::vector<std::string> lines, std::vector<Choice> choices) {
+  choice_lines_ = std::move(lines);
+  choices_ = std::move(choices);
+  mode_ = Mode::kChoice;
+}
+
+void App::handle_choice(const Key& key) {
+  if (key.kind == Key::Kind::kEscape) {
+    mode_ = Mode::kNormal;
+    return;
+  }
+  for (const Choice& c : choices_) {
+    if (key.is(c.key)) {
+      mode_ = Mode::kNormal;
+      const auto action = c.action;  // a copy: the action may open another dialog
+      try {
+        action();
+      } catch (const Error& e) {
+        message(e.what(), true);
+      }
+      return;
+    }
+  }
 }
 
 bool App::done() const {
@@ -108,6 +214,7 @@ void App::emergency_stop() {
                       : fmt::format("Campaign {} stops after the trials in progress.", p->campaign);
   }
   log_.write("EMERGENCY STOP (F12): " + estop_what_);
+  message_.clear();  // what the status line said before no longer holds
 }
 
 void App::ask_operator() {
@@ -196,6 +303,8 @@ void App::handle(const Key& key) {
     if (key.kind == K::kEnter) {
       estop_banner_ = false;
       log_.write("emergency stop acknowledged");
+      message(runner_->running() ? "Emergency stop acknowledged; the work is still stopping."
+                                 : "Emergency stop acknowledged.");
     }
     return;
   }
@@ -217,6 +326,9 @@ void App::handle(const Key& key) {
     case Mode::kInput:
       handle_input(key);
       return;
+    case Mode::kChoice:
+      handle_choice(key);
+      return;
     case Mode::kForm:
       handle_form(key);
       return;
@@ -235,7 +347,10 @@ void App::handle(const Key& key) {
     ask_quit();
   } else if (key.is(U'/') && pane(current_).filterable()) {
     Pane& p = pane(current_);
-    prompt("Filter: ", p.filter(), [&p](const std::string& text) { p.set_filter(text); });
+    // a new filter each time; Up recalls the earlier ones
+    prompt(
+        "Filter: ", "", [&p](const std::string& text) { p.set_filter(text); },
+        PromptOptions{"filter " + p.title(), {}, {}});
   } else if (!pane(current_).handle(key) && key.kind == K::kEscape) {
     message_.clear();
   }
@@ -243,31 +358,26 @@ void App::handle(const Key& key) {
 
 void App::handle_input(const Key& key) {
   using K = Key::Kind;
-  switch (key.kind) {
-    case K::kEscape:
+  if (input_.handle(key)) return;
+  if (key.kind == K::kEscape) {
+    mode_ = Mode::kNormal;
+    // an error about what was typed goes with the prompt
+    if (message_error_ && message_count_ > input_messages_) message_.clear();
+  } else if (key.kind == K::kEnter) {
+    const std::string text = input_.text();
+    history_.add(input_options_.history, text);
+    try {
       mode_ = Mode::kNormal;
-      return;
-    case K::kEnter: {
-      const std::string text = narrow(input_);
-      try {
-        mode_ = Mode::kNormal;
-        // a copy: the callback may open a new prompt, or throw and leave this one open
-        const auto done = input_done_;
-        done(text);
-      } catch (const Error& e) {
-        message(e.what(), true);
-        mode_ = Mode::kInput;
-      }
-      return;
+      // a copy: the callback may open a new prompt, or throw and leave this one open
+      const auto done = input_done_;
+      const std::uint64_t before = message_count_;
+      done(text);
+      // accepted: an error about an earlier try of this prompt no longer holds
+      if (message_count_ == before && message_error_) message_.clear();
+    } catch (const Error& e) {
+      message(e.what(), true);
+      mode_ = Mode::kInput;
     }
-    case K::kBackspace:
-      if (!input_.empty()) input_.pop_back();
-      return;
-    case K::kChar:
-      input_.push_back(static_cast<wchar_t>(key.ch));
-      return;
-    default:
-      return;
   }
 }
 
@@ -278,6 +388,7 @@ void App::draw(Canvas& c) {
     const auto job = db_->jobs.get();
     message(job->message, job->error);
   }
+  sync_run();
   sync_guide();
   for (int y = 0; y < c.rows(); ++y)
     c.fill(y, 0, c.cols(), kPlain);
@@ -305,6 +416,15 @@ void App::draw(Canvas& c) {
   if (mode_ == Mode::kQuitting && runner_->running()) {
     draw_dialog(c, {"Stopping the campaign after the trials in progress...", "",
                     "Nothing finished is lost; run it again later to resume."});
+  }
+  if (mode_ == Mode::kChoice) {
+    std::vector<std::string> lines = choice_lines_;
+    std::string keys;
+    for (const Choice& ch : choices_)
+      keys += narrow(std::wstring(1, static_cast<wchar_t>(ch.key))) + ": " + ch.label + "   ";
+    lines.push_back("");
+    lines.push_back(keys + "Esc: cancel");
+    draw_dialog(c, lines);
   }
   if (mode_ == Mode::kForm) form_.draw(c, operator_);
   if (estop_banner_) draw_banner(c);
@@ -335,7 +455,8 @@ void App::draw_banner(Canvas& c) {
 
 void App::draw_title(Canvas& c) {
   c.fill(0, 0, c.cols(), kTabStyle);
-  int x = c.put(0, 0, " graspctl console ", kTitleStyle);
+  // a narrow screen keeps its top line for the tabs and the work that runs
+  int x = c.cols() >= 100 ? c.put(0, 0, " graspctl console ", kTitleStyle) : 0;
   for (int i = 0; i < kPaneCount; ++i) {
     const std::string tab = fmt::format(" {} {} ", i + 1, pane(static_cast<PaneId>(i)).title());
     x = c.put(0, x + 1, tab, i == current_ ? kActiveTab : kTabStyle);
@@ -344,8 +465,8 @@ void App::draw_title(Canvas& c) {
   std::string running;
   if (runner_->running()) {
     const auto p = runner_->progress.get();
-    running = fmt::format("{} {} {}/{}", runner_->stopping() ? "stopping" : "running", p->campaign,
-                          p->done, p->total);
+    running = fmt::format("{} {} {}/{} stored", runner_->stopping() ? "stopping" : "running",
+                          p->campaign, p->done, p->total);
   }
   const std::string who = operator_.empty() ? "" : "operator " + operator_;
   const auto join = [](std::initializer_list<std::string> parts) {
@@ -354,8 +475,9 @@ void App::draw_title(Canvas& c) {
       if (!part.empty()) out += (out.empty() ? "" : "  ") + part;
     return out;
   };
-  for (const std::string& right :
-       {join({who, running, config_.db_label}), join({who, running}), who}) {
+  const std::string db =
+      config_.read_only.empty() ? config_.db_label : config_.db_label + " (read-only)";
+  for (const std::string& right : {join({who, running, db}), join({who, running}), who}) {
     const int w = display_width(right) + 1;
     if (c.cols() - w > x + 1) {
       c.put(0, c.cols() - w, right, kTabStyle);
@@ -364,25 +486,97 @@ void App::draw_title(Canvas& c) {
   }
 }
 
+namespace {
+
+// words in lines of at most width columns, sep between them (a word longer than a line is cut)
+std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
+                              const std::string& sep = " ") {
+  std::vector<std::string> lines;
+  std::string line;
+  for (const std::string& w : words) {
+    if (!line.empty() && display_width(line + sep + w) > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : sep) + w;
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
 void App::draw_status(Canvas& c) {
   const int y = c.rows() - 2;
+  if (!message_error_ && std::chrono::steady_clock::now() > message_until_) message_.clear();
   if (mode_ == Mode::kInput) {
-    const int x = c.put(y, 0, input_question_, kBold);
-    const std::string text = narrow(input_);
-    const int end = c.put(y, x, text, kPlain);
-    c.put(y, end, "_", kKeyName);
-    if (!message_.empty() && message_error_) {
-      c.put(y, std::max(end + 3, c.cols() / 2), message_, kError);
-    }
+    draw_input(c);
     return;
   }
-  if (!message_.empty()) c.put(y, 0, message_, message_error_ ? kError : kPlain);
-  if (runner_->running() && message_.empty()) {
+  if (!message_.empty()) {
+    // an error longer than the line takes up to two lines above it: its reason must show
+    std::vector<std::string> lines{message_};
+    if (message_error_ && display_width(message_) > c.cols()) {
+      std::istringstream in(message_);
+      std::vector<std::string> words;
+      for (std::string w; in >> w;)
+        words.push_back(w);
+      lines = wrap(words, c.cols());
+      if (lines.size() > 3) lines.erase(lines.begin() + 3, lines.end());
+    }
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      const int row = y - static_cast<int>(lines.size() - 1 - i);
+      c.fill(row, 0, c.cols(), kPlain);
+      c.put(row, 0, lines[i], message_error_ ? kError : kPlain);
+    }
+  } else if (runner_->running()) {
     const auto p = runner_->progress.get();
-    c.put(y, 0,
-          fmt::format("{} campaign {}: {} of {} trials stored",
-                      runner_->stopping() ? "Stopping" : "Running", p->campaign, p->done, p->total),
-          kRunning);
+    c.put(y, 0, run_status(*p, runner_->stopping()), kRunning);
+  }
+}
+
+void App::draw_input(Canvas& c) {
+  int y = c.rows() - 2;
+  // the end of a text too long for the line shows, with the question cut first
+  const std::string& text = input_.text();
+  const int room = c.cols() - display_width(text) - 2;
+  const int x =
+      c.put(y, 0, fit(input_question_, std::clamp(room, 0, display_width(input_question_))), kBold);
+  const int end = c.put(y, x, text, kPlain);
+  c.put(y, end, "_", kKeyName);
+  // what is wrong with it: beside it if it fits, else on the line above
+  std::string problem;
+  if (!message_.empty() && message_error_) problem = message_;
+  if (problem.empty() && input_options_.check) problem = input_options_.check(text);
+  if (!problem.empty()) {
+    const int px = std::max(end + 3, c.cols() / 2);
+    if (px + display_width(problem) <= c.cols()) {
+      c.put(y, px, problem, kError);
+    } else {
+      std::istringstream in(problem);
+      std::vector<std::string> words;
+      for (std::string w; in >> w;)
+        words.push_back(w);
+      const std::vector<std::string> lines = wrap(words, c.cols());
+      for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+        c.fill(--y, 0, c.cols(), kPlain);
+        c.put(y, 0, *it, kError);
+      }
+    }
+  }
+  // the candidates that fit the text typed, above, in up to three lines
+  if (input_options_.candidates.empty()) return;
+  const std::vector<std::string> matches = input_.matches();
+  std::vector<std::string> words{matches.empty() ? "no match" : "Tab completes:"};
+  words.insert(words.end(), matches.begin(), matches.end());
+  std::vector<std::string> lines = wrap(words, c.cols() - 2, "  ");
+  if (lines.size() > 3) {
+    lines.resize(3);
+    lines.back() = fit(lines.back(), c.cols() - 6) + " ...";
+  }
+  for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
+    c.fill(--y, 0, c.cols(), kTabStyle);
+    c.put(y, 1, *it, kTabStyle);
   }
 }
 
@@ -395,8 +589,12 @@ void App::draw_keys(Canvas& c) {
   keys.push_back({"q", "Quit"});
   int x = 0;
   for (const KeyHint& h : keys) {
-    x = c.put(y, x, h.key, h.key == "F12" ? Style{ColorPair::kAlert, true} : kKeyName);
-    x = c.put(y, x, h.label + " ", kKeyLabel);
+    const Style name = h.key == "F12" ? Style{ColorPair::kAlert, true}
+                       : h.disabled   ? Style{ColorPair::kKeyLabel, false, false, true}
+                                      : kKeyName;
+    x = c.put(y, x, h.key, name);
+    x = c.put(y, x, h.label + " ",
+              h.disabled ? Style{ColorPair::kKeyLabel, false, false, true} : kKeyLabel);
   }
   c.fill(y, x, c.cols() - x, kKeyLabel);
 }

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -14,6 +15,7 @@
 #include "console/tui/canvas.hpp"
 #include "console/tui/data.hpp"
 #include "console/tui/guide.hpp"
+#include "console/tui/line_editor.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/terminal.hpp"
 #include "console/tui/verdict_form.hpp"
@@ -25,9 +27,25 @@ namespace graspctl::tui {
 struct KeyHint {
   std::string key;
   std::string label;
+  bool disabled = false;  //!< shown dimmed: the key says why it does nothing now
 };
 
 class App;
+
+//! What a prompt offers besides its text.
+struct PromptOptions {
+  std::string history;                  //!< the name its entries are kept under ("": none kept)
+  std::vector<std::string> candidates;  //!< what Tab completes, listed above the prompt
+  //! the typed text's problem, shown as it is typed ("" when there is none)
+  std::function<std::string(const std::string&)> check;
+};
+
+//! One answer of a choice dialog: its key, what it says, what it does.
+struct Choice {
+  char32_t key;
+  std::string label;
+  std::function<void()> action;
+};
 
 //! One pane of the console.
 class Pane {
@@ -66,6 +84,11 @@ struct AppConfig {
   std::filesystem::path export_dir = ".";  //!< where exports go unless a path is typed
   //! who judges real-hand trials; empty: asked (default $USER) when the first one needs it
   std::string operator_name;
+  //! why the database cannot be written (empty: it can): the keys that write are disabled
+  std::string read_only;
+  //! how long a message that is not an error stays on the status line (errors stay until they
+  //! are replaced or Esc clears them)
+  std::chrono::milliseconds message_life{8000};
 };
 
 class App {
@@ -108,7 +131,11 @@ class App {
   //! Asks for one line of text on the status line; on Enter, done is called with it (a
   //! ConfigError it throws is shown and the prompt stays).
   void prompt(std::string question, std::string initial,
-              std::function<void(const std::string&)> done);
+              std::function<void(const std::string&)> done, PromptOptions options = {});
+  //! The last entry given at the prompts of that history name ("" when none).
+  std::string last_entry(const std::string& history) const;
+  //! A dialog of lines with one key per answer; Esc cancels.
+  void choose(std::vector<std::string> lines, std::vector<Choice> choices);
   Pane& pane(PaneId id) { return *panes_[static_cast<std::size_t>(id)]; }
   //! The operator of this session (empty until given).
   const std::string& operator_name() const noexcept { return operator_; }
@@ -118,9 +145,14 @@ class App {
   const GuideRequest& guide_request() const noexcept { return guide_; }
   //! Opens the verdict form again after Esc hid it; false when no verdict is awaited.
   bool open_form();
+  //! Why the last run of the campaign failed (empty when it did not).
+  std::string run_failure(const std::string& campaign) const;
+  //! Refuses, with the reason on the status line, an action that writes to a read-only
+  //! database; true when it did.
+  bool refuse_write(const std::string& action);
 
  private:
-  enum class Mode { kNormal, kHelp, kConfirmQuit, kInput, kForm, kQuitting };
+  enum class Mode { kNormal, kHelp, kConfirmQuit, kInput, kChoice, kForm, kQuitting };
 
   void draw_title(Canvas& c);
   void draw_status(Canvas& c);
@@ -128,12 +160,17 @@ class App {
   void draw_help(Canvas& c);
   void draw_dialog(Canvas& c, const std::vector<std::string>& lines);
   void handle_input(const Key& key);
+  void handle_choice(const Key& key);
+  void draw_input(Canvas& c);
   void handle_form(const Key& key);
   void ask_quit();
   //! Follows the guide of a real-hand run: shows the placement, opens the verdict form, closes a
   //! form nobody waits for any more.
   void sync_guide();
   void draw_banner(Canvas& c);
+  //! Follows the run worker: says on the status line when the trials begin and how the run
+  //! ended (its error in red, the campaign's row marked).
+  void sync_run();
 
   AppConfig config_;
   Log& log_;
@@ -145,7 +182,12 @@ class App {
   std::string campaign_;
   std::string message_;
   bool message_error_ = false;
-  std::uint64_t jobs_seen_ = 0;  // the database worker's last job already shown
+  std::chrono::steady_clock::time_point message_until_{};  // when a message that is no error goes
+  std::uint64_t message_count_ = 0;                        // messages given so far
+  std::uint64_t jobs_seen_ = 0;                  // the database worker's last job already shown
+  std::uint64_t run_seen_ = 0;                   // the run worker's last progress already followed
+  bool start_shown_ = false;                     // the running work's start was said
+  std::map<std::string, std::string> failures_;  // campaign: why its last run failed
   // real-hand mode
   std::string operator_;
   GuideRequest guide_;            // the latest request copied from the guide
@@ -156,8 +198,14 @@ class App {
   std::string estop_what_;        // what it stopped
   // the input line (filter or prompt)
   std::string input_question_;
-  std::wstring input_;
+  LineEditor input_;
+  PromptOptions input_options_;
+  PromptHistory history_;
   std::function<void(const std::string&)> input_done_;
+  std::uint64_t input_messages_ = 0;  // messages given before the prompt opened
+  // the choice dialog
+  std::vector<std::string> choice_lines_;
+  std::vector<Choice> choices_;
 };
 
 //! The smallest screen the console draws on; below it, it asks for a larger terminal.

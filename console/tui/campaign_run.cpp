@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stop_token>
 #include <thread>
 
@@ -188,6 +189,7 @@ void run_single(const RunRequest& request, const RunContext& context) {
   tui::RunProgress state;
   state.campaign = "single trial";
   state.total = 1;
+  state.started = true;
   progress(state);
   const auto start = std::chrono::steady_clock::now();
   const TrialResult result = run_watched(request.trial, &stop, request.real_time, hand, live);
@@ -212,14 +214,19 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     graspctl::CampaignInfo info;
     {
       const bool create = request.campaign.empty();
+      // the campaign is read and checked before the database is opened: a campaign refused
+      // leaves no new file behind
+      std::optional<Campaign> c;
+      if (create) {
+        c = request.file.empty() ? Campaign::preset(request.preset)
+                                 : Campaign::from_file(request.file);
+        check_campaign(*c);
+      }
       Database wdb =
           Database::open(db, create ? Database::Mode::kCreate : Database::Mode::kReadWrite);
       TrialStore store(wdb);
       if (create) {
-        const Campaign c = request.file.empty() ? Campaign::preset(request.preset)
-                                                : Campaign::from_file(request.file);
-        check_campaign(c);
-        info = prepare_campaign(store, c, false).info;
+        info = prepare_campaign(store, *c, request.new_revision).info;
       } else {
         info = store.require_campaign(request.campaign);
       }
@@ -229,6 +236,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       first.done = p.done;
       first.total = p.planned;
       first.real_hand = is_real_hand(info.backend);
+      first.started = true;
       progress(first);
     }
     const bool real_hand = is_real_hand(info.backend);
@@ -265,6 +273,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     tui::RunProgress state;
     state.campaign = info.name;
     state.real_hand = real_hand;
+    state.started = true;
     RunOptions options;
     options.stop = &context.stop;
     // a real hand is one hand, and one operator guides its trials: one at a time

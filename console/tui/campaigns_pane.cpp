@@ -3,9 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <filesystem>
 
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
+#include "trials/campaign.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -14,10 +16,7 @@ constexpr Style kHeading{ColorPair::kDefault, true, false, false};
 constexpr Style kCursor{ColorPair::kSelected};
 constexpr Style kGoodText{ColorPair::kGood};
 constexpr Style kRunningText{ColorPair::kWarn, true};
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+constexpr Style kFailedText{ColorPair::kBad, true};
 
 std::string scores_text(const CampaignInfo& c) {
   std::string out;
@@ -25,6 +24,19 @@ std::string scores_text(const CampaignInfo& c) {
     if (!out.empty()) out += "  ";
     out += fmt::format("{} {}/{}", s.strategy, s.successes, s.attempts);
   }
+  return out;
+}
+
+// the presets, then the campaign files of the working directory
+std::vector<std::string> campaign_sources() {
+  std::vector<std::string> out = Campaign::preset_names();
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(".", ec)) {
+    if (e.path().extension() == ".toml") files.push_back(e.path().filename().string());
+  }
+  std::sort(files.begin(), files.end());
+  out.insert(out.end(), files.begin(), files.end());
   return out;
 }
 
@@ -48,20 +60,28 @@ std::string bar(double fraction, int width) {
   return out;
 }
 
+namespace {
+
+// the columns a campaigns filter names, and a campaign's values in them
+const std::vector<std::string> kFilterColumns{"campaign", "label", "backend", "done", "planned"};
+
+std::vector<std::string> filter_row(const CampaignInfo& c) {
+  return {c.name, c.label, c.backend, std::to_string(c.done), std::to_string(c.total)};
+}
+
+}  // namespace
+
 std::vector<CampaignInfo> CampaignsPane::visible() const {
   const auto snap = app_.db().campaigns.get();
   std::vector<CampaignInfo> out;
   for (const CampaignInfo& c : snap->campaigns) {
-    if (filter_.empty() || contains(c.name, filter_) || contains(c.label, filter_) ||
-        contains(c.backend, filter_)) {
-      out.push_back(c);
-    }
+    if (filter_.matches(filter_row(c))) out.push_back(c);
   }
   return out;
 }
 
 void CampaignsPane::set_filter(const std::string& text) {
-  filter_ = text;
+  filter_ = Filter::parse(text, kFilterColumns);
   cursor_.select(0);
 }
 
@@ -101,33 +121,52 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
   }
   if (list.empty()) {
     c.put(top + 2, 1,
-          filter_.empty() ? "No campaigns in this database yet. Press n to create one from a "
-                            "preset or a campaign file."
-                          : "No campaign matches the filter '" + filter_ + "'.",
+          filter_.empty()
+              ? "No campaigns in this database yet. Press n to create one from a "
+                "preset or a campaign file."
+              : "No campaign matches the filter '" + filter_.text() + "' (Esc clears it).",
           kDimmed);
     return;
   }
-  const std::string running = app_.runner().running() ? app_.runner().progress.get()->campaign : "";
+  const auto run = app_.runner().progress.get();
+  const std::string running = app_.runner().running() ? run->campaign : "";
   for (int i = 0; i < cursor_.page() && cursor_.top() + i < cursor_.count(); ++i) {
     const int index = cursor_.top() + i;
-    const CampaignInfo& ci = list[static_cast<std::size_t>(index)];
+    CampaignInfo ci = list[static_cast<std::size_t>(index)];
+    // the running campaign's count from its runner, as the title bar and the live pane say it
+    if (ci.name == running && run->started) ci.done = run->done;
     const int y = top + 1 + i;
     const bool selected = index == cursor_.selected();
     const double fraction = ci.total > 0 ? static_cast<double>(ci.done) / ci.total : 0.0;
     const std::string progress =
         fmt::format("{} {:>4}/{:<4}", bar(fraction, bar_w), ci.done, ci.total);
-    const std::string line = row_text(ci.name, ci.label, ci.backend, progress, scores_text(ci));
+    const bool failed = ci.name != running && !app_.run_failure(ci.name).empty();
+    std::string line = row_text(ci.name, ci.label, ci.backend, progress, scores_text(ci));
+    // a run that failed marks its row with '!' (the reason under the list), in any colours
+    if (failed) line[0] = '!';
     Style style = selected ? kCursor : kPlain;
     if (!selected && ci.name == running) style = kRunningText;
     if (!selected && ci.name != running && ci.total > 0 && ci.done == ci.total) style = kGoodText;
+    if (!selected && failed) style = kFailedText;
     c.put(y, 0, fit(line, c.cols()), style);
   }
-  c.put(top + height - 1, 1, fmt::format("{} of {} campaigns", list.size(), snap->campaigns.size()),
-        kDimmed);
+  const int x =
+      c.put(top + height - 1, 1,
+            fmt::format("{} of {} campaigns", list.size(), snap->campaigns.size()), kDimmed);
+  const CampaignInfo& ci = list[static_cast<std::size_t>(cursor_.selected())];
+  const std::string why = app_.run_failure(ci.name);
+  if (!why.empty() && ci.name != running) {
+    c.put(top + height - 1, x + 3, fit("! " + ci.name + " failed: " + why, c.cols() - x - 4),
+          kFailedText);
+  }
 }
 
 bool CampaignsPane::handle(const Key& key) {
   if (cursor_.handle(key)) return true;
+  if (key.kind == Key::Kind::kEscape && !filter_.empty()) {
+    filter_ = Filter{};
+    return true;
+  }
   const std::vector<CampaignInfo> list = visible();
   const CampaignInfo* selected =
       list.empty() ? nullptr : &list[static_cast<std::size_t>(cursor_.selected())];
@@ -141,6 +180,10 @@ bool CampaignsPane::handle(const Key& key) {
                  true);
     return true;
   }
+  if ((key.is(U'r') || key.is(U'n')) &&
+      app_.refuse_write(key.is(U'r') ? "run a campaign" : "create a campaign")) {
+    return true;
+  }
   if (key.is(U'r') && selected != nullptr) {
     if (app_.runner().running()) {
       app_.message("A campaign is running already; stop it first (s).", true);
@@ -151,7 +194,7 @@ bool CampaignsPane::handle(const Key& key) {
       RunRequest request;
       request.campaign = selected->name;
       app_.runner().start(request);
-      app_.message(fmt::format("Campaign {} started.", selected->name));
+      app_.message(fmt::format("Starting campaign {}...", selected->name));
     }
     return true;
   }
@@ -169,33 +212,73 @@ bool CampaignsPane::handle(const Key& key) {
       app_.message("A campaign is running already; stop it first (s).", true);
       return true;
     }
-    app_.prompt("New campaign from a preset name or a campaign file (.toml): ", "",
-                [this](const std::string& text) {
-                  if (text.empty()) throw ConfigError("type a preset name or a file path");
-                  RunRequest request;
-                  if (text.ends_with(".toml")) {
-                    request.file = text;
-                  } else {
-                    request.preset = text;
-                  }
-                  app_.runner().start(request);
-                  app_.message("Started " + request.describe() + ".");
-                });
+    app_.prompt(
+        "New campaign from a preset name or a campaign file (Tab completes): ", "",
+        [this](const std::string& text) { new_campaign(text); },
+        PromptOptions{"new campaign", campaign_sources(), {}});
     return true;
   }
   return false;
 }
 
+void CampaignsPane::start(const RunRequest& request) {
+  if (app_.runner().running())
+    throw ConfigError("a campaign is running already; stop it first (s)");
+  app_.runner().start(request);
+  app_.message("Starting " + request.describe() + ": checking its plan...");
+}
+
+void CampaignsPane::new_campaign(const std::string& text) {
+  if (text.empty()) throw ConfigError("type a preset name or a campaign file (Tab completes)");
+  RunRequest request;
+  if (text.ends_with(".toml")) {
+    request.file = text;
+  } else {
+    request.preset = text;
+  }
+  // read now: a mistake in the name or the file is named at once, on the prompt
+  const Campaign campaign =
+      request.file.empty() ? Campaign::preset(text) : Campaign::from_file(request.file);
+  const auto snap = app_.db().campaigns.get();
+  const auto stored = std::find_if(snap->campaigns.begin(), snap->campaigns.end(),
+                                   [&](const CampaignInfo& c) { return c.name == campaign.name; });
+  if (stored == snap->campaigns.end()) {
+    start(request);
+    return;
+  }
+  const CampaignInfo info = *stored;
+  const bool complete = info.total > 0 && info.done >= info.total;
+  std::vector<Choice> choices;
+  if (!complete) {
+    choices.push_back({U'r', "resume it", [this, info] {
+                         RunRequest r;
+                         r.campaign = info.name;
+                         start(r);
+                       }});
+  }
+  choices.push_back({U'v', "store this plan as a new revision", [this, request]() mutable {
+                       request.new_revision = true;
+                       start(request);
+                     }});
+  app_.choose({fmt::format("Campaign {} is stored already: {} of {} trials{}.", info.name,
+                           info.done, info.total, complete ? ", complete" : ""),
+               complete ? "Store this plan again as its next revision, with trials of its own?"
+                        : "Resume it (its stored plan), or store this plan as its next revision?"},
+              std::move(choices));
+}
+
 std::vector<KeyHint> CampaignsPane::hints() const {
-  return {{"r", "Run"}, {"s", "Stop"}, {"n", "New"}, {"Enter", "Map"}};
+  const bool ro = !app_.config().read_only.empty();
+  return {{"r", "Run", ro}, {"s", "Stop"}, {"n", "New", ro}, {"Enter", "Map"}};
 }
 
 std::vector<KeyHint> CampaignsPane::help() const {
   return {{"r", "run or resume the campaign under the cursor"},
           {"s", "stop the running campaign after the trials in progress"},
-          {"n", "create and run a campaign from a preset or a campaign file"},
+          {"n", "create and run a campaign from a preset or a campaign file (Tab completes)"},
           {"Enter", "show the campaign's success map"},
-          {"/", "show campaigns whose name, label or backend contains the text"}};
+          {"/", "filter as in the query pane: campaign= label~ backend= done< planned>, or a word"},
+          {"Esc", "clear the filter"}};
 }
 
 }  // namespace graspctl::tui

@@ -135,12 +135,14 @@ struct LiveView {
 //! Progress of the campaign that runs from the console.
 struct RunProgress {
   std::string campaign;
-  int done = 0;   //!< trials stored, this run and earlier ones
-  int total = 0;  //!< trials planned
-  int successes = 0;
+  std::string what;   //!< the request as RunRequest::describe() says it ("preset demo", ...)
+  int done = 0;       //!< trials stored, this run and earlier ones
+  int total = 0;      //!< trials planned
+  int successes = 0;  //!< this run's (so are failures and errors)
   int failures = 0;
   int errors = 0;
   double elapsed = 0.0;  //!< wall-clock time of this run [s]
+  bool started = false;  //!< the trials began: the plan is checked and stored
   bool finished = false;
   bool stopped = false;    //!< it ended because a stop was asked for
   bool real_hand = false;  //!< the campaign's backend is a hand (CAN or the emulator): guided
@@ -155,11 +157,14 @@ struct RunRequest {
   bool single = false;     //!< or one simulated trial, not stored, watched live
   TrialSpec trial;         //!< the single trial
   bool real_time = false;  //!< the single trial paced to the wall clock (else as fast as it runs)
+  //! a preset or file whose campaign is stored already: store its plan as the next revision
+  bool new_revision = false;
   //! "campaign NAME", "preset NAME", "file PATH" or "single trial", for messages and the log.
   std::string describe() const {
     if (single) return "single trial";
-    if (!preset.empty()) return "preset " + preset;
-    if (!file.empty()) return "file " + file;
+    const std::string revision = new_revision ? " (new revision)" : "";
+    if (!preset.empty()) return "preset " + preset + revision;
+    if (!file.empty()) return "file " + file + revision;
     return "campaign " + campaign;
   }
 };

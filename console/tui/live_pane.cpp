@@ -10,6 +10,7 @@
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
+#include "sim/object_catalogue.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -118,12 +119,21 @@ void LivePane::draw(Canvas& c, int top, int height) {
   const GuideStage stage = guided ? app_.runner().guide().stage() : GuideStage::kIdle;
   const bool single = progress->campaign == "single trial";
   if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
+    // the campaign's count (every run's) apart from this run's outcomes
+    const int this_run = progress->successes + progress->failures + progress->errors;
+    const std::string outcomes =
+        fmt::format("{}, {}, {}", plural(progress->successes, "success", "successes"),
+                    plural(progress->failures, "failure", "failures"),
+                    plural(progress->errors, "error", "errors"));
+    const std::string ended =
+        progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : "";
     c.put(y++, 1,
-          fmt::format("{}: {} of {} {}, {} successes, {} failures, {} errors, {:.0f} s{}",
-                      single ? std::string("Single trial") : "Campaign " + progress->campaign,
-                      progress->done, progress->total, single ? "done" : "stored",
-                      progress->successes, progress->failures, progress->errors, progress->elapsed,
-                      progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : ""),
+          fit(single ? fmt::format("Single trial: {} of 1 done{}", progress->done, ended)
+                     : fmt::format(
+                           "Campaign {}: {} of {} stored; this run: {} stored ({}), {:.0f} s{}",
+                           progress->campaign, progress->done, progress->total, this_run, outcomes,
+                           progress->elapsed, ended),
+              c.cols() - 2),
           kHeading);
     if (!progress->error.empty()) {
       c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
@@ -205,46 +215,69 @@ void LivePane::draw(Canvas& c, int top, int height) {
 
 namespace {
 
+// checks the words given so far, in order, so that a prompt can name the first wrong one as it
+// is typed
+void check_trial_words(const std::vector<std::string>& w, RunRequest& r) {
+  const auto& catalogue = sim::ObjectCatalogue::default_catalogue();
+  if (!w.empty() && !catalogue.contains(w[0])) {
+    std::string known;
+    for (const auto& o : catalogue.objects())
+      known += (known.empty() ? "" : ", ") + o.id;
+    throw ConfigError("object '" + w[0] + "': not in the catalogue (" + known + ")");
+  }
+  if (!w.empty()) r.trial.object = w[0];
+  if (w.size() > 1) {
+    const auto form = parse_number(w[1]);
+    if (!form || (*form != 2 && *form != 3 && *form != 5)) {
+      throw ConfigError("form '" + w[1] + "': expected 2, 3 or 5");
+    }
+    r.trial.form = static_cast<int>(*form);
+  }
+  if (w.size() > 2) {
+    const auto approach = parse_approach(w[2]);
+    if (!approach) throw ConfigError("approach '" + w[2] + "': expected top or side");
+    r.trial.approach = *approach;
+  }
+  if (w.size() > 3) {
+    const auto strategy = parse_strategy(w[3]);
+    if (!strategy) throw ConfigError("strategy '" + w[3] + "': expected adaptive or non_adaptive");
+    r.trial.strategy = *strategy;
+  }
+  if (w.size() > 4) {
+    const std::size_t comma = w[4].find(',');
+    const auto x = parse_number(w[4].substr(0, comma));
+    const auto y = comma == std::string::npos ? std::nullopt : parse_number(w[4].substr(comma + 1));
+    if (!x || !y || std::abs(*x) > 100 || std::abs(*y) > 100) {
+      throw ConfigError("offset '" + w[4] + "': expected X,Y in mm within +-100, e.g. 20,0");
+    }
+    // millimetres at the operator's edge, metres inside
+    r.trial.offset_x = *x * 1e-3;
+    r.trial.offset_y = *y * 1e-3;
+  }
+  if (w.size() > 5) {
+    const auto seed = parse_number(w[5]);
+    if (!seed || *seed < 0 || *seed != std::floor(*seed)) {
+      throw ConfigError("seed '" + w[5] + "': expected a whole number >= 0");
+    }
+    r.trial.seed = static_cast<std::uint64_t>(*seed);
+  }
+}
+
 // "OBJECT FORM APPROACH STRATEGY X,Y SEED [rt]", offsets in mm
 RunRequest parse_trial(const std::string& text) {
   std::istringstream in(text);
   std::vector<std::string> w;
   for (std::string word; in >> word;)
     w.push_back(word);
+  RunRequest r;
+  r.single = true;
+  check_trial_words(w, r);
   if (w.size() < 6 || w.size() > 7 || (w.size() == 7 && w[6] != "rt")) {
     throw ConfigError(
         "expected OBJECT FORM APPROACH STRATEGY X,Y SEED [rt], e.g. glue_stick 2 top adaptive "
         "20,0 7 rt");
   }
-  RunRequest r;
-  r.single = true;
   r.real_time = w.size() == 7;
-  r.trial.object = w[0];
-  const auto form = parse_number(w[1]);
-  if (!form || (*form != 2 && *form != 3 && *form != 5)) {
-    throw ConfigError("form '" + w[1] + "': expected 2, 3 or 5");
-  }
-  r.trial.form = static_cast<int>(*form);
-  const auto approach = parse_approach(w[2]);
-  if (!approach) throw ConfigError("approach '" + w[2] + "': expected top or side");
-  r.trial.approach = *approach;
-  const auto strategy = parse_strategy(w[3]);
-  if (!strategy) throw ConfigError("strategy '" + w[3] + "': expected adaptive or non_adaptive");
-  r.trial.strategy = *strategy;
-  const std::size_t comma = w[4].find(',');
-  const auto x = parse_number(w[4].substr(0, comma));
-  const auto y = comma == std::string::npos ? std::nullopt : parse_number(w[4].substr(comma + 1));
-  if (!x || !y || std::abs(*x) > 100 || std::abs(*y) > 100) {
-    throw ConfigError("offset '" + w[4] + "': expected X,Y in mm within +-100, e.g. 20,0");
-  }
-  // millimetres at the operator's edge, metres inside
-  r.trial.offset_x = *x * 1e-3;
-  r.trial.offset_y = *y * 1e-3;
-  const auto seed = parse_number(w[5]);
-  if (!seed || *seed < 0 || *seed != std::floor(*seed)) {
-    throw ConfigError("seed '" + w[5] + "': expected a whole number >= 0");
-  }
-  r.trial.seed = static_cast<std::uint64_t>(*seed);
   return r;
 }
 
@@ -274,18 +307,33 @@ bool LivePane::handle(const Key& key) {
     } else if (app_.runner().running()) {
       app_.message("Work is running already; stop it first (s).", true);
     } else {
-      app_.prompt("Trial (OBJECT FORM APPROACH STRATEGY X,Y[mm] SEED [rt]): ",
-                  "glue_stick 2 top adaptive 0,0 1 rt", [this](const std::string& text) {
-                    const RunRequest r = parse_trial(text);
-                    app_.runner().start(r);
-                    app_.message("Single trial started.");
-                  });
+      // the last trial offered again; each word checked as it is typed
+      const std::string last = app_.last_entry("trial");
+      PromptOptions options{"trial", {}, [](const std::string& text) -> std::string {
+                              try {
+                                parse_trial(text);
+                                return {};
+                              } catch (const Error& e) {
+                                return e.what();
+                              }
+                            }};
+      app_.prompt(
+          "Trial (OBJECT FORM APPROACH STRATEGY X,Y[mm] SEED [rt]): ",
+          last.empty() ? "glue_stick 2 top adaptive 0,0 1 rt" : last,
+          [this](const std::string& text) {
+            const RunRequest r = parse_trial(text);
+            app_.runner().start(r);
+            app_.message("Starting the single trial...");
+          },
+          std::move(options));
     }
     return true;
   }
   if (key.is(U's') && app_.runner().running()) {
     app_.runner().request_stop();
-    app_.message("Stopping after the trials in progress...");
+    app_.message(app_.runner().progress.get()->campaign == "single trial"
+                     ? "Stopping the single trial now..."
+                     : "Stopping after the trials in progress...");
     return true;
   }
   return false;

@@ -2,6 +2,7 @@
 //! The four panes of the console, and the small drawing rules they share.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "console/tui/app.hpp"
@@ -9,6 +10,9 @@
 #include "console/tui/list_view.hpp"
 
 namespace graspctl::tui {
+
+//! "1 success", "2 successes": n and the word that goes with it.
+std::string plural(int n, std::string_view one, std::string_view many);
 
 //! A horizontal bar of width columns, filled to fraction (clamped to [0, 1]) with eighth blocks.
 std::string bar(double fraction, int width);
@@ -37,13 +41,17 @@ class CampaignsPane final : public Pane {
   std::vector<KeyHint> hints() const override;
   std::vector<KeyHint> help() const override;
   bool filterable() const override { return true; }
-  std::string filter() const override { return filter_; }
+  std::string filter() const override { return filter_.text(); }
   void set_filter(const std::string& text) override;
 
  private:
   std::vector<CampaignInfo> visible() const;
+  //! Starts the campaign of a preset or a file; one stored already is offered to resume or to
+  //! store as a new revision.
+  void new_campaign(const std::string& text);
+  void start(const RunRequest& request);
   ListCursor cursor_;
-  std::string filter_;
+  Filter filter_;
 };
 
 class LivePane final : public Pane {
@@ -88,14 +96,34 @@ class QueryPane final : public Pane {
   void set_filter(const std::string& text) override;
 
  private:
-  //! Rows of the current table that pass the filter.
+  //! Rows of the current table that pass the filter, in the order of the sort.
   std::vector<const std::vector<std::string>*> rows(const Table& table) const;
   void export_csv(const std::string& path);
+  //! The detail view: every column of the row under the cursor, one per line.
+  void draw_detail(Canvas& c, int top, int height, const Table& t,
+                   const std::vector<std::string>& row);
+  bool handle_detail(const Key& key);
 
   ListCursor cursor_;
   Filter filter_;
   std::vector<std::string> filter_columns_;
-  int first_column_ = 0;  // horizontal scroll
+  std::vector<std::size_t> order_;  // the table's columns in the order shown: key columns first
+  int column_ = 0;                  // the column cursor, an index into order_
+  int first_column_ = 0;            // the first column shown (horizontal scroll)
+  std::string sort_column_;         // sorted by this column ("": the database's order)
+  bool sort_descending_ = false;
+  bool detail_ = false;  // the detail view of the row under the cursor is open
+  int detail_top_ = 0;   // its first line shown
 };
+
+//! The columns of a trial table in the order the query pane shows them: the ones a triage looks
+//! at first (object, form, approach, strategy, offsets, outcome, failure reason), then the rest
+//! in the table's order. Indices into columns.
+std::vector<std::size_t> triage_order(const std::vector<std::string>& columns);
+//! The text cut to width columns with an ellipsis when it is longer (padded when shorter).
+std::string fit_ellipsis(std::string_view utf8, int width);
+//! Rows sorted by one column (numbers as numbers, text as text; empty cells last), stable.
+void sort_rows(std::vector<const std::vector<std::string>*>& rows, std::size_t column,
+               bool descending);
 
 }  // namespace graspctl::tui

@@ -58,8 +58,33 @@ std::vector<const std::vector<std::string>*> QueryPane::rows(const Table& table)
   for (const auto& row : table.rows) {
     if (f.matches(row)) out.push_back(&row);
   }
+  const auto sorted = std::find(table.columns.begin(), table.columns.end(), sort_column_);
+  if (!sort_column_.empty() && sorted != table.columns.end()) {
+    sort_rows(out, static_cast<std::size_t>(sorted - table.columns.begin()), sort_descending_);
+  }
   return out;
 }
+
+namespace {
+
+// a column's width: its values' (all rows that pass the filter), its name's up to 12 columns, at
+// most a third of the screen
+std::vector<int> column_widths(const Table& t,
+                               const std::vector<const std::vector<std::string>*>& rows,
+                               int screen) {
+  const int most = std::max(8, screen / 3);
+  std::vector<int> width(t.columns.size(), 1);
+  for (std::size_t k = 0; k < t.columns.size(); ++k) {
+    width[k] = std::min(display_width(t.columns[k]), 12);
+    for (const auto* row : rows) {
+      if (k < row->size()) width[k] = std::max(width[k], display_width((*row)[k]));
+    }
+    width[k] = std::min(width[k] + 1, most) - 1;  // room for the sort mark
+  }
+  return width;
+}
+
+}  // namespace
 
 void QueryPane::draw(Canvas& c, int top, int height) {
   const auto snap = app_.db().trials.get();
@@ -79,56 +104,151 @@ void QueryPane::draw(Canvas& c, int top, int height) {
   const auto shown = rows(t);
   cursor_.set_count(static_cast<int>(shown.size()));
   cursor_.set_page(height - 2);
-  const int ncol = static_cast<int>(t.columns.size());
-  first_column_ = std::clamp(first_column_, 0, std::max(0, ncol - 1));
-
-  // widths from the header and the visible rows
-  std::vector<int> width(t.columns.size());
-  for (std::size_t k = 0; k < t.columns.size(); ++k) {
-    width[k] = display_width(t.columns[k]);
-    for (int i = 0; i < cursor_.page() && cursor_.top() + i < cursor_.count(); ++i) {
-      const auto& row = *shown[static_cast<std::size_t>(cursor_.top() + i)];
-      if (k < row.size()) width[k] = std::max(width[k], display_width(row[k]));
-    }
-    width[k] = std::min(width[k], 20);
-  }
-  const auto outcome_col =
-      std::find(t.columns.begin(), t.columns.end(), "outcome") - t.columns.begin();
-  const auto line = [&](const std::vector<std::string>& values, int y, Style style,
-                        bool colour_outcome) {
+  order_ = triage_order(t.columns);
+  const int ncol = static_cast<int>(order_.size());
+  if (ncol == 0) return;
+  column_ = std::clamp(column_, 0, ncol - 1);
+  const std::vector<int> width = column_widths(t, shown, c.cols());
+  const auto w = [&](int i) { return width[order_[static_cast<std::size_t>(i)]] + 1; };
+  // scroll so that the column cursor shows, and no further than the last column needs
+  first_column_ = std::min(first_column_, column_);
+  const auto fits = [&](int from, int to) {
     int x = 0;
-    for (int k = first_column_; k < ncol && x < c.cols(); ++k) {
-      const std::size_t kk = static_cast<std::size_t>(k);
-      const std::string v = kk < values.size() ? values[kk] : "";
+    for (int i = from; i <= to; ++i)
+      x += w(i) + 1;
+    return x <= c.cols();
+  };
+  while (first_column_ < column_ && !fits(first_column_, column_))
+    ++first_column_;
+  while (first_column_ > 0 && fits(first_column_ - 1, ncol - 1))
+    --first_column_;
+
+  const auto outcome_col = static_cast<std::size_t>(
+      std::find(t.columns.begin(), t.columns.end(), "outcome") - t.columns.begin());
+  const auto line = [&](const std::vector<std::string>& values, int y, Style style, bool header) {
+    int x = 0;
+    for (int i = first_column_; i < ncol && x < c.cols(); ++i) {
+      const std::size_t k = order_[static_cast<std::size_t>(i)];
+      std::string v = k < values.size() ? values[k] : "";
+      if (header && t.columns[k] == sort_column_) v.append(sort_descending_ ? "↓" : "↑");
       Style s = style;
-      if (colour_outcome && k == outcome_col && style == kPlain) s = outcome_style(v);
-      x = c.put(y, x, fit(v, width[kk]) + " ", s);
+      if (!header && k == outcome_col && style == kPlain) s = outcome_style(v);
+      // the column cursor: its heading in reverse video
+      if (header && i == column_) s.reverse = true;
+      x = c.put(y, x, fit_ellipsis(v, w(i)), s);
+      x = c.put(y, x, " ", style);
     }
     if (style == kCursor) c.fill(y, x, c.cols() - x, style);
   };
-  line(t.columns, top, kHeading, false);
+  line(t.columns, top, kHeading, true);
   for (int i = 0; i < cursor_.page() && cursor_.top() + i < cursor_.count(); ++i) {
     const int index = cursor_.top() + i;
     line(*shown[static_cast<std::size_t>(index)], top + 1 + i,
-         index == cursor_.selected() ? kCursor : kPlain, true);
+         index == cursor_.selected() ? kCursor : kPlain, false);
   }
   std::string foot =
       fmt::format("{} of {} trials of {}", shown.size(), t.rows.size(), app_.campaign());
   if (!filter_.empty()) foot += "   filter: " + filter_.text();
-  if (first_column_ > 0)
-    foot += fmt::format("   columns from {}", t.columns[static_cast<std::size_t>(first_column_)]);
+  if (!sort_column_.empty()) {
+    foot += fmt::format("   sorted by {}{}", sort_column_, sort_descending_ ? " (descending)" : "");
+  }
+  foot += fmt::format("   column {} of {}", column_ + 1, ncol);
   c.put(top + height - 1, 1, fit(foot, c.cols() - 2), kDimmed);
+  if (detail_ && !shown.empty()) {
+    draw_detail(c, top, height, t, *shown[static_cast<std::size_t>(cursor_.selected())]);
+  } else {
+    detail_ = false;
+  }
+}
+
+void QueryPane::draw_detail(Canvas& c, int top, int height, const Table& t,
+                            const std::vector<std::string>& row) {
+  const Style box{ColorPair::kDefault, false, true};
+  int name_w = 0;
+  for (const std::string& name : t.columns)
+    name_w = std::max(name_w, display_width(name));
+  const int n = static_cast<int>(order_.size());
+  const int lines = std::max(1, height - 3);  // the box's lines for columns
+  detail_top_ = std::clamp(detail_top_, 0, std::max(0, n - lines));
+  for (int i = 0; i < height; ++i)
+    c.fill(top + i, 1, c.cols() - 2, box);
+  c.put(top, 2,
+        fit(fmt::format("Trial {} of {}: every column ({}-{} of {}; Up/Down scroll, Esc closes)",
+                        cursor_.selected() + 1, cursor_.count(), detail_top_ + 1,
+                        std::min(n, detail_top_ + lines), n),
+            c.cols() - 4),
+        Style{ColorPair::kDefault, true, true});
+  for (int i = 0; i < lines && detail_top_ + i < n; ++i) {
+    const std::size_t k = order_[static_cast<std::size_t>(detail_top_ + i)];
+    const std::string v = k < row.size() ? row[k] : "";
+    c.put(top + 1 + i, 2, fit(fmt::format("{:<{}}  {}", t.columns[k], name_w, v), c.cols() - 4),
+          box);
+  }
+}
+
+bool QueryPane::handle_detail(const Key& key) {
+  using K = Key::Kind;
+  switch (key.kind) {
+    case K::kUp:
+      --detail_top_;
+      return true;
+    case K::kDown:
+      ++detail_top_;
+      return true;
+    case K::kPageUp:
+      detail_top_ -= 10;
+      return true;
+    case K::kPageDown:
+      detail_top_ += 10;
+      return true;
+    case K::kEscape:
+    case K::kEnter:
+      detail_ = false;
+      return true;
+    default:
+      return key.kind != K::kTab && key.kind != K::kBackTab && !key.is(U'q');
+  }
 }
 
 bool QueryPane::handle(const Key& key) {
   using K = Key::Kind;
-  if (cursor_.handle(key)) return true;
-  if (key.kind == K::kLeft) {
-    first_column_ = std::max(0, first_column_ - 1);
-    return true;
+  if (detail_) return handle_detail(key);
+  switch (key.kind) {
+    case K::kLeft:
+      column_ = std::max(0, column_ - 1);
+      return true;
+    case K::kRight:
+      ++column_;  // clamped when drawn
+      return true;
+    case K::kHome:
+      column_ = 0;
+      return true;
+    case K::kEnd:
+      column_ = 1 << 20;
+      return true;
+    case K::kEnter:
+      detail_ = cursor_.count() > 0;
+      detail_top_ = 0;
+      return true;
+    default:
+      break;
   }
-  if (key.kind == K::kRight) {
-    ++first_column_;  // clamped when drawn
+  if (cursor_.handle(key)) return true;
+  if (key.is(U'o') && !order_.empty()) {
+    // ascending, then descending, then the database's order again
+    const auto snap = app_.db().trials.get();
+    const std::size_t k = order_[static_cast<std::size_t>(
+        std::clamp(column_, 0, static_cast<int>(order_.size()) - 1))];
+    if (k >= snap->table.columns.size()) return true;
+    const std::string& name = snap->table.columns[k];
+    if (sort_column_ != name) {
+      sort_column_ = name;
+      sort_descending_ = false;
+    } else if (!sort_descending_) {
+      sort_descending_ = true;
+    } else {
+      sort_column_.clear();
+    }
     return true;
   }
   if (key.kind == K::kEscape && !filter_.empty()) {
@@ -158,8 +278,10 @@ void QueryPane::export_csv(const std::string& path) {
   const auto shown = rows(snap->table);
   std::string csv;
   const auto line = [&csv](const std::vector<std::string>& fields) {
-    for (std::size_t k = 0; k < fields.size(); ++k)
-      csv += (k ? "," : "") + csv_field(fields[k]);
+    for (std::size_t k = 0; k < fields.size(); ++k) {
+      if (k > 0) csv += ',';
+      csv += csv_field(fields[k]);
+    }
     csv += "\n";
   };
   line(snap->table.columns);
@@ -171,13 +293,19 @@ void QueryPane::export_csv(const std::string& path) {
 }
 
 std::vector<KeyHint> QueryPane::hints() const {
-  return {{"←→", "Columns"}, {"c", "CSV"}, {"p", "Map PNG"}, {"Esc", "Clear"}};
+  if (detail_) return {{"↑↓", "Scroll"}, {"Esc", "Close"}};
+  return {{"←→", "Column"}, {"o", "Sort"},    {"Enter", "Row"},
+          {"c", "CSV"},     {"p", "Map PNG"}, {"Esc", "Clear"}};
 }
 
 std::vector<KeyHint> QueryPane::help() const {
-  return {{"/", "filter: column=value, != < <= > >=, column~text, or a bare word"},
+  return {{"/", "a new filter: column=value, != < <= > >=, column~text, or a bare word"},
           {"Esc", "clear the filter"},
-          {"Left, Right", "scroll the columns"},
+          {"Left, Right", "move the column cursor (the key columns come first)"},
+          {"Home, End", "the first, the last column"},
+          {"Up, Down, PgUp, PgDn", "move the row cursor"},
+          {"o", "sort by the column under the cursor: ascending, descending, unsorted"},
+          {"Enter", "every column of the row under the cursor (Esc closes)"},
           {"c", "export the rows shown as CSV"},
           {"p", "write the map pane's current map as PNG"}};
 }

@@ -182,6 +182,10 @@ Key Terminal::read_key(int timeout_ms) noexcept {
     case 127:
     case 8:
       return Key::of(K::kBackspace);
+    case 21:
+      return Key::of(K::kCtrlU);
+    case 23:
+      return Key::of(K::kCtrlW);
     default:
       break;
   }

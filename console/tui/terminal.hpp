@@ -24,6 +24,8 @@ struct Key {
     kEscape,
     kBackspace,
     kDelete,
+    kCtrlU,  //!< delete the line typed
+    kCtrlW,  //!< delete the last word typed
     kUp,
     kDown,
     kLeft,

@@ -134,15 +134,18 @@ bool RunWorker::start(const RunRequest& request, const std::string& operator_nam
   running_ = true;
   RunProgress first;
   first.campaign = request.campaign;
+  first.what = request.describe();
   progress.publish(first);
   live.publish(LiveView{});
   log_.write(request.describe() + ": run started from the console");
   thread_ = std::thread([this, request, operator_name] {
     RunProgress last;
     last.campaign = request.campaign;
+    last.what = request.describe();
     const auto on_progress = [&](const RunProgress& p) {
       last = p;
-      progress.publish(p);
+      last.what = request.describe();
+      progress.publish(last);
     };
     const auto on_live = [&](const LiveView& v) { live.publish(v); };
     try {

@@ -171,8 +171,9 @@ TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
   // adaptive fails in 4 cells, non-adaptive in 16
   ASSERT_NO_FATAL_FAILURE(
       filter_query(t, "outcome=failure", "20 of 50 trials of fig5-mini", {"success"}));
+  // / starts a new filter; Up recalls the last one, to add to it
   t.type("/");
-  t.keys({"End"});
+  t.keys({"Up"});
   t.type(" strategy=non_adaptive");
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("16 of 50 trials of fig5-mini")) << t.screen();

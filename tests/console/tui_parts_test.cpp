@@ -10,6 +10,7 @@
 #include "console/tui/app.hpp"
 #include "console/tui/canvas.hpp"
 #include "console/tui/filter.hpp"
+#include "console/tui/line_editor.hpp"
 #include "console/tui/list_view.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/panes.hpp"
@@ -191,6 +192,74 @@ TEST(Log, ClosesThatFailGoToTheLogWhileTheConsoleRuns) {
   EXPECT_EQ(reported_elsewhere, 2);
   EXPECT_EQ(read_log(), text);
   set_close_report(before);
+}
+
+TEST(LineEditor, EditsLikeAShellRecallsAndCompletes) {
+  LineEditor e;
+  e.start("outcome=failure", {"old one", "older"}, {"demo", "demo-long", "paper-fig5"});
+  e.handle(Key::of(Key::Kind::kCtrlW));
+  EXPECT_EQ(e.text(), "");
+  for (char32_t c : std::u32string(U"a b  c"))
+    e.handle(Key::character(c));
+  e.handle(Key::of(Key::Kind::kCtrlW));
+  EXPECT_EQ(e.text(), "a b  ");
+  e.handle(Key::of(Key::Kind::kCtrlU));
+  EXPECT_EQ(e.text(), "");
+  // Up: the latest entry first; Down back to what was being typed
+  e.handle(Key::character(U'd'));
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "older");
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "old one");
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "old one");
+  e.handle(Key::of(Key::Kind::kDown));
+  e.handle(Key::of(Key::Kind::kDown));
+  EXPECT_EQ(e.text(), "d");
+  // Tab: as far as every match agrees
+  e.handle(Key::of(Key::Kind::kTab));
+  EXPECT_EQ(e.text(), "demo");
+  EXPECT_EQ(e.matches(), (std::vector<std::string>{"demo", "demo-long"}));
+  e.handle(Key::character(U'-'));
+  e.handle(Key::of(Key::Kind::kTab));
+  EXPECT_EQ(e.text(), "demo-long");
+  // a multi-byte character goes with one Backspace
+  e.handle(Key::character(U'é'));
+  e.handle(Key::of(Key::Kind::kBackspace));
+  EXPECT_EQ(e.text(), "demo-long");
+  EXPECT_FALSE(e.handle(Key::of(Key::Kind::kEnter)));
+}
+
+TEST(PromptHistory, KeepsEachEntryOnceLatestLast) {
+  PromptHistory h;
+  h.add("filter", "a");
+  h.add("filter", "b");
+  h.add("filter", "a");
+  h.add("filter", "");
+  h.add("trial", "x");
+  EXPECT_EQ(h.of("filter"), (std::vector<std::string>{"b", "a"}));
+  EXPECT_TRUE(h.of("none").empty());
+}
+
+TEST(QueryTable, KeyColumnsFirstEllipsisAndSort) {
+  const std::vector<std::string> cols{"campaign", "trial_id", "outcome", "object", "note", "form"};
+  EXPECT_EQ(triage_order(cols), (std::vector<std::size_t>{3, 5, 2, 0, 1, 4}));
+  EXPECT_EQ(fit_ellipsis("approach_displacement_mm", 8), "approac…");
+  EXPECT_EQ(fit_ellipsis("abc", 5), "abc  ");
+  const std::vector<std::vector<std::string>> table{{"10"}, {""}, {"-5"}, {"abc"}, {"2.5"}};
+  std::vector<const std::vector<std::string>*> rows;
+  for (const auto& r : table)
+    rows.push_back(&r);
+  const auto first_cells = [&] {
+    std::vector<std::string> out;
+    for (const auto* r : rows)
+      out.push_back((*r)[0]);
+    return out;
+  };
+  sort_rows(rows, 0, false);
+  EXPECT_EQ(first_cells(), (std::vector<std::string>{"-5", "2.5", "10", "abc", ""}));
+  sort_rows(rows, 0, true);
+  EXPECT_EQ(first_cells(), (std::vector<std::string>{"10", "2.5", "-5", "abc", ""}));
 }
 
 TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {

@@ -1,0 +1,346 @@
+// The console as an operator meets it, through a real terminal at 80x24 and 160x48: failures of
+// background work on screen, a status line that tells the truth, the prompts, the query pane for
+// triage, small screens, exports and the emergency stop.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "tests/console/tui_fixture.hpp"
+#include "tests/console/tui_tmux.hpp"
+#include "tests/support/process.hpp"
+
+namespace graspctl::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Size {
+  int cols;
+  int rows;
+};
+
+std::string size_name(const ::testing::TestParamInfo<Size>& info) {
+  return std::to_string(info.param.cols) + "x" + std::to_string(info.param.rows);
+}
+
+// row i (from 0) of a captured screen; negative counts from the bottom (-1: the key bar)
+std::string row(const std::string& screen, int i) {
+  std::vector<std::string> lines;
+  std::istringstream in(screen);
+  for (std::string l; std::getline(in, l);)
+    lines.push_back(l);
+  if (i < 0) i += static_cast<int>(lines.size());
+  return i >= 0 && i < static_cast<int>(lines.size()) ? lines[static_cast<std::size_t>(i)] : "";
+}
+
+// the text drawn in red (SGR 31 or white on red 41) somewhere on the screen with escapes
+bool red(const std::string& sgr, const std::string& text) {
+  // the colour's code, maybe other attributes after it, then the text
+  const std::regex re("\x1b\\[[0-9;]*(31|41)m(\x1b\\[[0-9;]*m)*[^\x1b]*" +
+                      std::regex_replace(text, std::regex(R"([.^$|()\[\]{}*+?\\])"), R"(\$&)"));
+  return std::regex_search(sgr, re);
+}
+
+// a campaign on a CAN interface that does not exist: stored, then its run fails
+const GlueStickCampaign kCanCampaign{
+    .name = "canfail", .label = "a hand that is not there", .backend = "can:nohand0"};
+// more trials than a test waits for
+const GlueStickCampaign kLong{
+    .name = "long", .label = "a campaign that outlasts its test", .repetitions = 400};
+const GlueStickCampaign kOne{.name = "one", .label = "one trial"};
+const GlueStickCampaign kTiny{.name = "tiny",
+                              .label = "two trials from the console",
+                              .strategies = R"(["adaptive", "non_adaptive"])"};
+
+class Operator : public ::testing::TestWithParam<Size> {
+ protected:
+  std::filesystem::path db() const { return dir_ / "t.db"; }
+  std::filesystem::path log() const { return dir_ / "console.log"; }
+  std::string console(const std::filesystem::path& db_path) const {
+    return "cd '" + dir_.path().string() + "' && " +
+           graspctl_command(
+               {"console", "--db", db_path.string(), "--log", log().string(), "--poll-ms", "100"});
+  }
+  std::unique_ptr<TmuxConsole> start(const std::string& command) {
+    return std::make_unique<TmuxConsole>(dir_.path(), GetParam().cols, GetParam().rows, command);
+  }
+  void write(const std::string& name, const std::string& text) {
+    std::ofstream(dir_ / name) << text;
+  }
+  TempDir dir_;
+};
+
+TEST_P(Operator, BackgroundFailuresShowInRedWhereTheOperatorLooks) {
+  write("canfail.toml", campaign_file_text(kCanCampaign));
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("does not exist yet")) << t->screen();
+  // an unknown preset: said in red on the status line, not "Started"; no database made for it
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
+  t->type("foo");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("no preset called 'foo'")) << t->screen();
+  EXPECT_TRUE(red(t->screen(true), "no preset called 'foo'")) << t->screen(true);
+  EXPECT_EQ(t->last_screen().find("Start"), std::string::npos) << t->last_screen();
+  EXPECT_FALSE(std::filesystem::exists(db()));
+  t->keys({"Escape"});
+  // a campaign stored, whose run then fails: the status line and its row both say so
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
+  t->type("canfail.toml");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"Campaign canfail failed: ", "!canfail"}, {}, 30s)) << t->screen();
+  EXPECT_TRUE(red(t->screen(true), "Campaign canfail failed")) << t->screen(true);
+  // the message cleared, the row still says why
+  t->keys({"Escape"});
+  ASSERT_TRUE(t->wait_for_all({"!canfail", "! canfail failed: "}, {"Campaign canfail failed"}))
+      << t->screen();
+  EXPECT_TRUE(red(t->screen(true), "! canfail failed")) << t->screen(true);
+  // and the log has both
+  const std::string log_text = read_file(log());
+  EXPECT_NE(log_text.find("error shown: no preset called 'foo'"), std::string::npos) << log_text;
+  EXPECT_NE(log_text.find("error shown: Campaign canfail failed: "), std::string::npos) << log_text;
+}
+
+TEST_P(Operator, ATextFileAsDatabaseIsNamedOnTheStatusLine) {
+  write("notes.txt", "not a database\n");
+  write("tiny.toml", campaign_file_text(kTiny));
+  auto t = start(console(dir_ / "notes.txt"));
+  ASSERT_TRUE(t->wait_for_text("not a graspctl database")) << t->screen();
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
+  t->type("tiny.toml");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("File tiny.toml failed: ")) << t->screen();
+  EXPECT_TRUE(red(t->screen(true), "File tiny.toml failed")) << t->screen(true);
+  // a message longer than the line takes the lines above it, all of it on screen
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return (row(s, -3) + " " + row(s, -2))
+               .find("not a graspctl database (not an SQLite database file at all)") !=
+           std::string::npos;
+  })) << t->screen();
+  EXPECT_EQ(read_file(dir_ / "notes.txt"), "not a database\n");
+}
+
+TEST_P(Operator, AReadOnlyDatabaseIsSaidAtStartAndItsWritingKeysAreDisabled) {
+  // a file nobody but root may write; as root, the console runs as nobody to see it so
+  const auto ro = dir_ / "archive";
+  std::filesystem::create_directory(ro);
+  write_fixture_db(ro / "trials.db");
+  chmod((ro / "trials.db").c_str(), 0444);
+  chmod(ro.c_str(), 0777);           // SQLite reads a database only where it may keep its files
+  chmod(dir_.path().c_str(), 0777);  // the log stays writable
+  std::string command = console(ro / "trials.db");
+  if (geteuid() == 0) {
+    const std::string as_nobody = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    command = "cd '" + dir_.path().string() + "' && " + as_nobody +
+              graspctl_command({"console", "--db", (ro / "trials.db").string(), "--log",
+                                log().string(), "--poll-ms", "100"});
+  }
+  auto t = start(command);
+  ASSERT_TRUE(t->wait_for_all({"fig5-mini", "Read-only database: "})) << t->screen();
+  EXPECT_TRUE(red(t->screen(true), "Read-only database")) << t->screen(true);
+  if (GetParam().cols >= 160) {
+    EXPECT_NE(row(t->last_screen(), 0).find("(read-only)"), std::string::npos) << t->last_screen();
+  }
+  // r and n are dimmed in the key bar, and say why they do nothing
+  const std::regex dim_run("\x1b\\[[0-9;]*2[;0-9]*m[^\x1b]*r");
+  EXPECT_TRUE(std::regex_search(row(t->screen(true), -1), dim_run)) << t->screen(true);
+  t->keys({"r"});
+  ASSERT_TRUE(t->wait_for_text("Cannot run a campaign: the database is read-only")) << t->screen();
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_text("Cannot create a campaign: the database is read-only"))
+      << t->screen();
+}
+
+// the number in the first match of re's group 1 on the screen, or -1
+int number(const std::string& screen, const std::string& re) {
+  std::smatch m;
+  if (!std::regex_search(screen, m, std::regex(re))) return -1;
+  return std::stoi(m[1]);
+}
+
+TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
+  write_fixture_db(db());
+  write("long.toml", campaign_file_text(kLong));
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("fig5-mini")) << t->screen();
+  // an invalid filter's error goes once a valid filter replaced it
+  t->keys({"4"});
+  ASSERT_TRUE(t->wait_for_text("50 of 50 trials")) << t->screen();
+  t->type("/colour=red");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("no column 'colour'")) << t->screen();
+  t->keys({"-N", "20", "BSpace"});
+  t->type("outcome=failure");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"20 of 50 trials"}, {"no column", "Filter: "})) << t->screen();
+  // a campaign that runs: the title bar and its row give the same count, labelled
+  t->keys({"1", "n"});
+  ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
+  t->type("long.toml");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"running long ", "a campaign that outlasts"}, {}, 30s))
+      << t->screen();
+  for (int i = 0; i < 5; ++i) {
+    const std::string s = t->screen();
+    const int bar = number(s, R"(running long ([0-9]+)/400 stored)");
+    const int listed = number(s, R"(long .* ([0-9]+)/400 )");
+    ASSERT_GE(bar, 0) << s;
+    EXPECT_EQ(bar, listed) << s;
+    std::this_thread::sleep_for(100ms);
+  }
+  // the live header: the campaign's count, then this run's
+  t->keys({"2"});
+  ASSERT_TRUE(t->wait_for_text("Campaign long: ")) << t->screen();
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return std::regex_search(s, std::regex(R"(Campaign long: [0-9]+ of 400 stored; this run:)"));
+  })) << t->screen();
+  // the stop is said, then replaced by how the run ended
+  t->keys({"s"});
+  ASSERT_TRUE(t->wait_for_text("Stopping after the trials in progress")) << t->screen();
+  ASSERT_TRUE(t->wait_for_all({"Campaign long stopped: "}, {"Stopping"}, 60s)) << t->screen();
+  // a single trial stops at once, and says so
+  t->keys({"t"});
+  ASSERT_TRUE(t->wait_for_text("Trial (")) << t->screen();
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Single trial running")) << t->screen();
+  t->keys({"s"});
+  ASSERT_TRUE(t->wait_for_all({"Single trial stopped."}, {"after the trials in progress"}, 30s))
+      << t->screen();
+}
+
+TEST_P(Operator, NewOffersPresetsAndFilesCompletesAndOffersARevision) {
+  write_fixture_db(db());
+  write("one.toml", campaign_file_text(kOne));
+  write("side.toml", campaign_file_text({.name = "side-mini", .label = "side grasp"}));
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("fig5-mini")) << t->screen();
+  // the presets and the campaign files of the working directory, completed with Tab
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_all({"Tab completes: ", "demo", "one.toml"})) << t->screen();
+  if (GetParam().cols >= 160) {
+    EXPECT_NE(t->last_screen().find("paper-fig5"), std::string::npos) << t->last_screen();
+    EXPECT_NE(t->last_screen().find("side.toml"), std::string::npos) << t->last_screen();
+  }
+  t->type("o");
+  t->keys({"Tab"});
+  ASSERT_TRUE(t->wait_for_text("one.toml_")) << t->screen();
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Campaign one finished: 1 of 1 trials stored.", 60s)) << t->screen();
+  // again, from the prompt's history: stored and complete, so a new revision is offered
+  t->keys({"n", "Up"});
+  ASSERT_TRUE(t->wait_for_text("one.toml_")) << t->screen();
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"Campaign one is stored already: 1 of 1 trials, complete.",
+                               "v: store this plan as a new revision"},
+                              {"r: resume"}))
+      << t->screen();
+  t->keys({"v"});
+  ASSERT_TRUE(t->wait_for_text("Campaign one finished: 1 of 1 trials stored.", 60s)) << t->screen();
+  const ProcessResult list = run_graspctl({"campaign", "list", "--db", db().string()});
+  EXPECT_TRUE(std::regex_search(list.out, std::regex(R"(one +2 )"))) << list.out;
+  // a campaign stopped half way is offered to resume
+  t->keys({"n"});
+  t->type("side.toml");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all(
+      {"Campaign side-mini is stored already: 8 of 20 trials.", "r: resume it", "Esc: cancel"}))
+      << t->screen();
+  t->keys({"Escape"});
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return s.find("Esc: cancel") == std::string::npos;
+  })) << t->screen();
+}
+
+TEST_P(Operator, QueryPaneIsMadeForTriage) {
+  write_fixture_db(db());
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("fig5-mini")) << t->screen();
+  t->keys({"4"});
+  ASSERT_TRUE(t->wait_for_text("50 of 50 trials of fig5-mini")) << t->screen();
+  // the key columns first, each as wide as its values
+  const std::regex key_columns(
+      "^object +form +approach +strategy +offset_x_mm +offset_y_mm +outcome");
+  EXPECT_TRUE(std::regex_search(row(t->last_screen(), 1), key_columns)) << t->last_screen();
+  // End: the last column, with the table filling the screen from its left; Home: the first
+  t->keys({"End"});
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return std::regex_search(s, std::regex(R"(column ([0-9]+) of \1)"));
+  })) << t->screen();
+  EXPECT_NE(row(t->last_screen(), 1).substr(0, 1), " ") << t->last_screen();
+  t->keys({"Home"});
+  ASSERT_TRUE(t->wait_for_text("column 1 of ")) << t->screen();
+  // sort by offset_x_mm (the fifth column): ascending, then descending
+  t->keys({"Right", "Right", "Right", "Right", "o"});
+  ASSERT_TRUE(t->wait_for_text("sorted by offset_x_mm")) << t->screen();
+  EXPECT_TRUE(std::regex_search(row(t->last_screen(), 2), std::regex(R"(top +\S+ +-10 )")))
+      << t->last_screen();
+  t->keys({"o"});
+  ASSERT_TRUE(t->wait_for_text("sorted by offset_x_mm (descending)")) << t->screen();
+  EXPECT_TRUE(std::regex_search(row(t->last_screen(), 2), std::regex(R"(top +\S+ +10 )")))
+      << t->last_screen();
+  // one row, every column
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"Trial 1 of 50: every column", "failure_reason", "campaign "}))
+      << t->screen();
+  t->keys({"Escape"});
+  ASSERT_TRUE(t->wait_for_all({"50 of 50 trials"}, {"every column"})) << t->screen();
+  // Ctrl-U empties the prompt, Ctrl-W drops its last word; / starts a new filter
+  t->type("/outcome=failurebogus");
+  t->keys({"C-u"});
+  t->type("outcome=failure strategy=bogus");
+  t->keys({"C-w", "Enter"});
+  ASSERT_TRUE(t->wait_for_all({"20 of 50 trials", "filter: outcome=failure"}, {"Filter: "}))
+      << t->screen();
+  t->type("/");
+  ASSERT_TRUE(t->wait_for([](const std::string& s) { return row(s, -2) == "Filter: _"; }))
+      << t->screen();
+  t->keys({"Escape"});
+  // the campaigns pane takes the same filters, and Esc clears its filter too
+  t->keys({"1"});
+  t->type("/backend=sim");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("2 of 2 campaigns")) << t->screen();
+  t->type("/campaign=side-mini");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"1 of 2 campaigns", "side-mini"}, {"fig5-mini"})) << t->screen();
+  t->keys({"Escape"});
+  ASSERT_TRUE(t->wait_for_all({"2 of 2 campaigns", "fig5-mini"})) << t->screen();
+  // t checks each word as it is typed, and offers the last trial again
+  t->keys({"2", "t", "C-u"});
+  t->type("spoon");
+  ASSERT_TRUE(t->wait_for_text("object 'spoon': not in the catalogue")) << t->screen();
+  t->keys({"C-w"});
+  t->type("glue_stick 4");
+  ASSERT_TRUE(t->wait_for_text("form '4': expected 2, 3 or 5")) << t->screen();
+  t->keys({"BSpace"});
+  t->type("2 top adaptive 0,0 3");
+  ASSERT_TRUE(t->wait_for_all({"glue_stick 2 top adaptive 0,0 3_"}, {"expected", "catalogue"}))
+      << t->screen();
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Single trial finished.", 60s)) << t->screen();
+  t->keys({"t"});
+  ASSERT_TRUE(t->wait_for_text("glue_stick 2 top adaptive 0,0 3_")) << t->screen();
+}
+
+INSTANTIATE_TEST_SUITE_P(Sizes, Operator, ::testing::Values(Size{80, 24}, Size{160, 48}),
+                         size_name);
+
+TEST(ConsoleCli, DatabaseInAMissingFolderIsNamed) {
+  TempDir dir;
+  const ProcessResult r =
+      run_graspctl({"console", "--db", (dir / "no-such-folder" / "t.db").string()});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("the folder"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("no-such-folder"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("log"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace graspctl::test
