@@ -104,6 +104,11 @@ void App::sync_run() {
     }
   } else if (p->started && !start_shown_) {
     start_shown_ = true;
+    // the campaign that runs is the one the map and query panes show, and the list's cursor
+    if (!single) {
+      select_campaign(p->campaign);
+      static_cast<CampaignsPane&>(pane(kCampaigns)).follow(p->campaign);
+    }
     message(single ? std::string("Single trial running.")
                    : fmt::format("{} running: {} of {} trials stored so far.", run_label(*p),
                                  p->done, p->total));
@@ -308,11 +313,21 @@ void App::handle(const Key& key) {
     }
     return;
   }
+  // a screen too small to show anything takes no key but F12 and the banner's Enter: nothing
+  // acts unseen
+  if (too_small_) return;
   switch (mode_) {
     case Mode::kQuitting:
       return;
     case Mode::kHelp:
-      mode_ = Mode::kNormal;
+      // Up, Down, PgUp, PgDn scroll; any other key closes the help
+      if (key.kind == K::kUp || key.kind == K::kDown) {
+        help_top_ += key.kind == K::kUp ? -1 : 1;
+      } else if (key.kind == K::kPageUp || key.kind == K::kPageDown) {
+        help_top_ += key.kind == K::kPageUp ? -10 : 10;
+      } else {
+        mode_ = Mode::kNormal;
+      }
       return;
     case Mode::kConfirmQuit:
       if (key.is(U'y') || key.is(U'Y')) {
@@ -337,6 +352,7 @@ void App::handle(const Key& key) {
   }
   if (key.kind == K::kF1 || key.is(U'?')) {
     mode_ = Mode::kHelp;
+    help_top_ = 0;
   } else if (key.kind == K::kTab) {
     current_ = static_cast<PaneId>((current_ + 1) % kPaneCount);
   } else if (key.kind == K::kBackTab) {
@@ -392,9 +408,10 @@ void App::draw(Canvas& c) {
   sync_guide();
   for (int y = 0; y < c.rows(); ++y)
     c.fill(y, 0, c.cols(), kPlain);
-  if (c.rows() < kMinRows || c.cols() < kMinCols) {
-    const std::string need = fmt::format("terminal too small: {}x{}, need {}x{}", c.cols(),
-                                         c.rows(), kMinCols, kMinRows);
+  too_small_ = c.rows() < kMinRows || c.cols() < kMinCols;
+  if (too_small_) {
+    const std::string need = fmt::format("terminal too small: {}x{}, need {}x{} (keys wait)",
+                                         c.cols(), c.rows(), kMinCols, kMinRows);
     c.put(c.rows() / 2, std::max(0, (c.cols() - display_width(need)) / 2), need, kBold);
     // even here the emergency stop shows until it is acknowledged
     if (estop_banner_) {
@@ -587,14 +604,28 @@ void App::draw_keys(Canvas& c) {
   for (KeyHint& h : pane(current_).hints())
     keys.push_back(std::move(h));
   keys.push_back({"q", "Quit"});
+  // too many for the width: the pane's keys go from the right, then Tab, / and F1; F12 and q stay
+  const auto width = [&keys] {
+    int w = 0;
+    for (const KeyHint& h : keys)
+      w += display_width(h.key) + display_width(h.label) + 1;
+    return w;
+  };
+  while (width() > c.cols() && keys.size() > 2) {
+    std::size_t drop = keys.size() - 2;  // the last before q
+    while (drop > 0 && keys[drop].key == "F12")
+      --drop;
+    if (keys[drop].key == "F12") break;
+    keys.erase(keys.begin() + static_cast<std::ptrdiff_t>(drop));
+  }
+  constexpr Style kDisabled{ColorPair::kKeyLabel, false, false, true};
   int x = 0;
   for (const KeyHint& h : keys) {
     const Style name = h.key == "F12" ? Style{ColorPair::kAlert, true}
-                       : h.disabled   ? Style{ColorPair::kKeyLabel, false, false, true}
+                       : h.disabled   ? kDisabled
                                       : kKeyName;
     x = c.put(y, x, h.key, name);
-    x = c.put(y, x, h.label + " ",
-              h.disabled ? Style{ColorPair::kKeyLabel, false, false, true} : kKeyLabel);
+    x = c.put(y, x, h.label + " ", h.disabled ? kDisabled : kKeyLabel);
   }
   c.fill(y, x, c.cols() - x, kKeyLabel);
 }
@@ -614,36 +645,59 @@ void App::draw_dialog(Canvas& c, const std::vector<std::string>& lines) {
   }
 }
 
-void App::draw_help(Canvas& c) {
-  std::vector<std::string> lines{
-      "graspctl console: keys",
-      "",
-      "  F1, ?          this help (any key closes it)",
-      "  Tab, Shift-Tab next, previous pane; 1-4 a pane directly",
-      "  arrows, PgUp, PgDn, Home, End   move and scroll",
-      "  /              filter the pane (Enter applies, Esc cancels)",
-      "  q              quit (asks first while a campaign runs)",
-      "  F12            EMERGENCY STOP: stops the hand at once (every screen, every dialog)",
-      "",
-      fmt::format("{} pane:", pane(current_).title()),
-  };
-  for (const KeyHint& h : pane(current_).help()) {
-    lines.push_back(fmt::format("  {:<14} {}", h.key, h.label));
-  }
+std::vector<std::string> App::help_lines() const {
+  const std::vector<KeyHint> global{
+      {"F1, ?", "this help (Up/Down scroll, any other key closes it)"},
+      {"Tab, Shift-Tab", "next, previous pane; 1-4 a pane directly"},
+      {"arrows, PgUp, PgDn", "move and scroll"},
+      {"/", "a new filter for the pane (Enter applies, Esc cancels, Up: earlier ones)"},
+      {"Ctrl-U, Ctrl-W", "in a prompt: delete the line, the last word; Tab completes"},
+      {"q", "quit (asks first while a campaign runs)"},
+      {"F12", "EMERGENCY STOP: stops the hand at once (every screen, every dialog)"}};
+  const std::vector<KeyHint> local = const_cast<App*>(this)->pane(current_).help();
+  // one column for the keys of both lists, as wide as the widest key
+  int key_w = 0;
+  for (const auto* list : {&global, &local})
+    for (const KeyHint& h : *list)
+      key_w = std::max(key_w, display_width(h.key));
+  const auto line = [key_w](const KeyHint& h) { return "  " + fit(h.key, key_w) + "  " + h.label; };
+  std::vector<std::string> lines{"graspctl console: keys", ""};
+  for (const KeyHint& h : global)
+    lines.push_back(line(h));
+  lines.push_back("");
+  lines.push_back(fmt::format("{} pane:", const_cast<App*>(this)->pane(current_).title()));
+  for (const KeyHint& h : local)
+    lines.push_back(line(h));
   lines.push_back("");
   lines.push_back("Log file: " + log_.path().string());
+  return lines;
+}
+
+void App::draw_help(Canvas& c) {
+  const std::vector<std::string> lines = help_lines();
   int width = 0;
   for (const std::string& l : lines)
     width = std::max(width, display_width(l));
   width = std::min(width + 4, c.cols() - 2);
   const int height = std::min(static_cast<int>(lines.size()) + 2, c.rows() - 2);
+  const int shown = height - 2;
+  const int n = static_cast<int>(lines.size());
+  help_top_ = std::clamp(help_top_, 0, std::max(0, n - shown));
   const int top = std::max(1, (c.rows() - height) / 2);
   const int left = std::max(0, (c.cols() - width) / 2);
   const Style box{ColorPair::kDefault, false, true};
   for (int i = 0; i < height; ++i)
     c.fill(top + i, left, width, box);
-  for (int i = 0; i + 2 < height && i < static_cast<int>(lines.size()); ++i) {
-    c.put(top + 1 + i, left + 2, fit(lines[static_cast<std::size_t>(i)], width - 4), box);
+  for (int i = 0; i < shown && help_top_ + i < n; ++i) {
+    c.put(top + 1 + i, left + 2, fit(lines[static_cast<std::size_t>(help_top_ + i)], width - 4),
+          box);
+  }
+  // where the window is, when it does not show every line
+  if (shown < n) {
+    const std::string where =
+        fmt::format(" {}-{} of {}, Up/Down ", help_top_ + 1, std::min(n, help_top_ + shown), n);
+    c.put(top + height - 1, left + std::max(0, width - display_width(where) - 1),
+          fit(where, width - 2), Style{ColorPair::kDefault, true, true});
   }
 }
 

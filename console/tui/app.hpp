@@ -158,6 +158,7 @@ class App {
   void draw_status(Canvas& c);
   void draw_keys(Canvas& c);
   void draw_help(Canvas& c);
+  std::vector<std::string> help_lines() const;
   void draw_dialog(Canvas& c, const std::vector<std::string>& lines);
   void handle_input(const Key& key);
   void handle_choice(const Key& key);
@@ -184,9 +185,11 @@ class App {
   bool message_error_ = false;
   std::chrono::steady_clock::time_point message_until_{};  // when a message that is no error goes
   std::uint64_t message_count_ = 0;                        // messages given so far
-  std::uint64_t jobs_seen_ = 0;                  // the database worker's last job already shown
-  std::uint64_t run_seen_ = 0;                   // the run worker's last progress already followed
-  bool start_shown_ = false;                     // the running work's start was said
+  std::uint64_t jobs_seen_ = 0;  // the database worker's last job already shown
+  int help_top_ = 0;             // the help's first line shown
+  bool too_small_ = false;       // the last screen drawn was too small to show anything
+  std::uint64_t run_seen_ = 0;   // the run worker's last progress already followed
+  bool start_shown_ = false;     // the running work's start was said
   std::map<std::string, std::string> failures_;  // campaign: why its last run failed
   // real-hand mode
   std::string operator_;

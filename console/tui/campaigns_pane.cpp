@@ -89,24 +89,41 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
   const auto snap = app_.db().campaigns.get();
   const std::vector<CampaignInfo> list = visible();
   cursor_.set_count(static_cast<int>(list.size()));
+  for (std::size_t i = 0; !follow_.empty() && i < list.size(); ++i) {
+    if (list[i].name == follow_) {
+      cursor_.select(static_cast<int>(i));
+      follow_.clear();
+    }
+  }
   cursor_.set_page(height - 2);
   if (!list.empty()) app_.select_campaign(list[static_cast<std::size_t>(cursor_.selected())].name);
 
-  // columns: name, label, backend, progress bar and counts, results per strategy
+  // columns: name, label, backend, progress bar and counts, results per strategy; the results
+  // come first when the screen is narrow: the bar shrinks, then the label, to make room for them
   int name_w = 8;
   int label_w = 5;
+  int backend_w = 7;
+  int results_w = 14;
   for (const CampaignInfo& ci : list) {
     name_w = std::max(name_w, display_width(ci.name));
     label_w = std::max(label_w, display_width(ci.label));
+    backend_w = std::max(backend_w, display_width(ci.backend));
+    results_w = std::max(results_w, display_width(scores_text(ci)));
   }
   name_w = std::min(name_w, 24);
   label_w = std::min(label_w, 28);
-  const int bar_w = 12;
+  backend_w = std::min(backend_w, 12);
+  // what is left for the bar and the label once the rest has its width
+  const int spare = c.cols() - (1 + name_w + 1 + backend_w + 1 + 10 + 1 + results_w);
+  const int bar_w = std::clamp(spare - label_w - 2, 4, 12);
+  label_w = std::min(label_w, spare - bar_w - 2);
+  if (label_w < 5) label_w = 0;  // no room for a label worth reading
   const auto row_text = [&](const std::string& name, const std::string& label,
                             const std::string& backend, const std::string& progress,
                             const std::string& results) {
-    return fmt::format(" {} {} {} {} {}", fit(name, name_w), fit(label, label_w), fit(backend, 9),
-                       fit(progress, bar_w + 12), results);
+    return fmt::format(" {} {}{}{} {} {}", fit(name, name_w), fit(label, label_w),
+                       label_w > 0 ? " " : "", fit(backend, backend_w), fit(progress, bar_w + 10),
+                       results);
   };
   c.put(top, 0,
         fit(row_text("Campaign", "Label", "Backend", "Progress", "Results so far"), c.cols()),

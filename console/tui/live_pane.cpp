@@ -16,10 +16,12 @@ namespace graspctl::tui {
 namespace {
 
 constexpr Style kHeading{ColorPair::kDefault, true};
-constexpr Style kContact{ColorPair::kBad, true};
-constexpr Style kFree{ColorPair::kGood};
+// contact by the marker's shape (● in contact, ○ free), not by a colour that means success or
+// failure elsewhere
+constexpr Style kContact{ColorPair::kDefault, true};
+constexpr Style kFree{ColorPair::kDefault, false, false, true};
 constexpr Style kBarStyle{ColorPair::kInfo};
-constexpr Style kTorqueStyle{ColorPair::kWarn};
+constexpr Style kTorqueStyle{ColorPair::kInfo};
 
 double deg(double rad) {
   return rad * 180.0 / std::numbers::pi;

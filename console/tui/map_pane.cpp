@@ -102,26 +102,35 @@ std::string cell_glyph(const MapCell& cell) {
   const auto rate = [](int s, int n) { return n > 0 ? static_cast<double>(s) / n : 0.0; };
   const double ra = rate(cell.adaptive_successes, cell.adaptive_attempts);
   const double rn = rate(cell.non_adaptive_successes, cell.non_adaptive_attempts);
-  double r = 0.0;
+  // the class by shape (blocks, letters, dots), so that it reads without colour; the rate by
+  // density or case
   switch (classify(cell)) {
     case CellClass::kNotRun:
-      return "  ";
+      return " ";
     case CellClass::kNeither:
-      return "··";
-    case CellClass::kBoth:
-      r = std::min(ra, rn);
-      break;
+      return "·";
+    case CellClass::kBoth: {
+      const double r = std::min(ra, rn);
+      return r >= 0.9 ? "█" : r >= 0.7 ? "▓" : "▒";
+    }
     case CellClass::kAdaptiveOnly:
-      r = ra;
-      break;
+      return ra >= 0.7 ? "A" : "a";
     case CellClass::kNonAdaptiveOnly:
-      r = rn;
-      break;
+      return rn >= 0.7 ? "N" : "n";
   }
-  if (r >= 0.9) return "██";
-  if (r >= 0.7) return "▓▓";
-  return "▒▒";
+  return " ";
 }
+
+namespace {
+
+std::string repeat(const std::string& unit, int n) {
+  std::string out;
+  for (int i = 0; i < n; ++i)
+    out += unit;
+  return out;
+}
+
+}  // namespace
 
 void MapPane::draw(Canvas& c, int top, int height) {
   const auto snap = app_.db().maps.get();
@@ -146,73 +155,82 @@ void MapPane::draw(Canvas& c, int top, int height) {
   const Grid g = make_grid(m);
   const int nx = static_cast<int>(g.xs.size());
   const int ny = static_cast<int>(g.ys.size());
-  if (!placed_) {
-    cx_ = nearest(g.xs, 0.0);
-    cy_ = nearest(g.ys, 0.0);
-    placed_ = true;
-  }
-  cx_ = std::clamp(cx_, 0, nx - 1);
-  cy_ = std::clamp(cy_, 0, ny - 1);
+  // the cursor is an offset: cells that come in later keep it where it was (at first, 0 mm)
+  const int cx = nearest(g.xs, cursor_x_mm_);
+  const int cy = nearest(g.ys, cursor_y_mm_);
 
   c.put(top, 1,
-        fmt::format("{}: map {} of {}: {}, form {}, {}{}{}", app_.campaign(), map_ + 1,
-                    snap->maps.size(), m.object, m.form, m.approach,
-                    m.params_label.empty() ? "" : ", " + m.params_label,
-                    m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
+        fit(fmt::format("{}: map {} of {}: {}, form {}, {}{}{}", app_.campaign(), map_ + 1,
+                        snap->maps.size(), m.object, m.form, m.approach,
+                        m.params_label.empty() ? "" : ", " + m.params_label,
+                        m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
+            c.cols() - 2),
         kHeading);
   int x = c.put(top + 1, 1, "██", cell_style(CellClass::kBoth));
   x = c.put(top + 1, x, " both succeed  ", kPlain);
-  x = c.put(top + 1, x, "██", cell_style(CellClass::kAdaptiveOnly));
+  x = c.put(top + 1, x, "AA", cell_style(CellClass::kAdaptiveOnly));
   x = c.put(top + 1, x, " only adaptive  ", kPlain);
-  x = c.put(top + 1, x, "██", cell_style(CellClass::kNonAdaptiveOnly));
+  x = c.put(top + 1, x, "NN", cell_style(CellClass::kNonAdaptiveOnly));
   x = c.put(top + 1, x, " only non-adaptive  ", kPlain);
   x = c.put(top + 1, x, "··", cell_style(CellClass::kNeither));
-  c.put(top + 1, x, " neither  (█ ≥90% ▓ ≥70% ▒ ≥50%)", kPlain);
+  x = c.put(top + 1, x, " neither", kPlain);
+  const std::string rates = "   rate: █ ≥90% ▓ ≥70% ▒ ≥50%, A ≥70% a ≥50%";
+  if (x + display_width(rates) <= c.cols()) c.put(top + 1, x, rates, kDimmed);
 
-  // the window on the grid: rows and columns that fit, scrolled to keep the cursor in view
+  // the cells as large as the space allows (s rows, 2s columns each, up to 4), scrolled to keep
+  // the cursor in view when even one character row per cell does not fit
   const int label_w = 8;
   const int grid_top = top + 2;
-  const int rows_fit = std::max(1, height - 5);
-  const int cols_fit = std::max(1, (c.cols() - label_w - 2) / 2);
-  const int row0 = std::clamp((ny - 1 - cy_) - rows_fit / 2, 0, std::max(0, ny - rows_fit));
-  const int col0 = std::clamp(cx_ - cols_fit / 2, 0, std::max(0, nx - cols_fit));
+  const int rows_room = std::max(1, height - 5);
+  const int cols_room = std::max(2, c.cols() - label_w - 2);
+  const int scale = std::clamp(std::min(cols_room / (2 * nx), rows_room / ny), 1, 4);
+  const int cell_w = 2 * scale;
+  const int rows_fit = std::max(1, rows_room / scale);
+  const int cols_fit = std::max(1, cols_room / cell_w);
+  const int row0 = std::clamp((ny - 1 - cy) - rows_fit / 2, 0, std::max(0, ny - rows_fit));
+  const int col0 = std::clamp(cx - cols_fit / 2, 0, std::max(0, nx - cols_fit));
   const int shown_rows = std::min(rows_fit, ny);
   const int shown_cols = std::min(cols_fit, nx);
   for (int r = 0; r < shown_rows; ++r) {
     const int iy = ny - 1 - (row0 + r);  // the largest y at the top
-    const int y = grid_top + r;
-    c.put(y, 0, fmt::format("{:>{}} ", mm(g.ys[static_cast<std::size_t>(iy)]), label_w - 1),
-          kDimmed);
-    for (int k = 0; k < shown_cols; ++k) {
-      const int ix = col0 + k;
-      const auto it = g.cells.find({ix, iy});
-      const int gx = label_w + 2 * k;
-      const bool cursor = ix == cx_ && iy == cy_;
-      if (it == g.cells.end()) {
-        c.put(y, gx, cursor ? "[]" : "  ",
-              cursor ? Style{ColorPair::kDefault, true, true} : kPlain);
-        continue;
+    for (int line = 0; line < scale; ++line) {
+      const int y = grid_top + r * scale + line;
+      if (line == scale / 2) {
+        c.put(y, 0, fmt::format("{:>{}} ", mm(g.ys[static_cast<std::size_t>(iy)]), label_w - 1),
+              kDimmed);
       }
-      Style s = cell_style(classify(*it->second));
-      if (cursor) s.reverse = true;
-      const std::string glyph = cell_glyph(*it->second);
-      c.put(y, gx, cursor && glyph == "  " ? "[]" : glyph, s);
+      for (int k = 0; k < shown_cols; ++k) {
+        const int ix = col0 + k;
+        const auto it = g.cells.find({ix, iy});
+        const bool cursor = ix == cx && iy == cy;
+        const std::string unit = it == g.cells.end() ? " " : cell_glyph(*it->second);
+        Style s = it == g.cells.end() ? kPlain : cell_style(classify(*it->second));
+        // the cursor in brackets, so that it shows without colour, and in reverse video
+        std::string text = repeat(unit, cell_w);
+        if (cursor) {
+          text = std::string(1, '[');
+          text.append(repeat(unit, cell_w - 2)).push_back(']');
+          s.reverse = true;
+          s.bold = true;
+        }
+        c.put(y, label_w + cell_w * k, text, s);
+      }
     }
   }
-  // x labels under the grid: the first, the cursor's and the last column shown
-  const int xl = grid_top + shown_rows;
+  // x labels under the grid: the first and the last column shown
+  const int xl = grid_top + shown_rows * scale;
   const int first_end = c.put(xl, label_w, mm(g.xs[static_cast<std::size_t>(col0)]), kDimmed);
   if (shown_cols > 1) {
     const std::string last = mm(g.xs[static_cast<std::size_t>(col0 + shown_cols - 1)]);
-    c.put(xl, std::max(first_end + 1, label_w + 2 * shown_cols - display_width(last)), last,
+    c.put(xl, std::max(first_end + 1, label_w + cell_w * shown_cols - display_width(last)), last,
           kDimmed);
   }
   c.put(xl + 1, label_w, "offset x [mm] →   (offset y [mm] ↑)", kDimmed);
 
-  const auto it = g.cells.find({cx_, cy_});
+  const auto it = g.cells.find({cx, cy});
   std::string info =
-      fmt::format("cursor x {} mm, y {} mm: ", mm(g.xs[static_cast<std::size_t>(cx_)]),
-                  mm(g.ys[static_cast<std::size_t>(cy_)]));
+      fmt::format("cursor x {} mm, y {} mm: ", mm(g.xs[static_cast<std::size_t>(cx)]),
+                  mm(g.ys[static_cast<std::size_t>(cy)]));
   if (it == g.cells.end()) {
     info += "no trials";
   } else {
@@ -227,30 +245,45 @@ void MapPane::draw(Canvas& c, int top, int height) {
 bool MapPane::handle(const Key& key) {
   using K = Key::Kind;
   const auto snap = app_.db().maps.get();
+  const bool have = !snap->maps.empty() && snap->campaign == app_.campaign();
+  const SuccessMap* m = have ? &snap->maps[static_cast<std::size_t>(
+                                   std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))]
+                             : nullptr;
+  const Grid g = m != nullptr ? make_grid(*m) : Grid{};
+  // moves by a cell of the grid; the cursor keeps the offset it lands on
+  const auto move = [&](int dx, int dy) {
+    if (g.xs.empty() || g.ys.empty()) return;
+    const int nx = static_cast<int>(g.xs.size());
+    const int ny = static_cast<int>(g.ys.size());
+    const int cx = std::clamp(nearest(g.xs, cursor_x_mm_) + dx, 0, nx - 1);
+    const int cy = std::clamp(nearest(g.ys, cursor_y_mm_) + dy, 0, ny - 1);
+    cursor_x_mm_ = g.xs[static_cast<std::size_t>(cx)];
+    cursor_y_mm_ = g.ys[static_cast<std::size_t>(cy)];
+  };
   switch (key.kind) {
     case K::kLeft:
-      --cx_;
+      move(-1, 0);
       return true;
     case K::kRight:
-      ++cx_;
+      move(1, 0);
       return true;
     case K::kUp:
-      ++cy_;
+      move(0, 1);
       return true;
     case K::kDown:
-      --cy_;
+      move(0, -1);
       return true;
     case K::kHome:
-      cx_ = 0;
+      move(-(1 << 20), 0);
       return true;
     case K::kEnd:
-      cx_ = 1 << 20;
-      return true;  // clamped when drawn
+      move(1 << 20, 0);
+      return true;
     case K::kPageDown:
     case K::kPageUp: {
       const int n = static_cast<int>(snap->maps.size());
       if (n > 0) map_ = (map_ + (key.kind == K::kPageDown ? 1 : n - 1)) % n;
-      placed_ = false;
+      cursor_x_mm_ = cursor_y_mm_ = 0.0;  // each map starts at the zero-offset cell
       return true;
     }
     default:
@@ -260,19 +293,18 @@ bool MapPane::handle(const Key& key) {
     export_png();
     return true;
   }
-  if (key.kind == K::kEnter && !snap->maps.empty() && snap->campaign == app_.campaign()) {
-    const SuccessMap& m = snap->maps[static_cast<std::size_t>(
-        std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
-    const Grid g = make_grid(m);
-    if (g.cells.find({cx_, cy_}) == g.cells.end()) {
+  if (key.kind == K::kEnter && m != nullptr) {
+    const int cx = nearest(g.xs, cursor_x_mm_);
+    const int cy = nearest(g.ys, cursor_y_mm_);
+    if (g.cells.find({cx, cy}) == g.cells.end()) {
       app_.message("No trials at this offset.");
       return true;
     }
     // the params column's canonical JSON has no spaces: one condition of the filter
     const std::string filter = fmt::format(
-        "object={} form={} approach={} offset_x_mm={:g} offset_y_mm={:g}{}", m.object, m.form,
-        m.approach, g.xs[static_cast<std::size_t>(cx_)], g.ys[static_cast<std::size_t>(cy_)],
-        m.params_label.empty() ? "" : " params=" + m.params);
+        "object={} form={} approach={} offset_x_mm={:g} offset_y_mm={:g}{}", m->object, m->form,
+        m->approach, g.xs[static_cast<std::size_t>(cx)], g.ys[static_cast<std::size_t>(cy)],
+        m->params_label.empty() ? "" : " params=" + m->params);
     try {
       app_.pane(App::kQuery).set_filter(filter);
       app_.show(App::kQuery);

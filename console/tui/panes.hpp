@@ -22,14 +22,15 @@ enum class CellClass {
   kNotRun,           //!< no trial finished there yet
   kNeither,          //!< trials ran, neither strategy reached a 50% success rate
   kBoth,             //!< both strategies succeed (green)
-  kAdaptiveOnly,     //!< only the adaptive strategy succeeds (red)
-  kNonAdaptiveOnly,  //!< only the non-adaptive one succeeds (blue)
+  kAdaptiveOnly,     //!< only the adaptive strategy succeeds (magenta, A)
+  kNonAdaptiveOnly,  //!< only the non-adaptive one succeeds (blue, N)
 };
 //! A strategy succeeds in a cell when at least half of its trials there succeed (the rule of the
 //! summaries' success area).
 CellClass classify(const MapCell& cell) noexcept;
-//! The two-column glyph of a cell: its density shows the success rate of the strategies that
-//! succeed there (the terminal's version of the image's opacity).
+//! The one-column glyph a cell is drawn with: its shape says the class (blocks: both succeed, A:
+//! only adaptive, N: only non-adaptive, dots: neither), so that the map reads without colour;
+//! its density or case the success rate (the terminal's version of the image's opacity).
 std::string cell_glyph(const MapCell& cell);
 
 class CampaignsPane final : public Pane {
@@ -43,6 +44,8 @@ class CampaignsPane final : public Pane {
   bool filterable() const override { return true; }
   std::string filter() const override { return filter_.text(); }
   void set_filter(const std::string& text) override;
+  //! Puts the cursor on the campaign once the list shows it (a campaign just started).
+  void follow(const std::string& name) { follow_ = name; }
 
  private:
   std::vector<CampaignInfo> visible() const;
@@ -52,6 +55,7 @@ class CampaignsPane final : public Pane {
   void start(const RunRequest& request);
   ListCursor cursor_;
   Filter filter_;
+  std::string follow_;  // the campaign the cursor goes to when it is listed
 };
 
 class LivePane final : public Pane {
@@ -77,10 +81,9 @@ class MapPane final : public Pane {
   void export_png();
 
  private:
-  int map_ = 0;  // which of the campaign's maps
-  int cx_ = 0;   // cursor cell, counted from the smallest offset
-  int cy_ = 0;
-  bool placed_ = false;  // the cursor starts on the zero-offset cell
+  int map_ = 0;               // which of the campaign's maps
+  double cursor_x_mm_ = 0.0;  // the cursor's offset: it starts on the zero-offset cell [mm]
+  double cursor_y_mm_ = 0.0;
 };
 
 class QueryPane final : public Pane {

@@ -142,21 +142,23 @@ TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
   TmuxConsole t(dir_.path(), 100, 30, console());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   t.keys({"Enter"});  // the first campaign, fig5-mini, under the cursor
-  // both succeed in 9 cells, only adaptive in 12, neither in 4; the legend adds one of each
-  // glyph and the cursor sits on the centre cell; counted on a screen with the whole map drawn
-  // (its cursor line is the last), so that a half-drawn frame is not counted
+  // both succeed in 9 cells, only adaptive in 12, neither in 4; at 100x30 each cell is 8 columns
+  // by 4 rows, and the cursor sits on the centre cell in brackets; counted on a screen with the
+  // whole map drawn (its cursor line is the last), so that a half-drawn frame is not counted
   const std::string cursor_line = "cursor x +0 mm, y +0 mm: adaptive 1/1, non-adaptive 1/1";
   ASSERT_TRUE(t.wait_for_all({"map 1 of 1: glue_stick, form 2, top, step 5 mm", cursor_line}))
       << t.screen();
   const std::string plain = t.last_screen();
-  EXPECT_EQ(count(plain, "██"), 9 + 12 + 3) << plain;
-  EXPECT_EQ(count(plain, "··"), 4 + 1) << plain;
+  EXPECT_EQ(count(plain, "████████"), (9 - 1) * 4) << plain;
+  EXPECT_EQ(count(plain, "[██████]"), 4) << plain;
+  EXPECT_EQ(count(plain, "AAAAAAAA"), 12 * 4) << plain;
+  EXPECT_EQ(count(plain, "········"), 4 * 4) << plain;
   const std::string sgr = t.screen(true);
-  // green (32) and red (31) foregrounds in front of the cells
+  // green (32) in front of the blocks, magenta (35) in front of the A cells
   const std::regex green("\x1b\\[[0-9;]*32m[^\x1b]*██");
-  const std::regex red("\x1b\\[[0-9;]*31m[^\x1b]*██");
+  const std::regex magenta("\x1b\\[[0-9;]*35m[^\x1b]*AA");
   EXPECT_TRUE(std::regex_search(sgr, green)) << sgr;
-  EXPECT_TRUE(std::regex_search(sgr, red)) << sgr;
+  EXPECT_TRUE(std::regex_search(sgr, magenta)) << sgr;
   // to x = +10 mm, y = 0: only the adaptive strategy succeeds there
   t.keys({"Right", "Right"});
   ASSERT_TRUE(t.wait_for_text("cursor x +10 mm, y +0 mm: adaptive 1/1, non-adaptive 0/1"))
@@ -351,8 +353,9 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   ASSERT_TRUE(
       t.wait_for_all({"map 1 of 1: glue_stick, form 2, top", "cursor x +0 mm, y +0 mm: adaptive "}))
       << t.screen();
-  // the one cell is drawn in a cell colour (green, red, blue or the dim neither) from the trials
-  const std::regex cell("\x1b\\[[0-9;]*3[1247]m[^\x1b]*(██|▓▓|▒▒|··)");
+  // the one cell is drawn in a cell colour (green, magenta, blue or the dim neither)
+  const std::regex cell(
+      "\x1b\\[[0-9;]*3[2457]m(\x1b\\[[0-9;]*m)*[^\x1b]*(██|▓▓|▒▒|AA|aa|NN|nn|··)");
   const std::string sgr = t.screen(true);
   EXPECT_TRUE(std::regex_search(sgr, cell)) << sgr;
   t.keys({"q"});

@@ -185,8 +185,7 @@ TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
   ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
   t->type("long.toml");
   t->keys({"Enter"});
-  ASSERT_TRUE(t->wait_for_all({"running long ", "a campaign that outlasts"}, {}, 30s))
-      << t->screen();
+  ASSERT_TRUE(t->wait_for_all({"running long ", "\n long "}, {}, 30s)) << t->screen();
   for (int i = 0; i < 5; ++i) {
     const std::string s = t->screen();
     const int bar = number(s, R"(running long ([0-9]+)/400 stored)");
@@ -327,6 +326,75 @@ TEST_P(Operator, QueryPaneIsMadeForTriage) {
   ASSERT_TRUE(t->wait_for_text("Single trial finished.", 60s)) << t->screen();
   t->keys({"t"});
   ASSERT_TRUE(t->wait_for_text("glue_stick 2 top adaptive 0,0 3_")) << t->screen();
+}
+
+TEST_P(Operator, LayoutsFitTheScreen) {
+  write_fixture_db(db());
+  auto t = start(console(db()));
+  // the results before the label: whole at 80 columns too
+  ASSERT_TRUE(t->wait_for_all({"adaptive 21/25  non_adaptive 9/25", "adaptive 0/8"}))
+      << t->screen();
+  EXPECT_NE(row(t->last_screen(), -1).find("F12E-STOP"), std::string::npos) << t->last_screen();
+  EXPECT_NE(row(t->last_screen(), -1).find("qQuit"), std::string::npos) << t->last_screen();
+  // the map as large as the screen allows, its cursor in brackets on the zero-offset cell
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("cursor x +0 mm, y +0 mm")) << t->screen();
+  const int scale = GetParam().cols >= 160 ? 4 : 3;
+  std::string blocks;
+  for (int i = 0; i < 2 * scale; ++i)
+    blocks += "█";
+  std::string cursor = "[";
+  for (int i = 0; i < 2 * scale - 2; ++i)
+    cursor += "█";
+  cursor += "]";
+  EXPECT_NE(t->last_screen().find(blocks + cursor + blocks), std::string::npos) << t->last_screen();
+  // adaptive-only cells by their letter, in magenta: red is for failures
+  EXPECT_NE(t->last_screen().find("AAAAAA"), std::string::npos) << t->last_screen();
+  EXPECT_FALSE(std::regex_search(t->screen(true), std::regex("\x1b\\[[0-9;]*31m[^\x1b]*A")))
+      << t->screen(true);
+  // a small terminal: F12 and q stay in the key bar; the help scrolls
+  t->resize(60, 15);
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    const std::string keys = row(s, 14);
+    return keys.find("F12E-STOP") != std::string::npos && keys.find("qQuit") != std::string::npos;
+  })) << t->screen();
+  t->keys({"F1"});
+  ASSERT_TRUE(t->wait_for_text("Up/Down")) << t->screen();
+  EXPECT_EQ(t->last_screen().find("Log file:"), std::string::npos) << t->last_screen();
+  t->keys({"-N", "40", "Down"});
+  ASSERT_TRUE(t->wait_for_text("Log file:")) << t->screen();
+  t->keys({"x"});
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return s.find("Log file:") == std::string::npos;
+  })) << t->screen();
+  // too small: keys wait, so nothing changes unseen
+  t->resize(50, 10);
+  ASSERT_TRUE(t->wait_for_text("terminal too small: 50x10")) << t->screen();
+  t->keys({"4"});
+  t->resize(GetParam().cols, GetParam().rows);
+  ASSERT_TRUE(t->wait_for_text("cursor x +0 mm, y +0 mm")) << t->screen();
+}
+
+// a campaign that runs from -10 to +10 mm: the map's first cells are at -10 mm
+const GlueStickCampaign kRow{
+    .name = "row", .label = "five offsets", .x_min_mm = -10, .x_max_mm = 10};
+
+TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
+  TempDir dir;
+  std::ofstream(dir / "row.toml") << campaign_file_text(kRow);
+  TmuxConsole t(
+      dir.path(), 80, 24,
+      "cd '" + dir.path().string() + "' && " +
+          graspctl_command({"console", "--db", (dir / "t.db").string(), "--poll-ms", "100"}));
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"n"});
+  t.type("row.toml");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("running row", 30s)) << t.screen();
+  // the map opened while the first trials come in; the cursor ends on 0 mm once it has trials
+  t.keys({"3"});
+  ASSERT_TRUE(t.wait_for_text("Campaign row finished", 120s)) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("cursor x +0 mm, y +0 mm: adaptive ")) << t.screen();
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, Operator, ::testing::Values(Size{80, 24}, Size{160, 48}),

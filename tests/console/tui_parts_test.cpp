@@ -129,11 +129,15 @@ TEST(MapCells, ClassesFollowTheHalfSuccessRule) {
   EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 9, 10}), CellClass::kNonAdaptiveOnly);
   EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 0, 10}), CellClass::kNeither);
   EXPECT_EQ(classify(MapCell{0, 0, 1, 1, 0, 0}), CellClass::kAdaptiveOnly);
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 10, 10, 9, 10}), "██");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 0, 10}), "▓▓");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 0, 10}), "▒▒");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 0, 10}), "··");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 0, 0, 0}), "  ");
+  // the class by shape, the rate by density (both) or case (one strategy only)
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 10, 10, 9, 10}), "█");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 7, 10}), "▓");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 6, 10}), "▒");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 0, 10}), "A");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 0, 10}), "a");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 9, 10}), "N");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 0, 10}), "·");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 0, 0, 0}), " ");
 }
 
 TEST(TextCanvas, ClipsAtTheEdgesByDisplayColumns) {
@@ -299,7 +303,12 @@ TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
   TextCanvas tiny(5, 30);
   app.draw(tiny);
   EXPECT_NE(tiny.text().find("too small"), std::string::npos) << tiny.text();
+  // and takes no key while it is: nothing acts unseen
+  app.handle(Key::character(U'3'));
+  app.handle(Key::character(U'q'));
   EXPECT_FALSE(app.done());
+  EXPECT_EQ(app.current(), App::kCampaigns);
+  app.draw(c);
   app.handle(Key::character(U'q'));
   EXPECT_TRUE(app.done());
 }

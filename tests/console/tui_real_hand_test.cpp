@@ -414,6 +414,7 @@ TEST_F(RealHandApp, EmergencyStopWorksInEveryMode) {
   key(Key::of(Key::Kind::kEnter));
   app_->draw(tiny);
   EXPECT_EQ(tiny.text().find("EMERGENCY STOP"), std::string::npos) << tiny.text();
+  screen();  // the terminal large again: keys act again
   // every pane
   for (const char32_t pane : {U'1', U'2', U'3', U'4'}) {
     start_trial();
