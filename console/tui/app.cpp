@@ -155,6 +155,17 @@ std::string App::last_entry(const std::string& history) const {
   return entries.empty() ? std::string() : entries.back();
 }
 
+void App::write_or_ask(const std::string& path, std::function<void()> write) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    write();
+    return;
+  }
+  choose({path + " exists already.", "Replace it?"},
+         {{U'y', "replace it", std::move(write)},
+          {U'n', "keep it", [this, path] { message("Kept " + path + "; nothing written."); }}});
+}
+
 void App::choose(std::vector<std::string> lines, std::vector<Choice> choices) {
   choice_lines_ = std::move(lines);
   choices_ = std::move(choices);
@@ -206,6 +217,7 @@ void App::emergency_stop() {
   runner_->emergency_stop();
   const auto p = runner_->progress.get();
   estop_banner_ = true;
+  estop_running_ = running;
   if (!running) {
     estop_what_ = "Nothing was running.";
   } else if (p->real_hand) {
@@ -422,7 +434,14 @@ void App::draw(Canvas& c) {
     return;
   }
   draw_title(c);
-  pane(current_).draw(c, 1, c.rows() - 3);
+  // the emergency-stop banner above the status line, the pane (the map, the live view) above it
+  int pane_height = c.rows() - 3;
+  int banner_height = 0;
+  if (estop_banner_) {
+    banner_height = std::min(static_cast<int>(banner_lines(c.cols()).size()) + 2, pane_height - 3);
+    pane_height -= banner_height;
+  }
+  pane(current_).draw(c, 1, pane_height);
   draw_status(c);
   draw_keys(c);
   if (mode_ == Mode::kHelp) draw_help(c);
@@ -444,29 +463,59 @@ void App::draw(Canvas& c) {
     draw_dialog(c, lines);
   }
   if (mode_ == Mode::kForm) form_.draw(c, operator_);
-  if (estop_banner_) draw_banner(c);
+  if (estop_banner_) draw_banner(c, 1 + pane_height, banner_height);
 }
 
-void App::draw_banner(Canvas& c) {
-  constexpr Style kBanner{ColorPair::kAlert, true};
-  std::vector<std::string> lines{"EMERGENCY STOP (F12)"};
-  // the explanation in lines that fit, broken at spaces
+namespace {
+
+// words in lines of at most width columns, sep between them (a word longer than a line is cut)
+std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
+                              const std::string& sep = " ") {
+  std::vector<std::string> lines;
   std::string line;
-  std::istringstream words(estop_what_);
-  for (std::string word; words >> word;) {
-    if (!line.empty() && display_width(line + " " + word) > c.cols() - 4) {
+  for (const std::string& w : words) {
+    if (!line.empty() && display_width(line + sep + w) > width) {
       lines.push_back(line);
       line.clear();
     }
-    line += (line.empty() ? "" : " ") + word;
+    line += (line.empty() ? "" : sep) + w;
   }
   if (!line.empty()) lines.push_back(line);
-  lines.push_back("Check the hand and the object. Enter: acknowledge.   F12: stop again.");
-  for (std::size_t i = 0; i < lines.size() + 2; ++i)
-    c.fill(1 + static_cast<int>(i), 0, c.cols(), kBanner);
-  for (std::size_t i = 0; i < lines.size(); ++i) {
+  return lines;
+}
+
+}  // namespace
+
+std::vector<std::string> App::banner_lines(int width) const {
+  // what was stopped, as it is now: once the work has ended, how it ended
+  std::string what = estop_what_;
+  if (estop_running_ && !runner_->running()) {
+    const auto p = runner_->progress.get();
+    what = p->campaign == "single trial"
+               ? std::string("The single trial has stopped.")
+               : fmt::format("Campaign {} has stopped: {} of {} trials stored.", p->campaign,
+                             p->done, p->total);
+  }
+  std::vector<std::string> lines{"EMERGENCY STOP (F12)"};
+  std::istringstream in(what);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;)
+    words.push_back(w);
+  for (const std::string& l : wrap(words, width - 4))
+    lines.push_back(l);
+  lines.push_back("Check the hand and the object, then press Enter.");
+  return lines;
+}
+
+void App::draw_banner(Canvas& c, int top, int height) {
+  constexpr Style kBanner{ColorPair::kAlert, true};
+  const std::vector<std::string> lines = banner_lines(c.cols());
+  for (int i = 0; i < height; ++i)
+    c.fill(top + i, 0, c.cols(), kBanner);
+  for (std::size_t i = 0; i < lines.size() && static_cast<int>(i) + 1 < height; ++i) {
     const int w = std::min(display_width(lines[i]), c.cols() - 2);
-    c.put(2 + static_cast<int>(i), std::max(1, (c.cols() - w) / 2), fit(lines[i], w), kBanner);
+    c.put(top + 1 + static_cast<int>(i), std::max(1, (c.cols() - w) / 2), fit(lines[i], w),
+          kBanner);
   }
 }
 
@@ -502,26 +551,6 @@ void App::draw_title(Canvas& c) {
     }
   }
 }
-
-namespace {
-
-// words in lines of at most width columns, sep between them (a word longer than a line is cut)
-std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
-                              const std::string& sep = " ") {
-  std::vector<std::string> lines;
-  std::string line;
-  for (const std::string& w : words) {
-    if (!line.empty() && display_width(line + sep + w) > width) {
-      lines.push_back(line);
-      line.clear();
-    }
-    line += (line.empty() ? "" : sep) + w;
-  }
-  if (!line.empty()) lines.push_back(line);
-  return lines;
-}
-
-}  // namespace
 
 void App::draw_status(Canvas& c) {
   const int y = c.rows() - 2;
@@ -599,6 +628,15 @@ void App::draw_input(Canvas& c) {
 
 void App::draw_keys(Canvas& c) {
   const int y = c.rows() - 1;
+  if (estop_banner_) {
+    // the banner takes every key but these two
+    int x = c.put(y, 0, "Enter", kKeyName);
+    x = c.put(y, x, "Acknowledge ", kKeyLabel);
+    x = c.put(y, x, "F12", Style{ColorPair::kAlert, true});
+    x = c.put(y, x, "Stop again ", kKeyLabel);
+    c.fill(y, x, c.cols() - x, kKeyLabel);
+    return;
+  }
   std::vector<KeyHint> keys{{"F1", "Help"}, {"F12", "E-STOP"}, {"Tab", "Pane"}};
   if (pane(current_).filterable()) keys.push_back({"/", "Filter"});
   for (KeyHint& h : pane(current_).hints())

@@ -134,6 +134,8 @@ class App {
               std::function<void(const std::string&)> done, PromptOptions options = {});
   //! The last entry given at the prompts of that history name ("" when none).
   std::string last_entry(const std::string& history) const;
+  //! Calls write, at once if nothing is at path, else once the operator agrees to replace it.
+  void write_or_ask(const std::string& path, std::function<void()> write);
   //! A dialog of lines with one key per answer; Esc cancels.
   void choose(std::vector<std::string> lines, std::vector<Choice> choices);
   Pane& pane(PaneId id) { return *panes_[static_cast<std::size_t>(id)]; }
@@ -168,7 +170,9 @@ class App {
   //! Follows the guide of a real-hand run: shows the placement, opens the verdict form, closes a
   //! form nobody waits for any more.
   void sync_guide();
-  void draw_banner(Canvas& c);
+  //! The banner in rows [top, top + height): what was stopped, as it is now.
+  void draw_banner(Canvas& c, int top, int height);
+  std::vector<std::string> banner_lines(int width) const;
   //! Follows the run worker: says on the status line when the trials begin and how the run
   //! ended (its error in red, the campaign's row marked).
   void sync_run();
@@ -199,6 +203,7 @@ class App {
   bool form_pending_ = false;     // to open once the mode is normal again
   bool estop_banner_ = false;     // the emergency stop was pressed, not yet acknowledged
   std::string estop_what_;        // what it stopped
+  bool estop_running_ = false;    // work was running when it was pressed
   // the input line (filter or prompt)
   std::string input_question_;
   LineEditor input_;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <map>
 
+#include "console/tui/export_path.hpp"
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
 
@@ -327,20 +328,22 @@ void MapPane::export_png() {
       std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
   MapImageRequest request{app_.campaign(), m.object, m.form, m.approach, {}};
   request.params = m.params;
-  // the swept values in the file's name, as letters, digits, '.', '_' and '-'
-  std::string swept = m.params_label;
-  for (char& ch : swept)
-    if (std::isalnum(static_cast<unsigned char>(ch)) == 0 && ch != '.' && ch != '-') ch = '_';
-  const std::string name = fmt::format("{}-{}-{}f-{}{}.png", request.campaign, m.object, m.form,
-                                       m.approach, swept.empty() ? "" : "-" + swept);
+  // named after the campaign, the setting and the swept values
+  const std::string name =
+      export_file_name(request.campaign,
+                       fmt::format("{}-{}f-{}{}", m.object, m.form, m.approach,
+                                   m.params_label.empty() ? "" : " " + m.params_label),
+                       ".png");
   app_.prompt(fmt::format("Write the map {}/{}/{}{} as PNG to: ", m.object, m.form, m.approach,
                           m.params_label.empty() ? "" : " (" + m.params_label + ")"),
               (app_.config().export_dir / name).string(),
               [this, request](const std::string& path) mutable {
-                if (path.empty()) throw ConfigError("type the path of the PNG file");
+                check_export_path(path, ".png", "PNG file");
                 request.path = path;
-                app_.db().write_map(request);
-                app_.message("Writing " + path + "...");
+                app_.write_or_ask(path, [this, request, path] {
+                  app_.db().write_map(request);
+                  app_.message("Writing " + path + "...");
+                });
               });
 }
 

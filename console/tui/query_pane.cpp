@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "console/tui/export_path.hpp"
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
 #include "storage/export.hpp"
@@ -261,17 +262,19 @@ bool QueryPane::handle(const Key& key) {
     return true;
   }
   if (key.is(U'c')) {
-    const std::string name = app_.campaign().empty() ? "trials" : app_.campaign() + "-trials";
-    const std::string initial = (app_.config().export_dir / (name + ".csv")).string();
-    app_.prompt("Export the table as CSV to: ", initial,
-                [this](const std::string& path) { export_csv(path); });
+    // named after the campaign and the filter
+    const std::string name = export_file_name(app_.campaign(), filter_.text(), ".csv");
+    const std::string initial = (app_.config().export_dir / name).string();
+    app_.prompt("Export the table as CSV to: ", initial, [this](const std::string& path) {
+      check_export_path(path, ".csv", "CSV file");
+      app_.write_or_ask(path, [this, path] { export_csv(path); });
+    });
     return true;
   }
   return false;
 }
 
 void QueryPane::export_csv(const std::string& path) {
-  if (path.empty()) throw ConfigError("type the path of the CSV file");
   refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", app_.config().db_path},
                               {CommandFile::Kind::kOutput, "the CSV file", path}});
   const auto snap = app_.db().trials.get();

@@ -196,14 +196,16 @@ TEST_F(ConsoleTest, QueryTableExportsAsCsv) {
   ASSERT_NO_FATAL_FAILURE(open_query_table(t));
   ASSERT_NO_FATAL_FAILURE(filter_query(t, "strategy=adaptive outcome=failure", "4 of 50 trials"));
   t.type("c");
-  ASSERT_TRUE(t.wait_for_text("Export the table as CSV to:")) << t.screen();
+  // the question gives way to a long path; the name says the campaign and the filter
+  ASSERT_TRUE(t.wait_for_text("/fig5-mini-strategy_adaptive-outcome_failure.csv_")) << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("Exported 4 trials")) << t.screen();
-  const std::string csv = read_file(dir_ / "fig5-mini-trials.csv");
+  const std::string csv = read_file(dir_ / "fig5-mini-strategy_adaptive-outcome_failure.csv");
   EXPECT_EQ(count(csv, "\n"), 5) << csv;
   EXPECT_EQ(csv.rfind("campaign,", 0), 0U) << csv;
   EXPECT_EQ(count(csv, ",failure,"), 4) << csv;
-  EXPECT_FALSE(std::filesystem::exists(dir_ / "fig5-mini-trials.csv.tmp"));
+  EXPECT_FALSE(
+      std::filesystem::exists(dir_ / "fig5-mini-strategy_adaptive-outcome_failure.csv.tmp"));
 }
 
 TEST_F(ConsoleTest, ResizeToASmallerSizeRedrawsWithoutGarbage) {

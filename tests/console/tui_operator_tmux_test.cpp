@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -395,6 +396,78 @@ TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
   t.keys({"3"});
   ASSERT_TRUE(t.wait_for_text("Campaign row finished", 120s)) << t.screen();
   ASSERT_TRUE(t.wait_for_text("cursor x +0 mm, y +0 mm: adaptive ")) << t.screen();
+}
+
+TEST_P(Operator, ExportsAskBeforeReplacingAndRefuseStrayNames) {
+  write_fixture_db(db());
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("fig5-mini")) << t->screen();
+  t->keys({"4"});
+  ASSERT_TRUE(t->wait_for_text("50 of 50 trials")) << t->screen();
+  t->type("/outcome=failure");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("20 of 50 trials")) << t->screen();
+  // named after the campaign and the filter
+  const auto csv = dir_ / "fig5-mini-outcome_failure.csv";
+  t->keys({"c"});
+  ASSERT_TRUE(t->wait_for_text("fig5-mini-outcome_failure.csv_")) << t->screen();
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Exported 20 trials")) << t->screen();
+  const std::string first = read_file(csv);
+  EXPECT_EQ(std::count(first.begin(), first.end(), '\n'), 21) << first;
+  // again: asked first; n keeps the file
+  t->keys({"c", "Enter"});
+  ASSERT_TRUE(t->wait_for_all({"exists already.", "Replace it?", "y: replace it", "n: keep it"}))
+      << t->screen();
+  t->keys({"n"});
+  ASSERT_TRUE(t->wait_for_text("nothing written")) << t->screen();
+  // a new filter, y replaces it
+  t->type("/outcome=failure strategy=adaptive");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("4 of 50 trials")) << t->screen();
+  t->keys({"c", "C-u"});
+  t->type(csv.string());
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Replace it?")) << t->screen();
+  t->keys({"y"});
+  ASSERT_TRUE(t->wait_for_text("Exported 4 trials")) << t->screen();
+  EXPECT_NE(read_file(csv), first);
+  // stray keys typed after the name: refused, nothing written
+  t->keys({"c"});
+  t->type("&tev 4d&~");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("name must end in .csv")) << t->screen();
+  t->keys({"Escape"});
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir_.path()))
+    files += e.path().string().find(".csv") != std::string::npos ? 1 : 0;
+  EXPECT_EQ(files, 1);
+}
+
+TEST_P(Operator, TheEmergencyBannerHasItsOwnKeysAndLeavesTheMapInView) {
+  write("long.toml", campaign_file_text(kLong));
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("does not exist yet")) << t->screen();
+  t->keys({"n"});
+  t->type("long.toml");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("running long", 30s)) << t->screen();
+  t->keys({"3"});
+  ASSERT_TRUE(t->wait_for_text("cursor x +0 mm", 30s)) << t->screen();
+  t->keys({"F12"});
+  ASSERT_TRUE(t->wait_for_text("EMERGENCY STOP (F12)")) << t->screen();
+  // the map stays above the banner; the key bar says what works now
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return s.find("map 1 of 1") != std::string::npos &&
+           s.find("cursor x +0 mm") != std::string::npos &&
+           row(s, -1) == "EnterAcknowledge F12Stop again";
+  })) << t->screen();
+  // once the campaign has stopped, the banner says so
+  ASSERT_TRUE(t->wait_for_all({"Campaign long has stopped: "}, {"stops after the trials"}, 60s))
+      << t->screen();
+  t->keys({"1", "Enter"});
+  ASSERT_TRUE(t->wait_for_all({"Emergency stop acknowledged.", "pPNG"}, {"EMERGENCY STOP"}))
+      << t->screen();
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, Operator, ::testing::Values(Size{80, 24}, Size{160, 48}),

@@ -149,7 +149,7 @@ TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
   ASSERT_TRUE(wait_run_ended(t)) << t.screen();
   EXPECT_EQ(stored(db()).size(), 1U);
   // the banner stays until Enter: the 1 typed before it is swallowed, so the map pane stays
-  ASSERT_TRUE(t.wait_for_text("Enter: acknowledge")) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("EnterAcknowledge F12Stop again")) << t.screen();
   t.keys({"1", "Enter"});
   ASSERT_TRUE(t.wait_for_all({"graspctl console"}, {"EMERGENCY STOP (F12)"})) << t.screen();
   EXPECT_NE(t.last_screen().find("pPNG"), std::string::npos) << t.last_screen();
