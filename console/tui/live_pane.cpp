@@ -132,9 +132,9 @@ void LivePane::draw(Canvas& c, int top, int height) {
     c.put(y++, 1,
           fit(single ? fmt::format("Single trial: {} of 1 done{}", progress->done, ended)
                      : fmt::format(
-                           "Campaign {}: {} of {} stored; this run: {} stored ({}), {:.0f} s{}",
-                           progress->campaign, progress->done, progress->total, this_run, outcomes,
-                           progress->elapsed, ended),
+                           "Campaign {}{}: {} of {} stored; this run: {} stored ({}), {:.0f} s",
+                           progress->campaign, ended, progress->done, progress->total, this_run,
+                           outcomes, progress->elapsed),
               c.cols() - 2),
           kHeading);
     if (!progress->error.empty()) {
@@ -152,22 +152,30 @@ void LivePane::draw(Canvas& c, int top, int height) {
   }
   if (y >= top + height) return;
   if (live->trial.empty()) {
-    c.put(
-        y + 1, 1,
-        guided
-            ? "The hand is starting: the first trial asks for its object in a moment."
-            : "No trial is running. Start a campaign in the Campaigns pane (r) to watch its trials "
-              "here.",
-        kDimmed);
+    if (guided) {
+      c.put(y + 1, 1, "The hand is starting: the first trial asks for its object in a moment.",
+            kDimmed);
+    } else {
+      c.put(y + 1, 1, "No trial is running.", kDimmed);
+      c.put(y + 2, 1, "Start a campaign in the Campaigns pane (r) to watch its trials here,",
+            kDimmed);
+      c.put(y + 3, 1, "or set up a single trial with t.", kDimmed);
+    }
     return;
   }
   c.put(y++, 1, fit("Trial: " + live->trial, c.cols() - 2), kBold);
   c.put(y++, 1,
-        fmt::format(
-            "Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J   object moved {:5.1f} mm{}",
-            live->phase, live->elapsed, live->wall, live->energy, live->object_displacement * 1e3,
-            live->finished ? "   outcome: " + live->outcome : ""),
+        fmt::format("Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J", live->phase,
+                    live->elapsed, live->wall, live->energy),
         kPlain);
+  // not the approach displacement of the stored results: this one is measured from the start
+  // of the trial to now, through every stage
+  c.put(y++, 1,
+        fit(fmt::format("{}object off its start {:.1f} mm (horizontal, since the trial began)",
+                        live->finished ? "outcome: " + live->outcome + "   " : "",
+                        live->object_displacement * 1e3),
+            c.cols() - 2),
+        live->finished ? kBold : kPlain);
   ++y;
   // per finger: contact marker, then the three joints as angle bars and torque bars
   const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
@@ -179,7 +187,25 @@ void LivePane::draw(Canvas& c, int top, int height) {
   c.put(y, 11,
         display_width(angles) <= angles_w ? angles : fit("angles [deg]: abd, base, med", angles_w),
         kHeading);
-  c.put(y++, 11 + 3 * (bar_w + 6) + 2, "joint torques [Nm]", kHeading);
+  // the torque bars' full scale: the smallest of 10, 25, 50 and 100 % of each joint's limit that
+  // holds every torque shown (a grasp uses little of the limits: bars of the whole limit stay
+  // empty)
+  double used = 0.0;
+  for (const LiveFinger& f : live->fingers)
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      if (f.tau_max[k] > 0) used = std::max(used, std::abs(f.tau[k]) / f.tau_max[k]);
+    }
+  double scale = 1.0;
+  for (const double s : {0.1, 0.25, 0.5}) {
+    if (used <= s) {
+      scale = s;
+      break;
+    }
+  }
+  c.put(y++, 11 + 3 * (bar_w + 6) + 2,
+        fmt::format("joint torques [Nm], bars full at {:.0f}% of the limit", scale * 100.0),
+        kHeading);
   for (const LiveFinger& f : live->fingers) {
     if (y >= top + height) return;
     int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);
@@ -194,7 +220,7 @@ void LivePane::draw(Canvas& c, int top, int height) {
     x += 2;
     for (int j = 0; j < kDofPerFinger; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
-      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] : 0.0;
+      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] / scale : 0.0;
       x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
       x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
     }

@@ -346,8 +346,8 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
       t.wait_for_all({"Trial: glue_stick form 2 top", "grasp 1"}, {}, std::chrono::seconds(60)))
       << t.screen();
   // the run has ended (the title no longer says it runs), so that q quits without asking
-  ASSERT_TRUE(
-      t.wait_for_all({"2 of 2 stored", "(finished)"}, {"running tiny"}, std::chrono::seconds(120)))
+  ASSERT_TRUE(t.wait_for_all({"Campaign tiny (finished): 2 of 2 stored"}, {"running tiny"},
+                             std::chrono::seconds(120)))
       << t.screen();
   t.keys({"1"});
   ASSERT_TRUE(t.wait_for_text("2/2")) << t.screen();

@@ -470,6 +470,52 @@ TEST_P(Operator, TheEmergencyBannerHasItsOwnKeysAndLeavesTheMapInView) {
       << t->screen();
 }
 
+TEST_P(Operator, TheSmallerPoints) {
+  write("one.toml", campaign_file_text(kOne));
+  auto t = start(console(db()));
+  ASSERT_TRUE(t->wait_for_text("does not exist yet")) << t->screen();
+  // the empty live pane says how to start a trial here
+  t->keys({"2"});
+  ASSERT_TRUE(t->wait_for_text("No trial is running.")) << t->screen();
+  EXPECT_NE(t->last_screen().find("or set up a single trial with t."), std::string::npos)
+      << t->last_screen();
+  // the help's keys in one column
+  t->keys({"F1"});
+  ASSERT_TRUE(t->wait_for_text("graspctl console: keys")) << t->screen();
+  const auto label_at = [](const std::string& s, const std::string& key) {
+    std::istringstream in(s);
+    for (std::string l; std::getline(in, l);) {
+      const auto k = l.find("  " + key + "  ");
+      if (k != std::string::npos) return l.find_first_not_of(' ', k + 2 + key.size());
+    }
+    return std::string::npos;
+  };
+  const std::string help = t->last_screen();
+  EXPECT_NE(label_at(help, "F1, ?"), std::string::npos) << help;
+  EXPECT_EQ(label_at(help, "F1, ?"), label_at(help, "Tab, Shift-Tab")) << help;
+  EXPECT_EQ(label_at(help, "q"), label_at(help, "t")) << help;
+  t->keys({"x"});
+  // a campaign of one trial: counts in the singular, the campaign's apart from this run's
+  t->keys({"1", "n"});
+  t->type("one.toml");
+  t->keys({"Enter", "2"});
+  ASSERT_TRUE(t->wait_for_text("Campaign one (finished): ", 60s)) << t->screen();
+  const std::string live = t->last_screen();
+  EXPECT_TRUE(std::regex_search(
+      live,
+      std::regex(
+          R"(Campaign one \(finished\): 1 of 1 stored; this run: 1 stored \(1 (success|failure|error), )")))
+      << live;
+  EXPECT_EQ(live.find("1 successes"), std::string::npos) << live;
+  // what the displacement measures, and the torque bars' scale
+  EXPECT_NE(live.find("object off its start"), std::string::npos) << live;
+  EXPECT_NE(live.find("outcome: "), std::string::npos) << live;
+  if (GetParam().cols >= 160) {
+    EXPECT_TRUE(std::regex_search(live, std::regex(R"(bars full at (10|25|50|100)% of the limit)")))
+        << live;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Sizes, Operator, ::testing::Values(Size{80, 24}, Size{160, 48}),
                          size_name);
 
