@@ -147,13 +147,14 @@ void QueryPane::draw(Canvas& c, int top, int height) {
     line(*shown[static_cast<std::size_t>(index)], top + 1 + i,
          index == cursor_.selected() ? kCursor : kPlain, false);
   }
+  // the count and the filter first, then the column cursor and the sort: short enough for 80
+  // columns
   std::string foot =
       fmt::format("{} of {} trials of {}", shown.size(), t.rows.size(), app_.campaign());
   if (!filter_.empty()) foot += "   filter: " + filter_.text();
-  if (!sort_column_.empty()) {
-    foot += fmt::format("   sorted by {}{}", sort_column_, sort_descending_ ? " (descending)" : "");
-  }
-  foot += fmt::format("   column {} of {}", column_ + 1, ncol);
+  foot += fmt::format("   column {}/{}", column_ + 1, ncol);
+  if (!sort_column_.empty())
+    foot += fmt::format("   sort: {} {}", sort_column_, sort_descending_ ? "↓" : "↑");
   c.put(top + height - 1, 1, fit(foot, c.cols() - 2), kDimmed);
   if (detail_ && !shown.empty()) {
     draw_detail(c, top, height, t, *shown[static_cast<std::size_t>(cursor_.selected())]);

@@ -6,6 +6,7 @@ graspctl_test(console_tests
 # the ncurses console: its parts on their own, and the whole console under tmux
 graspctl_test(console_tui_tests
   SOURCES tui_console_test.cpp tui_real_hand_tmux_test.cpp tui_operator_tmux_test.cpp
+          tui_session_tmux_test.cpp
           tui_fixture.cpp tui_tmux.cpp
   DEPENDS graspctl_test_support graspctl::storage fmt::fmt
   LABELS integration)

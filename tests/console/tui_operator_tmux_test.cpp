@@ -271,18 +271,18 @@ TEST_P(Operator, QueryPaneIsMadeForTriage) {
   // End: the last column, with the table filling the screen from its left; Home: the first
   t->keys({"End"});
   ASSERT_TRUE(t->wait_for([](const std::string& s) {
-    return std::regex_search(s, std::regex(R"(column ([0-9]+) of \1)"));
+    return std::regex_search(s, std::regex(R"(column ([0-9]+)/\1(?![0-9]))"));
   })) << t->screen();
   EXPECT_NE(row(t->last_screen(), 1).substr(0, 1), " ") << t->last_screen();
   t->keys({"Home"});
-  ASSERT_TRUE(t->wait_for_text("column 1 of ")) << t->screen();
+  ASSERT_TRUE(t->wait_for_text("column 1/")) << t->screen();
   // sort by offset_x_mm (the fifth column): ascending, then descending
   t->keys({"Right", "Right", "Right", "Right", "o"});
-  ASSERT_TRUE(t->wait_for_text("sorted by offset_x_mm")) << t->screen();
+  ASSERT_TRUE(t->wait_for_text("sort: offset_x_mm ↑")) << t->screen();
   EXPECT_TRUE(std::regex_search(row(t->last_screen(), 2), std::regex(R"(top +\S+ +-10 )")))
       << t->last_screen();
   t->keys({"o"});
-  ASSERT_TRUE(t->wait_for_text("sorted by offset_x_mm (descending)")) << t->screen();
+  ASSERT_TRUE(t->wait_for_text("sort: offset_x_mm ↓")) << t->screen();
   EXPECT_TRUE(std::regex_search(row(t->last_screen(), 2), std::regex(R"(top +\S+ +10 )")))
       << t->last_screen();
   // one row, every column
