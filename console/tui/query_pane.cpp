@@ -173,7 +173,7 @@ void QueryPane::draw_detail(Canvas& c, int top, int height, const Table& t,
   const int lines = std::max(1, height - 3);  // the box's lines for columns
   detail_top_ = std::clamp(detail_top_, 0, std::max(0, n - lines));
   for (int i = 0; i < height; ++i)
-    c.fill(top + i, 1, c.cols() - 2, box);
+    c.fill(top + i, 0, c.cols(), box);
   c.put(top, 2,
         fit(fmt::format("Trial {} of {}: every column ({}-{} of {}; Up/Down scroll, Esc closes)",
                         cursor_.selected() + 1, cursor_.count(), detail_top_ + 1,
