@@ -315,3 +315,32 @@ TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
 
 }  // namespace
 }  // namespace graspctl::tui
+
+namespace graspctl::tui {
+namespace {
+
+TEST(App, MessagesThatAreNoErrorsExpireErrorsStay) {
+  test::TempDir dir;
+  Log log(dir / "console.log");
+  AppConfig config;
+  config.db_label = "fake.db";
+  config.data = [] { return std::make_unique<FakeSource>(); };
+  config.message_life = std::chrono::milliseconds(1);
+  App app(std::move(config), log);
+  TextCanvas c(24, 90);
+  app.message("a passing remark");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  app.draw(c);
+  EXPECT_EQ(c.text().find("a passing remark"), std::string::npos) << c.text();
+  app.message("something went wrong", true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  app.draw(c);
+  EXPECT_NE(c.line(22).find("something went wrong"), std::string::npos) << c.text();
+  // Esc clears it
+  app.handle(Key::of(Key::Kind::kEscape));
+  app.draw(c);
+  EXPECT_EQ(c.text().find("something went wrong"), std::string::npos) << c.text();
+}
+
+}  // namespace
+}  // namespace graspctl::tui
