@@ -133,7 +133,12 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
     return;
   }
   if (!snap->error.empty()) {
-    c.put(top + 2, 1, fit(snap->error, c.cols() - 2), Style{ColorPair::kBad, true});
+    // the whole reason, over as many lines as it takes
+    int y = top + 2;
+    for (const std::string& line : wrap_text(snap->error, c.cols() - 2)) {
+      if (y >= top + height) break;
+      c.put(y++, 1, line, Style{ColorPair::kBad, true});
+    }
     return;
   }
   if (list.empty()) {

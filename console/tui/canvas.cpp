@@ -2,6 +2,7 @@
 
 #include <curses.h>
 
+#include <algorithm>
 #include <climits>
 #include <cwchar>
 
@@ -56,6 +57,26 @@ std::string fit(std::string_view utf8, int width) {
   }
   out.append(static_cast<std::size_t>(width > used ? width - used : 0), ' ');
   return out;
+}
+
+std::vector<std::string> wrap_text(std::string_view utf8, int width) {
+  std::vector<std::string> lines;
+  std::string line;
+  std::size_t pos = 0;
+  while (pos < utf8.size()) {
+    const std::size_t end = std::min(utf8.find(' ', pos), utf8.size());
+    const std::string word(utf8.substr(pos, end - pos));
+    pos = end + 1;
+    if (word.empty()) continue;
+    if (!line.empty() && display_width(line + " " + word) > width) {
+      lines.push_back(line);
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    if (display_width(line) > width) line = fit(line, width);
+  }
+  if (!line.empty()) lines.push_back(line);
+  return lines;
 }
 
 void Canvas::fill(int y, int x, int n, Style style) {

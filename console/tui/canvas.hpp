@@ -36,6 +36,9 @@ int display_width(std::wstring_view text) noexcept;
 int display_width(std::string_view utf8);
 //! The text cut (or padded with spaces) to exactly width columns.
 std::string fit(std::string_view utf8, int width);
+//! The text's words (split at spaces) in lines of at most width columns; a word longer than a line
+//! is cut.
+std::vector<std::string> wrap_text(std::string_view utf8, int width);
 
 class Canvas {
  public:

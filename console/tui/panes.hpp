@@ -94,7 +94,8 @@ class QueryPane final : public Pane {
   bool handle(const Key& key) override;
   std::vector<KeyHint> hints() const override;
   std::vector<KeyHint> help() const override;
-  bool filterable() const override { return true; }
+  //! Not while the row view is open: its keys are its own.
+  bool filterable() const override { return !detail_; }
   std::string filter() const override { return filter_.text(); }
   void set_filter(const std::string& text) override;
 

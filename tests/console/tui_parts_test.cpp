@@ -234,6 +234,12 @@ TEST(LineEditor, EditsLikeAShellRecallsAndCompletes) {
   EXPECT_FALSE(e.handle(Key::of(Key::Kind::kEnter)));
 }
 
+TEST(TextCanvas, WrapsWordsIntoLinesOfAWidth) {
+  EXPECT_EQ(wrap_text("a bb  ccc dddd", 6), (std::vector<std::string>{"a bb", "ccc", "dddd"}));
+  EXPECT_EQ(wrap_text("abcdefgh", 4), (std::vector<std::string>{"abcd"}));
+  EXPECT_TRUE(wrap_text("   ", 4).empty());
+}
+
 TEST(PromptHistory, KeepsEachEntryOnceLatestLast) {
   PromptHistory h;
   h.add("filter", "a");

@@ -63,8 +63,9 @@ TEST_P(Session, AnOperatorsSessionFromNewCampaignToQuit) {
       dir_.path(), cols, rows,
       "cd '" + dir_.path().string() + "' && " +
           graspctl_command({"console", "--db", (dir_ / "lab.db").string(), "--poll-ms", "100"}));
-  ASSERT_NO_FATAL_FAILURE(expect_screen("01-empty", {"does not exist yet: press n"}, {},
-                                        "F1Help F12E-STOP TabPane /Filter rRun sStop nNew"));
+  ASSERT_NO_FATAL_FAILURE(expect_screen("01-empty",
+                                        {"does not exist yet: press n", "the file is made then"},
+                                        {}, "F1Help F12E-STOP TabPane /Filter rRun sStop nNew"));
   // n: the presets and the file, completed
   t_->keys({"n"});
   ASSERT_NO_FATAL_FAILURE(expect_screen(
@@ -118,7 +119,7 @@ TEST_P(Session, AnOperatorsSessionFromNewCampaignToQuit) {
   ASSERT_NO_FATAL_FAILURE(expect_screen("11-sorted", {"offset_x_mm↑", "column 5/"}, {}, "F1Help"));
   t_->keys({"Enter"});
   ASSERT_NO_FATAL_FAILURE(expect_screen("12-row", {"every column", "failure_reason", "seed"}, {},
-                                        "F1Help F12E-STOP TabPane /Filter ↑↓Scroll EscClose"));
+                                        "F1Help F12E-STOP TabPane ↑↓Scroll EscClose qQuit"));
   t_->keys({"Escape", "c"});
   ASSERT_NO_FATAL_FAILURE(
       expect_screen("13-export", {"session-outcome_failure.csv_"}, {}, "F1Help"));
