@@ -2,6 +2,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -21,6 +25,19 @@
 
 namespace graspctl {
 namespace {
+
+// why the database cannot be written, or "": the file (when it exists) and its folder (where
+// SQLite keeps its journal) must both be writable
+std::string write_problem(const std::filesystem::path& db, const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (std::filesystem::exists(db, ec) && access(db.c_str(), W_OK) != 0) {
+    return fmt::format("{} is not writable: {}", db.string(), std::strerror(errno));
+  }
+  if (access(dir.c_str(), W_OK) != 0) {
+    return fmt::format("its folder {} is not writable: {}", dir.string(), std::strerror(errno));
+  }
+  return {};
+}
 
 struct ConsoleOptions {
   std::shared_ptr<std::string> db = std::make_shared<std::string>();
@@ -47,9 +64,21 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
         !problem.empty())
       throw ConfigError(fmt::format("--operator: {}", problem));
     const std::filesystem::path db = resolve_db_path(*opts->db);
-    const std::filesystem::path log_path = opts->log.empty()
-                                               ? db.parent_path() / "graspctl-console.log"
-                                               : std::filesystem::path(opts->log);
+    const std::filesystem::path dir = db.parent_path().empty() ? "." : db.parent_path();
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec)) {
+      throw ConfigError(
+          fmt::format("--db {}: the folder {} does not exist", db.string(), dir.string()));
+    }
+    const std::string read_only = write_problem(db, dir);
+    // the log beside the database, or in the temporary folder when that folder is read-only
+    std::filesystem::path log_path = opts->log;
+    if (log_path.empty()) {
+      log_path = (read_only.empty() || access(dir.c_str(), W_OK) == 0
+                      ? dir
+                      : std::filesystem::temp_directory_path()) /
+                 "graspctl-console.log";
+    }
     refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
                                 {CommandFile::Kind::kOutput, "--log", log_path}});
     // before the log file is made: a console that cannot start leaves no file behind
@@ -66,7 +95,8 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     config.run = tui::make_campaign_runner(db);
     config.poll = std::chrono::milliseconds(opts->poll_ms);
     config.operator_name = opts->operator_name;
-    config.export_dir = db.parent_path().empty() ? "." : db.parent_path();
+    config.read_only = read_only;
+    config.export_dir = dir;
     {
       // the terminal outlives the app: its workers end (and the log says so) before curses does
       tui::Terminal terminal;

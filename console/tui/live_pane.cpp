@@ -10,15 +10,18 @@
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
+#include "sim/object_catalogue.hpp"
 
 namespace graspctl::tui {
 namespace {
 
 constexpr Style kHeading{ColorPair::kDefault, true};
-constexpr Style kContact{ColorPair::kBad, true};
-constexpr Style kFree{ColorPair::kGood};
+// contact by the marker's shape (● in contact, ○ free), not by a colour that means success or
+// failure elsewhere
+constexpr Style kContact{ColorPair::kDefault, true};
+constexpr Style kFree{ColorPair::kDefault, false, false, true};
 constexpr Style kBarStyle{ColorPair::kInfo};
-constexpr Style kTorqueStyle{ColorPair::kWarn};
+constexpr Style kTorqueStyle{ColorPair::kInfo};
 
 double deg(double rad) {
   return rad * 180.0 / std::numbers::pi;
@@ -118,12 +121,21 @@ void LivePane::draw(Canvas& c, int top, int height) {
   const GuideStage stage = guided ? app_.runner().guide().stage() : GuideStage::kIdle;
   const bool single = progress->campaign == "single trial";
   if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
+    // the campaign's count (every run's) apart from this run's outcomes
+    const int this_run = progress->successes + progress->failures + progress->errors;
+    const std::string outcomes =
+        fmt::format("{}, {}, {}", plural(progress->successes, "success", "successes"),
+                    plural(progress->failures, "failure", "failures"),
+                    plural(progress->errors, "error", "errors"));
+    const std::string ended =
+        progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : "";
     c.put(y++, 1,
-          fmt::format("{}: {} of {} {}, {} successes, {} failures, {} errors, {:.0f} s{}",
-                      single ? std::string("Single trial") : "Campaign " + progress->campaign,
-                      progress->done, progress->total, single ? "done" : "stored",
-                      progress->successes, progress->failures, progress->errors, progress->elapsed,
-                      progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : ""),
+          fit(single ? fmt::format("Single trial: {} of 1 done{}", progress->done, ended)
+                     : fmt::format(
+                           "Campaign {}{}: {} of {} stored; this run: {} stored ({}), {:.0f} s",
+                           progress->campaign, ended, progress->done, progress->total, this_run,
+                           outcomes, progress->elapsed),
+              c.cols() - 2),
           kHeading);
     if (!progress->error.empty()) {
       c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
@@ -140,22 +152,30 @@ void LivePane::draw(Canvas& c, int top, int height) {
   }
   if (y >= top + height) return;
   if (live->trial.empty()) {
-    c.put(
-        y + 1, 1,
-        guided
-            ? "The hand is starting: the first trial asks for its object in a moment."
-            : "No trial is running. Start a campaign in the Campaigns pane (r) to watch its trials "
-              "here.",
-        kDimmed);
+    if (guided) {
+      c.put(y + 1, 1, "The hand is starting: the first trial asks for its object in a moment.",
+            kDimmed);
+    } else {
+      c.put(y + 1, 1, "No trial is running.", kDimmed);
+      c.put(y + 2, 1, "Start a campaign in the Campaigns pane (r) to watch its trials here,",
+            kDimmed);
+      c.put(y + 3, 1, "or set up a single trial with t.", kDimmed);
+    }
     return;
   }
   c.put(y++, 1, fit("Trial: " + live->trial, c.cols() - 2), kBold);
   c.put(y++, 1,
-        fmt::format(
-            "Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J   object moved {:5.1f} mm{}",
-            live->phase, live->elapsed, live->wall, live->energy, live->object_displacement * 1e3,
-            live->finished ? "   outcome: " + live->outcome : ""),
+        fmt::format("Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J", live->phase,
+                    live->elapsed, live->wall, live->energy),
         kPlain);
+  // not the approach displacement of the stored results: this one is measured from the start
+  // of the trial to now, through every stage
+  c.put(y++, 1,
+        fit(fmt::format("{}object off its start {:.1f} mm (horizontal, since the trial began)",
+                        live->finished ? "outcome: " + live->outcome + "   " : "",
+                        live->object_displacement * 1e3),
+            c.cols() - 2),
+        live->finished ? kBold : kPlain);
   ++y;
   // per finger: contact marker, then the three joints as angle bars and torque bars
   const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
@@ -167,7 +187,25 @@ void LivePane::draw(Canvas& c, int top, int height) {
   c.put(y, 11,
         display_width(angles) <= angles_w ? angles : fit("angles [deg]: abd, base, med", angles_w),
         kHeading);
-  c.put(y++, 11 + 3 * (bar_w + 6) + 2, "joint torques [Nm]", kHeading);
+  // the torque bars' full scale: the smallest of 10, 25, 50 and 100 % of each joint's limit that
+  // holds every torque shown (a grasp uses little of the limits: bars of the whole limit stay
+  // empty)
+  double used = 0.0;
+  for (const LiveFinger& f : live->fingers)
+    for (int j = 0; j < kDofPerFinger; ++j) {
+      const std::size_t k = static_cast<std::size_t>(j);
+      if (f.tau_max[k] > 0) used = std::max(used, std::abs(f.tau[k]) / f.tau_max[k]);
+    }
+  double scale = 1.0;
+  for (const double s : {0.1, 0.25, 0.5}) {
+    if (used <= s) {
+      scale = s;
+      break;
+    }
+  }
+  c.put(y++, 11 + 3 * (bar_w + 6) + 2,
+        fmt::format("joint torques [Nm], bars full at {:.0f}% of the limit", scale * 100.0),
+        kHeading);
   for (const LiveFinger& f : live->fingers) {
     if (y >= top + height) return;
     int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);
@@ -182,7 +220,7 @@ void LivePane::draw(Canvas& c, int top, int height) {
     x += 2;
     for (int j = 0; j < kDofPerFinger; ++j) {
       const std::size_t k = static_cast<std::size_t>(j);
-      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] : 0.0;
+      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] / scale : 0.0;
       x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
       x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
     }
@@ -205,46 +243,69 @@ void LivePane::draw(Canvas& c, int top, int height) {
 
 namespace {
 
+// checks the words given so far, in order, so that a prompt can name the first wrong one as it
+// is typed
+void check_trial_words(const std::vector<std::string>& w, RunRequest& r) {
+  const auto& catalogue = sim::ObjectCatalogue::default_catalogue();
+  if (!w.empty() && !catalogue.contains(w[0])) {
+    std::string known;
+    for (const auto& o : catalogue.objects())
+      known += (known.empty() ? "" : ", ") + o.id;
+    throw ConfigError("object '" + w[0] + "': not in the catalogue (" + known + ")");
+  }
+  if (!w.empty()) r.trial.object = w[0];
+  if (w.size() > 1) {
+    const auto form = parse_number(w[1]);
+    if (!form || (*form != 2 && *form != 3 && *form != 5)) {
+      throw ConfigError("form '" + w[1] + "': expected 2, 3 or 5");
+    }
+    r.trial.form = static_cast<int>(*form);
+  }
+  if (w.size() > 2) {
+    const auto approach = parse_approach(w[2]);
+    if (!approach) throw ConfigError("approach '" + w[2] + "': expected top or side");
+    r.trial.approach = *approach;
+  }
+  if (w.size() > 3) {
+    const auto strategy = parse_strategy(w[3]);
+    if (!strategy) throw ConfigError("strategy '" + w[3] + "': expected adaptive or non_adaptive");
+    r.trial.strategy = *strategy;
+  }
+  if (w.size() > 4) {
+    const std::size_t comma = w[4].find(',');
+    const auto x = parse_number(w[4].substr(0, comma));
+    const auto y = comma == std::string::npos ? std::nullopt : parse_number(w[4].substr(comma + 1));
+    if (!x || !y || std::abs(*x) > 100 || std::abs(*y) > 100) {
+      throw ConfigError("offset '" + w[4] + "': expected X,Y in mm within +-100, e.g. 20,0");
+    }
+    // millimetres at the operator's edge, metres inside
+    r.trial.offset_x = *x * 1e-3;
+    r.trial.offset_y = *y * 1e-3;
+  }
+  if (w.size() > 5) {
+    const auto seed = parse_number(w[5]);
+    if (!seed || *seed < 0 || *seed != std::floor(*seed)) {
+      throw ConfigError("seed '" + w[5] + "': expected a whole number >= 0");
+    }
+    r.trial.seed = static_cast<std::uint64_t>(*seed);
+  }
+}
+
 // "OBJECT FORM APPROACH STRATEGY X,Y SEED [rt]", offsets in mm
 RunRequest parse_trial(const std::string& text) {
   std::istringstream in(text);
   std::vector<std::string> w;
   for (std::string word; in >> word;)
     w.push_back(word);
+  RunRequest r;
+  r.single = true;
+  check_trial_words(w, r);
   if (w.size() < 6 || w.size() > 7 || (w.size() == 7 && w[6] != "rt")) {
     throw ConfigError(
         "expected OBJECT FORM APPROACH STRATEGY X,Y SEED [rt], e.g. glue_stick 2 top adaptive "
         "20,0 7 rt");
   }
-  RunRequest r;
-  r.single = true;
   r.real_time = w.size() == 7;
-  r.trial.object = w[0];
-  const auto form = parse_number(w[1]);
-  if (!form || (*form != 2 && *form != 3 && *form != 5)) {
-    throw ConfigError("form '" + w[1] + "': expected 2, 3 or 5");
-  }
-  r.trial.form = static_cast<int>(*form);
-  const auto approach = parse_approach(w[2]);
-  if (!approach) throw ConfigError("approach '" + w[2] + "': expected top or side");
-  r.trial.approach = *approach;
-  const auto strategy = parse_strategy(w[3]);
-  if (!strategy) throw ConfigError("strategy '" + w[3] + "': expected adaptive or non_adaptive");
-  r.trial.strategy = *strategy;
-  const std::size_t comma = w[4].find(',');
-  const auto x = parse_number(w[4].substr(0, comma));
-  const auto y = comma == std::string::npos ? std::nullopt : parse_number(w[4].substr(comma + 1));
-  if (!x || !y || std::abs(*x) > 100 || std::abs(*y) > 100) {
-    throw ConfigError("offset '" + w[4] + "': expected X,Y in mm within +-100, e.g. 20,0");
-  }
-  // millimetres at the operator's edge, metres inside
-  r.trial.offset_x = *x * 1e-3;
-  r.trial.offset_y = *y * 1e-3;
-  const auto seed = parse_number(w[5]);
-  if (!seed || *seed < 0 || *seed != std::floor(*seed)) {
-    throw ConfigError("seed '" + w[5] + "': expected a whole number >= 0");
-  }
-  r.trial.seed = static_cast<std::uint64_t>(*seed);
   return r;
 }
 
@@ -274,18 +335,33 @@ bool LivePane::handle(const Key& key) {
     } else if (app_.runner().running()) {
       app_.message("Work is running already; stop it first (s).", true);
     } else {
-      app_.prompt("Trial (OBJECT FORM APPROACH STRATEGY X,Y[mm] SEED [rt]): ",
-                  "glue_stick 2 top adaptive 0,0 1 rt", [this](const std::string& text) {
-                    const RunRequest r = parse_trial(text);
-                    app_.runner().start(r);
-                    app_.message("Single trial started.");
-                  });
+      // the last trial offered again; each word checked as it is typed
+      const std::string last = app_.last_entry("trial");
+      PromptOptions options{"trial", {}, [](const std::string& text) -> std::string {
+                              try {
+                                parse_trial(text);
+                                return {};
+                              } catch (const Error& e) {
+                                return e.what();
+                              }
+                            }};
+      app_.prompt(
+          "Trial (OBJECT FORM APPROACH STRATEGY X,Y[mm] SEED [rt]): ",
+          last.empty() ? "glue_stick 2 top adaptive 0,0 1 rt" : last,
+          [this](const std::string& text) {
+            const RunRequest r = parse_trial(text);
+            app_.runner().start(r);
+            app_.message("Starting the single trial...");
+          },
+          std::move(options));
     }
     return true;
   }
   if (key.is(U's') && app_.runner().running()) {
     app_.runner().request_stop();
-    app_.message("Stopping after the trials in progress...");
+    app_.message(app_.runner().progress.get()->campaign == "single trial"
+                     ? "Stopping the single trial now..."
+                     : "Stopping after the trials in progress...");
     return true;
   }
   return false;

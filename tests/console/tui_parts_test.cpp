@@ -10,6 +10,7 @@
 #include "console/tui/app.hpp"
 #include "console/tui/canvas.hpp"
 #include "console/tui/filter.hpp"
+#include "console/tui/line_editor.hpp"
 #include "console/tui/list_view.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/panes.hpp"
@@ -128,11 +129,15 @@ TEST(MapCells, ClassesFollowTheHalfSuccessRule) {
   EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 9, 10}), CellClass::kNonAdaptiveOnly);
   EXPECT_EQ(classify(MapCell{0, 0, 4, 10, 0, 10}), CellClass::kNeither);
   EXPECT_EQ(classify(MapCell{0, 0, 1, 1, 0, 0}), CellClass::kAdaptiveOnly);
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 10, 10, 9, 10}), "██");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 0, 10}), "▓▓");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 0, 10}), "▒▒");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 0, 10}), "··");
-  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 0, 0, 0}), "  ");
+  // the class by shape, the rate by density (both) or case (one strategy only)
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 10, 10, 9, 10}), "█");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 7, 10}), "▓");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 6, 10}), "▒");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 8, 10, 0, 10}), "A");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 5, 10, 0, 10}), "a");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 9, 10}), "N");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 10, 0, 10}), "·");
+  EXPECT_EQ(cell_glyph(MapCell{0, 0, 0, 0, 0, 0}), " ");
 }
 
 TEST(TextCanvas, ClipsAtTheEdgesByDisplayColumns) {
@@ -193,6 +198,80 @@ TEST(Log, ClosesThatFailGoToTheLogWhileTheConsoleRuns) {
   set_close_report(before);
 }
 
+TEST(LineEditor, EditsLikeAShellRecallsAndCompletes) {
+  LineEditor e;
+  e.start("outcome=failure", {"old one", "older"}, {"demo", "demo-long", "paper-fig5"});
+  e.handle(Key::of(Key::Kind::kCtrlW));
+  EXPECT_EQ(e.text(), "");
+  for (char32_t c : std::u32string(U"a b  c"))
+    e.handle(Key::character(c));
+  e.handle(Key::of(Key::Kind::kCtrlW));
+  EXPECT_EQ(e.text(), "a b  ");
+  e.handle(Key::of(Key::Kind::kCtrlU));
+  EXPECT_EQ(e.text(), "");
+  // Up: the latest entry first; Down back to what was being typed
+  e.handle(Key::character(U'd'));
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "older");
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "old one");
+  e.handle(Key::of(Key::Kind::kUp));
+  EXPECT_EQ(e.text(), "old one");
+  e.handle(Key::of(Key::Kind::kDown));
+  e.handle(Key::of(Key::Kind::kDown));
+  EXPECT_EQ(e.text(), "d");
+  // Tab: as far as every match agrees
+  e.handle(Key::of(Key::Kind::kTab));
+  EXPECT_EQ(e.text(), "demo");
+  EXPECT_EQ(e.matches(), (std::vector<std::string>{"demo", "demo-long"}));
+  e.handle(Key::character(U'-'));
+  e.handle(Key::of(Key::Kind::kTab));
+  EXPECT_EQ(e.text(), "demo-long");
+  // a multi-byte character goes with one Backspace
+  e.handle(Key::character(U'é'));
+  e.handle(Key::of(Key::Kind::kBackspace));
+  EXPECT_EQ(e.text(), "demo-long");
+  EXPECT_FALSE(e.handle(Key::of(Key::Kind::kEnter)));
+}
+
+TEST(TextCanvas, WrapsWordsIntoLinesOfAWidth) {
+  EXPECT_EQ(wrap_text("a bb  ccc dddd", 6), (std::vector<std::string>{"a bb", "ccc", "dddd"}));
+  EXPECT_EQ(wrap_text("abcdefgh", 4), (std::vector<std::string>{"abcd"}));
+  EXPECT_TRUE(wrap_text("   ", 4).empty());
+}
+
+TEST(PromptHistory, KeepsEachEntryOnceLatestLast) {
+  PromptHistory h;
+  h.add("filter", "a");
+  h.add("filter", "b");
+  h.add("filter", "a");
+  h.add("filter", "");
+  h.add("trial", "x");
+  EXPECT_EQ(h.of("filter"), (std::vector<std::string>{"b", "a"}));
+  EXPECT_TRUE(h.of("none").empty());
+}
+
+TEST(QueryTable, KeyColumnsFirstEllipsisAndSort) {
+  const std::vector<std::string> cols{"campaign", "trial_id", "outcome", "object", "note", "form"};
+  EXPECT_EQ(triage_order(cols), (std::vector<std::size_t>{3, 5, 2, 0, 1, 4}));
+  EXPECT_EQ(fit_ellipsis("approach_displacement_mm", 8), "approac…");
+  EXPECT_EQ(fit_ellipsis("abc", 5), "abc  ");
+  const std::vector<std::vector<std::string>> table{{"10"}, {""}, {"-5"}, {"abc"}, {"2.5"}};
+  std::vector<const std::vector<std::string>*> rows;
+  for (const auto& r : table)
+    rows.push_back(&r);
+  const auto first_cells = [&] {
+    std::vector<std::string> out;
+    for (const auto* r : rows)
+      out.push_back((*r)[0]);
+    return out;
+  };
+  sort_rows(rows, 0, false);
+  EXPECT_EQ(first_cells(), (std::vector<std::string>{"-5", "2.5", "10", "abc", ""}));
+  sort_rows(rows, 0, true);
+  EXPECT_EQ(first_cells(), (std::vector<std::string>{"10", "2.5", "-5", "abc", ""}));
+}
+
 TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
   test::TempDir dir;
   Log log(dir / "console.log");
@@ -230,9 +309,43 @@ TEST(App, DrawsPanesAndHandlesTheGlobalKeys) {
   TextCanvas tiny(5, 30);
   app.draw(tiny);
   EXPECT_NE(tiny.text().find("too small"), std::string::npos) << tiny.text();
+  // and takes no key while it is: nothing acts unseen
+  app.handle(Key::character(U'3'));
+  app.handle(Key::character(U'q'));
   EXPECT_FALSE(app.done());
+  EXPECT_EQ(app.current(), App::kCampaigns);
+  app.draw(c);
   app.handle(Key::character(U'q'));
   EXPECT_TRUE(app.done());
+}
+
+}  // namespace
+}  // namespace graspctl::tui
+
+namespace graspctl::tui {
+namespace {
+
+TEST(App, MessagesThatAreNoErrorsExpireErrorsStay) {
+  test::TempDir dir;
+  Log log(dir / "console.log");
+  AppConfig config;
+  config.db_label = "fake.db";
+  config.data = [] { return std::make_unique<FakeSource>(); };
+  config.message_life = std::chrono::milliseconds(1);
+  App app(std::move(config), log);
+  TextCanvas c(24, 90);
+  app.message("a passing remark");
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  app.draw(c);
+  EXPECT_EQ(c.text().find("a passing remark"), std::string::npos) << c.text();
+  app.message("something went wrong", true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  app.draw(c);
+  EXPECT_NE(c.line(22).find("something went wrong"), std::string::npos) << c.text();
+  // Esc clears it
+  app.handle(Key::of(Key::Kind::kEscape));
+  app.draw(c);
+  EXPECT_EQ(c.text().find("something went wrong"), std::string::npos) << c.text();
 }
 
 }  // namespace
