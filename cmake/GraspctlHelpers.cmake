@@ -7,11 +7,6 @@ target_compile_options(graspctl_options INTERFACE
 if(GRASPCTL_WERROR)
   target_compile_options(graspctl_options INTERFACE -Werror)
 endif()
-if(GRASPCTL_SANITIZE)
-  target_compile_options(graspctl_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  target_link_options(graspctl_options INTERFACE -fsanitize=address,undefined)
-endif()
 
 # graspctl_library(NAME SOURCES... DEPENDS targets...): the library of one top-level folder, with
 # the alias graspctl::NAME; its headers are included as "NAME/header.hpp".
@@ -47,6 +42,9 @@ function(graspctl_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  set(properties TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  if(GRASPCTL_SANITIZER_ENV)
+    list(APPEND properties ENVIRONMENT "${GRASPCTL_SANITIZER_ENV}")
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

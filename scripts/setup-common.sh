@@ -2,6 +2,7 @@
 # Shared set-up for scripts/run-demo and scripts/run-tests: installs the Debian packages that are
 # missing (and only those), then configures and builds graspctl with CMake into build/.
 # Sourced, not run. Honours BUILD_DIR, BUILD_TYPE (default Release) and GRASPCTL_CMAKE_ARGS.
+# configure_and_build_in builds elsewhere (scripts/run-tests: the sanitizer build).
 set -euo pipefail
 
 GRASPCTL_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -16,11 +17,13 @@ GRASPCTL_BUILD_PACKAGES=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
 )
 # what the test suite needs on top: the test frameworks, a terminal for the console tests,
-# and a real kernel with CAN under qemu for the CAN bus tests
+# a real kernel with CAN under qemu for the CAN bus tests, and clang with its sanitizer and
+# libFuzzer run-time libraries and the symbolizer for the sanitizer build (build-sanitize/)
 GRASPCTL_TEST_PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev tmux can-utils
   qemu-system-x86 linux-image-amd64 busybox-static cpio gzip kmod
   clang-format clang-tidy
+  clang-14 libclang-rt-14-dev llvm-14
 )
 
 # install_missing PKG...: apt-get install only the packages dpkg does not list as installed
@@ -44,7 +47,13 @@ install_missing() {
 
 # configure_and_build [CMAKE_ARGS...]: configure build/ (once) and build every target
 configure_and_build() {
-  cmake -S "$GRASPCTL_ROOT" -B "$BUILD_DIR" -G Ninja -DCMAKE_BUILD_TYPE="$BUILD_TYPE" \
-    ${GRASPCTL_CMAKE_ARGS:-} "$@"
-  cmake --build "$BUILD_DIR" --parallel "$(nproc)"
+  configure_and_build_in "$BUILD_DIR" -DCMAKE_BUILD_TYPE="$BUILD_TYPE" "$@"
+}
+
+# configure_and_build_in DIR [CMAKE_ARGS...]: the same in the build directory DIR
+configure_and_build_in() {
+  local dir="$1"
+  shift
+  cmake -S "$GRASPCTL_ROOT" -B "$dir" -G Ninja ${GRASPCTL_CMAKE_ARGS:-} "$@"
+  cmake --build "$dir" --parallel "$(nproc)"
 }

@@ -431,8 +431,9 @@ std::vector<std::pair<std::string, std::vector<double>>> TrialStore::swept_value
   s.bind(1, campaign_id);
   while (s.step()) {
     for (const auto& [name, value] : decode_params(s.column_text(0))) {
-      auto it =
-          std::find_if(out.begin(), out.end(), [&](const auto& e) { return e.first == name; });
+      // an init-capture: clang 14 cannot capture a structured binding
+      auto it = std::find_if(out.begin(), out.end(),
+                             [&wanted = name](const auto& e) { return e.first == wanted; });
       if (it == out.end()) it = out.emplace(out.end(), name, std::vector<double>{});
       if (std::find(it->second.begin(), it->second.end(), value) == it->second.end())
         it->second.push_back(value);

@@ -1,0 +1,69 @@
+# The sanitizer and fuzzer builds (docs/reliability.md).
+#
+# GRASPCTL_SANITIZE: every target of the project (libraries, the graspctl executable, the tests)
+# is compiled and linked with AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
+# and any finding ends the program (-fno-sanitize-recover=all). The tests run with the options in
+# GRASPCTL_SANITIZER_ENV: halt_on_error=1 and the leak suppressions of
+# tests/sanitizers/lsan.supp (only what ncurses, OSMesa and ODE keep until exit).
+#
+# GRASPCTL_BUILD_FUZZERS: the libFuzzer targets of tests/fuzz (clang only). Implies
+# GRASPCTL_SANITIZE; every library is instrumented for libFuzzer's coverage with
+# -fsanitize=fuzzer-no-link, and each fuzz target links -fsanitize=fuzzer.
+
+if(GRASPCTL_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR
+      "GRASPCTL_BUILD_FUZZERS needs clang's libFuzzer, but the C++ compiler is "
+      "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER}: configure a build directory of its own with "
+      "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 (Debian 12: apt-get install "
+      "clang-14 libclang-rt-14-dev)")
+  endif()
+  if(NOT GRASPCTL_BUILD_TESTS)
+    message(FATAL_ERROR "GRASPCTL_BUILD_FUZZERS needs GRASPCTL_BUILD_TESTS=ON (the fuzz targets "
+      "and their smoke runs are part of the test suite, in tests/fuzz)")
+  endif()
+  set(GRASPCTL_SANITIZE ON CACHE BOOL
+    "Build with AddressSanitizer and UndefinedBehaviorSanitizer" FORCE)
+endif()
+
+set(GRASPCTL_SANITIZER_ENV "")
+if(GRASPCTL_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang|GNU")
+    message(FATAL_ERROR "GRASPCTL_SANITIZE needs clang or gcc, not ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  # on every target from here down, so that nothing is linked without the runtime it needs;
+  # frame pointers and line tables give reports whole stacks with file and line (line tables
+  # only: full debug information would double the build's time)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    set(debug_lines -gline-tables-only)
+  else()
+    set(debug_lines -g1)
+  endif()
+  set(GRASPCTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer ${debug_lines})
+  if(GRASPCTL_BUILD_FUZZERS)
+    list(APPEND GRASPCTL_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
+  endif()
+  add_compile_options(${GRASPCTL_SANITIZER_FLAGS})
+  add_link_options(${GRASPCTL_SANITIZER_FLAGS})
+
+  # the run-time options of every test (and of the graspctl processes the tests start)
+  set(GRASPCTL_LSAN_SUPPRESSIONS "${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
+  set(GRASPCTL_SANITIZER_ENV
+    "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"
+    "LSAN_OPTIONS=suppressions=${GRASPCTL_LSAN_SUPPRESSIONS}:print_suppressions=0")
+  # reports name functions, files and lines (Debian: llvm-14)
+  find_program(GRASPCTL_LLVM_SYMBOLIZER NAMES llvm-symbolizer-14 llvm-symbolizer
+    PATHS /usr/lib/llvm-14/bin)
+  if(GRASPCTL_LLVM_SYMBOLIZER)
+    list(APPEND GRASPCTL_SANITIZER_ENV "ASAN_SYMBOLIZER_PATH=${GRASPCTL_LLVM_SYMBOLIZER}")
+  endif()
+  # the same for a shell (scripts/run-tests, tests/fuzz/long-run.sh, a run by hand):
+  # source BUILD_DIR/sanitizer-environment.sh
+  set(exports "# the run-time options of the sanitizers of this build (cmake/GraspctlSanitizers.cmake)\n")
+  foreach(pair IN LISTS GRASPCTL_SANITIZER_ENV)
+    string(APPEND exports "export \"${pair}\"\n")
+  endforeach()
+  file(WRITE "${CMAKE_BINARY_DIR}/sanitizer-environment.sh" "${exports}")
+endif()
