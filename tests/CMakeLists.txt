@@ -16,3 +16,8 @@ foreach(folder controller sim drivers storage render trials console)
     add_subdirectory(${folder})
   endif()
 endforeach()
+
+# the libFuzzer targets (clang only; cmake/GraspctlSanitizers.cmake)
+if(GRASPCTL_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
