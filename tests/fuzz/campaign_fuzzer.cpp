@@ -4,9 +4,10 @@
 // and expanding its trials. Bad input may only ever be a graspctl::Error; anything else
 // (another exception, a sanitizer report, an expansion that disagrees with its count) is a finding.
 //
-// Planning a grasp takes seconds in this build, and it depends only on the object, form and
-// approach (the catalogue and the hand are the shipped ones): a grasp that passed a check once is
-// left out of later checks, which still check everything else of the campaign.
+// The grasp plans are left out: a campaign names a grasp by object, form and approach, all from
+// the shipped catalogue and hand, so the plan of every grasp a campaign can ask for is fixed
+// (the unit tests plan them), and planning one takes seconds in this build. Grasps of an object,
+// form or approach the catalogue or the hand does not have are checked as in the program.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -30,29 +31,30 @@ using namespace graspctl;
 constexpr std::size_t kExpandLimit = 2000;
 
 using GraspKey = std::tuple<std::string, int, Approach>;
-std::set<GraspKey> g_checked;
+std::set<GraspKey> g_shipped;  // every grasp of a shipped object, form and approach
 
 GraspKey key(const CampaignGrasp& g) {
   return {g.object, g.form, g.approach};
 }
 
-// check_campaign on the campaign without the grasps that passed before
+// check_campaign on the campaign without the grasps of the shipped catalogue and hand
 void check(const Campaign& campaign) {
   Campaign probe = campaign;
   probe.grasps.clear();
   for (const CampaignGrasp& g : campaign.grasps)
-    if (!g_checked.contains(key(g))) probe.grasps.push_back(g);
+    if (!g_shipped.contains(key(g))) probe.grasps.push_back(g);
   check_campaign(probe);
-  for (const CampaignGrasp& g : probe.grasps)
-    g_checked.insert(key(g));
 }
 
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   // loaded once per process, as in the program
-  (void)HandModel::default_model();
-  (void)sim::ObjectCatalogue::default_catalogue();
+  const HandModel& hand = HandModel::default_model();
+  for (const sim::ObjectModel& object : sim::ObjectCatalogue::default_catalogue().objects())
+    for (const FingerForm& form : hand.forms())
+      for (const Approach approach : {Approach::kTop, Approach::kSide})
+        g_shipped.insert({object.id, form.id, approach});
   return 0;
 }
 

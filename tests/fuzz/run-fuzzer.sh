@@ -7,8 +7,7 @@
 # New inputs go to a working corpus beside FUZZER (fuzz-corpus/TARGET, started from the seeds),
 # never into the repository; a crashing input is written to fuzz-artifacts/TARGET/ beside FUZZER
 # and the run stops there. Exit status: 0 when nothing crashed, 1 on a crash, a leak, a timeout
-# (one input running longer than 10 s; for campaign, 120 s: a new grasp is planned, which takes
-# seconds in this build, and a seed may plan a dozen) or an input that ran out of memory (2 GiB).
+# (one input running longer than 10 s) or an input that ran out of memory (2 GiB).
 set -euo pipefail
 [ $# -ge 2 ] || { echo "usage: $0 FUZZER TARGET [LIBFUZZER_FLAGS...]" >&2; exit 2; }
 fuzzer="$1" target="$2"
@@ -23,14 +22,12 @@ artifacts="$build/fuzz-artifacts/$target"
 [ -d "$seeds" ] || { echo "fuzz $target: no seed corpus at $seeds" >&2; exit 1; }
 [ -f "$dict" ] || { echo "fuzz $target: no dictionary at $dict" >&2; exit 1; }
 mkdir -p "$work" "$artifacts"
-timeout_s=10
-if [ "$target" = campaign ]; then timeout_s=120; fi
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 
 start=$(date +%s.%N)
 status=0
-"$fuzzer" -dict="$dict" -timeout="$timeout_s" -rss_limit_mb=2048 -print_final_stats=1 \
+"$fuzzer" -dict="$dict" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
   -artifact_prefix="$artifacts/" "$@" "$work" "$seeds" >"$log" 2>&1 || status=$?
 end=$(date +%s.%N)
 
