@@ -2,7 +2,7 @@
 // connection opened Database::Mode::kReadOnly), on a small trial database. Whatever the statement,
 // the guard either refuses it with a graspctl::Error or runs it, and the database file is never
 // changed and stays query-only. Each run is bounded (a progress handler interrupts a statement
-// after some millions of virtual machine steps, and texts and blobs are limited to 1 MiB) so that
+// after 200 000 virtual machine steps, and texts and blobs are limited to 1 MiB) so that
 // a statement that would run for ever or build a huge value ends in a refusal, not a timeout.
 #include <sqlite3.h>
 #include <unistd.h>
@@ -27,7 +27,7 @@ namespace {
 using namespace graspctl;
 
 constexpr int kProgressPeriod = 1000;  // virtual machine steps between progress calls
-constexpr int kProgressCalls = 2000;   // calls before a statement is interrupted
+constexpr int kProgressCalls = 200;    // calls before a statement is interrupted
 
 struct Fixture {
   std::filesystem::path path;
