@@ -42,9 +42,8 @@ function(graspctl_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
-  set(properties TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
-  if(GRASPCTL_SANITIZER_ENV)
-    list(APPEND properties ENVIRONMENT "${GRASPCTL_SANITIZER_ENV}")
-  endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+  # (a sanitizer build's run-time options come from the environment: gtest_discover_tests would
+  # split a list-valued ENVIRONMENT property; see cmake/GraspctlSanitizers.cmake)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
 endfunction()

@@ -4,7 +4,10 @@
 # is compiled and linked with AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
 # and any finding ends the program (-fno-sanitize-recover=all). The tests run with the options in
 # GRASPCTL_SANITIZER_ENV: halt_on_error=1 and the leak suppressions of
-# tests/sanitizers/lsan.supp (only what ncurses, OSMesa and ODE keep until exit).
+# tests/sanitizers/lsan.supp (only what ncurses, OSMesa and ODE keep until exit). They are written
+# to BUILD_DIR/sanitizer-environment.sh, which the build (gtest discovery runs the test programs)
+# and ctest need in their environment: source it first, as scripts/run-tests does. The fuzz
+# targets' smoke tests also carry them as a test property.
 #
 # GRASPCTL_BUILD_FUZZERS: the libFuzzer targets of tests/fuzz (clang only). Implies
 # GRASPCTL_SANITIZE; every library is instrumented for libFuzzer's coverage with
