@@ -4,6 +4,11 @@ add_library(graspctl_options INTERFACE)
 target_compile_options(graspctl_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast -Wcast-align
   -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
+# GCC 12's -Wrestrict reports overlaps inside libstdc++'s own string code at -O2 and above
+# (GCC bugs 105329 and 105651): false positives in code that is not ours
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(graspctl_options INTERFACE -Wno-restrict)
+endif()
 if(GRASPCTL_WERROR)
   target_compile_options(graspctl_options INTERFACE -Werror)
 endif()

@@ -12,10 +12,10 @@ namespace graspctl {
 
 //! Result of a real-time backend call. Real-time calls return codes; they never throw.
 enum class BackendStatus : std::uint8_t {
-  kOk = 0,      //!< the call did what was asked
-  kTimeout,     //!< no fresh data arrived in time (the watchdog's business)
-  kFault,       //!< the backend is in a fault state; fault() says which
-  kStopped,     //!< the backend was stopped (emergency stop or shutdown)
+  kOk = 0,   //!< the call did what was asked
+  kTimeout,  //!< no fresh data arrived in time (the watchdog's business)
+  kFault,    //!< the backend is in a fault state; fault() says which
+  kStopped,  //!< the backend was stopped (emergency stop or shutdown)
 };
 
 //! Kinds of fault a backend reports.
@@ -32,8 +32,8 @@ enum class FaultCode : std::uint8_t {
 //! A fault as reported by a backend: fixed-size so that reporting never allocates.
 struct FaultReport {
   FaultCode code = FaultCode::kNone;
-  double time = 0.0;                  //!< when it happened [s]
-  std::array<char, 128> message{};    //!< a short human-readable description, NUL-terminated
+  double time = 0.0;                //!< when it happened [s]
+  std::array<char, 128> message{};  //!< a short human-readable description, NUL-terminated
 };
 
 //! Name of a fault code, for logs and tables.

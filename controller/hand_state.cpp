@@ -35,23 +35,34 @@ bool all_finite(const HandState& s) noexcept {
 
 const char* to_string(FaultCode code) noexcept {
   switch (code) {
-    case FaultCode::kNone: return "none";
-    case FaultCode::kStaleState: return "stale_state";
-    case FaultCode::kCommandLimit: return "command_limit";
-    case FaultCode::kBusError: return "bus_error";
-    case FaultCode::kEmergencyStop: return "emergency_stop";
-    case FaultCode::kHandFault: return "hand_fault";
-    case FaultCode::kNumerical: return "numerical";
+    case FaultCode::kNone:
+      return "none";
+    case FaultCode::kStaleState:
+      return "stale_state";
+    case FaultCode::kCommandLimit:
+      return "command_limit";
+    case FaultCode::kBusError:
+      return "bus_error";
+    case FaultCode::kEmergencyStop:
+      return "emergency_stop";
+    case FaultCode::kHandFault:
+      return "hand_fault";
+    case FaultCode::kNumerical:
+      return "numerical";
   }
   return "unknown";
 }
 
 const char* to_string(BackendStatus status) noexcept {
   switch (status) {
-    case BackendStatus::kOk: return "ok";
-    case BackendStatus::kTimeout: return "timeout";
-    case BackendStatus::kFault: return "fault";
-    case BackendStatus::kStopped: return "stopped";
+    case BackendStatus::kOk:
+      return "ok";
+    case BackendStatus::kTimeout:
+      return "timeout";
+    case BackendStatus::kFault:
+      return "fault";
+    case BackendStatus::kStopped:
+      return "stopped";
   }
   return "unknown";
 }

@@ -8,7 +8,8 @@ namespace {
 
 void BM_LoadHandModel(benchmark::State& state) {
   const auto path = graspctl::data_dir() / "hands" / "dlr_hit2.toml";
-  for (auto _ : state) benchmark::DoNotOptimize(graspctl::HandModel::from_file(path));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(graspctl::HandModel::from_file(path));
 }
 BENCHMARK(BM_LoadHandModel);
 

@@ -65,10 +65,9 @@ TEST(TrialPictures, TrialCommandWritesBothPicturesAndRefusesBadInput) {
   test::TempDir dir;
   const auto snap = dir / "snap.png";
   const auto plot = dir / "plot.png";
-  const test::ProcessResult ok =
-      test::run_graspctl({"trial", "--object", "glue_stick", "--form", "2", "--offset", "10,0",
-                          "--seed", "3", "--snapshot", snap.string(), "--at", "close", "--plot",
-                          plot.string()});
+  const test::ProcessResult ok = test::run_graspctl(
+      {"trial", "--object", "glue_stick", "--form", "2", "--offset", "10,0", "--seed", "3",
+       "--snapshot", snap.string(), "--at", "close", "--plot", plot.string()});
   ASSERT_EQ(ok.status, 0) << ok.err;
   EXPECT_NE(ok.out.find("snapshot: " + snap.string()), std::string::npos) << ok.out;
   EXPECT_GT(render::read_png(snap).width(), 0);

@@ -258,8 +258,12 @@ TEST(ExperimentCli, CollisionSpringRepelsOnlyBelowTheSafeDistance) {
   const auto f = column(csv, "F_repel_N");
   double peak = 0.0, min_d = 1.0;
   for (std::size_t i = 0; i < d.size(); ++i) {
-    if (d[i] > 0.03) EXPECT_EQ(f[i], 0.0) << "at row " << i;
-    if (d[i] < 0.029) EXPECT_GT(f[i], 0.0) << "at row " << i;
+    if (d[i] > 0.03) {
+      EXPECT_EQ(f[i], 0.0) << "at row " << i;
+    }
+    if (d[i] < 0.029) {
+      EXPECT_GT(f[i], 0.0) << "at row " << i;
+    }
     EXPECT_GE(f[i], 0.0);  // it never pulls
     peak = std::max(peak, f[i]);
     min_d = std::min(min_d, d[i]);

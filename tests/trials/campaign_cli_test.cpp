@@ -420,12 +420,6 @@ TEST(CampaignCli, BadInputExitsWithStatus2AndChangesNoFile) {
   EXPECT_FALSE(std::filesystem::exists(dir / "graspctl.db"));
 }
 
-// the bytes of a file, to compare before and after
-std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
-}
-
 TEST(CampaignCli, NoOutputReplacesTheDatabaseOrAnotherFileOfTheCommand) {
   TempDir dir;
   const auto db = dir / "t.db";
@@ -441,14 +435,14 @@ TEST(CampaignCli, NoOutputReplacesTheDatabaseOrAnotherFileOfTheCommand) {
     }
   }
   const std::string db_s = db.string();
-  const std::string before = file_bytes(db);
+  const std::string before = read_file(db);
   std::filesystem::create_symlink(db, dir / "link.db");
   std::filesystem::create_hard_link(db, dir / "hard.db");
   std::filesystem::create_directory(dir / "sub");
   const std::string hand = (dir / "hand.toml").string();
   std::filesystem::copy_file(
       std::filesystem::path(GRASPCTL_SOURCE_DIR) / "data/hands/dlr_hit2.toml", hand);
-  const std::string hand_before = file_bytes(hand);
+  const std::string hand_before = read_file(hand);
   struct Case {
     std::vector<std::string> args;
     std::string expect;
@@ -492,8 +486,8 @@ TEST(CampaignCli, NoOutputReplacesTheDatabaseOrAnotherFileOfTheCommand) {
     EXPECT_NE(r.err.find(k.expect), std::string::npos) << what << ": " << r.err;
     EXPECT_NE(r.err.find("Choose another file"), std::string::npos) << what << ": " << r.err;
   }
-  EXPECT_EQ(file_bytes(db), before);
-  EXPECT_EQ(file_bytes(hand), hand_before);
+  EXPECT_EQ(read_file(db), before);
+  EXPECT_EQ(read_file(hand), hand_before);
   for (const char* suffix : {"-wal", "-shm", "-journal"})
     EXPECT_FALSE(std::filesystem::exists(db_s + suffix)) << suffix;
   EXPECT_FALSE(std::filesystem::exists(dir / "a.png"));
