@@ -575,9 +575,13 @@ bool params_match(std::string_view json, const std::vector<ParamFilter>& filters
 
 QueryResult run_readonly_sql(const Database& db, std::string_view sql) {
   Statement s = db.prepare(sql);
-  if (!s.is_readonly())
+  // SQLite counts transaction control (BEGIN, COMMIT, SAVEPOINT, ...) as read-only; a query
+  // is a statement that reads and returns columns
+  if (!s.is_readonly() || s.column_count() == 0)
     throw StorageError(fmt::format(
-        "query --sql: only statements that read are allowed (SELECT, WITH ...), not: {}", sql));
+        "query --sql: only statements that read and return rows are allowed (SELECT, WITH ...), "
+        "not: {}",
+        sql));
   return collect(s);
 }
 

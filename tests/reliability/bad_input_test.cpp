@@ -252,6 +252,7 @@ std::vector<BadInput> reader_inputs() {
       {{"query", "--db", "{db}", "--sql", "VACUUM INTO '{d}/copy.db'"},
        {},
        {"--sql", "only statements that read"}},
+      {{"query", "--db", "{db}", "--sql", "BEGIN"}, {}, {"--sql", "only statements that read"}},
       {{"query", "--db", "{db}", "--sql", "SELECT 1", "--campaign", "small"},
        {},
        {"--sql takes no --campaign"}},

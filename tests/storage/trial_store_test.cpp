@@ -848,6 +848,9 @@ TEST(TrialStore, ReadOnlySqlRefusesWrites) {
   EXPECT_EQ(std::get<std::int64_t>(r.rows[0][0]), 12);
   EXPECT_THROW(run_readonly_sql(db, "DELETE FROM trials"), StorageError);
   EXPECT_THROW(run_readonly_sql(db, "DROP VIEW trial_results"), StorageError);
+  // transaction control reads nothing, though SQLite calls it read-only
+  for (const char* sql : {"BEGIN", "COMMIT", "SAVEPOINT a", "RELEASE a", "ROLLBACK"})
+    EXPECT_THROW(run_readonly_sql(db, sql), StorageError) << sql;
   // one statement only: a second one would be silently left unrun
   for (const char* two : {"SELECT 1; DELETE FROM results", "SELECT 1; SELECT 2", "SELECT 1; SELEKT",
                           "SELECT 1 -- note\n; SELECT 2"}) {
