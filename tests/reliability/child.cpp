@@ -198,6 +198,11 @@ long long count_of(const std::filesystem::path& db, const std::string& sql) {
   return std::stoll(raw.rows(sql).at(0));
 }
 
+std::pair<long long, long long> runners_and_claims(const std::filesystem::path& db) {
+  return {count_of(db, "SELECT count(*) FROM runners"),
+          count_of(db, "SELECT count(*) FROM claims")};
+}
+
 bool wait_for_two_in_progress(const std::filesystem::path& db, double timeout_s) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < until) {

@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace graspctl::test {
@@ -66,6 +67,9 @@ void sql_exec(const std::filesystem::path& db, const std::string& sql);
 
 // count(*) of a query on a database file, through plain SQLite.
 long long count_of(const std::filesystem::path& db, const std::string& sql);
+
+// The runner and claim rows a database holds: {0, 0} once every run of it has ended.
+std::pair<long long, long long> runners_and_claims(const std::filesystem::path& db);
 
 // Waits until a run on db has stored a trial and runs two (two claims), at most timeout_s;
 // false when it never came to that.

@@ -42,8 +42,7 @@ class Concurrency : public ::testing::Test {
                        "SELECT count(*) FROM trials t WHERE (SELECT count(*) FROM results "
                        "r WHERE r.trial_id = t.id) != 1"),
               0);
-    EXPECT_EQ(count_of(db_, "SELECT count(*) FROM runners"), 0);
-    EXPECT_EQ(count_of(db_, "SELECT count(*) FROM claims"), 0);
+    EXPECT_EQ(runners_and_claims(db_), std::make_pair(0LL, 0LL));
   }
   TempDir dir_;
   std::filesystem::path plan_ = dir_ / "shared.toml";

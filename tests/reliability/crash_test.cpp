@@ -110,8 +110,7 @@ TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
       << resume.err;
   EXPECT_EQ(result_rows(db), reference_rows_);
   EXPECT_EQ(integrity(db), "ok");
-  EXPECT_EQ(count_of(db, "SELECT count(*) FROM runners"), 0);
-  EXPECT_EQ(count_of(db, "SELECT count(*) FROM claims"), 0);
+  EXPECT_EQ(runners_and_claims(db), std::make_pair(0LL, 0LL));
   std::cout << fmt::format(
       "[ figures  ] {} kills within {:.2f} s of a start, results stored after each: {}; "
       "reference run {:.1f} s, resume {:.1f} s\n",

@@ -36,8 +36,7 @@ class Signals : public ::testing::TestWithParam<int> {
     EXPECT_FALSE(std::filesystem::exists(db_.string() + "-wal"));
     EXPECT_FALSE(std::filesystem::exists(db_.string() + "-shm"));
     EXPECT_EQ(integrity(db_), "ok");
-    EXPECT_EQ(count_of(db_, "SELECT count(*) FROM runners"), 0);
-    EXPECT_EQ(count_of(db_, "SELECT count(*) FROM claims"), 0);
+    EXPECT_EQ(runners_and_claims(db_), std::make_pair(0LL, 0LL));
   }
   TempDir dir_;
   std::filesystem::path plan_ = dir_ / "signals.toml";

@@ -45,6 +45,15 @@ class StorageFault : public ::testing::Test {
     std::filesystem::permissions(db_, std::filesystem::perms::all);
     rows_ = result_rows(db_);
   }
+  // a reader (as nobody) reads every stored result and leaves no file beside the database
+  void expect_read_as_it_is() const {
+    const auto before = folder_files(dir_.path());
+    const Timed t = run_with_deadline(query(), 60.0, as_unprivileged());
+    EXPECT_EQ(t.status, 0) << t.err;
+    EXPECT_EQ(std::count(t.out.begin(), t.out.end(), '\n'), 9) << t.out;
+    EXPECT_TRUE(folder_files(dir_.path()) == before);
+    EXPECT_EQ(result_rows(db_), rows_);
+  }
   // runs graspctl (as nobody with unprivileged) and expects exit 2, a message with every one of
   // needles, and the folder as it was
   void expect_refused(const std::vector<std::string>& args, const std::vector<std::string>& needles,
@@ -81,12 +90,7 @@ TEST_F(StorageFault, AReadOnlyDatabase) {
                                         std::filesystem::perms::others_read);
   expect_refused(run_more(), {db_.string(), "read-only"}, true);
   // a reader reads it, and leaves nothing beside it either
-  const auto before = folder_files(dir_.path());
-  const Timed t = run_with_deadline(query(), 60.0, as_unprivileged());
-  EXPECT_EQ(t.status, 0) << t.err;
-  EXPECT_EQ(std::count(t.out.begin(), t.out.end(), '\n'), 9) << t.out;
-  EXPECT_TRUE(folder_files(dir_.path()) == before);
-  EXPECT_EQ(result_rows(db_), rows_);
+  expect_read_as_it_is();
 }
 
 TEST_F(StorageFault, AReadOnlyFolder) {
@@ -96,12 +100,7 @@ TEST_F(StorageFault, AReadOnlyFolder) {
                        std::filesystem::perms::others_exec);
   expect_refused(run_more(), {db_.string(), "not writable"}, true);
   // a reader reads it as it is, and makes no file there
-  const auto before = folder_files(dir_.path());
-  const Timed t = run_with_deadline(query(), 60.0, as_unprivileged());
-  EXPECT_EQ(t.status, 0) << t.err;
-  EXPECT_EQ(std::count(t.out.begin(), t.out.end(), '\n'), 9) << t.out;
-  EXPECT_TRUE(folder_files(dir_.path()) == before);
-  EXPECT_EQ(result_rows(db_), rows_);
+  expect_read_as_it_is();
 }
 
 TEST_F(StorageFault, AFullDiskStopsTheRunKeepingWhatItStored) {
