@@ -134,10 +134,8 @@ struct Scene::Impl {
   std::array<dJointID, kMaxFingers> base_joint{};  // universal: abduction, base flexion
   std::array<dJointID, kMaxFingers> medial_joint{};
   std::array<dJointID, kMaxFingers> distal_joint{};
-  // the tendon: the distal hinge's motor holds the coupling; its torque, read back through the
-  // joint feedback, loads the medial joint in the next step
-  std::array<dJointFeedback, kMaxFingers> distal_feedback{};
-  std::array<double, kMaxFingers> tendon_torque{};
+  // the tendon: a gear pair between the proximal and the distal link, carried by the medial one
+  std::array<dJointID, kMaxFingers> tendon{};
   std::array<bool, kMaxFingers> mounted{};
 
   // geom bookkeeping (tags are referenced by dGeomSetData, so they never move)
@@ -363,12 +361,35 @@ void Scene::build_hand(const SceneSetup& setup) {
     const double c = fm.distal_coupling;
     const double lo = std::min(c * med.lower, c * med.upper) - 0.1;
     const double hi = std::max(c * med.lower, c * med.upper) + 0.1;
-    dJointID distal = hinge(lb[1], lb[2], frames[2], lo, hi);
-    dJointSetHingeParam(distal, dParamFMax, physics_.tendon_max_torque);
-    dJointSetFeedback(distal, &m.distal_feedback[static_cast<std::size_t>(f)]);
-    m.distal_joint[static_cast<std::size_t>(f)] = distal;
+    m.distal_joint[static_cast<std::size_t>(f)] = hinge(lb[1], lb[2], frames[2], lo, hi);
   }
   place_fingers(setup.q_initial);
+  for (int f = 0; f < hand_->finger_count(); ++f)
+    if (mounted(f)) couple_distal_joint(f);
+}
+
+// The tendon as the mechanism it stands for: a wheel on the proximal link at the medial axis
+// meshes with a wheel on the distal link at the distal axis, both carried by the medial link.
+// With radii in the ratio c : 1 the distal link turns by c times the medial joint
+// (r1 (w_proximal - w_medial) + r2 (w_distal - w_medial) = 0 at the mesh point). One equality
+// row (ODE's transmission joint, solved with every other constraint), so the medial actuator
+// carries what loads the distal link within the same step. The wheels' phases count from the
+// posture the fingers stand in now, which is a coupled one.
+void Scene::couple_distal_joint(int f) {
+  Impl& m = *impl_;
+  const auto fi = static_cast<std::size_t>(f);
+  dVector3 medial_anchor, distal_anchor, axis;
+  dJointGetHingeAnchor(m.medial_joint[fi], medial_anchor);
+  dJointGetHingeAnchor(m.distal_joint[fi], distal_anchor);
+  dJointGetHingeAxis(m.distal_joint[fi], axis);
+  dJointID gear = dJointCreateTransmission(m.world.get(), nullptr);
+  dJointAttach(gear, m.links[fi][0], m.links[fi][2]);
+  dJointSetTransmissionMode(gear, dTransmissionParallelAxes);
+  dJointSetTransmissionRatio(gear, hand_->finger(f).distal_coupling);
+  dJointSetTransmissionAnchor1(gear, medial_anchor[0], medial_anchor[1], medial_anchor[2]);
+  dJointSetTransmissionAnchor2(gear, distal_anchor[0], distal_anchor[1], distal_anchor[2]);
+  dJointSetTransmissionAxis(gear, axis[0], axis[1], axis[2]);
+  m.tendon[fi] = gear;
 }
 
 void Scene::place_fingers(const FingerMatrix& q) {
@@ -716,19 +737,9 @@ PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {
     const double dq0 = -dJointGetUniversalAngle1Rate(m.base_joint[fi]);
     const double dq1 = -dJointGetUniversalAngle2Rate(m.base_joint[fi]);
     const double dq2 = -dJointGetHingeAngleRate(m.medial_joint[fi]);
-    const double dq3 = -dJointGetHingeAngleRate(m.distal_joint[fi]);
     const double t0 = tau(0, f) - fm.joints[0].damping * dq0;
     const double t1 = tau(1, f) - fm.joints[1].damping * dq1;
-    double t2 = tau(2, f) - fm.joints[2].damping * dq2;
-    // the tendon: the distal motor drives the coupling error to zero within the step
-    // (velocity-level, solved with the other constraints, so it is stiff and stable); the
-    // medial actuator carries coupling * the tendon's torque, as through a real tendon
-    const double c = fm.distal_coupling;
-    const double err = c * m.medial_q(f) - m.distal_q(f);
-    const double v_target = c * dq2 + physics_.tendon_correction_rate * err;
-    dJointSetHingeParam(m.distal_joint[fi], dParamVel, -v_target);
-    (void)dq3;
-    t2 -= c * m.tendon_torque[fi];
+    const double t2 = tau(2, f) - fm.joints[2].damping * dq2;
     dJointAddUniversalTorques(m.base_joint[fi], -t0, -t1);
     dJointAddHingeTorque(m.medial_joint[fi], -t2);
   }
@@ -742,30 +753,12 @@ PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {
   collide();
   dWorldStep(m.world.get(), physics_.step);
   time_ += physics_.step;
-  read_tendons();
   measure_contacts();
   if (!check_sane()) {
     blown_up_ = true;
     return PhysicsStatus::kBlowUp;
   }
   return PhysicsStatus::kOk;
-}
-
-void Scene::read_tendons() noexcept {
-  Impl& m = *impl_;
-  for (int f = 0; f < hand_->finger_count(); ++f) {
-    if (!mounted(f)) continue;
-    const auto fi = static_cast<std::size_t>(f);
-    // the joint's torque on the distal link about the hinge axis, without the moment of the
-    // joint's constraint force about the link's centre of mass
-    dBodyID distal = m.links[fi][2];
-    const dJointFeedback& fb = m.distal_feedback[fi];
-    dVector3 anchor;
-    dJointGetHingeAnchor2(m.distal_joint[fi], anchor);
-    const Eigen::Vector3d r = to_eigen(anchor) - to_eigen(dBodyGetPosition(distal));
-    const Eigen::Vector3d axis = rotation_of(distal).col(1);
-    m.tendon_torque[fi] = (to_eigen(fb.t2) - r.cross(to_eigen(fb.f2))).dot(axis);
-  }
 }
 
 bool Scene::check_sane() const noexcept {

@@ -3,12 +3,10 @@
 //! with dWorldStep. The hand is built from the HandModel: each link is a capsule, the distal link
 //! carries the fingertip sphere rigidly, abduction and base flexion form a universal joint (two
 //! hinges about perpendicular axes through one point), medial and distal flexion are hinges, all
-//! with the model's limits. The distal joint follows the medial one through a stiff tendon: the
-//! distal hinge's motor holds distal = coupling * medial as a velocity constraint solved with the
-//! other constraints (stiff and stable at any load), and the torque it took, read back from the
-//! joint's feedback, acts on the medial joint in the next step, scaled by the coupling ratio and
-//! opposite, so that the medial actuator carries what loads the distal link, as through a real
-//! tendon. The palm is a kinematic body that follows the scripted arm pose exactly.
+//! with the model's limits. The distal joint follows the medial one through the tendon, modelled
+//! as the gear pair it is equivalent to (distal = coupling * medial, one equality row solved with
+//! the other constraints), so the medial actuator carries what loads the distal link. The palm is
+//! a kinematic body that follows the scripted arm pose exactly.
 //!
 //! The scene is the simulation's ground truth (contacts, the object's pose); SimBackend shows the
 //! controller only what a real hand reports.
@@ -39,13 +37,9 @@ struct PhysicsParams {
   double finger_rolling_resistance = 0.0002;
   double rigid_contact_stiffness = 2.0e5;  //!< object on table [N/m]
   double rigid_contact_damping = 300.0;    //!< [N s/m]
-  //! how fast the tendon corrects the distal coupling error, as a rate [1/s] (400/s: a fifth of
-  //! the error per 0.5 ms step, a time constant of 2.5 ms)
-  double tendon_correction_rate = 400.0;
-  double tendon_max_torque = 5.0;  //!< strongest pull of the tendon [Nm]
-  double max_speed = 30.0;         //!< a body faster than this has blown up [m/s]
-  double max_distance = 5.0;       //!< a body farther from the origin has blown up [m]
-  double max_joint_error = 0.005;  //!< a joint torn apart by more than this blew up [m]
+  double max_speed = 30.0;                 //!< a body faster than this has blown up [m/s]
+  double max_distance = 5.0;               //!< a body farther from the origin has blown up [m]
+  double max_joint_error = 0.005;          //!< a joint torn apart by more than this blew up [m]
 };
 
 //! What a scene is built from.
@@ -71,7 +65,7 @@ struct FingerContact {
 //! the rows they add. A soft contact (a finger or the palm on anything) has 6 rows: the normal,
 //! two friction directions, two rolling and one spinning row; a rigid one (the object on the
 //! table) has 3. Each mounted finger's joints add kJointRowsPerFinger more (a universal joint 4,
-//! two hinges 5 each, the tendon's motor 1; a joint at a stop adds one row per stopped axis,
+//! two hinges 5 each, the tendon's gear 1; a joint at a stop adds one row per stopped axis,
 //! not counted here).
 struct StepLoad {
   static constexpr int kJointRowsPerFinger = 15;
@@ -192,7 +186,7 @@ class Scene {
   void drive_palm() noexcept;
   void collide() noexcept;
   void measure_contacts() noexcept;
-  void read_tendons() noexcept;
+  void couple_distal_joint(int f);
   //! a force at a point and a couple (both in the world) on a finger link, into its joints' loads
   void add_load(int finger, int link, const Eigen::Vector3d& position, const Eigen::Vector3d& force,
                 const Eigen::Vector3d& couple) noexcept;

@@ -199,10 +199,11 @@ TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
       EXPECT_GT(q(j, f), lim.upper - 0.03) << f << " " << j;
     }
   }
-  // the tendon: under a full medial torque the distal joint lags by at most 0.1 rad
-  // (0.6 Nm over 6 Nm/rad) while it accelerates, and follows once at the stop
-  EXPECT_LT(worst_coupling, 0.11);
-  EXPECT_LT(std::abs(scene.coupling_error(index)), 0.01);
+  // the tendon's gear holds the coupling within the step: under a full medial torque the
+  // distal joint lags by less than 0.02 rad while it accelerates (0.0086 measured), and not
+  // at all once at the stop
+  EXPECT_LT(worst_coupling, 0.02);
+  EXPECT_LT(std::abs(scene.coupling_error(index)), 1e-3);
   // a PD holds a posture, the distal joint follows the medial one
   const FingerMatrix target = posture(0.1, 0.5, 0.6);
   for (int i = 0; i < 2000; ++i) {
