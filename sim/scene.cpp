@@ -188,6 +188,9 @@ Scene::Scene(const SceneSetup& setup, const PhysicsParams& physics)
   if (!(physics_.step > 0.0 && physics_.step <= 0.002))
     throw ConfigError(
         fmt::format("simulation: physics step {} s is outside (0, 0.002]", physics_.step));
+  if (!(physics_.joint_error_time >= physics_.step && physics_.joint_error_time <= 0.1))
+    throw ConfigError(fmt::format("simulation: joint error time {} s is outside [step, 0.1]",
+                                  physics_.joint_error_time));
   ensure_ode_thread();
   Impl& m = *impl_;
   m.threading.reset(dThreadingAllocateSelfThreadedImplementation());
@@ -198,7 +201,7 @@ Scene::Scene(const SceneSetup& setup, const PhysicsParams& physics)
   dSpaceSetCleanup(m.space.get(), 1);
   m.contacts.reset(dJointGroupCreate(0));
   dWorldSetGravity(m.world.get(), 0, 0, -physics_.gravity);
-  dWorldSetERP(m.world.get(), 0.2);
+  dWorldSetERP(m.world.get(), physics_.step / physics_.joint_error_time);
   dWorldSetCFM(m.world.get(), 1e-9);
   dWorldSetContactSurfaceLayer(m.world.get(), 0.0005);
   dWorldSetContactMaxCorrectingVel(m.world.get(), 0.5);

@@ -35,6 +35,9 @@ struct PhysicsParams {
   double finger_patch_radius = 0.003;
   //! rolling resistance of the skin, as a lever arm of the normal force [m]
   double finger_rolling_resistance = 0.0002;
+  //! time constant in which joints, joint stops and the tendon's gear correct a drift [s]:
+  //! ODE's error reduction is step / this, so the correction does not depend on the step
+  double joint_error_time = 0.0025;
   double rigid_contact_stiffness = 2.0e5;  //!< object on table [N/m]
   double rigid_contact_damping = 300.0;    //!< [N s/m]
   double max_speed = 30.0;                 //!< a body faster than this has blown up [m/s]

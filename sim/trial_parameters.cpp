@@ -74,6 +74,11 @@ std::vector<TrialParameter> build() {
     out.push_back(std::move(p));
   }
   using sim::PhysicsParams;
+  out.push_back(
+      physics("step", &PhysicsParams::step, "s",
+              "the physics step; a control cycle is a whole number of them", closed(1e-4, 0.002),
+              "numerical choice: 0.5 ms by default; 2 ms is the largest step the scene accepts "
+              "(docs/simulation.md, Speed, measures what a longer step changes)"));
   out.push_back(physics(
       "table_friction", &PhysicsParams::table_friction, "-",
       "Coulomb coefficient of the table's surface (spread by the seed)", closed(0.05, 1.5),

@@ -48,7 +48,7 @@ TEST(TrialParameters, EveryControllerParameterIsThereWithItsOwnRange) {
 
 TEST(TrialParameters, TheWorldTheScriptAndTheObjectAreThereAndNoCriterion) {
   for (const char* name :
-       {"physics.table_friction", "physics.finger_contact_stiffness",
+       {"physics.step", "physics.table_friction", "physics.finger_contact_stiffness",
         "physics.finger_contact_damping", "physics.finger_patch_radius",
         "physics.finger_rolling_resistance", "trial.squeeze_wait", "trial.lift_time",
         "trial.hold_time", "trial.torque_noise", "trial.placement_jitter", "trial.friction_spread",
