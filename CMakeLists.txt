@@ -33,6 +33,7 @@ add_subdirectory(storage)
 add_subdirectory(render)
 add_subdirectory(trials)
 add_subdirectory(console)
+add_subdirectory(cluster)
 
 if(GRASPCTL_BUILD_TESTS)
   enable_testing()

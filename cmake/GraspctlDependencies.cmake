@@ -12,6 +12,13 @@ set(CURSES_NEED_NCURSES TRUE)
 set(CURSES_NEED_WIDE TRUE)
 find_package(Curses REQUIRED)
 
+# optional: campaigns across machines (graspctl-mpi, docs/cluster.md), Debian's libopenmpi-dev;
+# without it everything else builds and graspctl-mpi refuses to run
+find_package(MPI COMPONENTS CXX)
+if(NOT MPI_CXX_FOUND)
+  message(STATUS "MPI not found: graspctl-mpi is built without it and refuses to run")
+endif()
+
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)

@@ -6,7 +6,7 @@ file(GLOB_RECURSE GRASPCTL_LINT_SOURCES CONFIGURE_DEPENDS
   ${PROJECT_SOURCE_DIR}/controller/*.[ch]pp ${PROJECT_SOURCE_DIR}/sim/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/drivers/*.[ch]pp ${PROJECT_SOURCE_DIR}/storage/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/trials/*.[ch]pp ${PROJECT_SOURCE_DIR}/console/*.[ch]pp
-  ${PROJECT_SOURCE_DIR}/render/*.[ch]pp
+  ${PROJECT_SOURCE_DIR}/render/*.[ch]pp ${PROJECT_SOURCE_DIR}/cluster/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/tests/*.[ch]pp ${PROJECT_SOURCE_DIR}/benchmarks/*.[ch]pp)
 find_program(CLANG_FORMAT NAMES clang-format clang-format-14)
 find_program(CLANG_TIDY NAMES clang-tidy clang-tidy-14)

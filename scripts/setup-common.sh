@@ -17,10 +17,13 @@ GRASPCTL_BUILD_PACKAGES=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
 )
 # what the test suite needs on top: the test frameworks, a terminal for the console tests,
-# a real kernel with CAN under qemu for the CAN bus tests, and clang with its sanitizer and
-# libFuzzer run-time libraries and the symbolizer for the sanitizer build (build-sanitize/)
+# Open MPI for graspctl-mpi and its tests under mpirun (optional for a build: without it
+# graspctl-mpi refuses to run), a real kernel with CAN under qemu for the CAN bus tests, and
+# clang with its sanitizer and libFuzzer run-time libraries and the symbolizer for the sanitizer
+# build (build-sanitize/)
 GRASPCTL_TEST_PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev tmux can-utils
+  libopenmpi-dev openmpi-bin
   qemu-system-x86 linux-image-amd64 busybox-static cpio gzip kmod
   clang-format clang-tidy
   clang-14 libclang-rt-14-dev llvm-14
