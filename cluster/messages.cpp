@@ -161,6 +161,8 @@ std::vector<std::byte> encode_hello(const Hello& hello) {
   WireWriter w = header(MessageKind::kHello, 0);
   w.i32(hello.jobs);
   w.i64(hello.pid);
+  w.u64(hello.data);
+  w.i32(hello.cores);
   w.text(hello.host, "host");
   return w.take();
 }
@@ -215,6 +217,8 @@ Message decode(std::span<const std::byte> bytes) {
       Hello h;
       h.jobs = r.i32("jobs");
       h.pid = r.i64("pid");
+      h.data = r.u64("data");
+      h.cores = r.i32("cores");
       h.host = r.text("host");
       if (h.jobs < 0)
         throw MessageError(fmt::format("hello message: jobs {}, expected 0 or more", h.jobs));

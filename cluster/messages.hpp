@@ -42,6 +42,8 @@ const char* to_string(MessageKind kind) noexcept;
 struct Hello {
   int jobs = 1;  //!< trials it runs at a time (its threads)
   std::int64_t pid = 0;
+  std::uint64_t data = 0;  //!< its data files' fingerprint (cluster/data_fingerprint.hpp)
+  int cores = 0;           //!< the cores it may run on
   std::string host;
   friend bool operator==(const Hello&, const Hello&) = default;
 };

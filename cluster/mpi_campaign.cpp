@@ -5,10 +5,12 @@
 #include <sstream>
 #include <thread>
 
+#include "cluster/data_fingerprint.hpp"
 #include "cluster/mpi_link.hpp"
 #include "cluster/rank0.hpp"
 #include "cluster/rank_info.hpp"
 #include "cluster/worker_rank.hpp"
+#include "controller/hand_model.hpp"
 #include "storage/runner_claims.hpp"
 
 namespace graspctl::cluster {
@@ -16,10 +18,11 @@ namespace {
 
 // a worker rank's part: its hello, then the trials it is sent
 void run_worker(const MpiSession& session, MpiLink& link, const MpiRunOptions& options) {
-  const int jobs =
-      rank_jobs(options.jobs, std::thread::hardware_concurrency(), session.ranks_on_this_node());
+  const int cores = usable_cores();
+  const int jobs = rank_jobs(options.jobs, cores, std::thread::hardware_concurrency(),
+                             session.ranks_on_this_node());
   const ProcessIdentity self = this_process();
-  link.send(0, encode_hello({jobs, self.pid, self.host}));
+  link.send(0, encode_hello({jobs, self.pid, data_fingerprint(data_dir()), cores, self.host}));
   run_worker_rank(link, jobs, [](const TrialSpec& spec, const std::atomic<bool>& stop) {
     TrialOptions trial;
     trial.stop = &stop;

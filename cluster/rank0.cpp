@@ -10,10 +10,12 @@
 #include <thread>
 #include <variant>
 
+#include "cluster/data_fingerprint.hpp"
 #include "cluster/dispatcher.hpp"
 #include "cluster/progress.hpp"
 #include "cluster/stop_signals.hpp"
 #include "console/db_option.hpp"
+#include "controller/hand_model.hpp"
 #include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
@@ -30,7 +32,7 @@ constexpr auto kWaitStep = std::chrono::milliseconds(1);
 std::vector<RankInfo> gather_hellos(const MpiSession& session, MpiLink& link, int rank0_jobs) {
   std::vector<RankInfo> ranks(static_cast<std::size_t>(session.size()));
   const ProcessIdentity self = this_process();
-  ranks[0] = {0, self.host, self.pid, rank0_jobs};
+  ranks[0] = {0, self.host, self.pid, rank0_jobs, data_fingerprint(data_dir()), usable_cores()};
   for (int missing = session.size() - 1; missing > 0;) {
     std::optional<Received> r = link.poll();
     if (!r) {
@@ -41,10 +43,22 @@ std::vector<RankInfo> gather_hellos(const MpiSession& session, MpiLink& link, in
       throw MessageError(fmt::format("rank {} sent a {} message first (expected its hello)",
                                      r->from, to_string(r->message.kind)));
     const auto& h = std::get<Hello>(r->message.body);
-    ranks[static_cast<std::size_t>(r->from)] = {r->from, h.host, h.pid, h.jobs};
+    ranks[static_cast<std::size_t>(r->from)] = {r->from, h.host, h.pid, h.jobs, h.data, h.cores};
     --missing;
   }
   return ranks;
+}
+
+// every rank's trials read the same hand model and object catalogue as rank 0's would
+void check_same_data(const std::vector<RankInfo>& ranks) {
+  for (const RankInfo& r : ranks)
+    if (r.data != ranks.front().data)
+      throw ConfigError(fmt::format(
+          "rank {} on {} (pid {}) reads another hand model or object catalogue than rank 0 on {} "
+          "(the files hands/dlr_hit2.toml and objects.toml of their data folders differ): its "
+          "trials would not be the ones rank 0 plans; install the same graspctl and data files on "
+          "every node",
+          r.rank, r.host, r.pid, ranks.front().host));
 }
 
 // tells every other rank to end, and waits for each one's last word (what else still comes
@@ -118,9 +132,12 @@ RunSummary run_on_ranks(const std::filesystem::path& db_path, std::int64_t campa
 }
 
 void say_ranks(const std::vector<RankInfo>& ranks, std::ostream& err) {
-  for (const RankInfo& r : ranks)
-    err << fmt::format("rank {} on {} (pid {}): {} trial{} at a time\n", r.rank, r.host, r.pid,
-                       r.jobs, r.jobs == 1 ? "" : "s");
+  for (const RankInfo& r : ranks) {
+    err << fmt::format("rank {} on {} (pid {}): {} trial{} at a time, {} core{}\n", r.rank, r.host,
+                       r.pid, r.jobs, r.jobs == 1 ? "" : "s", r.cores, r.cores == 1 ? "" : "s");
+    if (const std::string warning = binding_warning(r); !warning.empty())
+      err << "graspctl-mpi: " << warning << "\n";
+  }
 }
 
 int report(const RunSummary& summary, const std::vector<RankInfo>& ranks, int slots,
@@ -154,10 +171,10 @@ int report(const RunSummary& summary, const std::vector<RankInfo>& ranks, int sl
 
 int run_rank0(const MpiSession& session, MpiLink& link, const MpiRunOptions& options,
               std::ostream& out, std::ostream& err) {
-  const int own_jobs = options.rank0_jobs >= 0
-                           ? options.rank0_jobs
-                           : rank_jobs(options.jobs, std::thread::hardware_concurrency(),
-                                       session.ranks_on_this_node());
+  const int own_jobs = options.rank0_jobs >= 0 ? options.rank0_jobs
+                                               : rank_jobs(options.jobs, usable_cores(),
+                                                           std::thread::hardware_concurrency(),
+                                                           session.ranks_on_this_node());
   const std::vector<RankInfo> ranks = gather_hellos(session, link, own_jobs);
   PreparedCampaign prepared;
   try {
@@ -168,6 +185,7 @@ int run_rank0(const MpiSession& session, MpiLink& link, const MpiRunOptions& opt
       throw ConfigError(
           "--rank0-jobs 0 and no other rank: nobody would run a trial (start more ranks, or give "
           "rank 0 threads)");
+    check_same_data(ranks);
     prepared = prepare(options, err);
   } catch (const Error& e) {
     err << "graspctl-mpi: " << e.what() << "\n";

@@ -102,8 +102,8 @@ TEST(ClusterMessages, AResultComesBackBitForBitWithNanAndNegativeZero) {
 }
 
 TEST(ClusterMessages, HelloErrorAndControlMessagesComeBack) {
-  const Message h = decode(encode_hello({3, 4711, "node-7"}));
-  EXPECT_EQ(std::get<Hello>(h.body), (Hello{3, 4711, "node-7"}));
+  const Message h = decode(encode_hello({3, 4711, 0xFEDCBA9876543210ULL, 16, "node-7"}));
+  EXPECT_EQ(std::get<Hello>(h.body), (Hello{3, 4711, 0xFEDCBA9876543210ULL, 16, "node-7"}));
   const Message e = decode(encode_trial_error(9, {true, "no object called 'x'"}));
   EXPECT_EQ(e.sequence, 9U);
   EXPECT_EQ(std::get<TrialError>(e.body), (TrialError{true, "no object called 'x'"}));
@@ -215,7 +215,7 @@ void expect_refused(const std::vector<std::byte>& bytes, const std::string& expe
 TEST(ClusterMessages, EveryShortenedMessageIsRefused) {
   for (const std::vector<std::byte>& whole :
        {encode_trial(1, example_spec()), encode_result(2, example_result()),
-        encode_hello({1, 2, "h"}), encode_trial_error(3, {false, "x"}),
+        encode_hello({1, 2, 3, 4, "h"}), encode_trial_error(3, {false, "x"}),
         encode_control(MessageKind::kStop)}) {
     for (std::size_t n = 0; n < whole.size(); ++n)
       expect_refused({whole.begin(), whole.begin() + static_cast<std::ptrdiff_t>(n)},

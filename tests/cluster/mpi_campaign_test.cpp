@@ -245,6 +245,26 @@ TEST_F(MpiCampaign, ARealHandCampaignIsRefusedAndNothingIsStored) {
   EXPECT_FALSE(std::filesystem::exists(db));
 }
 
+// rank 1 reads a changed object catalogue: its trials would differ from rank 0's plan
+TEST_F(MpiCampaign, ARankWithOtherDataFilesIsRefusedAndNothingIsStored) {
+  const std::filesystem::path data = dir_ / "data";
+  std::filesystem::create_directories(data / "hands");
+  const std::filesystem::path shipped = GRASPCTL_SOURCE_DIR "/data";
+  std::filesystem::copy_file(shipped / "hands" / "dlr_hit2.toml", data / "hands" / "dlr_hit2.toml");
+  std::ofstream(data / "objects.toml") << read_file(shipped / "objects.toml") << "# changed\n";
+  const std::string plan = (dir_ / "part.toml").string();
+  std::ofstream(plan) << demo_part("demo-part");
+  const std::string db = (dir_ / "data.db").string();
+  const ProcessResult r =
+      run_process({GRASPCTL_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-n", "1",
+                   GRASPCTL_MPI_BINARY, plan, "--db", db, ":", "-n", "1", "-x",
+                   "GRASPCTL_DATA_DIR=" + data.string(), GRASPCTL_MPI_BINARY, plan, "--db", db});
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("rank 1 on"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("another hand model or object catalogue"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
 #if !GRASPCTL_HAVE_MPI
 // a build without MPI: the same command line, and a clear refusal to run
 TEST(GraspctlMpi, ABuildWithoutMpiRefusesToRun) {
