@@ -12,7 +12,7 @@ if(NOT TARGET graspctl_test_fixtures)
   add_subdirectory("${PROJECT_SOURCE_DIR}/tests/support" "${CMAKE_CURRENT_BINARY_DIR}/test_support")
 endif()
 
-foreach(folder controller sim drivers storage render trials console)
+foreach(folder controller sim drivers storage render trials console cluster)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
     add_subdirectory(${folder})
   endif()
