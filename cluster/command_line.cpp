@@ -6,6 +6,21 @@
 #include "trials/campaign.hpp"
 
 namespace graspctl::cluster {
+namespace {
+
+// a count of threads: decimal digits only, so that "-3" is not wrapped or read as a flag's value
+CLI::Validator thread_count() {
+  return CLI::Validator(
+      [](const std::string& value) -> std::string {
+        const bool digits = !value.empty() && value.size() <= 6 &&
+                            value.find_first_not_of("0123456789") == std::string::npos;
+        if (digits) return {};
+        return fmt::format("expected a number of threads from 0 up, found '{}'", value);
+      },
+      "THREADS");
+}
+
+}  // namespace
 
 std::optional<MpiRunOptions> parse_command_line(int argc, const char* const* argv,
                                                 std::ostream& out, std::ostream& err, int& status) {
@@ -31,10 +46,10 @@ std::optional<MpiRunOptions> parse_command_line(int argc, const char* const* arg
                  "in rank 0's working directory)");
   app.add_option("--jobs,-j", o.jobs,
                  "Trial threads per rank (default: the node's cores shared by its ranks)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   app.add_option("--rank0-jobs", o.rank0_jobs,
                  "Rank 0's trial threads (default: as --jobs; 0: rank 0 only stores and serves)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   app.add_flag("--new-revision", o.new_revision,
                "Store a changed plan under an existing name as its next revision");
   try {

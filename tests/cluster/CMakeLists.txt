@@ -1,7 +1,7 @@
 # The tests of cluster/: the message layout (no MPI needed), and graspctl-mpi under mpirun
 # against the local runner, which skip (saying why) only when configure found no MPI.
 graspctl_test(cluster_tests
-  SOURCES messages_test.cpp rank_info_test.cpp
+  SOURCES messages_test.cpp rank_info_test.cpp command_line_test.cpp
   DEPENDS graspctl::cluster)
 
 graspctl_test(cluster_mpi_tests
