@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <regex>
@@ -27,6 +28,18 @@
 #include "tests/support/process.hpp"
 
 extern char** environ;
+
+// whether this test (and so graspctl-mpi) is built with AddressSanitizer
+#if defined(__SANITIZE_ADDRESS__)
+#define GRASPCTL_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define GRASPCTL_TEST_UNDER_ASAN 1
+#endif
+#endif
+#ifndef GRASPCTL_TEST_UNDER_ASAN
+#define GRASPCTL_TEST_UNDER_ASAN 0
+#endif
 
 namespace graspctl::test {
 namespace {
@@ -46,10 +59,23 @@ std::string demo_part(const std::string& name, const std::string& extra = "") {
       name, extra);
 }
 
+// mpirun and its options: as root, more ranks than cores. In a sanitizer build the ranks do not
+// look for leaks: Open MPI keeps memory until exit in plugins it has unloaded by then, whose
+// frames LeakSanitizer cannot name (so no suppression can match them); every other check stays.
+std::vector<std::string> mpirun_with_options() {
+  std::vector<std::string> argv{GRASPCTL_MPIEXEC, "--allow-run-as-root", "--oversubscribe"};
+#if GRASPCTL_TEST_UNDER_ASAN
+  const char* options = std::getenv("ASAN_OPTIONS");
+  const bool some = options != nullptr && *options != '\0';
+  argv.insert(argv.end(), {"-x", fmt::format("ASAN_OPTIONS={}{}detect_leaks=0", some ? options : "",
+                                             some ? ":" : "")});
+#endif
+  return argv;
+}
+
 std::vector<std::string> mpirun(int ranks, const std::vector<std::string>& args) {
-  std::vector<std::string> argv{GRASPCTL_MPIEXEC,      "--allow-run-as-root",
-                                "--oversubscribe",     "-n",
-                                std::to_string(ranks), GRASPCTL_MPI_BINARY};
+  std::vector<std::string> argv = mpirun_with_options();
+  argv.insert(argv.end(), {"-n", std::to_string(ranks), GRASPCTL_MPI_BINARY});
   argv.insert(argv.end(), args.begin(), args.end());
   return argv;
 }
@@ -255,10 +281,11 @@ TEST_F(MpiCampaign, ARankWithOtherDataFilesIsRefusedAndNothingIsStored) {
   const std::string plan = (dir_ / "part.toml").string();
   std::ofstream(plan) << demo_part("demo-part");
   const std::string db = (dir_ / "data.db").string();
-  const ProcessResult r =
-      run_process({GRASPCTL_MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-n", "1",
-                   GRASPCTL_MPI_BINARY, plan, "--db", db, ":", "-n", "1", "-x",
-                   "GRASPCTL_DATA_DIR=" + data.string(), GRASPCTL_MPI_BINARY, plan, "--db", db});
+  std::vector<std::string> argv = mpirun_with_options();
+  argv.insert(argv.end(),
+              {"-n", "1", GRASPCTL_MPI_BINARY, plan, "--db", db, ":", "-n", "1", "-x",
+               "GRASPCTL_DATA_DIR=" + data.string(), GRASPCTL_MPI_BINARY, plan, "--db", db});
+  const ProcessResult r = run_process(argv);
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("rank 1 on"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("another hand model or object catalogue"), std::string::npos) << r.err;
