@@ -5,7 +5,7 @@ file(GLOB GRASPCTL_CONSOLE_SOURCES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR
 list(REMOVE_ITEM GRASPCTL_CONSOLE_SOURCES "${CMAKE_CURRENT_SOURCE_DIR}/main.cpp")
 graspctl_library(console
   SOURCES ${GRASPCTL_CONSOLE_SOURCES} "${GRASPCTL_VERSION_CPP}"
-  DEPENDS graspctl::trials graspctl::console_tui CLI11::CLI11 fmt::fmt)
+  DEPENDS graspctl::trials graspctl::render graspctl::console_tui CLI11::CLI11 fmt::fmt)
 add_dependencies(graspctl_console graspctl_version_file)
 
 add_executable(graspctl main.cpp)

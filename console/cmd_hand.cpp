@@ -23,8 +23,8 @@
 #include "drivers/clock.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
-#include "sim/object_catalogue.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl {
@@ -216,7 +216,7 @@ extern "C" void stop_emulator(int /*signal*/) {
 // expected place, fingers open) and the object, served on the bus until interrupted
 void run_emulator(CliContext& ctx, const EmulatorOptions& o) {
   const HandModel& hand = HandModel::default_model();
-  const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(o.object);
+  const ObjectModel& object = ObjectCatalogue::default_catalogue().get(o.object);
   const can::BusMode bus_mode = o.classic ? can::BusMode::kClassic : can::BusMode::kFd;
   const double rate = o.rate_hz > 0 ? o.rate_hz : (o.classic ? 200.0 : 1000.0);
   if (o.classic && rate > 350.0) {

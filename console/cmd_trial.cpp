@@ -15,7 +15,7 @@
 #include "console/trial_pictures.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/trial.hpp"
 #include "storage/output_guard.hpp"
 
@@ -183,10 +183,9 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
           "--offset {}: ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm along "
           "each axis)",
           args->offset, ox * 1e3, oy * 1e3, reach * 1e3));
-    std::unique_ptr<sim::ObjectCatalogue> catalogue;
+    std::unique_ptr<ObjectCatalogue> catalogue;
     if (!args->objects.empty())
-      catalogue =
-          std::make_unique<sim::ObjectCatalogue>(sim::ObjectCatalogue::from_file(args->objects));
+      catalogue = std::make_unique<ObjectCatalogue>(ObjectCatalogue::from_file(args->objects));
     TrialSpec spec;
     spec.object = args->object;
     spec.form = args->form;

@@ -9,7 +9,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/virtual_springs.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 
 namespace graspctl {
 
@@ -42,8 +42,8 @@ TrialPictures::TrialPictures(const TrialSpec& spec, std::string snapshot_path,
   if (!plot_path_.empty()) {
     // the spring network of the plan, for the springs' names and order
     const HandModel& hand = HandModel::default_model();
-    const sim::ObjectModel& o = sim::ObjectCatalogue::default_catalogue().get(spec.object);
-    const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, sim::expected_object(o));
+    const ObjectModel& o = ObjectCatalogue::default_catalogue().get(spec.object);
+    const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, expected_object(o));
     const SpringNetwork springs(
         std::span<const int>(plan.form.data(), static_cast<std::size_t>(plan.form_size)),
         std::span<const double>(plan.rest_lengths.data(),

@@ -13,7 +13,7 @@
 #include "controller/grasp_plan.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/sim_backend.hpp"
 

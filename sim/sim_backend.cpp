@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 
 #include "controller/errors.hpp"
 #include "sim/ode_support.hpp"
@@ -55,6 +56,13 @@ BackendStatus SimBackend::write(const TorqueCommand& command) noexcept {
 BackendStatus SimBackend::wait_next_cycle() noexcept {
   if (stopped_) return BackendStatus::kStopped;
   if (scene_.blown_up()) return BackendStatus::kFault;
+  // ODE keeps per-thread data, and a linked hand steps the world on its emulator's thread
+  try {
+    ensure_ode_thread();
+  } catch (const std::exception&) {
+    set_fault(FaultCode::kNumerical, "the simulation could not set up ODE on this thread");
+    return BackendStatus::kFault;
+  }
   contact_sum_.setZero();
   // ODE's message handler counts per thread: the messages of these steps are this thread's
   // messages since now, whichever thread this is

@@ -160,78 +160,22 @@ class Trace {
 
 }  // namespace
 
-const char* to_string(Outcome outcome) noexcept {
-  switch (outcome) {
-    case Outcome::kSuccess:
-      return "success";
-    case Outcome::kFailure:
-      return "failure";
-    case Outcome::kError:
-      return "error";
-  }
-  return "unknown";
-}
-
-const char* to_string(TrialStage stage) noexcept {
-  switch (stage) {
-    case TrialStage::kSettle:
-      return "settle";
-    case TrialStage::kApproach:
-      return "approach";
-    case TrialStage::kClose:
-      return "close";
-    case TrialStage::kSqueeze:
-      return "squeeze";
-    case TrialStage::kLift:
-      return "lift";
-    case TrialStage::kHold:
-      return "hold";
-  }
-  return "unknown";
-}
-
-double max_offset(const HandModel& hand) noexcept {
-  double widest = 0.0;
-  for (int f = 0; f < hand.finger_count(); ++f)
-    widest = std::max(widest, hand.open_half_width(f));
-  return widest;
-}
-
-TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand,
-                     const sim::ObjectCatalogue& objects) {
-  TrialPlan t;
-  t.object = &objects.get(spec.object);
-  hand.form(spec.form);
-  const double reach = max_offset(hand);
-  if (!(std::abs(spec.offset_x) <= reach && std::abs(spec.offset_y) <= reach))
-    throw ConfigError(
-        fmt::format("offset ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm "
-                    "along each axis)",
-                    spec.offset_x * 1e3, spec.offset_y * 1e3, reach * 1e3));
-  // every override is checked (name, range) here, before anything runs; the controller's act on
-  // its parameters, the others on the world, which only run_trial builds
-  apply_trial_parameters(spec.params, {&t.params});
-  t.params.validate();
-  t.plan = plan_grasp(hand, spec.form, spec.approach, sim::expected_object(*t.object));
-  return t;
-}
-
 TrialResult run_trial(const TrialSpec& spec, const TrialOptions& given) {
   const Clock::time_point wall_start = Clock::now();
   const HandModel& hand = given.hand != nullptr ? *given.hand : HandModel::default_model();
-  const sim::ObjectCatalogue& objects =
-      given.objects != nullptr ? *given.objects : sim::ObjectCatalogue::default_catalogue();
+  const ObjectCatalogue& objects =
+      given.objects != nullptr ? *given.objects : ObjectCatalogue::default_catalogue();
 
   // bad input is refused before anything runs
-  const TrialPlan prepared = plan_trial(spec, hand, objects);
+  const TrialPlan prepared = plan_trial(spec, hand, objects, &apply_controller_overrides);
   // the overrides of the world, the script and the object act on copies of their own; the grasp
   // is planned for the catalogue's object, the one the hand expects
   TrialOptions options = given;
-  sim::ObjectModel object = *prepared.object;
+  ObjectModel object = *prepared.object;
   apply_trial_parameters(spec.params, {nullptr, &options.physics, &options, &object});
   const ControllerParams& params = prepared.params;
   const GraspPlan& plan = prepared.plan;
-  const ExpectedObject expected = sim::expected_object(object);
+  const ExpectedObject expected = expected_object(object);
   std::ofstream trace_file;
   std::filesystem::path trace_tmp;
   if (!options.trace_csv.empty()) {

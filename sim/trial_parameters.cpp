@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <array>
-#include <cmath>
 
 #include "controller/contact_detector.hpp"
 #include "controller/errors.hpp"
@@ -16,63 +14,43 @@ constexpr ParameterRange closed(double min, double max) {
   return {min, max, false, false};
 }
 
-// the success criterion's thresholds: they judge a trial, they are not parameters of the model
-constexpr std::array<std::string_view, 4> kCriteria = {
-    "trial.min_lift_fraction", "trial.max_tilt", "trial.max_lift_rotation", "trial.max_hold_slip"};
+// a parameter of the world, the script or the object, and the member it sets
+struct WorldParameter {
+  TrialParameter info;
+  double sim::PhysicsParams::*physics = nullptr;
+  double TrialOptions::*option = nullptr;
+  double ObjectModel::*object = nullptr;
+};
 
-// what every parameter has, whatever it acts on
-TrialParameter described(ParameterGroup group, std::string_view prefix, std::string_view field,
-                         std::string_view unit, std::string_view meaning, ParameterRange range,
-                         std::string_view source) {
-  TrialParameter p;
-  p.name = fmt::format("{}.{}", prefix, field);
-  p.group = group;
-  p.unit = unit;
-  p.meaning = meaning;
-  p.range = range;
-  p.source = source;
-  return p;
-}
-
-TrialParameter physics(std::string_view field, double sim::PhysicsParams::*member,
+WorldParameter physics(std::string_view field, double sim::PhysicsParams::*member,
                        std::string_view unit, std::string_view meaning, ParameterRange range,
                        std::string_view source) {
-  TrialParameter p =
-      described(ParameterGroup::kPhysics, "physics", field, unit, meaning, range, source);
-  p.default_value = sim::PhysicsParams{}.*member;
+  WorldParameter p{
+      described_parameter(ParameterGroup::kPhysics, field, unit, meaning, range, source)};
+  p.info.default_value = sim::PhysicsParams{}.*member;
   p.physics = member;
   return p;
 }
 
-TrialParameter option(std::string_view field, double TrialOptions::*member, std::string_view unit,
+WorldParameter option(std::string_view field, double TrialOptions::*member, std::string_view unit,
                       std::string_view meaning, ParameterRange range, std::string_view source) {
-  TrialParameter p =
-      described(ParameterGroup::kTrial, "trial", field, unit, meaning, range, source);
-  p.default_value = TrialOptions{}.*member;
+  WorldParameter p{
+      described_parameter(ParameterGroup::kTrial, field, unit, meaning, range, source)};
+  p.info.default_value = TrialOptions{}.*member;
   p.option = member;
   return p;
 }
 
-TrialParameter object(std::string_view field, double sim::ObjectModel::*member,
-                      std::string_view unit, std::string_view meaning, ParameterRange range,
-                      std::string_view source) {
-  TrialParameter p =
-      described(ParameterGroup::kObject, "object", field, unit, meaning, range, source);
+WorldParameter object(std::string_view field, double ObjectModel::*member, std::string_view unit,
+                      std::string_view meaning, ParameterRange range, std::string_view source) {
+  WorldParameter p{
+      described_parameter(ParameterGroup::kObject, field, unit, meaning, range, source)};
   p.object = member;
   return p;
 }
 
-std::vector<TrialParameter> build() {
-  std::vector<TrialParameter> out;
-  const ControllerParams defaults;
-  for (const ControllerParamInfo& c : ControllerParams::info()) {
-    TrialParameter p = described(ParameterGroup::kController, "controller", c.name, c.unit,
-                                 c.meaning, c.range, c.source);
-    p.whole = c.whole;
-    p.default_value = defaults.get(c.name);
-    p.controller_name = c.name;
-    out.push_back(std::move(p));
-  }
+std::vector<WorldParameter> build_world() {
+  std::vector<WorldParameter> out;
   using sim::PhysicsParams;
   out.push_back(physics(
       "table_friction", &PhysicsParams::table_friction, "-",
@@ -131,7 +109,6 @@ std::vector<TrialParameter> build() {
       option("closing_timeout", &TrialOptions::closing_timeout, "s",
              "the arm lifts anyway once the fingers have closed this long", closed(0.5, 20.0),
              "script choice: at the default closing speed the fingers close in about 1 s"));
-  using sim::ObjectModel;
   out.push_back(object(
       "friction", &ObjectModel::friction, "-",
       "Coulomb coefficient of the object's surface instead of the catalogue's (spread by the "
@@ -148,56 +125,25 @@ std::vector<TrialParameter> build() {
   return out;
 }
 
-std::string with_unit(std::string text, std::string_view unit) {
-  if (unit != "-") text += fmt::format(" {}", unit);
-  return text;
+const std::vector<WorldParameter>& world() {
+  static const std::vector<WorldParameter> all = build_world();
+  return all;
 }
 
-[[noreturn]] void unknown(std::string_view name) {
-  const auto& all = trial_parameters();
-  const auto dot = name.find('.');
-  if (dot == std::string_view::npos) {
-    std::string list;
-    for (const ControllerParamInfo& c : ControllerParams::info())
-      list += fmt::format("{}{}", list.empty() ? "" : ", ", c.name);
-    throw ConfigError(fmt::format(
-        "parameter '{}': unknown (a name without a group is a controller parameter: {}; the "
-        "others are physics.NAME, trial.NAME and object.NAME, see graspctl parameters)",
-        name, list));
-  }
-  if (std::find(kCriteria.begin(), kCriteria.end(), name) != kCriteria.end())
-    throw ConfigError(fmt::format(
-        "parameter '{}': a threshold of the success criterion, not a parameter of the model; "
-        "it cannot be overridden or swept",
-        name));
-  const std::string_view group = name.substr(0, dot);
-  std::string list;
-  for (const TrialParameter& p : all)
-    if (group == to_string(p.group)) list += fmt::format("{}{}", list.empty() ? "" : ", ", p.name);
-  if (list.empty())
-    throw ConfigError(fmt::format(
-        "parameter '{}': unknown group '{}' (expected controller.NAME, physics.NAME, trial.NAME "
-        "or object.NAME; graspctl parameters lists them all)",
-        name, group));
-  throw ConfigError(
-      fmt::format("parameter '{}': unknown (the {} parameters: {})", name, group, list));
+std::vector<TrialParameter> build() {
+  std::vector<TrialParameter> out = controller_parameters();
+  for (const WorldParameter& w : world())
+    out.push_back(w.info);
+  return out;
+}
+
+const WorldParameter& world_parameter(const TrialParameter& p) {
+  for (const WorldParameter& w : world())
+    if (w.info.name == p.name) return w;
+  throw Error(fmt::format("parameter {}: not a parameter of the world", p.name));
 }
 
 }  // namespace
-
-const char* to_string(ParameterGroup group) noexcept {
-  switch (group) {
-    case ParameterGroup::kController:
-      return "controller";
-    case ParameterGroup::kPhysics:
-      return "physics";
-    case ParameterGroup::kTrial:
-      return "trial";
-    case ParameterGroup::kObject:
-      return "object";
-  }
-  return "unknown";
-}
 
 const std::vector<TrialParameter>& trial_parameters() {
   static const std::vector<TrialParameter> all = build();
@@ -212,59 +158,34 @@ const TrialParameter* find_trial_parameter(std::string_view name) noexcept {
   return nullptr;
 }
 
-std::string range_text(const TrialParameter& parameter) {
-  return with_unit(parameter.range.text(), parameter.unit);
-}
-
 const TrialParameter& require_trial_parameter(std::string_view name) {
   const TrialParameter* p = find_trial_parameter(name);
-  if (p == nullptr) unknown(name);
+  if (p == nullptr) refuse_unknown_parameter(name, trial_parameters());
   return *p;
 }
 
 const TrialParameter& check_trial_parameter(std::string_view name, double value) {
-  const TrialParameter* p = &require_trial_parameter(name);
-  if (!std::isfinite(value))
-    throw ConfigError(
-        fmt::format("parameter {}: expected a finite number, found {}", p->name, value));
-  if (p->whole && value != std::floor(value))
-    throw ConfigError(
-        fmt::format("parameter {}: expected a whole number, found {}", p->name, value));
-  if (!p->range.contains(value))
-    throw ConfigError(
-        fmt::format("parameter {}: {} is outside its range {}", p->name, value, range_text(*p)));
-  return *p;
+  const TrialParameter& p = require_trial_parameter(name);
+  check_parameter_value(p, value);
+  return p;
 }
 
 void apply_trial_parameters(const ParameterValues& values, const ParameterTargets& targets) {
   for (const auto& [name, value] : values) {
     const TrialParameter& p = check_trial_parameter(name, value);
-    switch (p.group) {
-      case ParameterGroup::kController:
-        if (targets.controller != nullptr) targets.controller->set(p.controller_name, value);
-        break;
-      case ParameterGroup::kPhysics:
-        if (targets.physics != nullptr) targets.physics->*(p.physics) = value;
-        break;
-      case ParameterGroup::kTrial:
-        if (targets.options != nullptr) targets.options->*(p.option) = value;
-        break;
-      case ParameterGroup::kObject:
-        if (targets.object != nullptr) targets.object->*(p.object) = value;
-        break;
+    if (p.group == ParameterGroup::kController) {
+      if (targets.controller != nullptr) targets.controller->set(p.controller_name, value);
+      continue;
     }
+    const WorldParameter& w = world_parameter(p);
+    if (w.physics != nullptr && targets.physics != nullptr) targets.physics->*(w.physics) = value;
+    if (w.option != nullptr && targets.options != nullptr) targets.options->*(w.option) = value;
+    if (w.object != nullptr && targets.object != nullptr) targets.object->*(w.object) = value;
   }
 }
 
-std::vector<std::string> world_parameters(const ParameterValues& values) {
-  std::vector<std::string> out;
-  for (const auto& [name, value] : values) {
-    const TrialParameter* p = find_trial_parameter(name);
-    const std::string shown = p != nullptr ? p->name : name;
-    if ((p == nullptr || !p->on_hand()) && std::find(out.begin(), out.end(), shown) == out.end())
-      out.push_back(shown);
-  }
-  return out;
+void apply_controller_overrides(const ParameterValues& values, ControllerParams& params) {
+  apply_trial_parameters(values, {&params});
 }
 
 }  // namespace graspctl

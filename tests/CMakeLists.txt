@@ -11,7 +11,7 @@ target_compile_definitions(graspctl_test_support PUBLIC
 target_link_libraries(graspctl_test_support PUBLIC graspctl_test_fixtures PRIVATE graspctl_options)
 add_dependencies(graspctl_test_support graspctl)
 
-foreach(folder controller sim drivers storage render trials console reliability)
+foreach(folder controller protocol sim drivers storage render trials console reliability)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
     add_subdirectory(${folder})
   endif()

@@ -1,6 +1,11 @@
-# Campaigns, the trial runner and the statistics of the summaries.
+# Campaigns, the trial runner and the statistics of the summaries (graspctl::trials), and the
+# real-hand trial with the CAN link (graspctl::hand_trial), which builds and links without ODE.
+graspctl_library(hand_trial
+  SOURCES hand_trial.cpp can_link.cpp
+  DEPENDS graspctl::controller graspctl::protocol graspctl::drivers
+  PRIVATE_DEPENDS fmt::fmt Threads::Threads)
 graspctl_library(trials
-  SOURCES backend.cpp campaign.cpp can_link.cpp hand_trial.cpp runner.cpp statistics.cpp
-  DEPENDS graspctl::controller graspctl::sim graspctl::drivers graspctl::storage
-  graspctl::render
+  SOURCES backend.cpp campaign.cpp runner.cpp statistics.cpp
+  DEPENDS graspctl::controller graspctl::protocol graspctl::hand_trial graspctl::sim
+    graspctl::storage
   PRIVATE_DEPENDS fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPLUSPLUS Threads::Threads)

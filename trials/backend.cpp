@@ -15,8 +15,8 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
-#include "sim/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
@@ -97,7 +97,7 @@ TrialResult run_on_emulator(std::mutex& mutex, const RealHandSetup& setup, const
   std::lock_guard lock(mutex);
   refuse_while_stopped(setup.trial);
   sim::HeldHandSetup held_setup;
-  held_setup.object = &sim::ObjectCatalogue::default_catalogue().get(spec.object);
+  held_setup.object = &ObjectCatalogue::default_catalogue().get(spec.object);
   held_setup.form = spec.form;
   held_setup.approach = spec.approach;
   held_setup.offset_x = spec.offset_x;
@@ -125,7 +125,7 @@ void check_grasp_plans(const Campaign& campaign, const std::string& where) {
     spec.form = g.form;
     spec.approach = g.approach;
     try {
-      plan_trial(spec, HandModel::default_model(), sim::ObjectCatalogue::default_catalogue());
+      plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue());
     } catch (const ConfigError& e) {
       throw ConfigError(fmt::format("{}: the {} {}-finger {} grasp cannot be planned: {}", where,
                                     g.object, g.form, to_string(g.approach), e.what()));
@@ -142,7 +142,7 @@ bool is_real_hand(std::string_view backend) noexcept {
 void check_campaign(const Campaign& campaign) {
   const std::string where = fmt::format("campaign '{}'", campaign.name);
   // every backend plans its grasps from the catalogue's dimensions of the expected object
-  const sim::ObjectCatalogue& objects = sim::ObjectCatalogue::default_catalogue();
+  const ObjectCatalogue& objects = ObjectCatalogue::default_catalogue();
   for (const CampaignGrasp& g : campaign.grasps)
     if (!objects.contains(g.object)) {
       std::string ids;

@@ -15,7 +15,7 @@
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
 #include "controller/toml_names.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
 #include "storage/text_limits.hpp"
@@ -185,7 +185,7 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
   const auto forms = read_forms(r);
   const auto approaches = read_approaches(r);
   static const std::regex kId("[a-z0-9_]+");
-  const sim::ObjectCatalogue& catalogue = sim::ObjectCatalogue::default_catalogue();
+  const ObjectCatalogue& catalogue = ObjectCatalogue::default_catalogue();
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string& object = objects[i];
     // where this object is named: its element of objects = [...], or object = "..."

@@ -10,7 +10,6 @@
 
 #include "controller/errors.hpp"
 #include "drivers/socketcan.hpp"
-#include "sim/ode_support.hpp"
 
 namespace graspctl {
 namespace {
@@ -207,16 +206,8 @@ CanLink::CanLink(HandBackend& simulated, const CanLinkConfig& config) : config_(
   ec.command_timeout = config_.command_timeout;
   ec.lockstep = true;
   emulator_ = std::make_unique<can::HandEmulator>(simulated, *hand_side_, clock_, ec, config_.log);
-  thread_ = std::thread([this] {
-    // ODE keeps per-thread data: this thread steps the world from now on
-    try {
-      sim::ensure_ode_thread();
-    } catch (const std::exception& e) {
-      if (config_.log) config_.log(e.what());
-      return;  // silent: the driver's start() reports that the hand did not answer
-    }
-    emulator_->run(stop_);
-  });
+  // the simulated hand sets up whatever its thread needs itself (SimBackend: ODE's data)
+  thread_ = std::thread([this] { emulator_->run(stop_); });
   try {
     driver_->start();
   } catch (...) {

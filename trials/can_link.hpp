@@ -1,6 +1,6 @@
 #pragma once
-//! The CAN path of a whole trial: a HandLink (sim/trial.hpp) that puts the hand's CAN protocol
-//! between the grasp controller and the simulated hand. The simulated hand is served by a
+//! The CAN path of a whole trial: a HandLink (protocol/trial_types.hpp) that puts the hand's CAN
+//! protocol between the grasp controller and the simulated hand. The simulated hand is served by a
 //! HandEmulator in its own thread, in lockstep (one hand cycle per fresh command), and the
 //! controller talks to a started CanHandBackend, over an in-process virtual bus or a SocketCAN
 //! interface. In lockstep the world steps only between the controller's write() and the arrival
@@ -24,7 +24,7 @@
 #include "drivers/hand_emulator.hpp"
 #include "drivers/transport.hpp"
 #include "drivers/virtual_bus.hpp"
-#include "sim/trial.hpp"
+#include "protocol/trial_types.hpp"
 
 namespace graspctl {
 

@@ -12,8 +12,8 @@
 #include "controller/grasp_plan.hpp"
 #include "controller/kinematics.hpp"
 #include "drivers/can_hand_backend.hpp"
-#include "sim/object_catalogue.hpp"
-#include "sim/trial_parameters.hpp"
+#include "protocol/object_catalogue.hpp"
+#include "protocol/trial_parameters.hpp"
 
 namespace graspctl {
 namespace {
@@ -64,7 +64,7 @@ TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGui
   // bad input is refused before the hand moves, as run_trial refuses it; the grasp is planned
   // for the object where it is expected, and the operator places it at the offset, so that the
   // controller meets it where it really is, as in the simulation
-  const TrialPlan prepared = plan_trial(spec, hand, sim::ObjectCatalogue::default_catalogue());
+  const TrialPlan prepared = plan_trial(spec, hand, ObjectCatalogue::default_catalogue());
   // the world, the script's simulated parts and the object are the real ones here: only the
   // controller's parameters can be honoured
   if (const auto world = world_parameters(spec.params); !world.empty())

@@ -13,7 +13,8 @@
 
 #include "controller/hand_backend.hpp"
 #include "controller/hand_model.hpp"
-#include "sim/trial.hpp"
+#include "protocol/trial_plan.hpp"
+#include "protocol/trial_types.hpp"
 
 namespace graspctl {
 

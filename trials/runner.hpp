@@ -17,7 +17,7 @@
 #include <functional>
 #include <string>
 
-#include "sim/trial.hpp"
+#include "protocol/trial_types.hpp"
 #include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/campaign.hpp"

@@ -11,7 +11,7 @@
 
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
 
@@ -114,10 +114,10 @@ BENCHMARK_CAPTURE(BM_TrialStepCost, glue_2f_side_adaptive_0mm,
 void BM_BareHandStep(benchmark::State& state) {
   const graspctl::HandModel& hand = graspctl::HandModel::default_model();
   const int form = static_cast<int>(state.range(0));
-  const auto& objects = graspctl::sim::ObjectCatalogue::default_catalogue();
+  const auto& objects = graspctl::ObjectCatalogue::default_catalogue();
   const graspctl::GraspPlan plan = graspctl::plan_grasp(
       hand, form, graspctl::Approach::kTop,
-      graspctl::sim::expected_object(objects.get(form == 5 ? "spray_bottle" : "glue_stick")));
+      graspctl::expected_object(objects.get(form == 5 ? "spray_bottle" : "glue_stick")));
   graspctl::sim::SceneSetup setup;
   setup.hand = &hand;
   setup.world_T_palm = plan.object_T_palm;

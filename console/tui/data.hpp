@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "controller/hand_model.hpp"
-#include "sim/trial.hpp"
+#include "protocol/trial_types.hpp"
 
 namespace graspctl::tui {
 

@@ -12,7 +12,7 @@
 
 #include "controller/grasp_controller.hpp"
 #include "controller/hand_state.hpp"
-#include "sim/trial.hpp"
+#include "protocol/trial_types.hpp"
 #include "trials/hand_trial.hpp"
 
 namespace graspctl::tui {

@@ -10,7 +10,7 @@
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -246,7 +246,7 @@ namespace {
 // checks the words given so far, in order, so that a prompt can name the first wrong one as it
 // is typed
 void check_trial_words(const std::vector<std::string>& w, RunRequest& r) {
-  const auto& catalogue = sim::ObjectCatalogue::default_catalogue();
+  const auto& catalogue = ObjectCatalogue::default_catalogue();
   if (!w.empty() && !catalogue.contains(w[0])) {
     std::string known;
     for (const auto& o : catalogue.objects())

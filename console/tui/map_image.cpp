@@ -7,7 +7,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 
 namespace graspctl {
 namespace {
@@ -62,9 +62,9 @@ render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo
     throw ConfigError(fmt::format("campaign '{}': unknown approach '{}' in the database",
                                   campaign.name, setting.approach));
   }
-  const sim::ObjectModel& object = sim::ObjectCatalogue::default_catalogue().get(setting.object);
+  const ObjectModel& object = ObjectCatalogue::default_catalogue().get(setting.object);
   const GraspPlan plan =
-      plan_grasp(HandModel::default_model(), setting.form, *approach, sim::expected_object(object));
+      plan_grasp(HandModel::default_model(), setting.form, *approach, expected_object(object));
   render::set_plan_geometry(map, plan);
   return map;
 }

@@ -10,7 +10,7 @@
 
 #include "console/tui/canvas.hpp"
 #include "console/tui/terminal.hpp"
-#include "sim/trial.hpp"
+#include "protocol/trial_types.hpp"
 #include "trials/hand_trial.hpp"
 
 namespace graspctl::tui {

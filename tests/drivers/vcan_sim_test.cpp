@@ -14,8 +14,8 @@
 
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
-#include "sim/object_catalogue.hpp"
 #include "sim/ode_support.hpp"
 #include "tests/drivers/trial_compare.hpp"
 #include "tests/drivers/vcan.hpp"
@@ -137,7 +137,7 @@ bool change(can::SocketCanTransport& bus, can::HandMode wanted, double timeout) 
 TEST(VcanSim, HandCommandsAgainstARunningEmulator) {
   REQUIRE_VCAN();
   sim::HeldHandSetup setup;
-  setup.object = &sim::ObjectCatalogue::default_catalogue().get("glue_stick");
+  setup.object = &ObjectCatalogue::default_catalogue().get("glue_stick");
   sim::HeldHand held(setup);
   can::SocketCanTransport hand_bus(kIface);
   can::SteadyClock clock;

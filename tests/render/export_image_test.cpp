@@ -7,8 +7,8 @@
 
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/object_catalogue.hpp"
 #include "render/success_map.hpp"
-#include "sim/object_catalogue.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "tests/support/process.hpp"
@@ -104,9 +104,9 @@ render::SuccessMap expected_map(const std::string& object, int form) {
       map.cells.push_back(c);
     }
   }
-  const sim::ObjectModel& o = sim::ObjectCatalogue::default_catalogue().get(object);
+  const ObjectModel& o = ObjectCatalogue::default_catalogue().get(object);
   render::set_plan_geometry(
-      map, plan_grasp(HandModel::default_model(), form, Approach::kTop, sim::expected_object(o)));
+      map, plan_grasp(HandModel::default_model(), form, Approach::kTop, expected_object(o)));
   return map;
 }
 

@@ -86,7 +86,7 @@ TEST(TrialParameters, NamesAreUniqueAndEveryDefaultIsInItsRange) {
     }
   }
   // the object's parameters hold every catalogue entry's own value
-  for (const sim::ObjectModel& o : sim::ObjectCatalogue::default_catalogue().objects()) {
+  for (const ObjectModel& o : ObjectCatalogue::default_catalogue().objects()) {
     EXPECT_TRUE(find_trial_parameter("object.friction")->range.contains(o.friction)) << o.id;
     EXPECT_TRUE(find_trial_parameter("object.mass")->range.contains(o.mass)) << o.id;
   }
@@ -138,7 +138,7 @@ TEST(TrialParameters, OverridesLandOnTheirTargetsOnly) {
   ControllerParams controller;
   sim::PhysicsParams physics;
   TrialOptions options;
-  sim::ObjectModel object = sim::ObjectCatalogue::default_catalogue().get("glue_stick");
+  ObjectModel object = ObjectCatalogue::default_catalogue().get("glue_stick");
   const ParameterValues values = {{"closing_speed", 0.08},
                                   {"controller.grasp_stiffness", 300.0},
                                   {"physics.table_friction", 0.3},

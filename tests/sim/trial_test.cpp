@@ -141,7 +141,7 @@ TEST(Trial, EveryPresetObjectCanBePlanned) {
       spec.form = form;
       spec.offset_x = x;
       EXPECT_NO_THROW(
-          plan_trial(spec, HandModel::default_model(), sim::ObjectCatalogue::default_catalogue()))
+          plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue()))
           << object << " at " << x;
     }
   }

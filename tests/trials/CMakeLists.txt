@@ -21,3 +21,17 @@ graspctl_test(hand_trial_alloc_tests
 graspctl_test(link_records_tests
   SOURCES link_records_test.cpp
   DEPENDS graspctl::trials Threads::Threads)
+
+# the real-hand path builds and links without ODE: a program that links graspctl::hand_trial
+# alone runs a trial through the CAN driver and the emulator, and check_no_ode.cmake fails if ODE
+# is in its configured link graph, among the shared libraries it needs or among its symbols
+graspctl_test(hand_trial_without_ode_tests
+  SOURCES hand_trial_without_ode_test.cpp
+  DEPENDS graspctl::hand_trial)
+graspctl_link_closure(hand_trial_links hand_trial_without_ode_tests)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/hand_trial_links.txt" "${hand_trial_links}")
+add_test(NAME hand_trial_links_without_ode
+  COMMAND "${CMAKE_COMMAND}" "-DPROGRAM=$<TARGET_FILE:hand_trial_without_ode_tests>"
+    "-DLINKS_FILE=${CMAKE_CURRENT_BINARY_DIR}/hand_trial_links.txt"
+    -P "${CMAKE_CURRENT_SOURCE_DIR}/check_no_ode.cmake")
+set_tests_properties(hand_trial_links_without_ode PROPERTIES LABELS unit)

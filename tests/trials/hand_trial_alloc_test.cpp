@@ -95,7 +95,7 @@ TEST(HandTrialCycle, NeverAllocates) {
 
   for (int form : {2, 3}) {
     sim::HeldHandSetup setup;
-    setup.object = &sim::ObjectCatalogue::default_catalogue().get("glue_stick");
+    setup.object = &ObjectCatalogue::default_catalogue().get("glue_stick");
     setup.form = form;
     setup.offset_x = 0.005;
     sim::HeldHand held(setup);

@@ -232,7 +232,7 @@ TEST(HandTrial, AStopAnswerStoresNothingAndStartsNoFurtherTrial) {
 
 TEST(HandTrial, EmergencyStopMidClosingEndsAsErrorAndLeavesTheHandLimp) {
   sim::HeldHandSetup setup;
-  setup.object = &sim::ObjectCatalogue::default_catalogue().get("glue_stick");
+  setup.object = &ObjectCatalogue::default_catalogue().get("glue_stick");
   setup.offset_x = 0.010;
   sim::HeldHand held(setup);
   CanLink link(held.backend(), CanLinkConfig{});

@@ -1,6 +1,6 @@
 // The object catalogue: the shipped objects and the refusal of malformed entries with a message
 // that names the line and the field.
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 
 #include "controller/errors.hpp"
 
-namespace graspctl::sim {
+namespace graspctl {
 namespace {
 
 // the error message of loading text, or "" when it loads
@@ -131,4 +131,4 @@ position_mm = [0, 0, 30]
 }
 
 }  // namespace
-}  // namespace graspctl::sim
+}  // namespace graspctl

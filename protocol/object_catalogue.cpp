@@ -1,4 +1,4 @@
-#include "sim/object_catalogue.hpp"
+#include "protocol/object_catalogue.hpp"
 
 #include <fmt/format.h>
 
@@ -11,7 +11,7 @@
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
 
-namespace graspctl::sim {
+namespace graspctl {
 namespace {
 
 constexpr double kMm = 1e-3;
@@ -316,4 +316,4 @@ ExpectedObject expected_object(const ObjectModel& object) noexcept {
   return expected;
 }
 
-}  // namespace graspctl::sim
+}  // namespace graspctl

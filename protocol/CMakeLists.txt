@@ -1,0 +1,6 @@
+# What both backends share: the trial's types, the object catalogue, the controller's named
+# parameters and the trial's checks and plan. Knows nothing of ODE or CAN.
+graspctl_library(protocol
+  SOURCES trial_types.cpp object_catalogue.cpp trial_parameters.cpp trial_plan.cpp
+  DEPENDS graspctl::controller Eigen3::Eigen
+  PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS)
