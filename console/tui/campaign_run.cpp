@@ -6,7 +6,6 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
-#include <optional>
 #include <stop_token>
 #include <thread>
 
@@ -14,10 +13,10 @@
 #include "controller/grasp_controller.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
-#include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
+#include "trials/campaign_start.hpp"
 #include "trials/hand_trial.hpp"
 #include "trials/runner.hpp"
 
@@ -211,35 +210,24 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       run_single(request, context);
       return;
     }
-    graspctl::CampaignInfo info;
+    // the campaign is read and checked before the database is opened: a campaign refused
+    // leaves no new file behind
+    const CampaignStart start =
+        request.campaign.empty()
+            ? start_campaign(db, checked_campaign(request.file, request.preset),
+                             request.new_revision)
+            : resume_campaign(db, request.campaign);
+    const graspctl::CampaignInfo& info = start.info;
     {
-      const bool create = request.campaign.empty();
-      // the campaign is read and checked before the database is opened: a campaign refused
-      // leaves no new file behind
-      std::optional<Campaign> c;
-      if (create) {
-        c = request.file.empty() ? Campaign::preset(request.preset)
-                                 : Campaign::from_file(request.file);
-        check_campaign(*c);
-      }
-      Database wdb =
-          Database::open(db, create ? Database::Mode::kCreate : Database::Mode::kReadWrite);
-      TrialStore store(wdb);
-      if (create) {
-        info = prepare_campaign(store, *c, request.new_revision).info;
-      } else {
-        info = store.require_campaign(request.campaign);
-      }
-      const CampaignProgress p = store.progress(info.id);
       tui::RunProgress first;
       first.campaign = info.name;
-      first.done = p.done;
-      first.total = p.planned;
-      first.real_hand = is_real_hand(info.backend);
+      first.done = start.progress.done;
+      first.total = start.progress.planned;
+      first.real_hand = start.real_hand;
       first.started = true;
       progress(first);
     }
-    const bool real_hand = is_real_hand(info.backend);
+    const bool real_hand = start.real_hand;
     const HandModel& hand = HandModel::default_model();
     // the backend's dispatch point refuses what this build cannot run
     const TrialFunction backend =
@@ -277,7 +265,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     RunOptions options;
     options.stop = &context.stop;
     // a real hand is one hand, and one operator guides its trials: one at a time
-    if (real_hand) options.jobs = 1;
+    options.jobs = campaign_workers(start, 0);
     // the real hand's cycles come to the guide; a watcher turns the latest into the live view
     std::jthread watcher;
     if (real_hand) {

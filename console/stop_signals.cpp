@@ -1,0 +1,45 @@
+#include "console/stop_signals.hpp"
+
+#include <unistd.h>
+
+namespace graspctl {
+
+std::atomic<bool> g_stop{false};
+std::atomic<bool> g_abort{false};
+std::atomic<bool> g_hand_moving{false};
+std::atomic<bool> g_closing_ordered{false};
+std::atomic<bool> g_emergency_stop{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the signal handler needs a lock-free flag");
+
+namespace {
+
+extern "C" void on_stop_signal(int) {
+  // Ctrl-C while a real hand's fingers move, or from the go on, stops the hand at once
+  if (g_hand_moving.load() || g_closing_ordered.load()) g_emergency_stop.store(true);
+  if (!g_stop.exchange(true)) return;
+  // a second Ctrl-C ends the trials in progress at once, unstored, and the run closes the
+  // database as ever (no -wal or -shm left behind); a third quits there and then
+  if (g_abort.exchange(true)) _exit(kExitInterrupted);
+}
+
+}  // namespace
+
+StopSignals::StopSignals() {
+  g_stop = false;
+  g_abort = false;
+  g_hand_moving = false;
+  g_closing_ordered = false;
+  g_emergency_stop = false;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int_);
+  sigaction(SIGTERM, &sa, &old_term_);
+}
+
+StopSignals::~StopSignals() {
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+}
+
+}  // namespace graspctl
