@@ -18,32 +18,35 @@ const char* to_string(IoStatus status) noexcept {
 }
 
 VirtualBus::VirtualBus(Clock& clock, std::size_t queue_capacity)
-    : clock_(clock), capacity_(std::max<std::size_t>(queue_capacity, 1)) {}
+    : core_(std::make_shared<detail::BusCore>(clock, std::max<std::size_t>(queue_capacity, 1))) {}
 
-VirtualBus::~VirtualBus() = default;
+VirtualBus::~VirtualBus() {
+  {
+    const std::lock_guard lock(core_->mutex);
+    core_->open = false;
+    core_->endpoints.clear();
+  }
+  core_->arrived.notify_all();
+}
 
 std::unique_ptr<VirtualEndpoint> VirtualBus::connect(std::vector<Filter> filters,
                                                      bool receive_errors) {
   std::unique_ptr<VirtualEndpoint> e(
-      new VirtualEndpoint(*this, std::move(filters), receive_errors));
-  const std::lock_guard lock(mutex_);
-  endpoints_.push_back(e.get());
+      new VirtualEndpoint(core_, std::move(filters), receive_errors));
+  const std::lock_guard lock(core_->mutex);
+  core_->endpoints.push_back(e.get());
   return e;
 }
 
-void VirtualBus::detach(VirtualEndpoint* endpoint) noexcept {
-  const std::lock_guard lock(mutex_);
-  endpoints_.erase(std::remove(endpoints_.begin(), endpoints_.end(), endpoint), endpoints_.end());
-}
-
 void VirtualBus::inject(const Frame& frame) noexcept {
-  deliver(nullptr, frame);
+  VirtualEndpoint::deliver(*core_, nullptr, frame);
 }
 
-void VirtualBus::deliver(const VirtualEndpoint* from, const Frame& frame) noexcept {
+void VirtualEndpoint::deliver(detail::BusCore& core, const VirtualEndpoint* from,
+                              const Frame& frame) noexcept {
   {
-    const std::lock_guard lock(mutex_);
-    for (VirtualEndpoint* e : endpoints_) {
+    const std::lock_guard lock(core.mutex);
+    for (VirtualEndpoint* e : core.endpoints) {
       if (e == from || !e->accepts(frame)) continue;
       if (e->count_ == e->queue_.size()) {
         ++e->dropped_;
@@ -53,17 +56,20 @@ void VirtualBus::deliver(const VirtualEndpoint* from, const Frame& frame) noexce
       ++e->count_;
     }
   }
-  arrived_.notify_all();
+  core.arrived.notify_all();
 }
 
-VirtualEndpoint::VirtualEndpoint(VirtualBus& bus, std::vector<Filter> filters, bool receive_errors)
-    : bus_(bus),
+VirtualEndpoint::VirtualEndpoint(std::shared_ptr<detail::BusCore> core, std::vector<Filter> filters,
+                                 bool receive_errors)
+    : core_(std::move(core)),
       filters_(std::move(filters)),
       receive_errors_(receive_errors),
-      queue_(bus.capacity_) {}
+      queue_(core_->capacity) {}
 
 VirtualEndpoint::~VirtualEndpoint() {
-  bus_.detach(this);
+  const std::lock_guard lock(core_->mutex);
+  auto& list = core_->endpoints;
+  list.erase(std::remove(list.begin(), list.end(), this), list.end());
 }
 
 bool VirtualEndpoint::accepts(const Frame& frame) const noexcept {
@@ -78,24 +84,28 @@ IoStatus VirtualEndpoint::send(const Frame& frame, double /*timeout*/) noexcept 
       (frame.fd && !is_valid_fd_length(frame.len))) {
     return IoStatus::kError;
   }
-  bus_.deliver(this, frame);
+  {
+    const std::lock_guard lock(core_->mutex);
+    if (!core_->open) return IoStatus::kError;
+  }
+  deliver(*core_, this, frame);
   return IoStatus::kOk;
 }
 
 IoStatus VirtualEndpoint::receive(Frame& out, double timeout) noexcept {
-  std::unique_lock lock(bus_.mutex_);
-  if (count_ == 0 && timeout > 0) {
-    if (bus_.clock_.is_manual()) {
+  std::unique_lock lock(core_->mutex);
+  if (count_ == 0 && timeout > 0 && core_->open) {
+    if (core_->clock.is_manual()) {
       // simulated time: the wait costs nothing, the clock jumps to its end
       lock.unlock();
-      bus_.clock_.sleep_until(bus_.clock_.now() + timeout);
+      core_->clock.sleep_until(core_->clock.now() + timeout);
       lock.lock();
     } else {
-      bus_.arrived_.wait_for(lock, std::chrono::duration<double>(timeout),
-                             [this] { return count_ > 0; });
+      core_->arrived.wait_for(lock, std::chrono::duration<double>(timeout),
+                              [this] { return count_ > 0 || !core_->open; });
     }
   }
-  if (count_ == 0) return IoStatus::kTimeout;
+  if (count_ == 0) return core_->open ? IoStatus::kTimeout : IoStatus::kError;
   out = queue_[head_];
   head_ = (head_ + 1) % queue_.size();
   --count_;
@@ -103,12 +113,12 @@ IoStatus VirtualEndpoint::receive(Frame& out, double timeout) noexcept {
 }
 
 std::uint64_t VirtualEndpoint::dropped() const noexcept {
-  const std::lock_guard lock(bus_.mutex_);
+  const std::lock_guard lock(core_->mutex);
   return dropped_;
 }
 
 std::size_t VirtualEndpoint::pending() const noexcept {
-  const std::lock_guard lock(bus_.mutex_);
+  const std::lock_guard lock(core_->mutex);
   return count_;
 }
 

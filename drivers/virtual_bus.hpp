@@ -3,6 +3,11 @@
 //! whose filters accept it, in order, through a bounded receive queue per endpoint (a full queue
 //! drops the frame and counts it, as a kernel socket does). Waiting on a ManualClock advances the
 //! clock instead of blocking, so tests of timeouts and watchdogs take no real time.
+//!
+//! The bus and its endpoints share the bus's state, so either may be destroyed first: an
+//! endpoint of a bus that is gone, like a socket on an interface that went away, still hands out
+//! the frames already queued, then fails every call with kError (a waiting receive() wakes up at
+//! once).
 
 #include <condition_variable>
 #include <cstddef>
@@ -18,12 +23,27 @@ namespace graspctl::can {
 
 class VirtualEndpoint;
 
-//! The bus. Endpoints must not outlive it.
+namespace detail {
+//! What the bus and its endpoints share: the endpoints, one lock for every queue, and whether
+//! the bus still exists.
+struct BusCore {
+  BusCore(Clock& c, std::size_t cap) : clock(c), capacity(cap) {}
+  Clock& clock;
+  const std::size_t capacity;
+  std::mutex mutex;
+  std::condition_variable arrived;
+  std::vector<VirtualEndpoint*> endpoints;  // those alive and connected, under mutex
+  bool open = true;                         // false once the VirtualBus is destroyed
+};
+}  // namespace detail
+
+//! The bus. The clock must outlive the bus and every call on its endpoints.
 class VirtualBus {
  public:
   explicit VirtualBus(Clock& clock, std::size_t queue_capacity = 4096);
   VirtualBus(const VirtualBus&) = delete;
   VirtualBus& operator=(const VirtualBus&) = delete;
+  //! Disconnects every endpoint (their later sends and receives fail) and wakes their waits.
   ~VirtualBus();
 
   //! A new endpoint; filters empty: accept every data frame. Error frames reach it only with
@@ -33,25 +53,20 @@ class VirtualBus {
   //! Delivers a frame to every endpoint, as if a node not in this process had sent it (an error
   //! frame from the controller, a corrupted frame, a frame of another device).
   void inject(const Frame& frame) noexcept;
-  Clock& clock() const noexcept { return clock_; }
+  Clock& clock() const noexcept { return core_->clock; }
 
  private:
-  friend class VirtualEndpoint;
-  void deliver(const VirtualEndpoint* from, const Frame& frame) noexcept;
-  void detach(VirtualEndpoint* endpoint) noexcept;
-
-  Clock& clock_;
-  std::size_t capacity_;
-  std::mutex mutex_;
-  std::condition_variable arrived_;
-  std::vector<VirtualEndpoint*> endpoints_;
+  std::shared_ptr<detail::BusCore> core_;
 };
 
 //! One node's connection to a VirtualBus.
 class VirtualEndpoint final : public Transport {
  public:
   ~VirtualEndpoint() override;
+  //! kError when the bus is gone or the frame is not one a CAN (FD) bus can carry.
   IoStatus send(const Frame& frame, double timeout = 0.0) noexcept override;
+  //! The next queued frame; kTimeout when none came within timeout, kError when none is queued
+  //! and the bus is gone.
   IoStatus receive(Frame& out, double timeout) noexcept override;
   std::uint64_t dropped() const noexcept override;
   //! Frames waiting to be received.
@@ -59,10 +74,14 @@ class VirtualEndpoint final : public Transport {
 
  private:
   friend class VirtualBus;
-  VirtualEndpoint(VirtualBus& bus, std::vector<Filter> filters, bool receive_errors);
+  //! Queues frame at every endpoint of core but from that accepts it.
+  static void deliver(detail::BusCore& core, const VirtualEndpoint* from,
+                      const Frame& frame) noexcept;
+  VirtualEndpoint(std::shared_ptr<detail::BusCore> core, std::vector<Filter> filters,
+                  bool receive_errors);
   bool accepts(const Frame& frame) const noexcept;
 
-  VirtualBus& bus_;
+  std::shared_ptr<detail::BusCore> core_;
   std::vector<Filter> filters_;
   bool receive_errors_;
   std::vector<Frame> queue_;  // ring buffer, sized once
