@@ -1,6 +1,6 @@
 graspctl_test(drivers_tests
   SOURCES can_protocol_test.cpp can_hand_backend_test.cpp hand_emulator_test.cpp
-    virtual_bus_test.cpp
+    virtual_bus_test.cpp can_fault_test.cpp can_fault_realtime_test.cpp fault_bench.cpp
   DEPENDS graspctl::drivers Threads::Threads)
 
 # On a real kernel CAN bus: vcan_tests runs inside Debian's kernel under qemu (the initramfs
