@@ -32,10 +32,13 @@ function(graspctl_library name)
   add_library(graspctl::${name} ALIAS graspctl_${name})
 endfunction()
 
-# graspctl_test(NAME SOURCES... DEPENDS targets... [LABELS labels...]): one GoogleTest program,
-# registered with ctest test by test.
+# graspctl_test(NAME SOURCES... DEPENDS targets... [LABELS labels...] [LONG patterns...]): one
+# GoogleTest program, registered with ctest test by test. The tests that match a LONG pattern
+# (gtest filter patterns: long physics campaigns) are labelled long-LABEL instead (one label:
+# gtest_discover_tests cannot carry a list), so that -L LABEL still selects them and -LE long
+# leaves them out, as the sanitizer pass of scripts/run-tests does (docs/reliability.md).
 function(graspctl_test name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS;LONG" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} graspctl_options GTest::gtest GTest::gtest_main
     GTest::gmock)
@@ -49,6 +52,15 @@ function(graspctl_test name)
   endif()
   # (a sanitizer build's run-time options come from the environment: gtest_discover_tests would
   # split a list-valued ENVIRONMENT property; see cmake/GraspctlSanitizers.cmake)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  if(NOT ARG_LONG)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+      PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+    return()
+  endif()
+  list(JOIN ARG_LONG ":" long)
+  list(JOIN ARG_LABELS "-" labels)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-${long}"
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "${long}"
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "long-${labels}")
 endfunction()

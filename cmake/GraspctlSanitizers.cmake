@@ -2,7 +2,9 @@
 #
 # GRASPCTL_SANITIZE: every target of the project (libraries, the graspctl executable, the tests)
 # is compiled and linked with AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer,
-# and any finding ends the program (-fno-sanitize-recover=all). The tests run with the options in
+# and any finding ends the program (-fno-sanitize-recover=all). It is built at
+# GRASPCTL_SANITIZE_OPTIMIZE (-O1 by default, as the sanitizers' documentation advises) with
+# line tables only. The tests run with the options in
 # GRASPCTL_SANITIZER_ENV: halt_on_error=1 and the leak suppressions of
 # tests/sanitizers/lsan.supp (only what ncurses, OSMesa and ODE keep until exit). They are written
 # to BUILD_DIR/sanitizer-environment.sh, which the build (gtest discovery runs the test programs)
@@ -10,8 +12,10 @@
 # targets' smoke tests also carry them as a test property.
 #
 # GRASPCTL_BUILD_FUZZERS: the libFuzzer targets of tests/fuzz (clang only). Implies
-# GRASPCTL_SANITIZE; every library is instrumented for libFuzzer's coverage with
-# -fsanitize=fuzzer-no-link, and each fuzz target links -fsanitize=fuzzer.
+# GRASPCTL_SANITIZE; each fuzz target links -fsanitize=fuzzer, and only the sources of the
+# parsers and decoders it drives are instrumented for libFuzzer's coverage
+# (-fsanitize=fuzzer-no-link, tests/fuzz/CMakeLists.txt), so that the unit and integration tests
+# of the same build do not pay for coverage in the controller's and the simulation's hot code.
 
 if(GRASPCTL_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
@@ -44,17 +48,25 @@ if(GRASPCTL_SANITIZE)
   endif()
   set(GRASPCTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
     -fno-omit-frame-pointer ${debug_lines})
-  if(GRASPCTL_BUILD_FUZZERS)
-    list(APPEND GRASPCTL_SANITIZER_FLAGS -fsanitize=fuzzer-no-link)
-  endif()
   add_compile_options(${GRASPCTL_SANITIZER_FLAGS})
   add_link_options(${GRASPCTL_SANITIZER_FLAGS})
+  # after the build type's flags on the command line, so this level is the one that counts
+  set(GRASPCTL_SANITIZE_OPTIMIZE "-O1" CACHE STRING
+    "Optimisation level of the sanitizer build (the last -O on the command line wins)")
+  if(GRASPCTL_SANITIZE_OPTIMIZE)
+    add_compile_options(${GRASPCTL_SANITIZE_OPTIMIZE})
+  endif()
 
-  # the run-time options of every test (and of the graspctl processes the tests start)
+  # the run-time options of every test (and of the graspctl processes the tests start). Every
+  # report also goes to a file of its own under GRASPCTL_SANITIZER_REPORTS (PREFIX.PID): a test
+  # that expects a failing exit status from the graspctl it starts would not notice that a
+  # sanitizer ended it, so scripts/run-tests fails when any report file exists
   set(GRASPCTL_LSAN_SUPPRESSIONS "${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
+  set(GRASPCTL_SANITIZER_REPORTS "${CMAKE_BINARY_DIR}/sanitizer-reports")
+  set(report "log_path=${GRASPCTL_SANITIZER_REPORTS}/report")
   set(GRASPCTL_SANITIZER_ENV
-    "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0"
-    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1"
+    "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0:${report}"
+    "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:${report}"
     "LSAN_OPTIONS=suppressions=${GRASPCTL_LSAN_SUPPRESSIONS}:print_suppressions=0")
   # reports name functions, files and lines (Debian: llvm-14)
   find_program(GRASPCTL_LLVM_SYMBOLIZER NAMES llvm-symbolizer-14 llvm-symbolizer
@@ -68,5 +80,7 @@ if(GRASPCTL_SANITIZE)
   foreach(pair IN LISTS GRASPCTL_SANITIZER_ENV)
     string(APPEND exports "export \"${pair}\"\n")
   endforeach()
+  string(APPEND exports "export GRASPCTL_SANITIZER_REPORTS=\"${GRASPCTL_SANITIZER_REPORTS}\"\n")
   file(WRITE "${CMAKE_BINARY_DIR}/sanitizer-environment.sh" "${exports}")
+  file(MAKE_DIRECTORY "${GRASPCTL_SANITIZER_REPORTS}")
 endif()

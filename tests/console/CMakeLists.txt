@@ -9,7 +9,9 @@ graspctl_test(console_tui_tests
           tui_session_tmux_test.cpp
           tui_fixture.cpp tui_tmux.cpp
   DEPENDS graspctl_test_support graspctl::storage fmt::fmt
-  LABELS integration)
+  LABELS integration
+  # an operator's whole session, campaign run and all, under tmux (Release pass only)
+  LONG *Session.AnOperatorsSession*)
 graspctl_test(console_tui_unit_tests
   SOURCES tui_parts_test.cpp tui_real_hand_test.cpp
   DEPENDS graspctl::console_tui graspctl_test_support)

@@ -3,6 +3,30 @@
 # dict/TARGET.dict, and a smoke run in ctest (label fuzz, GRASPCTL_FUZZ_SMOKE_SECONDS each).
 set(GRASPCTL_FUZZ_SMOKE_SECONDS 30 CACHE STRING "Length of each fuzz target's smoke run in ctest [s]")
 
+# libFuzzer's coverage only where the targets' parsers and decoders are (the TOML readers with
+# toml++ inlined into them, the CAN protocol and both ends of the link, the query filters and
+# the SQL guard): the rest of the build, which the unit and integration tests run, stays without
+# it. The libraries are the same ones the tests link; these files only carry the callbacks, which
+# the sanitizer run-time answers where libFuzzer is not linked.
+set(fuzz_coverage_sources
+  controller hand_model.cpp text_file.cpp toml_names.cpp controller_params.cpp
+  sim object_catalogue.cpp trial_parameters.cpp
+  drivers can_protocol.cpp can_hand_backend.cpp hand_emulator.cpp virtual_bus.cpp
+  storage database.cpp trial_store.cpp
+  trials campaign.cpp
+  console param_filters.cpp
+  console/tui filter.cpp)
+set(folder "")
+foreach(item IN LISTS fuzz_coverage_sources)
+  if(NOT item MATCHES "[.]cpp$")
+    set(folder "${item}")
+    continue()
+  endif()
+  set_source_files_properties("${PROJECT_SOURCE_DIR}/${folder}/${item}"
+    DIRECTORY "${PROJECT_SOURCE_DIR}/${folder}"
+    PROPERTIES COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+endforeach()
+
 add_library(graspctl_fuzz_database STATIC fuzz_database.cpp)
 target_include_directories(graspctl_fuzz_database PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(graspctl_fuzz_database PUBLIC graspctl::trials graspctl::storage

@@ -22,6 +22,11 @@ artifacts="$build/fuzz-artifacts/$target"
 [ -d "$seeds" ] || { echo "fuzz $target: no seed corpus at $seeds" >&2; exit 1; }
 [ -f "$dict" ] || { echo "fuzz $target: no dictionary at $dict" >&2; exit 1; }
 mkdir -p "$work" "$artifacts"
+# a fuzzer's report belongs in its log (shown below, its input kept), not in the build's report
+# files that the test suite's processes write (cmake/GraspctlSanitizers.cmake)
+for var in ASAN_OPTIONS UBSAN_OPTIONS; do
+  if [ -n "${!var:-}" ]; then export "$var=$(sed -E 's/(^|:)log_path=[^:]*//' <<<"${!var}")"; fi
+done
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 

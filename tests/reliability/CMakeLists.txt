@@ -8,4 +8,6 @@ graspctl_test(reliability_tests
   SOURCES crash_test.cpp concurrency_test.cpp signal_test.cpp storage_fault_test.cpp
     bad_input_test.cpp
   DEPENDS graspctl_reliability_child fmt::fmt
-  LABELS reliability)
+  LABELS reliability
+  # whole campaigns of simulated trials, run and killed again and again (Release pass only)
+  LONG Crash.TwentyKillsDuringACampaign* Concurrency.*)

@@ -5,7 +5,9 @@ graspctl_test(trials_cli_tests
   SOURCES campaign_cli_test.cpp sweep_cli_test.cpp
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   SQLite::SQLite3
-  LABELS integration)
+  LABELS integration
+  # whole campaigns of simulated trials (Release pass only)
+  LONG CampaignCli.KilledCampaignResumes* SweepCli.ASweepRuns*)
 graspctl_test(hand_trial_tests
   SOURCES hand_trial_test.cpp
   DEPENDS graspctl::trials graspctl_test_support)
