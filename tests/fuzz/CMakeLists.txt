@@ -10,7 +10,8 @@ set(GRASPCTL_FUZZ_SMOKE_SECONDS 30 CACHE STRING "Length of each fuzz target's sm
 # the sanitizer run-time answers where libFuzzer is not linked.
 set(fuzz_coverage_sources
   controller hand_model.cpp text_file.cpp toml_names.cpp controller_params.cpp
-  sim object_catalogue.cpp trial_parameters.cpp
+  protocol object_catalogue.cpp trial_parameters.cpp
+  sim trial_parameters.cpp
   drivers can_protocol.cpp can_hand_backend.cpp hand_emulator.cpp virtual_bus.cpp
   storage database.cpp trial_store.cpp
   trials campaign.cpp
