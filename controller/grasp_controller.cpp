@@ -241,40 +241,142 @@ void GraspController::update_modes(const HandState& s) noexcept {
   }
 }
 
-void GraspController::joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd,
-                                      const HandState& s, Eigen::Vector3d& tau) const noexcept {
-  tau.noalias() += kp * (q_d - s.q.col(f)) - kd * s.dq.col(f);
-}
-
-void GraspController::cartesian_impedance(int f, const Eigen::Vector3d& x_d,
-                                          const Eigen::Vector3d& v_d, const HandState& s,
-                                          Eigen::Vector3d& tau) const noexcept {
-  // joint-torque based Cartesian impedance: tau = J^T (K (x_d - x) + D (v_d - v))
-  const FingerKinematics& k = kin_[static_cast<std::size_t>(f)];
-  const Eigen::Vector3d force = params_.impedance_stiffness * (x_d - k.tip) +
-                                params_.impedance_damping * (v_d - k.tip_velocity);
-  tau.noalias() += k.jacobian.transpose() * force;
-  // the Cartesian damping leaves joint motion along a singular direction undamped
-  tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+CartesianGains GraspController::impedance_gains() const noexcept {
+  return {params_.impedance_stiffness, params_.impedance_damping, params_.compliant_damping};
 }
 
 void GraspController::line_guide(int f, bool hold, Eigen::Vector3d& tau) const noexcept {
-  // a Cartesian impedance across the planned line: F = P (K (x_o - x) - D v), with P = I - d d^T
-  // projecting out the line's direction d, so that the springs alone move the finger along it.
-  // Holding, the grasp springs' forces are internal to the grasp and leave the whole grasp free
-  // to drift along the lines; a spring along the line to the grasped position stops that.
   if (params_.guide_stiffness <= 0.0) return;
   const auto fs = static_cast<std::size_t>(f);
-  const FingerKinematics& k = kin_[fs];
   const FingerPlan& p = plan_.fingers[fs];
-  const Eigen::Vector3d& d = p.closing_direction;
-  const Eigen::Matrix3d across = Eigen::Matrix3d::Identity() - d * d.transpose();
-  Eigen::Vector3d force = across * (params_.guide_stiffness * (p.open_point - k.tip) -
-                                    params_.impedance_damping * k.tip_velocity);
-  if (hold)
-    force.noalias() += d * (d.dot(params_.guide_stiffness * (tip_grasped_[fs] - k.tip) -
-                                  params_.impedance_damping * k.tip_velocity));
-  tau.noalias() += k.jacobian.transpose() * force;
+  add_line_guide(kin_[fs], p.open_point, p.closing_direction, hold ? &tip_grasped_[fs] : nullptr,
+                 params_.guide_stiffness, params_.impedance_damping, tau);
+}
+
+void GraspController::approach_law(int f, double prog, const HandState& s,
+                                   Eigen::Vector3d& tau) noexcept {
+  // the desired point runs along the planned line and stops squeeze_depth past the surface
+  const auto fs = static_cast<std::size_t>(f);
+  const FingerPlan& p = plan_.fingers[fs];
+  const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
+  const double s_f = prog * longest_ / p.trajectory_length;
+  const bool moving = s_f < s_end;
+  const Eigen::Vector3d x_d = moving ? plan_.trajectory_point(f, s_f) : trajectory_end_[fs];
+  const Eigen::Vector3d v_d =
+      moving ? Eigen::Vector3d(p.closing_direction *
+                               (params_.closing_speed * p.trajectory_length / longest_))
+             : Eigen::Vector3d::Zero();
+  add_cartesian_impedance(kin_[fs], s.dq.col(f), x_d, v_d, impedance_gains(), tau);
+  diag_.fingers[fs].tip_desired = x_d;
+}
+
+Eigen::Vector3d GraspController::finger_law(int f, double prog, const HandState& s,
+                                            std::uint32_t& grasp_mask,
+                                            std::uint32_t& collision_mask) noexcept {
+  const auto fs = static_cast<std::size_t>(f);
+  const FingerPlan& p = plan_.fingers[fs];
+  FingerDiagnostics& d = diag_.fingers[fs];
+  // g(theta) of eq. (1) and (11)
+  Eigen::Vector3d tau = gravity_torque(model_->fingers()[fs], s.q.col(f), palm_g_);
+  d.tip_desired = kin_[fs].tip;
+  d.q_desired = s.q.col(f);
+  switch (mode_[fs]) {
+    case FingerMode::kParked:
+    case FingerMode::kHoldOpen:
+      add_joint_impedance(s.q.col(f), s.dq.col(f), p.q_open, params_.joint_stiffness,
+                          params_.joint_damping, tau);
+      d.q_desired = p.q_open;
+      break;
+    case FingerMode::kApproach:
+      approach_law(f, prog, s, tau);
+      collision_mask |= 1u << f;
+      break;
+    case FingerMode::kDrawn:
+      // the paper's observation: uncertainties are taken up along the planned trajectories
+      line_guide(f, false, tau);
+      tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+      grasp_mask |= 1u << f;
+      collision_mask |= 1u << f;
+      break;
+    case FingerMode::kMissed:
+    case FingerMode::kCompliant:
+      // k_p = 0: the desired posture q(t_c) is kept for the record; only damping acts
+      add_joint_impedance(s.q.col(f), s.dq.col(f), q_contact_[fs], 0.0, params_.compliant_damping,
+                          tau);
+      d.q_desired = q_contact_[fs];
+      break;
+    case FingerMode::kGrasp:
+      if (strategy_ == Strategy::kAdaptive) {
+        line_guide(f, true, tau);
+        tau.noalias() -= params_.compliant_damping * s.dq.col(f);
+        grasp_mask |= 1u << f;
+      } else {
+        add_cartesian_impedance(kin_[fs], s.dq.col(f), trajectory_end_[fs], Eigen::Vector3d::Zero(),
+                                impedance_gains(), tau);
+        d.tip_desired = trajectory_end_[fs];
+      }
+      collision_mask |= 1u << f;
+      break;
+  }
+  return tau;
+}
+
+double GraspController::grasp_rest_lengths(double t, std::uint32_t grasp_mask,
+                                           std::array<double, kMaxSprings>& rest) const noexcept {
+  // the planned distances while closing; once fingers are drawn, shrinking at drawing_speed from
+  // the distances at the first contact to the planned ones minus the preload; minus the squeeze
+  // ramp once every finger holds the object. Returns the offset they are heading for.
+  double rest_offset = 0.0;
+  const bool drawing = strategy_ == Strategy::kAdaptive && grasp_mask != 0;
+  double squeezed = 0.0;
+  if (drawing) {
+    rest_offset = params_.contact_preload;
+    if (phase_ == GraspPhase::kGrasped) {
+      const double ramp = params_.squeeze_time > 0.0
+                              ? std::clamp((t - grasp_time_) / params_.squeeze_time, 0.0, 1.0)
+                              : 1.0;
+      squeezed = params_.squeeze * ramp;
+      rest_offset += squeezed;
+    }
+  }
+  for (int i = 0; i < network_.size(); ++i) {
+    const auto is = static_cast<std::size_t>(i);
+    double r = network_.spring(i).rest_length;
+    if (drawing) {
+      const double target = r - params_.contact_preload;
+      r = target;
+      if (params_.drawing_speed > 0.0 && draw_start_[is] > target)
+        r = std::max(target, draw_start_[is] - params_.drawing_speed * (t - drawn_time_));
+      r -= squeezed;
+    }
+    const SpringSpec& sp = network_.spring(i);
+    if (mode_[static_cast<std::size_t>(sp.a)] == FingerMode::kMissed ||
+        mode_[static_cast<std::size_t>(sp.b)] == FingerMode::kMissed)
+      r = (kin_[static_cast<std::size_t>(sp.a)].tip - kin_[static_cast<std::size_t>(sp.b)].tip)
+              .norm();
+    rest[is] = r;
+  }
+  return rest_offset;
+}
+
+void GraspController::record_cycle(const TorqueCommand& out, int clamped) noexcept {
+  diag_.phase = phase_;
+  diag_.contacts = 0;
+  for (int f = 0; f < out.finger_count; ++f) {
+    const auto fs = static_cast<std::size_t>(f);
+    FingerDiagnostics& d = diag_.fingers[fs];
+    d.mode = mode_[fs];
+    d.in_contact = detector_.in_contact(f);
+    d.contact_time = detector_.contact_time(f);
+    d.external_torque = detector_.external_torque().col(f);
+    d.filtered_torque = detector_.filtered_torque().col(f);
+    d.tip = kin_[fs].tip;
+    d.command = out.tau.col(f);
+    if (in_mask(form_mask_, f) && d.in_contact) ++diag_.contacts;
+  }
+  diag_.closing_time = closing_time_;
+  diag_.grasp_time = grasp_time_;
+  diag_.clamped = clamped;
 }
 
 StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcept {
@@ -298,130 +400,25 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
   compute_hand_kinematics(*model_, s.q, s.dq, kin_);
   update_modes(s);
 
+  // eq. (11): each finger's law and g(theta), then the springs' -dV/dtheta and damping, eq.
+  // (13) and (16), added by the spring network
   const double prog = progress(s.time);
   FingerMatrix tau_c = FingerMatrix::Zero();
   std::uint32_t grasp_mask = 0;
   std::uint32_t collision_mask = 0;
-  for (int f = 0; f < n; ++f) {
-    const auto fs = static_cast<std::size_t>(f);
-    const FingerModel& finger = model_->fingers()[fs];
-    const FingerPlan& p = plan_.fingers[fs];
-    FingerDiagnostics& d = diag_.fingers[fs];
-    Eigen::Vector3d tau = gravity_torque(finger, s.q.col(f), palm_g_);
-    d.tip_desired = kin_[fs].tip;
-    d.q_desired = s.q.col(f);
-    switch (mode_[fs]) {
-      case FingerMode::kParked:
-      case FingerMode::kHoldOpen:
-        joint_impedance(f, p.q_open, params_.joint_stiffness, params_.joint_damping, s, tau);
-        d.q_desired = p.q_open;
-        break;
-      case FingerMode::kApproach: {
-        // the desired point runs along the planned line and stops squeeze_depth past the surface
-        const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
-        const double s_f = prog * longest_ / p.trajectory_length;
-        const bool moving = s_f < s_end;
-        const Eigen::Vector3d x_d = moving ? plan_.trajectory_point(f, s_f) : trajectory_end_[fs];
-        const Eigen::Vector3d v_d =
-            moving ? Eigen::Vector3d(p.closing_direction *
-                                     (params_.closing_speed * p.trajectory_length / longest_))
-                   : Eigen::Vector3d::Zero();
-        cartesian_impedance(f, x_d, v_d, s, tau);
-        d.tip_desired = x_d;
-        collision_mask |= 1u << f;
-        break;
-      }
-      case FingerMode::kDrawn:
-        // the paper's observation: uncertainties are taken up along the planned trajectories
-        line_guide(f, false, tau);
-        tau.noalias() -= params_.compliant_damping * s.dq.col(f);
-        grasp_mask |= 1u << f;
-        collision_mask |= 1u << f;
-        break;
-      case FingerMode::kMissed:
-      case FingerMode::kCompliant:
-        // k_p = 0: the desired posture q(t_c) is kept for the record; only damping acts
-        joint_impedance(f, q_contact_[fs], 0.0, params_.compliant_damping, s, tau);
-        d.q_desired = q_contact_[fs];
-        break;
-      case FingerMode::kGrasp:
-        if (strategy_ == Strategy::kAdaptive) {
-          line_guide(f, true, tau);
-          tau.noalias() -= params_.compliant_damping * s.dq.col(f);
-          grasp_mask |= 1u << f;
-        } else {
-          cartesian_impedance(f, trajectory_end_[fs], Eigen::Vector3d::Zero(), s, tau);
-          d.tip_desired = trajectory_end_[fs];
-        }
-        collision_mask |= 1u << f;
-        break;
-    }
-    tau_c.col(f) = tau;
-  }
-
-  // grasp rest lengths: the planned distances while closing; once fingers are drawn, shrinking
-  // at drawing_speed from the distances at the first contact to the planned ones minus the
-  // preload; minus the squeeze ramp once every finger holds the object
+  for (int f = 0; f < n; ++f)
+    tau_c.col(f) = finger_law(f, prog, s, grasp_mask, collision_mask);
   std::array<double, kMaxSprings> rest{};
-  double rest_offset = 0.0;
-  const bool drawing = strategy_ == Strategy::kAdaptive && grasp_mask != 0;
-  double squeezed = 0.0;
-  if (drawing) {
-    rest_offset = params_.contact_preload;
-    if (phase_ == GraspPhase::kGrasped) {
-      const double ramp = params_.squeeze_time > 0.0
-                              ? std::clamp((s.time - grasp_time_) / params_.squeeze_time, 0.0, 1.0)
-                              : 1.0;
-      squeezed = params_.squeeze * ramp;
-      rest_offset += squeezed;
-    }
-  }
-  for (int i = 0; i < network_.size(); ++i) {
-    const auto is = static_cast<std::size_t>(i);
-    double r = network_.spring(i).rest_length;
-    if (drawing) {
-      const double target = r - params_.contact_preload;
-      r = target;
-      if (params_.drawing_speed > 0.0 && draw_start_[is] > target)
-        r = std::max(target, draw_start_[is] - params_.drawing_speed * (s.time - drawn_time_));
-      r -= squeezed;
-    }
-    const SpringSpec& sp = network_.spring(i);
-    if (mode_[static_cast<std::size_t>(sp.a)] == FingerMode::kMissed ||
-        mode_[static_cast<std::size_t>(sp.b)] == FingerMode::kMissed)
-      r = (kin_[static_cast<std::size_t>(sp.a)].tip - kin_[static_cast<std::size_t>(sp.b)].tip)
-              .norm();
-    rest[is] = r;
-  }
+  diag_.rest_offset = grasp_rest_lengths(s.time, grasp_mask, rest);
   diag_.spring_energy =
       network_.evaluate(kin_, grasp_mask, collision_mask, rest, params_.cycle_period,
                         kMaxDampingStep, tau_c, diag_.springs);
-  diag_.rest_offset = rest_offset;
 
-  // eq. (14), (18): tau = K_tau tau_c + (1 - K_tau) tau_j with tau_j = tau_c - tau_ext
-  const double k_tau = params_.torque_feedback_gain;
-  out.tau.setZero();
-  out.tau.leftCols(n) = tau_c.leftCols(n) + (k_tau - 1.0) * detector_.external_torque().leftCols(n);
+  apply_torque_feedback(tau_c, detector_.external_torque(), params_.torque_feedback_gain, n,
+                        out.tau);
   const int clamped = clamp_to_limits(*model_, out);
   last_command_ = out.tau;
-
-  diag_.phase = phase_;
-  diag_.contacts = 0;
-  for (int f = 0; f < n; ++f) {
-    const auto fs = static_cast<std::size_t>(f);
-    FingerDiagnostics& d = diag_.fingers[fs];
-    d.mode = mode_[fs];
-    d.in_contact = detector_.in_contact(f);
-    d.contact_time = detector_.contact_time(f);
-    d.external_torque = detector_.external_torque().col(f);
-    d.filtered_torque = detector_.filtered_torque().col(f);
-    d.tip = kin_[fs].tip;
-    d.command = out.tau.col(f);
-    if (in_mask(form_mask_, f) && d.in_contact) ++diag_.contacts;
-  }
-  diag_.closing_time = closing_time_;
-  diag_.grasp_time = grasp_time_;
-  diag_.clamped = clamped;
+  record_cycle(out, clamped);
   return clamped > 0 ? StepStatus::kClamped : StepStatus::kOk;
 }
 

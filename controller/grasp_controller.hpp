@@ -53,6 +53,7 @@
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/hand_state.hpp"
+#include "controller/impedance.hpp"
 #include "controller/virtual_springs.hpp"
 
 namespace graspctl {
@@ -150,13 +151,17 @@ class GraspController {
 
  private:
   void update_modes(const HandState& s) noexcept;
-  void joint_impedance(int f, const Eigen::Vector3d& q_d, double kp, double kd, const HandState& s,
-                       Eigen::Vector3d& tau) const noexcept;
+  // finger f's torque this cycle: its mode's law and gravity, before the springs [Nm]
+  Eigen::Vector3d finger_law(int f, double prog, const HandState& s, std::uint32_t& grasp_mask,
+                             std::uint32_t& collision_mask) noexcept;
+  void approach_law(int f, double prog, const HandState& s, Eigen::Vector3d& tau) noexcept;
   // keeps finger f on its planned line, acting across it only (guide_stiffness); with hold, also
   // along it, towards where the fingertip was when the grasp was declared
   void line_guide(int f, bool hold, Eigen::Vector3d& tau) const noexcept;
-  void cartesian_impedance(int f, const Eigen::Vector3d& x_d, const Eigen::Vector3d& v_d,
-                           const HandState& s, Eigen::Vector3d& tau) const noexcept;
+  CartesianGains impedance_gains() const noexcept;
+  double grasp_rest_lengths(double t, std::uint32_t grasp_mask,
+                            std::array<double, kMaxSprings>& rest) const noexcept;
+  void record_cycle(const TorqueCommand& out, int clamped) noexcept;
   double progress(double t) const noexcept;
 
   const HandModel* model_;

@@ -183,7 +183,8 @@ double SpringNetwork::evaluate(const HandKinematics& k, std::uint32_t grasp_mask
     r.damping_force = -damping * r.length_rate;
     v += r.energy;
 
-    // eq. (5)-(7): the force F u on end a and -F u on end b, through their Jacobians
+    // eq. (5)-(7), (10), (13), (16): the force F u on end a and -F u on end b (eq. 6's
+    // [I, -I]), through their Jacobians, with the damping force along the spring
     if (r.driven) {
       const Eigen::Vector3d f = (r.force + r.damping_force) * u;
       if (a_driven) tau.col(s.a).noalias() += ka.jacobian.transpose() * f;

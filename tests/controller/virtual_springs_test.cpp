@@ -336,8 +336,8 @@ FingerMatrix accelerations(const SpringNetwork& net, const ControllerParams& p,
   return ddq;
 }
 
-// property (passivity): with only the springs and their damping acting, the total energy of the
-// hand never rises, from many seeded random starts and in both damping modes
+// property (passivity, eq. 3): with only the springs and their damping acting, the total energy
+// of the hand never rises, from many seeded random starts and in both damping modes
 TEST(VirtualSprings, EnergyNeverRisesUnderTheSpringNetworkAndDamping) {
   std::mt19937_64 rng(13);
   std::uniform_real_distribution<double> rest(0.03, 0.1);
