@@ -145,9 +145,16 @@ Eigen::Vector3d GraspPlan::to_object(const Eigen::Vector3d& palm_p) const noexce
   return object_T_palm * palm_p;
 }
 
-GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
-                     const ExpectedObject& object) {
-  const FingerForm& form = model.form(form_id);
+namespace {
+
+// One finger's candidate: the line across it closes along, at one depth below the palm.
+struct Option {
+  double depth;
+  Eigen::Vector3d open, grasp, q_open, q_grasp;
+  double reserve = 0.0;  // how far past the grasp point the finger can follow its line [m]
+};
+
+void check_object(const ExpectedObject& object) {
   if (!(object.radius > 0.0 && object.radius < 0.2))
     fail(fmt::format("object radius: expected 0 < radius < 0.2 m, found {}", object.radius));
   if (!(object.height > 0.0 && object.height < 2.0))
@@ -155,178 +162,210 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
   if (!(object.grasp_height > 0.0 && object.grasp_height <= object.height))
     fail(fmt::format("object grasp_height: expected 0 < grasp_height <= height ({} m), found {}",
                      object.height, object.grasp_height));
+}
 
-  GraspPlan plan;
-  plan.form_id = form_id;
-  plan.approach = approach;
-  plan.object = object;
-  plan.finger_count = model.finger_count();
-  plan.form_size = static_cast<int>(form.fingers.size());
-  for (int k = 0; k < plan.form_size; ++k)
-    plan.form[static_cast<std::size_t>(k)] = form.fingers[static_cast<std::size_t>(k)];
-  const int thumb = form.fingers.front();
-  const auto& fm = model.fingers();
-  auto finger = [&](int f) -> const FingerModel& { return fm[static_cast<std::size_t>(f)]; };
+// The steps of plan_grasp, in the order they run, over the state they build up.
+class Planner {
+ public:
+  Planner(const HandModel& model, int form_id, Approach approach, const ExpectedObject& object)
+      : model_(model),
+        form_id_(form_id),
+        approach_(approach),
+        object_(object),
+        form_(model.form(form_id)),
+        thumb_(form_.fingers.front()) {}
 
-  // the object's centre sits between the thumb and the other fingers along x, and across
-  // (palm y) at the middle of the non-thumb fingers, which fan out around it
-  double x_fingers = 0.0;
-  double y_fingers = 0.0;
-  for (int k = 1; k < plan.form_size; ++k) {
-    x_fingers += finger(form.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().x();
-    y_fingers += finger(form.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().y();
+  GraspPlan run() {
+    check_object(object_);
+    start_plan();
+    place_centre();
+    plan_lateral_lines();
+    collect_options();
+    plan_.grasp_depth = approach_ == Approach::kTop ? choose_top_depth() : choose_side_depth();
+    check_depth_spread();
+    fill_fingers();
+    place_palm();
+    check_clearances();
+    fill_top_view();
+    return plan_;
   }
-  x_fingers /= plan.form_size - 1;
-  y_fingers /= plan.form_size - 1;
-  const double x_c = 0.5 * (finger(thumb).palm_T_base.translation().x() + x_fingers);
-  const double y_c = y_fingers;
-  if (0.5 * model.open_gap() - object.radius < kClearance)
-    fail(
-        fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
-                    "(the open fingertips need {:.0f} mm of clearance)",
-                    object.radius * 1e3, model.open_gap() * 1e3, form_id, kClearance * 1e3));
+
+ private:
+  const FingerModel& finger(int f) const { return model_.fingers()[static_cast<std::size_t>(f)]; }
+  const std::vector<Option>& options(int f) const { return options_[static_cast<std::size_t>(f)]; }
+
+  void start_plan() {
+    plan_.form_id = form_id_;
+    plan_.approach = approach_;
+    plan_.object = object_;
+    plan_.finger_count = model_.finger_count();
+    plan_.form_size = static_cast<int>(form_.fingers.size());
+    for (int k = 0; k < plan_.form_size; ++k)
+      plan_.form[static_cast<std::size_t>(k)] = form_.fingers[static_cast<std::size_t>(k)];
+  }
+
+  // the object's centre sits between the thumb and the other fingers along x, and across (palm
+  // y) at the middle of the non-thumb fingers, which fan out around it
+  void place_centre() {
+    double x_fingers = 0.0;
+    double y_fingers = 0.0;
+    for (int k = 1; k < plan_.form_size; ++k) {
+      x_fingers += finger(form_.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().x();
+      y_fingers += finger(form_.fingers[static_cast<std::size_t>(k)]).palm_T_base.translation().y();
+    }
+    x_fingers /= plan_.form_size - 1;
+    y_fingers /= plan_.form_size - 1;
+    x_c_ = 0.5 * (finger(thumb_).palm_T_base.translation().x() + x_fingers);
+    y_c_ = y_fingers;
+    if (0.5 * model_.open_gap() - object_.radius < kClearance)
+      fail(
+          fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
+                      "(the open fingertips need {:.0f} mm of clearance)",
+                      object_.radius * 1e3, model_.open_gap() * 1e3, form_id_, kClearance * 1e3));
+  }
 
   // non-thumb fingers in the order of their base y, then their fan angles about the closing axis
-  std::vector<int> others(form.fingers.begin() + 1, form.fingers.end());
-  std::sort(others.begin(), others.end(), [&](int a, int b) {
-    return finger(a).palm_T_base.translation().y() < finger(b).palm_T_base.translation().y();
-  });
-  std::array<double, kMaxFingers> lateral{};  // palm y of each finger's trajectory [m]
-  const int m = static_cast<int>(others.size());
-  for (int i = 0; i < m; ++i) {
-    const int f = others[static_cast<std::size_t>(i)];
-    const double reach = object.radius + finger(f).tip_radius;
-    if (approach == Approach::kTop) {
-      const double step = 2.0 * std::asin(std::min(1.0, kFanSpacing / (2.0 * reach)));
-      const double phi = std::clamp((i - 0.5 * (m - 1)) * step, -kMaxFanAngle, kMaxFanAngle);
-      lateral[static_cast<std::size_t>(f)] = y_c + reach * std::sin(phi);
-    } else {
-      // side: each finger meets the upright object at its own height
-      lateral[static_cast<std::size_t>(f)] = finger(f).palm_T_base.translation().y();
+  void plan_lateral_lines() {
+    others_.assign(form_.fingers.begin() + 1, form_.fingers.end());
+    std::sort(others_.begin(), others_.end(), [&](int a, int b) {
+      return finger(a).palm_T_base.translation().y() < finger(b).palm_T_base.translation().y();
+    });
+    const int m = static_cast<int>(others_.size());
+    for (int i = 0; i < m; ++i) {
+      const int f = others_[static_cast<std::size_t>(i)];
+      const double reach = object_.radius + finger(f).tip_radius;
+      if (approach_ == Approach::kTop) {
+        const double step = 2.0 * std::asin(std::min(1.0, kFanSpacing / (2.0 * reach)));
+        const double phi = std::clamp((i - 0.5 * (m - 1)) * step, -kMaxFanAngle, kMaxFanAngle);
+        lateral_[static_cast<std::size_t>(f)] = y_c_ + reach * std::sin(phi);
+      } else {
+        // side: each finger meets the upright object at its own height
+        lateral_[static_cast<std::size_t>(f)] = finger(f).palm_T_base.translation().y();
+      }
     }
+    if (approach_ == Approach::kTop && m >= 2) spread_parallel_lines();
+    lateral_[static_cast<std::size_t>(thumb_)] =
+        approach_ == Approach::kTop ? y_c_ : finger(thumb_).palm_T_base.translation().y();
   }
-  if (approach == Approach::kTop && m >= 2) {
-    // the lines are parallel, so adjacent fingertips stay as far apart across them as the lines
-    // are: at least two tip radii and kTipGap, else they touch from the open posture on (four
-    // fingers fanned 30 mm apart round the 50 mm bottle were 14.5 mm apart across). Where the fan
-    // is closer, the lines are spread evenly instead, as far as the fan's widest angle allows.
+
+  // the lines are parallel, so adjacent fingertips stay as far apart across them as the lines
+  // are: at least two tip radii and kTipGap, else they touch from the open posture on (four
+  // fingers fanned 30 mm apart round the 50 mm bottle were 14.5 mm apart across). Where the fan
+  // is closer, the lines are spread evenly instead, as far as the fan's widest angle allows.
+  void spread_parallel_lines() {
+    const int m = static_cast<int>(others_.size());
     double closest = std::numeric_limits<double>::infinity();
     double widest_tip = 0.0;
     for (int i = 0; i < m; ++i) {
-      const int f = others[static_cast<std::size_t>(i)];
+      const int f = others_[static_cast<std::size_t>(i)];
       widest_tip = std::max(widest_tip, finger(f).tip_radius);
       if (i > 0)
         closest = std::min(
             closest,
-            lateral[static_cast<std::size_t>(f)] -
-                lateral[static_cast<std::size_t>(others[static_cast<std::size_t>(i - 1)])]);
+            lateral_[static_cast<std::size_t>(f)] -
+                lateral_[static_cast<std::size_t>(others_[static_cast<std::size_t>(i - 1)])]);
     }
     const double wanted = 2.0 * widest_tip + kTipGap;
     if (closest < wanted) {
-      const double span = 2.0 * (object.radius + widest_tip) * std::sin(kMaxFanAngle);
+      const double span = 2.0 * (object_.radius + widest_tip) * std::sin(kMaxFanAngle);
       const double spacing = std::min(wanted, span / (m - 1));
       for (int i = 0; i < m; ++i)
-        lateral[static_cast<std::size_t>(others[static_cast<std::size_t>(i)])] =
-            y_c + (i - 0.5 * (m - 1)) * spacing;
+        lateral_[static_cast<std::size_t>(others_[static_cast<std::size_t>(i)])] =
+            y_c_ + (i - 0.5 * (m - 1)) * spacing;
     }
   }
-  lateral[static_cast<std::size_t>(thumb)] =
-      approach == Approach::kTop ? y_c : finger(thumb).palm_T_base.translation().y();
 
   // top: the cross-section lies in the palm's x-y plane at depth d; side: the object's axis runs
   // along palm y at depth d, the cross-section in the x-z plane
-  auto grasp_x = [&](int f, double lat) -> std::optional<double> {
-    const double reach = object.radius + finger(f).tip_radius;
-    const double off = approach == Approach::kTop ? lat - y_c : 0.0;
+  std::optional<double> grasp_x(int f, double lat) const {
+    const double reach = object_.radius + finger(f).tip_radius;
+    const double off = approach_ == Approach::kTop ? lat - y_c_ : 0.0;
     if (std::abs(off) > reach * std::sin(kMaxFanAngle) + 1e-9) return std::nullopt;
     const double along = std::sqrt(reach * reach - off * off);
-    return f == thumb ? x_c - along : x_c + along;
-  };
+    return f == thumb_ ? x_c_ - along : x_c_ + along;
+  }
 
   // per finger: the line across that it closes along (the planned one, else the nearest towards
   // its own base that it can reach) and every depth at which it reaches the whole trajectory
-  struct Option {
-    double depth;
-    Eigen::Vector3d open, grasp, q_open, q_grasp;
-    double reserve = 0.0;  // how far past the grasp point the finger can follow its line [m]
-  };
-  // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
-  const double min_depth = approach == Approach::kTop
-                               ? object.height - object.grasp_height + kClearance
-                               : object.radius + kClearance;
-  // the shallowest option that can be chosen; shallower ones need no reserve
-  const double least_depth = approach == Approach::kTop ? min_depth - kMaxDepthSpread : min_depth;
-  std::array<std::vector<Option>, kMaxFingers> options;
-  for (int f : form.fingers) {
-    const FingerModel& fin = finger(f);
-    const auto fs = static_cast<std::size_t>(f);
-    const double half_open = model.open_half_width(f);
-    const double x_open = f == thumb ? x_c - half_open : x_c + half_open;
-    const double base_y = fin.palm_T_base.translation().y();
-    for (int t = 0; t <= 10 && options[fs].empty(); ++t) {
-      const double lat = lateral[fs] + 0.1 * t * (base_y - lateral[fs]);
-      const std::optional<double> gx = grasp_x(f, lat);
-      if (!gx) continue;
-      for (double d = kDepthMin; d <= kDepthMax + 1e-12; d += kDepthStep) {
-        Option o{d, Eigen::Vector3d(x_open, lat, d), Eigen::Vector3d(*gx, lat, d), {}, {}};
-        // the open point is the hardest to reach (the finger nearly straight): try it alone first
-        if (solve_ik(fin, o.open).error > 1e-5) continue;
-        if (!segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) continue;
-        if (d >= least_depth - 1e-9)
-          o.reserve = line_reserve(fin, o.open, o.grasp, o.q_grasp, 2.0 * half_open);
-        options[fs].push_back(o);
+  void collect_options() {
+    // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
+    min_depth_ = approach_ == Approach::kTop ? object_.height - object_.grasp_height + kClearance
+                                             : object_.radius + kClearance;
+    // the shallowest option that can be chosen; shallower ones need no reserve
+    const double least_depth =
+        approach_ == Approach::kTop ? min_depth_ - kMaxDepthSpread : min_depth_;
+    for (int f : form_.fingers) {
+      const FingerModel& fin = finger(f);
+      auto& found = options_[static_cast<std::size_t>(f)];
+      const double half_open = model_.open_half_width(f);
+      const double x_open = f == thumb_ ? x_c_ - half_open : x_c_ + half_open;
+      const double base_y = fin.palm_T_base.translation().y();
+      const double planned = lateral_[static_cast<std::size_t>(f)];
+      for (int t = 0; t <= 10 && found.empty(); ++t) {
+        const double lat = planned + 0.1 * t * (base_y - planned);
+        const std::optional<double> gx = grasp_x(f, lat);
+        if (!gx) continue;
+        for (double d = kDepthMin; d <= kDepthMax + 1e-12; d += kDepthStep) {
+          Option o{d, Eigen::Vector3d(x_open, lat, d), Eigen::Vector3d(*gx, lat, d), {}, {}};
+          // the open point is the hardest to reach (the finger nearly straight): try it alone
+          if (solve_ik(fin, o.open).error > 1e-5) continue;
+          if (!segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) continue;
+          if (d >= least_depth - 1e-9)
+            o.reserve = line_reserve(fin, o.open, o.grasp, o.q_grasp, 2.0 * half_open);
+          found.push_back(o);
+        }
       }
+      if (found.empty())
+        fail(
+            fmt::format("form {}, {} grasp: finger {} cannot reach any trajectory from the open "
+                        "posture to the object's surface within its joint limits",
+                        form_id_, to_string(approach_), fin.name));
     }
-    if (options[fs].empty())
-      fail(
-          fmt::format("form {}, {} grasp: finger {} cannot reach any trajectory from the open "
-                      "posture to the object's surface within its joint limits",
-                      form_id, to_string(approach), fin.name));
   }
 
-  // top: the object is upright, so each finger may touch it at its own depth within
-  // kMaxDepthSpread of a common reference, kept below the object's top; side: every finger must
-  // meet the cross-section at the same depth from the palm
-  std::array<const Option*, kMaxFingers> chosen{};
   // finger f's option nearest to depth d
-  auto nearest = [&](int f, double d) -> const Option& {
-    const auto& o = options[static_cast<std::size_t>(f)];
+  const Option& nearest(int f, double d) const {
+    const auto& o = options(f);
     return *std::min_element(o.begin(), o.end(), [&](const Option& a, const Option& b) {
       return std::abs(a.depth - d) < std::abs(b.depth - d);
     });
-  };
+  }
+
   // from the top, an option this far below the reference touches the object so low that its tip
   // meets the table
-  auto into_table = [&](int f, const Option& o, double d) {
-    return approach == Approach::kTop &&
-           o.depth - d > object.grasp_height - finger(f).tip_radius - kClearance - 1e-6;
-  };
+  bool into_table(int f, const Option& o, double d) const {
+    return approach_ == Approach::kTop &&
+           o.depth - d > object_.grasp_height - finger(f).tip_radius - kClearance - 1e-6;
+  }
+
   // the controller takes up an error of the object's position along the lines (the paper's 60 -
   // 15 = 45 mm), as far as the drawn fingers can follow them past their grasp points: a depth
   // is as good as the finger that can follow its line least far there
-  auto least_reserve = [&](double d, double spread) {
+  double least_reserve(double d, double spread) const {
     double least = std::numeric_limits<double>::infinity();
-    for (int f : form.fingers) {
+    for (int f : form_.fingers) {
       const Option& n = nearest(f, d);
       if (std::abs(n.depth - d) > spread + 1e-9 || into_table(f, n, d)) return -1.0;
       least = std::min(least, n.reserve);
     }
     return least;
-  };
-  double depth = 0.0;
-  if (approach == Approach::kTop) {
-    // the reference where the fingers can follow their lines farthest (the shallowest of
-    // equals); where no depth serves every finger, the middle of their reachable depths, which
-    // the check below then refuses naming grasp_height
+  }
+
+  // top: the object is upright, so each finger may touch it at its own depth within
+  // kMaxDepthSpread of a common reference, kept below the object's top. The reference where the
+  // fingers can follow their lines farthest (the shallowest of equals); where no depth serves
+  // every finger, the middle of their reachable depths, which check_depth_spread then refuses
+  // naming grasp_height.
+  double choose_top_depth() {
     std::vector<double> middles;
-    for (int f : form.fingers) {
-      const auto& o = options[static_cast<std::size_t>(f)];
+    for (int f : form_.fingers) {
+      const auto& o = options(f);
       middles.push_back(0.5 * (o.front().depth + o.back().depth));
     }
     std::sort(middles.begin(), middles.end());
-    depth = std::max(middles[middles.size() / 2], min_depth);
+    double depth = std::max(middles[middles.size() / 2], min_depth_);
     double best = -1.0;
-    for (double d = std::ceil(min_depth / kDepthStep - 1e-9) * kDepthStep; d <= kDepthMax + 1e-12;
+    for (double d = std::ceil(min_depth_ / kDepthStep - 1e-9) * kDepthStep; d <= kDepthMax + 1e-12;
          d += kDepthStep) {
       const double r = least_reserve(d, kMaxDepthSpread);
       if (r > best + 1e-9) {
@@ -334,14 +373,18 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
         depth = d;
       }
     }
-    for (int f : form.fingers)
-      chosen[static_cast<std::size_t>(f)] = &nearest(f, depth);
-  } else {
+    for (int f : form_.fingers)
+      chosen_[static_cast<std::size_t>(f)] = &nearest(f, depth);
+    return depth;
+  }
+
+  // side: every finger must meet the cross-section at the same depth from the palm
+  double choose_side_depth() {
     std::vector<double> common;
-    for (const Option& o : options[static_cast<std::size_t>(thumb)]) {
-      bool everyone = o.depth >= min_depth - 1e-12;
-      for (int f : form.fingers) {
-        const auto& of = options[static_cast<std::size_t>(f)];
+    for (const Option& o : options(thumb_)) {
+      bool everyone = o.depth >= min_depth_ - 1e-12;
+      for (int f : form_.fingers) {
+        const auto& of = options(f);
         everyone = everyone && std::any_of(of.begin(), of.end(), [&](const Option& x) {
                      return std::abs(x.depth - o.depth) < 1e-9;
                    });
@@ -352,116 +395,151 @@ GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
       fail(
           fmt::format("object radius: {:.1f} mm cannot be grasped from the side with form {}: no "
                       "depth from the palm (at least {:.1f} mm) is reachable by every finger",
-                      object.radius * 1e3, form_id, min_depth * 1e3));
-    depth = *std::max_element(common.begin(), common.end(), [&](double a, double b) {
+                      object_.radius * 1e3, form_id_, min_depth_ * 1e3));
+    const double depth = *std::max_element(common.begin(), common.end(), [&](double a, double b) {
       return least_reserve(a, 0.0) < least_reserve(b, 0.0);
     });
-    for (int f : form.fingers) {
-      const auto& o = options[static_cast<std::size_t>(f)];
-      chosen[static_cast<std::size_t>(f)] = &*std::find_if(
+    for (int f : form_.fingers) {
+      const auto& o = options(f);
+      chosen_[static_cast<std::size_t>(f)] = &*std::find_if(
           o.begin(), o.end(), [&](const Option& x) { return std::abs(x.depth - depth) < 1e-9; });
     }
-  }
-  plan.grasp_depth = depth;
-  for (int f : form.fingers) {
-    if (std::abs(chosen[static_cast<std::size_t>(f)]->depth - depth) > kMaxDepthSpread + 1e-9)
-      fail(
-          fmt::format("object grasp_height: finger {} reaches the object only from {:.1f} to "
-                      "{:.1f} mm below the palm, and the palm must stay {:.1f} mm or more above "
-                      "the grasp height ({:.1f} mm) to clear the object's top ({:.1f} mm): "
-                      "grasp it higher",
-                      finger(f).name, options[static_cast<std::size_t>(f)].front().depth * 1e3,
-                      options[static_cast<std::size_t>(f)].back().depth * 1e3, min_depth * 1e3,
-                      object.grasp_height * 1e3, object.height * 1e3));
+    return depth;
   }
 
-  for (int f = 0; f < plan.finger_count; ++f) {
-    FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
-    p.in_form = std::find(form.fingers.begin(), form.fingers.end(), f) != form.fingers.end();
-    if (p.in_form) {
-      const auto fs = static_cast<std::size_t>(f);
-      const Option& o = *chosen[fs];
-      p.q_open = o.q_open;
-      p.q_grasp = o.q_grasp;
-      p.open_point = fingertip_position(finger(f), p.q_open);
-      p.grasp_point = o.grasp;
-      p.trajectory_length = (p.grasp_point - p.open_point).norm();
-      p.closing_direction = (p.grasp_point - p.open_point).normalized();
-    } else {
-      // parked: straight, abducted to the side away from the form's fingers
-      const FingerModel& fin = finger(f);
-      Eigen::Vector3d lo(fin.joints[0].lower, 0.0, 0.0);
-      Eigen::Vector3d hi(fin.joints[0].upper, 0.0, 0.0);
-      const double y_lo = fingertip_position(fin, lo).y();
-      const double y_hi = fingertip_position(fin, hi).y();
-      p.q_open = std::abs(y_lo - y_c) > std::abs(y_hi - y_c) ? lo : hi;
-      p.q_grasp = p.q_open;
-      p.open_point = fingertip_position(fin, p.q_open);
-      p.grasp_point = p.open_point;
+  void check_depth_spread() const {
+    const double depth = plan_.grasp_depth;
+    for (int f : form_.fingers) {
+      if (std::abs(chosen_[static_cast<std::size_t>(f)]->depth - depth) > kMaxDepthSpread + 1e-9)
+        fail(fmt::format(
+            "object grasp_height: finger {} reaches the object only from {:.1f} to "
+            "{:.1f} mm below the palm, and the palm must stay {:.1f} mm or more above "
+            "the grasp height ({:.1f} mm) to clear the object's top ({:.1f} mm): "
+            "grasp it higher",
+            finger(f).name, options(f).front().depth * 1e3, options(f).back().depth * 1e3,
+            min_depth_ * 1e3, object_.grasp_height * 1e3, object_.height * 1e3));
     }
   }
-  for (int k = 1; k < plan.form_size; ++k) {
-    const int f = form.fingers[static_cast<std::size_t>(k)];
-    plan.rest_lengths[static_cast<std::size_t>(k - 1)] =
-        (plan.fingers[static_cast<std::size_t>(thumb)].grasp_point -
-         plan.fingers[static_cast<std::size_t>(f)].grasp_point)
-            .norm();
+
+  // the chosen lines of the form's fingers, the parked posture of the others, the rest lengths
+  void fill_fingers() {
+    for (int f = 0; f < plan_.finger_count; ++f) {
+      FingerPlan& p = plan_.fingers[static_cast<std::size_t>(f)];
+      p.in_form = std::find(form_.fingers.begin(), form_.fingers.end(), f) != form_.fingers.end();
+      if (p.in_form) {
+        const Option& o = *chosen_[static_cast<std::size_t>(f)];
+        p.q_open = o.q_open;
+        p.q_grasp = o.q_grasp;
+        p.open_point = fingertip_position(finger(f), p.q_open);
+        p.grasp_point = o.grasp;
+        p.trajectory_length = (p.grasp_point - p.open_point).norm();
+        p.closing_direction = (p.grasp_point - p.open_point).normalized();
+      } else {
+        park(finger(f), p);
+      }
+    }
+    for (int k = 1; k < plan_.form_size; ++k) {
+      const int f = form_.fingers[static_cast<std::size_t>(k)];
+      plan_.rest_lengths[static_cast<std::size_t>(k - 1)] =
+          (plan_.fingers[static_cast<std::size_t>(thumb_)].grasp_point -
+           plan_.fingers[static_cast<std::size_t>(f)].grasp_point)
+              .norm();
+    }
+  }
+
+  // parked: straight, abducted to the side away from the form's fingers
+  void park(const FingerModel& fin, FingerPlan& p) const {
+    Eigen::Vector3d lo(fin.joints[0].lower, 0.0, 0.0);
+    Eigen::Vector3d hi(fin.joints[0].upper, 0.0, 0.0);
+    const double y_lo = fingertip_position(fin, lo).y();
+    const double y_hi = fingertip_position(fin, hi).y();
+    p.q_open = std::abs(y_lo - y_c_) > std::abs(y_hi - y_c_) ? lo : hi;
+    p.q_grasp = p.q_open;
+    p.open_point = fingertip_position(fin, p.q_open);
+    p.grasp_point = p.open_point;
   }
 
   // the palm's pose in the object frame (origin at the base centre, z up, x the closing axis)
-  plan.palm_p_object = Eigen::Vector3d(x_c, y_c, depth);
-  Eigen::Matrix3d r;
-  if (approach == Approach::kTop) {
-    r.col(0) = Eigen::Vector3d::UnitX();
-    r.col(1) = -Eigen::Vector3d::UnitY();
-    r.col(2) = -Eigen::Vector3d::UnitZ();
-  } else {
-    r.col(0) = Eigen::Vector3d::UnitX();
-    r.col(1) = -Eigen::Vector3d::UnitZ();
-    r.col(2) = Eigen::Vector3d::UnitY();
+  void place_palm() {
+    plan_.palm_p_object = Eigen::Vector3d(x_c_, y_c_, plan_.grasp_depth);
+    Eigen::Matrix3d r;
+    if (approach_ == Approach::kTop) {
+      r.col(0) = Eigen::Vector3d::UnitX();
+      r.col(1) = -Eigen::Vector3d::UnitY();
+      r.col(2) = -Eigen::Vector3d::UnitZ();
+    } else {
+      r.col(0) = Eigen::Vector3d::UnitX();
+      r.col(1) = -Eigen::Vector3d::UnitZ();
+      r.col(2) = Eigen::Vector3d::UnitY();
+    }
+    plan_.object_T_palm = Eigen::Isometry3d::Identity();
+    plan_.object_T_palm.linear() = r;
+    plan_.object_T_palm.translation() =
+        Eigen::Vector3d(0.0, 0.0, object_.grasp_height) - r * plan_.palm_p_object;
   }
-  plan.object_T_palm = Eigen::Isometry3d::Identity();
-  plan.object_T_palm.linear() = r;
-  plan.object_T_palm.translation() =
-      Eigen::Vector3d(0.0, 0.0, object.grasp_height) - r * plan.palm_p_object;
 
   // nothing of the hand may start below the table, and on a side grasp every finger of the form
   // must meet the object between its base and its top
-  for (int f : form.fingers) {
-    const FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
-    const double tip_r = finger(f).tip_radius;
-    for (const Eigen::Vector3d& pt : {p.open_point, p.grasp_point}) {
-      const double z = plan.to_object(pt).z();
-      if (z - tip_r < kClearance)
-        fail(fmt::format("object grasp_height: {:.1f} mm puts finger {} into the table",
-                         object.grasp_height * 1e3, finger(f).name));
-      if (approach == Approach::kSide && z > object.height)
-        fail(
-            fmt::format("object grasp_height: {:.1f} mm puts finger {} above the object's top "
-                        "({:.1f} mm)",
-                        object.grasp_height * 1e3, finger(f).name, object.height * 1e3));
+  void check_clearances() const {
+    for (int f : form_.fingers) {
+      const FingerPlan& p = plan_.fingers[static_cast<std::size_t>(f)];
+      const double tip_r = finger(f).tip_radius;
+      for (const Eigen::Vector3d& pt : {p.open_point, p.grasp_point}) {
+        const double z = plan_.to_object(pt).z();
+        if (z - tip_r < kClearance)
+          fail(fmt::format("object grasp_height: {:.1f} mm puts finger {} into the table",
+                           object_.grasp_height * 1e3, finger(f).name));
+        if (approach_ == Approach::kSide && z > object_.height)
+          fail(
+              fmt::format("object grasp_height: {:.1f} mm puts finger {} above the object's top "
+                          "({:.1f} mm)",
+                          object_.grasp_height * 1e3, finger(f).name, object_.height * 1e3));
+      }
     }
-  }
-  const Eigen::Vector3d half = 0.5 * model.palm().size;
-  for (int sx : {-1, 1}) {
-    for (int sy : {-1, 1}) {
-      const Eigen::Vector3d corner(sx * half.x(), sy * half.y(), 0.0);
-      if (plan.to_object(corner).z() < kClearance)
-        fail(fmt::format("object grasp_height: {:.1f} mm puts the palm into the table",
-                         object.grasp_height * 1e3));
+    const Eigen::Vector3d half = 0.5 * model_.palm().size;
+    for (int sx : {-1, 1}) {
+      for (int sy : {-1, 1}) {
+        const Eigen::Vector3d corner(sx * half.x(), sy * half.y(), 0.0);
+        if (plan_.to_object(corner).z() < kClearance)
+          fail(fmt::format("object grasp_height: {:.1f} mm puts the palm into the table",
+                           object_.grasp_height * 1e3));
+      }
     }
   }
 
-  for (int f = 0; f < plan.finger_count; ++f) {
-    const FingerPlan& p = plan.fingers[static_cast<std::size_t>(f)];
-    TopViewFinger& v = plan.top_view[static_cast<std::size_t>(f)];
-    v.in_form = p.in_form;
-    v.footprint = plan.to_object(p.open_point).head<2>();
-    v.footprint_radius = finger(f).tip_radius;
-    v.arrow_from = v.footprint;
-    v.arrow_to = plan.to_object(p.grasp_point).head<2>();
+  void fill_top_view() {
+    for (int f = 0; f < plan_.finger_count; ++f) {
+      const FingerPlan& p = plan_.fingers[static_cast<std::size_t>(f)];
+      TopViewFinger& v = plan_.top_view[static_cast<std::size_t>(f)];
+      v.in_form = p.in_form;
+      v.footprint = plan_.to_object(p.open_point).head<2>();
+      v.footprint_radius = finger(f).tip_radius;
+      v.arrow_from = v.footprint;
+      v.arrow_to = plan_.to_object(p.grasp_point).head<2>();
+    }
   }
-  return plan;
+
+  const HandModel& model_;
+  int form_id_;
+  Approach approach_;
+  const ExpectedObject& object_;
+  const FingerForm& form_;
+  int thumb_;
+  GraspPlan plan_;
+  double x_c_ = 0.0;  // the object's expected centre in the palm frame [m]
+  double y_c_ = 0.0;
+  std::vector<int> others_;                    // the non-thumb fingers by base y
+  std::array<double, kMaxFingers> lateral_{};  // palm y of each finger's trajectory [m]
+  double min_depth_ = 0.0;                     // the palm's least depth below its clearance [m]
+  std::array<std::vector<Option>, kMaxFingers> options_;
+  std::array<const Option*, kMaxFingers> chosen_{};
+};
+
+}  // namespace
+
+GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
+                     const ExpectedObject& object) {
+  return Planner(model, form_id, approach, object).run();
 }
 
 }  // namespace graspctl
