@@ -1,0 +1,46 @@
+#pragma once
+//! The per-cycle trace of a simulated trial (`graspctl trial --trace`): one CSV row per control
+//! cycle in SI units, written whole or not at all.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "controller/grasp_controller.hpp"
+#include "controller/grasp_plan.hpp"
+#include "controller/hand_model.hpp"
+#include "protocol/trial_types.hpp"
+#include "sim/scene.hpp"
+
+namespace graspctl::sim {
+
+//! The rows of one trial, kept in memory until the trial ends.
+class TrialTrace {
+ public:
+  TrialTrace(const HandModel& hand, const GraspPlan& plan);
+  //! One row: the script's stage, the object and the palm, then each finger of the form and
+  //! each spring.
+  void add(double t, TrialStage stage, const Diagnostics& d, const Scene& scene);
+  const std::string& text() const noexcept { return text_; }
+
+ private:
+  const GraspPlan& plan_;
+  std::string text_;
+};
+
+//! A trace file written as PATH.partial and renamed to PATH once whole, so that an interrupted
+//! trial never leaves half a trace. Every failure is a ConfigError naming the file.
+class TraceFile {
+ public:
+  //! Opens PATH.partial (throws when it cannot be written).
+  explicit TraceFile(const std::filesystem::path& path);
+  //! Writes text and renames the file into place (throws; removes the partial file on failure).
+  void commit(const std::string& text);
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::path partial_;
+  std::ofstream file_;
+};
+
+}  // namespace graspctl::sim
