@@ -12,9 +12,9 @@
 
 #include "cluster/data_fingerprint.hpp"
 #include "cluster/dispatcher.hpp"
-#include "cluster/progress.hpp"
-#include "cluster/stop_signals.hpp"
 #include "console/db_option.hpp"
+#include "console/progress_reporter.hpp"
+#include "console/stop_signals.hpp"
 #include "controller/hand_model.hpp"
 #include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
@@ -25,7 +25,6 @@
 namespace graspctl::cluster {
 namespace {
 
-constexpr int kExitInterrupted = 130;
 constexpr auto kWaitStep = std::chrono::milliseconds(1);
 
 // every rank with its hello, rank 0 first
@@ -105,12 +104,14 @@ PreparedCampaign prepare(const MpiRunOptions& options, std::ostream& err) {
 // the ranks; rethrows what the runner threw
 RunSummary run_on_ranks(const std::filesystem::path& db_path, std::int64_t campaign_id,
                         Dispatcher& dispatcher, std::ostream& err) {
-  ClusterProgress progress(err, &err == &std::cerr && isatty(STDERR_FILENO) == 1);
+  ProgressReporter progress(err, &err == &std::cerr && isatty(STDERR_FILENO) == 1);
   StopSignals signals;
   RunOptions run;
   run.jobs = dispatcher.slots();
-  run.stop = &StopSignals::stop();
-  run.on_progress = [&](const RunProgress& p) { progress.update(p, dispatcher.ranks()); };
+  run.stop = &g_stop;
+  run.on_progress = [&](const RunProgress& p) {
+    progress.update(p, "trials per rank " + per_rank_counts(dispatcher.ranks()));
+  };
   run.on_notice = [&](const std::string& line) { progress.note(line); };
   RunSummary summary;
   std::exception_ptr error;
@@ -124,7 +125,7 @@ RunSummary run_on_ranks(const std::filesystem::path& db_path, std::int64_t campa
     finished = true;
     dispatcher.wake();
   });
-  dispatcher.serve(finished, StopSignals::abort());
+  dispatcher.serve(finished, g_abort);
   runner.join();
   progress.finish();
   if (error) std::rethrow_exception(error);
@@ -197,7 +198,7 @@ int run_rank0(const MpiSession& session, MpiLink& link, const MpiRunOptions& opt
   say_ranks(ranks, err);
   Dispatcher dispatcher(link, ranks, [](const TrialSpec& spec) {
     TrialOptions trial;
-    trial.stop = &StopSignals::abort();
+    trial.stop = &g_abort;
     return run_trial(spec, trial);
   });
   const std::filesystem::path db_path = resolve_db_path(options.db);

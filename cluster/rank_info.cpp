@@ -29,4 +29,11 @@ std::string binding_warning(const RankInfo& rank) {
       rank.rank, rank.jobs, rank.cores, rank.cores == 1 ? "" : "s", rank.jobs, rank.jobs);
 }
 
+std::string per_rank_counts(const std::vector<RankInfo>& ranks) {
+  std::string out;
+  for (const RankInfo& r : ranks)
+    out += fmt::format("{}{}:{}", out.empty() ? "" : " ", r.rank, r.done);
+  return out;
+}
+
 }  // namespace graspctl::cluster

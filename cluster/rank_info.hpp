@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace graspctl::cluster {
 
@@ -25,6 +26,9 @@ int rank_jobs(int jobs, int usable_cores, unsigned node_cores, int ranks_on_node
 
 //! The cores this process may run on (sched_getaffinity), at least one.
 int usable_cores() noexcept;
+
+//! "0:12 1:15 2:14": each rank's trials of this run.
+std::string per_rank_counts(const std::vector<RankInfo>& ranks);
 
 //! A line for rank 0's terminal when a rank runs more trial threads than it has cores (mpirun
 //! bound it to fewer), saying how to give it more; empty otherwise.

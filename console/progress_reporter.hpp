@@ -17,8 +17,8 @@ class ProgressReporter {
  public:
   ProgressReporter(std::ostream& err, bool terminal) : err_(err), terminal_(terminal) {}
 
-  //! After every stored trial.
-  void update(const RunProgress& p);
+  //! After every stored trial; detail (when not empty) ends the bar or the line.
+  void update(const RunProgress& p, const std::string& detail = {});
   //! A line of its own between the updates.
   void note(const std::string& line);
   //! Ends the bar's line, if one is drawn.

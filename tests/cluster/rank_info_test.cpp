@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
-#include "cluster/progress.hpp"
+#include <sstream>
+
+#include "console/progress_reporter.hpp"
 
 namespace graspctl::cluster {
 namespace {
@@ -42,6 +44,19 @@ TEST(Progress, CountsPerRankAndDurations) {
   EXPECT_EQ(duration_text(65.0), "1:05");
   EXPECT_EQ(duration_text(3723.0), "1:02:03");
   EXPECT_EQ(duration_text(std::nan("")), "?");
+
+  // rank 0's progress line is the local runner's with the counts at its end
+  std::ostringstream err;
+  ProgressReporter progress(err, false);
+  RunProgress p;
+  p.planned = 40;
+  p.done = p.done_this_run = p.pending_at_start = 33;
+  p.rate = 2.0;
+  p.remaining = 3.5;
+  progress.update(p, "trials per rank " + per_rank_counts(ranks));
+  EXPECT_EQ(err.str(),
+            "progress: 33/40 trials (82.5%), 2.00 trials/s, 0:04 left; trials per rank 0:10 1:11 "
+            "2:12\n");
 }
 
 }  // namespace
