@@ -54,230 +54,275 @@ double fingertip_force(const HandModel& hand, int f, const HandState& s,
   return std::isfinite(force.norm()) ? force.norm() : 0.0;
 }
 
+// bad input is refused before the hand moves, as run_trial refuses it; the grasp is planned for
+// the object where it is expected, and the operator places it at the offset, so that the
+// controller meets it where it really is, as in the simulation. The world, the script's
+// simulated parts and the object are the real ones here: only the controller's parameters can
+// be honoured.
+TrialPlan prepare(const TrialSpec& spec, const HandModel& hand, const HandTrialOptions& options) {
+  TrialPlan prepared = plan_trial(spec, hand, ObjectCatalogue::default_catalogue());
+  if (const auto world = world_parameters(spec.params); !world.empty())
+    throw ConfigError(fmt::format(
+        "real-hand trial: {} cannot be honoured on a hand, which takes controller parameters only",
+        fmt::join(world, ", ")));
+  if (!(options.settle_time >= 0 && options.closing_timeout > 0 && options.squeeze_wait >= 0 &&
+        options.release_time >= 0))
+    throw ConfigError("real-hand trial: the script's times must be positive");
+  return prepared;
+}
+
+// One trial on a hand: the controller's cycles, the script's steps with the operator's guide,
+// and the hand's own metrics.
+class HandTrial {
+ public:
+  HandTrial(const TrialSpec& spec, HandBackend& backend, TrialGuide& guide,
+            const HandTrialOptions& options)
+      : spec_(spec),
+        backend_(backend),
+        guide_(guide),
+        options_(options),
+        hand_(backend.model()),
+        prepared_(prepare(spec, hand_, options)),
+        plan_(prepared_.plan),
+        controller_(hand_, plan_, spec.strategy, prepared_.params),
+        can_hand_(dynamic_cast<can::CanHandBackend*>(&backend)),
+        dt_(backend.cycle_period()) {
+    // the hand is held at the planned pre-grasp pose above a level table: gravity in the palm
+    // frame is fixed by the plan
+    controller_.set_gravity(plan_.object_T_palm.linear().transpose() *
+                            Eigen::Vector3d(0, 0, -kGravity));
+    result_.spec = spec;
+    // nothing measures the object's pose on a real hand
+    m_.approach_displacement = kNotSeen;
+    m_.approach_tilt = kNotSeen;
+    m_.lift_height = kNotSeen;
+    m_.hold_slip = kNotSeen;
+    m_.grasp_tilt = kNotSeen;
+    m_.final_tilt = kNotSeen;
+    m_.lift_rotation = kNotSeen;
+    m_.solver_messages = 0;
+    zero_.finger_count = hand_.finger_count();
+  }
+
+  TrialResult run(Clock::time_point wall_start) {
+    while (!emergency_stopped() && cycle()) {
+      record_measurements();
+      TrialCycle cycle;
+      cycle.time = t_;
+      cycle.stage = stage_of(step_);
+      cycle.state = &state_;
+      cycle.diagnostics = &controller_.diagnostics();
+      guide_.on_cycle(cycle);
+      if (advance()) break;
+    }
+    finish();
+    result_.timing.physics = seconds(hand_time_);
+    result_.timing.controller = seconds(controller_time_);
+    result_.timing.total = seconds(Clock::now() - wall_start);
+    return result_;
+  }
+
+ private:
+  // the hand stops at once: its own emergency stop when it has one, else zero torque
+  bool emergency_stopped() {
+    if (options_.emergency_stop == nullptr ||
+        !options_.emergency_stop->load(std::memory_order_relaxed))
+      return false;
+    if (can_hand_ != nullptr) {
+      can_hand_->emergency_stop();
+    } else {
+      zero_.time = state_.time;
+      backend_.write(zero_);
+    }
+    error_ = "emergency_stop";
+    return true;
+  }
+
+  // one control cycle: measure, control, command; false when a fault ends the trial
+  bool cycle() {
+    if (backend_.read(state_) != BackendStatus::kOk) {
+      fault_name_ = to_string(backend_.fault().code);
+      return false;
+    }
+    if (!started_) {
+      started_ = true;
+      time_origin_ = state_.time;
+    }
+    const Clock::time_point c0 = Clock::now();
+    controller_.step(state_, command_);
+    controller_time_ += Clock::now() - c0;
+    const Clock::time_point h0 = Clock::now();
+    BackendStatus st = backend_.write(command_);
+    if (st == BackendStatus::kOk) st = backend_.wait_next_cycle();
+    hand_time_ += Clock::now() - h0;
+    if (st != BackendStatus::kOk) {
+      fault_name_ = to_string(backend_.fault().code);
+      if (backend_.fault().code == FaultCode::kNone) fault_name_ = to_string(st);
+      return false;
+    }
+    t_ = state_.time - time_origin_ + dt_;
+    return true;
+  }
+
+  // what the hand itself measures: its contacts while closing, its forces while squeezing
+  void record_measurements() {
+    const Diagnostics& d = controller_.diagnostics();
+    if (step_ == Step::kClose || step_ == Step::kSqueeze) {
+      for (int k = 0; k < plan_.form_size; ++k) {
+        const int f = plan_.form[static_cast<std::size_t>(k)];
+        const auto fi = static_cast<std::size_t>(f);
+        const FingerDiagnostics& fd = d.fingers[fi];
+        if (fd.in_contact && std::isnan(m_.contact_time[fi])) {
+          m_.contact_time[fi] = fd.contact_time - d.closing_time;
+          if (m_.first_contact_finger < 0 || m_.contact_time[fi] < m_.first_contact_time) {
+            m_.first_contact_finger = f;
+            m_.first_contact_time = m_.contact_time[fi];
+          }
+        }
+      }
+    }
+    if (step_ == Step::kSqueeze && t_ - step_start_ >= 0.5 * options_.squeeze_wait) {
+      for (int k = 0; k < plan_.form_size; ++k) {
+        const int f = plan_.form[static_cast<std::size_t>(k)];
+        force_sum_[static_cast<std::size_t>(f)] += fingertip_force(
+            hand_, f, state_, d.fingers[static_cast<std::size_t>(f)].filtered_torque);
+      }
+      ++force_samples_;
+    }
+  }
+
+  void enter(Step step) {
+    step_ = step;
+    step_start_ = t_;
+  }
+
+  // the script's steps; true once the trial has ended
+  bool advance() {
+    const double in_step = t_ - step_start_ + 1e-9;
+    switch (step_) {
+      case Step::kSettle:
+        if (in_step >= options_.settle_time) enter(Step::kPlace);
+        return false;
+      case Step::kPlace:
+        return place();
+      case Step::kClose:
+        if (controller_.phase() == GraspPhase::kGrasped)
+          enter(Step::kSqueeze);
+        else if (in_step >= options_.closing_timeout)
+          enter(Step::kJudge);  // the fingers hold anyway: the operator judges what they got
+        return false;
+      case Step::kSqueeze:
+        if (in_step >= options_.squeeze_wait) enter(Step::kJudge);
+        return false;
+      case Step::kJudge:
+        judge();
+        return false;
+      case Step::kRelease:
+        return in_step >= options_.release_time;
+    }
+    return false;
+  }
+
+  // the operator places the object and gives the go; true when they stop instead
+  bool place() {
+    if (!placed_announced_) {
+      placed_announced_ = true;
+      guide_.place(spec_);
+    }
+    const GuideAnswer a = guide_.placed();
+    if (a == GuideAnswer::kStop) {
+      error_ = "stopped";
+      return true;
+    }
+    if (a == GuideAnswer::kGo) {
+      enter(Step::kClose);
+      controller_.start_closing(state_.time + dt_);
+    }
+    return false;
+  }
+
+  // the operator tests the grasp and judges it; then the fingers open
+  void judge() {
+    if (!judged_announced_) {
+      judged_announced_ = true;
+      // the squeeze's average; after a closing that timed out, what the fingers press now
+      const Diagnostics& d = controller_.diagnostics();
+      for (int k = 0; k < plan_.form_size; ++k) {
+        const int f = plan_.form[static_cast<std::size_t>(k)];
+        const auto fi = static_cast<std::size_t>(f);
+        m_.grasp_force[fi] = force_samples_ > 0
+                                 ? force_sum_[fi] / force_samples_
+                                 : fingertip_force(hand_, f, state_, d.fingers[fi].filtered_torque);
+      }
+      m_.simulated_time = t_;
+      guide_.judge(result_);
+    }
+    const GuideAnswer a = guide_.verdict(verdict_);
+    if (a == GuideAnswer::kStop) error_ = "stopped";
+    if (a != GuideAnswer::kWait) {
+      enter(Step::kRelease);
+      controller_.release(state_.time + dt_);
+    }
+  }
+
+  // the result: an error (a fault, a stop) or the operator's verdict
+  void finish() {
+    m_.simulated_time = t_;
+    if (!judged_announced_) {
+      for (int k = 0; k < plan_.form_size; ++k) {
+        const auto fi = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
+        m_.grasp_force[fi] = force_samples_ > 0 ? force_sum_[fi] / force_samples_ : kNotSeen;
+      }
+    }
+    if (error_ != nullptr || !fault_name_.empty()) {
+      result_.outcome = Outcome::kError;
+      result_.failure_reason = error_ != nullptr ? std::string(error_) : fault_name_;
+    } else {
+      result_.outcome = verdict_.outcome;
+      result_.failure_reason = verdict_.outcome == Outcome::kSuccess ? "" : verdict_.reason;
+      result_.note = verdict_.note;
+      result_.judged_by = verdict_.operator_name.empty() ? "operator" : verdict_.operator_name;
+    }
+  }
+
+  const TrialSpec& spec_;
+  HandBackend& backend_;
+  TrialGuide& guide_;
+  const HandTrialOptions& options_;
+  const HandModel& hand_;
+  const TrialPlan prepared_;
+  const GraspPlan& plan_;
+  GraspController controller_;
+  can::CanHandBackend* can_hand_;
+  double dt_;
+
+  TrialResult result_;
+  TrialMetrics& m_ = result_.metrics;
+  HandState state_;
+  TorqueCommand command_;
+  TorqueCommand zero_;
+  Step step_ = Step::kSettle;
+  double step_start_ = 0.0;
+  double t_ = 0.0;
+  bool started_ = false;
+  double time_origin_ = 0.0;
+  std::array<double, kMaxFingers> force_sum_{};
+  int force_samples_ = 0;
+  bool placed_announced_ = false;
+  bool judged_announced_ = false;
+  Verdict verdict_;
+  Clock::duration controller_time_{};
+  Clock::duration hand_time_{};
+  const char* error_ = nullptr;
+  std::string fault_name_;
+};
+
 }  // namespace
 
 TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGuide& guide,
                            const HandTrialOptions& options) {
   const Clock::time_point wall_start = Clock::now();
-  const HandModel& hand = backend.model();
-
-  // bad input is refused before the hand moves, as run_trial refuses it; the grasp is planned
-  // for the object where it is expected, and the operator places it at the offset, so that the
-  // controller meets it where it really is, as in the simulation
-  const TrialPlan prepared = plan_trial(spec, hand, ObjectCatalogue::default_catalogue());
-  // the world, the script's simulated parts and the object are the real ones here: only the
-  // controller's parameters can be honoured
-  if (const auto world = world_parameters(spec.params); !world.empty())
-    throw ConfigError(fmt::format(
-        "real-hand trial: {} cannot be honoured on a hand, which takes controller parameters only",
-        fmt::join(world, ", ")));
-  const ControllerParams& params = prepared.params;
-  const GraspPlan& plan = prepared.plan;
-  if (!(options.settle_time >= 0 && options.closing_timeout > 0 && options.squeeze_wait >= 0 &&
-        options.release_time >= 0))
-    throw ConfigError("real-hand trial: the script's times must be positive");
-  GraspController controller(hand, plan, spec.strategy, params);
-  // the hand is held at the planned pre-grasp pose above a level table: gravity in the palm
-  // frame is fixed by the plan
-  controller.set_gravity(plan.object_T_palm.linear().transpose() *
-                         Eigen::Vector3d(0, 0, -kGravity));
-
-  TrialResult result;
-  result.spec = spec;
-  TrialMetrics& m = result.metrics;
-  // nothing measures the object's pose on a real hand
-  m.approach_displacement = kNotSeen;
-  m.approach_tilt = kNotSeen;
-  m.lift_height = kNotSeen;
-  m.hold_slip = kNotSeen;
-  m.grasp_tilt = kNotSeen;
-  m.final_tilt = kNotSeen;
-  m.lift_rotation = kNotSeen;
-  m.solver_messages = 0;
-
-  auto* can_hand = dynamic_cast<can::CanHandBackend*>(&backend);
-  const double dt = backend.cycle_period();
-  HandState state;
-  TorqueCommand command;
-  TorqueCommand zero;
-  zero.finger_count = hand.finger_count();
-  Step step = Step::kSettle;
-  double step_start = 0.0;
-  double t = 0.0;
-  bool started = false;
-  double time_origin = 0.0;
-  std::array<double, kMaxFingers> force_sum{};
-  int force_samples = 0;
-  bool placed_announced = false;
-  bool judged_announced = false;
-  Verdict verdict;
-  Clock::duration controller_time{};
-  Clock::duration hand_time{};
-  const char* error = nullptr;
-  std::string fault_name;
-
-  for (;;) {
-    if (options.emergency_stop != nullptr &&
-        options.emergency_stop->load(std::memory_order_relaxed)) {
-      // the hand stops at once: its own emergency stop when it has one, else zero torque
-      if (can_hand != nullptr) {
-        can_hand->emergency_stop();
-      } else {
-        zero.time = state.time;
-        backend.write(zero);
-      }
-      error = "emergency_stop";
-      break;
-    }
-    // one control cycle: measure, control, command
-    if (backend.read(state) != BackendStatus::kOk) {
-      fault_name = to_string(backend.fault().code);
-      break;
-    }
-    if (!started) {
-      started = true;
-      time_origin = state.time;
-    }
-    const Clock::time_point c0 = Clock::now();
-    controller.step(state, command);
-    controller_time += Clock::now() - c0;
-    const Clock::time_point h0 = Clock::now();
-    BackendStatus st = backend.write(command);
-    if (st == BackendStatus::kOk) st = backend.wait_next_cycle();
-    hand_time += Clock::now() - h0;
-    if (st != BackendStatus::kOk) {
-      fault_name = to_string(backend.fault().code);
-      if (backend.fault().code == FaultCode::kNone) fault_name = to_string(st);
-      break;
-    }
-    t = state.time - time_origin + dt;
-    const Diagnostics& d = controller.diagnostics();
-
-    // what the hand itself measures: its contacts while closing, its forces while squeezing
-    if (step == Step::kClose || step == Step::kSqueeze) {
-      for (int k = 0; k < plan.form_size; ++k) {
-        const int f = plan.form[static_cast<std::size_t>(k)];
-        const auto fi = static_cast<std::size_t>(f);
-        const FingerDiagnostics& fd = d.fingers[fi];
-        if (fd.in_contact && std::isnan(m.contact_time[fi])) {
-          m.contact_time[fi] = fd.contact_time - d.closing_time;
-          if (m.first_contact_finger < 0 || m.contact_time[fi] < m.first_contact_time) {
-            m.first_contact_finger = f;
-            m.first_contact_time = m.contact_time[fi];
-          }
-        }
-      }
-    }
-    if (step == Step::kSqueeze && t - step_start >= 0.5 * options.squeeze_wait) {
-      for (int k = 0; k < plan.form_size; ++k) {
-        const int f = plan.form[static_cast<std::size_t>(k)];
-        force_sum[static_cast<std::size_t>(f)] +=
-            fingertip_force(hand, f, state, d.fingers[static_cast<std::size_t>(f)].filtered_torque);
-      }
-      ++force_samples;
-    }
-
-    TrialCycle cycle;
-    cycle.time = t;
-    cycle.stage = stage_of(step);
-    cycle.state = &state;
-    cycle.diagnostics = &d;
-    guide.on_cycle(cycle);
-
-    // the script's steps
-    const double in_step = t - step_start + 1e-9;
-    bool done = false;
-    switch (step) {
-      case Step::kSettle:
-        if (in_step >= options.settle_time) {
-          step = Step::kPlace;
-          step_start = t;
-        }
-        break;
-      case Step::kPlace: {
-        if (!placed_announced) {
-          placed_announced = true;
-          guide.place(spec);
-        }
-        const GuideAnswer a = guide.placed();
-        if (a == GuideAnswer::kStop) {
-          error = "stopped";
-          done = true;
-        } else if (a == GuideAnswer::kGo) {
-          step = Step::kClose;
-          step_start = t;
-          controller.start_closing(state.time + dt);
-        }
-        break;
-      }
-      case Step::kClose:
-        if (controller.phase() == GraspPhase::kGrasped) {
-          step = Step::kSqueeze;
-          step_start = t;
-        } else if (in_step >= options.closing_timeout) {
-          // the fingers hold anyway: the operator judges what they got
-          step = Step::kJudge;
-          step_start = t;
-        }
-        break;
-      case Step::kSqueeze:
-        if (in_step >= options.squeeze_wait) {
-          step = Step::kJudge;
-          step_start = t;
-        }
-        break;
-      case Step::kJudge: {
-        if (!judged_announced) {
-          judged_announced = true;
-          // the squeeze's average; after a closing that timed out, what the fingers press now
-          for (int k = 0; k < plan.form_size; ++k) {
-            const int f = plan.form[static_cast<std::size_t>(k)];
-            const auto fi = static_cast<std::size_t>(f);
-            m.grasp_force[fi] =
-                force_samples > 0 ? force_sum[fi] / force_samples
-                                  : fingertip_force(hand, f, state, d.fingers[fi].filtered_torque);
-          }
-          m.simulated_time = t;
-          guide.judge(result);
-        }
-        const GuideAnswer a = guide.verdict(verdict);
-        if (a == GuideAnswer::kStop) {
-          error = "stopped";
-        }
-        if (a != GuideAnswer::kWait) {
-          step = Step::kRelease;
-          step_start = t;
-          controller.release(state.time + dt);
-        }
-        break;
-      }
-      case Step::kRelease:
-        done = in_step >= options.release_time;
-        break;
-    }
-    if (done) break;
-  }
-
-  m.simulated_time = t;
-  if (!judged_announced) {
-    for (int k = 0; k < plan.form_size; ++k) {
-      const auto fi = static_cast<std::size_t>(plan.form[static_cast<std::size_t>(k)]);
-      m.grasp_force[fi] = force_samples > 0 ? force_sum[fi] / force_samples : kNotSeen;
-    }
-  }
-  if (error != nullptr || !fault_name.empty()) {
-    result.outcome = Outcome::kError;
-    result.failure_reason = error != nullptr ? std::string(error) : fault_name;
-  } else {
-    result.outcome = verdict.outcome;
-    result.failure_reason = verdict.outcome == Outcome::kSuccess ? "" : verdict.reason;
-    result.note = verdict.note;
-    result.judged_by = verdict.operator_name.empty() ? "operator" : verdict.operator_name;
-  }
-  result.timing.physics = seconds(hand_time);
-  result.timing.controller = seconds(controller_time);
-  result.timing.total = seconds(Clock::now() - wall_start);
-  return result;
+  return HandTrial(spec, backend, guide, options).run(wall_start);
 }
 
 }  // namespace graspctl
