@@ -279,6 +279,223 @@ std::string read_text(const std::filesystem::path& path) {
   return std::move(file.text);
 }
 
+// name, label, description, operator, backend, seed and repetitions
+void read_identity(const Reader& r, Campaign& c) {
+  c.name = r.string("name");
+  static const std::regex kName("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
+  if (!std::regex_match(c.name, kName))
+    r.fail("name", fmt::format("'{}' is not a campaign name (1 to 64 letters, digits, '_', '.', "
+                               "'-', starting with a letter or digit)",
+                               c.name));
+  c.label = r.text_or("label", kLabelLimit);
+  c.description = r.text_or("description", kDescriptionLimit);
+  c.operator_name = r.text_or("operator", kOperatorLimit);
+  c.backend = r.string_or("backend", "sim");
+  static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
+  if (!std::regex_match(c.backend, kBackend))
+    r.fail("backend",
+           fmt::format("expected \"sim\", \"emulator\" or \"can:IFACE\" (a CAN interface "
+                       "name), found \"{}\"",
+                       c.backend));
+  if (r.has("seed")) c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
+  if (r.has("repetitions")) c.repetitions = static_cast<int>(r.integer("repetitions", 1, 1000));
+}
+
+void read_strategies(const Reader& r, Campaign& c) {
+  if (!r.has("strategies")) return;
+  c.strategies.clear();
+  for (const toml::node& n : r.array("strategies")) {
+    auto v = n.value_exact<std::string>();
+    auto s = v ? parse_strategy(*v) : std::nullopt;
+    if (!s) r.fail_at(n.source(), "strategies", "expected \"adaptive\" or \"non_adaptive\"");
+    if (std::find(c.strategies.begin(), c.strategies.end(), *s) != c.strategies.end())
+      r.fail_at(n.source(), "strategies", fmt::format("\"{}\" is listed twice", *v));
+    c.strategies.push_back(*s);
+  }
+  std::sort(c.strategies.begin(), c.strategies.end());
+}
+
+// grasps: either the cross product of objects, forms and approaches, or [[grasps]] tables
+void read_grasp_list(const Reader& r, std::string_view source, Campaign& c) {
+  const bool flat = r.has("objects") || r.has("forms") || r.has("approaches");
+  if (flat && r.has("grasps"))
+    r.fail("grasps", "give either objects/forms/approaches or [[grasps]] tables, not both");
+  if (flat) {
+    add_grasps(r, c.grasps);
+    return;
+  }
+  const toml::node* g = r.node("grasps");
+  if (g == nullptr)
+    r.fail("grasps", "missing (expected objects, forms and approaches, or [[grasps]] tables)");
+  if (!g->is_array_of_tables() || g->as_array()->empty())
+    r.fail("grasps", "expected [[grasps]] tables with object, forms and approaches");
+  std::size_t i = 0;
+  for (const toml::node& n : *g->as_array()) {
+    Reader gr(source, *n.as_table(), fmt::format("grasps[{}]", i++));
+    gr.only({"object", "objects", "forms", "approaches"});
+    add_grasps(gr, c.grasps);
+  }
+}
+
+GridPlacement read_grid(const Reader& gr) {
+  gr.only({"x_mm", "y_mm", "step_mm"});
+  GridPlacement p;
+  std::tie(p.x_min_mm, p.x_max_mm) = read_range(gr, "x_mm");
+  std::tie(p.y_min_mm, p.y_max_mm) = read_range(gr, "y_mm");
+  p.step_mm = gr.number("step_mm");
+  if (p.step_mm < 0.1 || p.step_mm > 2 * kMaxOffsetMm)
+    gr.fail("step_mm", fmt::format("expected a step from 0.1 to {} mm, found {}", 2 * kMaxOffsetMm,
+                                   p.step_mm));
+  return p;
+}
+
+RandomPlacement read_random(const Reader& rr) {
+  rr.only({"count", "radius_mm"});
+  RandomPlacement p;
+  p.count = static_cast<int>(rr.integer("count", 1, 100000));
+  p.radius_mm = rr.number("radius_mm");
+  if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
+    rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
+                                     kMaxOffsetMm, p.radius_mm));
+  if (p.radius_mm > reach_mm() + 1e-9)
+    rr.fail("radius_mm",
+            fmt::format("placements up to {:g} mm off are beyond the hand's reach (at most "
+                        "{:.0f} mm along each axis)",
+                        p.radius_mm, reach_mm()));
+  return p;
+}
+
+// placement: a grid of offsets or random placements, exactly one
+void read_placement(const Reader& r, Campaign& c) {
+  if (r.has("grid") == r.has("random"))
+    r.fail(r.has("grid") ? "random" : "grid",
+           "give exactly one of [grid] (x_mm, y_mm, step_mm) and [random] (count, radius_mm)");
+  if (r.has("grid"))
+    c.placement = read_grid(r.sub("grid"));
+  else
+    c.placement = read_random(r.sub("random"));
+}
+
+void read_controller(const Reader& r, std::string_view source, Campaign& c) {
+  if (!r.has("controller")) return;
+  Reader cr = r.sub("controller");
+  for (const auto& [key, value] : cr.raw()) {
+    static const std::regex kParam("[a-z][a-z0-9_]*");
+    if (!std::regex_match(std::string(key.str()), kParam))
+      cr.fail(key.str(), "expected a controller parameter name");
+    const double v = cr.number_of(value, key.str());
+    try {
+      check_trial_parameter(key.str(), v);
+    } catch (const ConfigError& e) {
+      fail_parameter(source, value.source(), "controller", e);
+    }
+    c.controller.emplace_back(std::string(key.str()), v);
+  }
+  std::sort(c.controller.begin(), c.controller.end());
+}
+
+// the parameter a [sweep] entry names, refused when it cannot be swept in this campaign
+const TrialParameter& swept_parameter(const Reader& r, const Reader& sr, std::string_view source,
+                                      const SweepEntry& e, const Campaign& c) {
+  const TrialParameter* p = nullptr;
+  try {
+    if (e.name.find('.') == std::string::npos)
+      throw ConfigError(
+          fmt::format("parameter '{}': a swept parameter is named with its group, for example "
+                      "controller.{} (graspctl parameters lists them)",
+                      e.name, e.name));
+    p = &require_trial_parameter(e.name);
+  } catch (const ConfigError& error) {
+    fail_parameter(source, e.region, "sweep", error);
+  }
+  if (is_real_hand(c.backend) && !p->on_hand())
+    sr.fail_at(e.region, e.name,
+               fmt::format("backend '{}' is a hand, which honours controller parameters only "
+                           "(the world, the trial's script and the object are the real "
+                           "ones); sweep controller.NAME, or run the campaign on backend "
+                           "\"sim\"",
+                           c.backend));
+  if (p->group == ParameterGroup::kController) {
+    const auto set = std::find_if(c.controller.begin(), c.controller.end(),
+                                  [&](const auto& kv) { return kv.first == p->controller_name; });
+    if (set != c.controller.end()) {
+      const toml::node* fixed = r.sub("controller").node(p->controller_name);
+      sr.fail_at(e.region, e.name,
+                 fmt::format("also set in [controller] (line {}): give a parameter either a "
+                             "value there or values to sweep here",
+                             fixed != nullptr ? fixed->source().begin.line : 0));
+    }
+  }
+  for (const auto& [other, values] : c.sweep)
+    if (other == p->name) sr.fail_at(e.region, e.name, "listed twice");
+  return *p;
+}
+
+// the values of one [sweep] entry, each checked against the parameter's range
+std::vector<double> swept_values(const Reader& sr, std::string_view source, const SweepEntry& e,
+                                 const TrialParameter& p) {
+  if (!e.values->is_array())
+    sr.fail_at(e.values->source(), e.name,
+               fmt::format("expected a list of numbers, for example [{}], found {}",
+                           p.default_value ? fmt::format("{}", *p.default_value) : "0.5",
+                           toml_type_name(*e.values)));
+  const toml::array& list = *e.values->as_array();
+  if (list.empty())
+    sr.fail_at(e.values->source(), e.name, "the list is empty (expected at least one value)");
+  std::vector<double> values;
+  for (const toml::node& n : list) {
+    const double v = sr.number_of(n, e.name);
+    try {
+      check_trial_parameter(p.name, v);
+    } catch (const ConfigError& error) {
+      fail_parameter(source, n.source(), "sweep", error);
+    }
+    if (std::find(values.begin(), values.end(), v) != values.end())
+      sr.fail_at(n.source(), e.name, fmt::format("the value {} is listed twice", v));
+    values.push_back(v);
+  }
+  return values;
+}
+
+// [sweep]: parameters by qualified name, each with a list of values
+void read_sweep(const Reader& r, std::string_view source, Campaign& c) {
+  if (!r.has("sweep")) return;
+  const toml::node* node = r.node("sweep");
+  if (!node->is_table())
+    r.fail("sweep", fmt::format("expected a table of parameter names, each with a list of "
+                                "values, found {}",
+                                toml_type_name(*node)));
+  Reader sr(source, *node->as_table(), "sweep");
+  std::vector<SweepEntry> entries;
+  sweep_entries(*node->as_table(), "", entries);
+  // in the file's order (TOML tables iterate by key), so that of two entries of one name the
+  // later one is the one refused
+  std::stable_sort(entries.begin(), entries.end(), [](const SweepEntry& a, const SweepEntry& b) {
+    return std::make_pair(a.region.begin.line, a.region.begin.column) <
+           std::make_pair(b.region.begin.line, b.region.begin.column);
+  });
+  for (const SweepEntry& e : entries) {
+    const TrialParameter& p = swept_parameter(r, sr, source, e, c);
+    c.sweep.emplace_back(p.name, swept_values(sr, source, e, p));
+  }
+  std::sort(c.sweep.begin(), c.sweep.end());
+}
+
+void check_size(const Reader& r, const Campaign& c) {
+  const std::size_t n = c.trial_count();
+  if (n == 0) r.fail("grid", "the plan has no trials");
+  if (n <= kMaxTrials) return;
+  const std::string count = n == std::numeric_limits<std::size_t>::max()
+                                ? "more trials than can be counted"
+                                : fmt::format("{} trials", n);
+  const std::string key = !c.sweep.empty() ? "sweep" : r.has("grid") ? "grid" : "random";
+  r.fail(key, fmt::format("the plan has {}{}, more than the {} a campaign may have", count,
+                          c.sweep.empty() ? ""
+                                          : fmt::format(" ({} combinations of swept values)",
+                                                        c.sweep_combinations_count()),
+                          kMaxTrials));
+}
+
 }  // namespace
 
 std::vector<double> GridPlacement::axis(double min_mm, double max_mm, double step_mm) {
@@ -303,194 +520,13 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
           "strategies", "objects", "forms", "approaches", "grasps", "grid", "random", "controller",
           "sweep"});
   Campaign c;
-  c.name = r.string("name");
-  static const std::regex kName("[A-Za-z0-9][A-Za-z0-9_.-]{0,63}");
-  if (!std::regex_match(c.name, kName))
-    r.fail("name", fmt::format("'{}' is not a campaign name (1 to 64 letters, digits, '_', '.', "
-                               "'-', starting with a letter or digit)",
-                               c.name));
-  c.label = r.text_or("label", kLabelLimit);
-  c.description = r.text_or("description", kDescriptionLimit);
-  c.operator_name = r.text_or("operator", kOperatorLimit);
-  c.backend = r.string_or("backend", "sim");
-  static const std::regex kBackend("sim|emulator|can:[A-Za-z0-9_.-]{1,15}");
-  if (!std::regex_match(c.backend, kBackend))
-    r.fail("backend",
-           fmt::format("expected \"sim\", \"emulator\" or \"can:IFACE\" (a CAN interface "
-                       "name), found \"{}\"",
-                       c.backend));
-  if (r.has("seed")) c.seed = static_cast<std::uint64_t>(r.integer("seed", 0, INT64_MAX));
-  if (r.has("repetitions")) c.repetitions = static_cast<int>(r.integer("repetitions", 1, 1000));
-
-  if (r.has("strategies")) {
-    c.strategies.clear();
-    for (const toml::node& n : r.array("strategies")) {
-      auto v = n.value_exact<std::string>();
-      auto s = v ? parse_strategy(*v) : std::nullopt;
-      if (!s) r.fail_at(n.source(), "strategies", "expected \"adaptive\" or \"non_adaptive\"");
-      if (std::find(c.strategies.begin(), c.strategies.end(), *s) != c.strategies.end())
-        r.fail_at(n.source(), "strategies", fmt::format("\"{}\" is listed twice", *v));
-      c.strategies.push_back(*s);
-    }
-    std::sort(c.strategies.begin(), c.strategies.end());
-  }
-
-  // grasps: either the cross product of objects, forms and approaches, or [[grasps]] tables
-  const bool flat = r.has("objects") || r.has("forms") || r.has("approaches");
-  if (flat && r.has("grasps"))
-    r.fail("grasps", "give either objects/forms/approaches or [[grasps]] tables, not both");
-  if (flat) {
-    add_grasps(r, c.grasps);
-  } else {
-    const toml::node* g = r.node("grasps");
-    if (g == nullptr)
-      r.fail("grasps", "missing (expected objects, forms and approaches, or [[grasps]] tables)");
-    if (!g->is_array_of_tables() || g->as_array()->empty())
-      r.fail("grasps", "expected [[grasps]] tables with object, forms and approaches");
-    std::size_t i = 0;
-    for (const toml::node& n : *g->as_array()) {
-      Reader gr(source, *n.as_table(), fmt::format("grasps[{}]", i++));
-      gr.only({"object", "objects", "forms", "approaches"});
-      add_grasps(gr, c.grasps);
-    }
-  }
-
-  // placement: a grid of offsets or random placements, exactly one
-  if (r.has("grid") == r.has("random"))
-    r.fail(r.has("grid") ? "random" : "grid",
-           "give exactly one of [grid] (x_mm, y_mm, step_mm) and [random] (count, radius_mm)");
-  if (r.has("grid")) {
-    Reader gr = r.sub("grid");
-    gr.only({"x_mm", "y_mm", "step_mm"});
-    GridPlacement p;
-    std::tie(p.x_min_mm, p.x_max_mm) = read_range(gr, "x_mm");
-    std::tie(p.y_min_mm, p.y_max_mm) = read_range(gr, "y_mm");
-    p.step_mm = gr.number("step_mm");
-    if (p.step_mm < 0.1 || p.step_mm > 2 * kMaxOffsetMm)
-      gr.fail("step_mm", fmt::format("expected a step from 0.1 to {} mm, found {}",
-                                     2 * kMaxOffsetMm, p.step_mm));
-    c.placement = p;
-  } else {
-    Reader rr = r.sub("random");
-    rr.only({"count", "radius_mm"});
-    RandomPlacement p;
-    p.count = static_cast<int>(rr.integer("count", 1, 100000));
-    p.radius_mm = rr.number("radius_mm");
-    if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
-      rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
-                                       kMaxOffsetMm, p.radius_mm));
-    if (p.radius_mm > reach_mm() + 1e-9)
-      rr.fail("radius_mm",
-              fmt::format("placements up to {:g} mm off are beyond the hand's reach (at most "
-                          "{:.0f} mm along each axis)",
-                          p.radius_mm, reach_mm()));
-    c.placement = p;
-  }
-
-  if (r.has("controller")) {
-    Reader cr = r.sub("controller");
-    for (const auto& [key, value] : cr.raw()) {
-      static const std::regex kParam("[a-z][a-z0-9_]*");
-      if (!std::regex_match(std::string(key.str()), kParam))
-        cr.fail(key.str(), "expected a controller parameter name");
-      const double v = cr.number_of(value, key.str());
-      try {
-        check_trial_parameter(key.str(), v);
-      } catch (const ConfigError& e) {
-        fail_parameter(source, value.source(), "controller", e);
-      }
-      c.controller.emplace_back(std::string(key.str()), v);
-    }
-    std::sort(c.controller.begin(), c.controller.end());
-  }
-
-  // [sweep]: parameters by qualified name, each with a list of values
-  if (r.has("sweep")) {
-    const toml::node* node = r.node("sweep");
-    if (!node->is_table())
-      r.fail("sweep", fmt::format("expected a table of parameter names, each with a list of "
-                                  "values, found {}",
-                                  toml_type_name(*node)));
-    Reader sr(source, *node->as_table(), "sweep");
-    std::vector<SweepEntry> entries;
-    sweep_entries(*node->as_table(), "", entries);
-    // in the file's order (TOML tables iterate by key), so that of two entries of one name the
-    // later one is the one refused
-    std::stable_sort(entries.begin(), entries.end(), [](const SweepEntry& a, const SweepEntry& b) {
-      return std::make_pair(a.region.begin.line, a.region.begin.column) <
-             std::make_pair(b.region.begin.line, b.region.begin.column);
-    });
-    for (const SweepEntry& e : entries) {
-      const TrialParameter* p = nullptr;
-      try {
-        if (e.name.find('.') == std::string::npos)
-          throw ConfigError(
-              fmt::format("parameter '{}': a swept parameter is named with its group, for example "
-                          "controller.{} (graspctl parameters lists them)",
-                          e.name, e.name));
-        p = &require_trial_parameter(e.name);
-      } catch (const ConfigError& error) {
-        fail_parameter(source, e.region, "sweep", error);
-      }
-      if (is_real_hand(c.backend) && !p->on_hand())
-        sr.fail_at(e.region, e.name,
-                   fmt::format("backend '{}' is a hand, which honours controller parameters only "
-                               "(the world, the trial's script and the object are the real "
-                               "ones); sweep controller.NAME, or run the campaign on backend "
-                               "\"sim\"",
-                               c.backend));
-      if (p->group == ParameterGroup::kController) {
-        const auto set =
-            std::find_if(c.controller.begin(), c.controller.end(),
-                         [&](const auto& kv) { return kv.first == p->controller_name; });
-        if (set != c.controller.end()) {
-          const toml::node* fixed = r.sub("controller").node(p->controller_name);
-          sr.fail_at(e.region, e.name,
-                     fmt::format("also set in [controller] (line {}): give a parameter either a "
-                                 "value there or values to sweep here",
-                                 fixed != nullptr ? fixed->source().begin.line : 0));
-        }
-      }
-      for (const auto& [other, values] : c.sweep)
-        if (other == p->name) sr.fail_at(e.region, e.name, "listed twice");
-      if (!e.values->is_array())
-        sr.fail_at(e.values->source(), e.name,
-                   fmt::format("expected a list of numbers, for example [{}], found {}",
-                               p->default_value ? fmt::format("{}", *p->default_value) : "0.5",
-                               toml_type_name(*e.values)));
-      const toml::array& list = *e.values->as_array();
-      if (list.empty())
-        sr.fail_at(e.values->source(), e.name, "the list is empty (expected at least one value)");
-      std::vector<double> values;
-      for (const toml::node& n : list) {
-        const double v = sr.number_of(n, e.name);
-        try {
-          check_trial_parameter(p->name, v);
-        } catch (const ConfigError& error) {
-          fail_parameter(source, n.source(), "sweep", error);
-        }
-        if (std::find(values.begin(), values.end(), v) != values.end())
-          sr.fail_at(n.source(), e.name, fmt::format("the value {} is listed twice", v));
-        values.push_back(v);
-      }
-      c.sweep.emplace_back(p->name, std::move(values));
-    }
-    std::sort(c.sweep.begin(), c.sweep.end());
-  }
-
-  const std::size_t n = c.trial_count();
-  if (n == 0) r.fail("grid", "the plan has no trials");
-  if (n > kMaxTrials) {
-    const std::string count = n == std::numeric_limits<std::size_t>::max()
-                                  ? "more trials than can be counted"
-                                  : fmt::format("{} trials", n);
-    const std::string key = !c.sweep.empty() ? "sweep" : r.has("grid") ? "grid" : "random";
-    r.fail(key, fmt::format("the plan has {}{}, more than the {} a campaign may have", count,
-                            c.sweep.empty() ? ""
-                                            : fmt::format(" ({} combinations of swept values)",
-                                                          c.sweep_combinations_count()),
-                            kMaxTrials));
-  }
+  read_identity(r, c);
+  read_strategies(r, c);
+  read_grasp_list(r, source, c);
+  read_placement(r, c);
+  read_controller(r, source, c);
+  read_sweep(r, source, c);
+  check_size(r, c);
   return c;
 }
 
