@@ -234,141 +234,172 @@ bool Scene::has_object() const noexcept {
   return impl_->object != nullptr;
 }
 
-void Scene::build_hand(const SceneSetup& setup) {
-  Impl& m = *impl_;
-  const HandModel& hand = *hand_;
-  const PalmModel& pm = hand.palm();
-  const std::array<float, 4> kPalmColour{0.35F, 0.37F, 0.40F, 1.0F};
-  const std::array<float, 4> kLinkColour{0.55F, 0.57F, 0.60F, 1.0F};
-  const std::array<float, 4> kTipColour{0.25F, 0.25F, 0.28F, 1.0F};
+namespace {
+const std::array<float, 4> kPalmColour{0.35F, 0.37F, 0.40F, 1.0F};
+const std::array<float, 4> kLinkColour{0.55F, 0.57F, 0.60F, 1.0F};
+const std::array<float, 4> kTipColour{0.25F, 0.25F, 0.28F, 1.0F};
 
-  // the palm: a kinematic box behind the palm frame's xy plane
+// the palm's box body behind the palm frame's xy plane, in the world
+Eigen::Isometry3d palm_body_pose(const PalmModel& pm, const Eigen::Isometry3d& world_T_palm) {
+  return world_T_palm * Eigen::Isometry3d(Eigen::Translation3d(0, 0, -0.5 * pm.size.z()));
+}
+
+void check_initial_posture(const FingerModel& fm, const Eigen::Vector3d& q) {
+  for (int j = 0; j < kDofPerFinger; ++j) {
+    const JointLimits& lim = fm.joints[static_cast<std::size_t>(j)];
+    if (!(q(j) >= lim.lower - 1e-9 && q(j) <= lim.upper + 1e-9))
+      throw ConfigError(
+          fmt::format("simulation: initial position {:.3f} rad of {} joint {} is "
+                      "outside its limits [{:.3f}, {:.3f}]",
+                      q(j), fm.name, j, lim.lower, lim.upper));
+  }
+}
+}  // namespace
+
+void Scene::build_hand(const SceneSetup& setup) {
+  build_palm(setup.world_T_palm);
+  std::vector<int> fingers = setup.fingers;
+  if (fingers.empty())
+    for (int f = 0; f < hand_->finger_count(); ++f)
+      fingers.push_back(f);
+  q_initial_ = setup.q_initial;
+  for (int f : fingers) {
+    if (f < 0 || f >= hand_->finger_count())
+      throw ConfigError(fmt::format("simulation: finger {} is not in the hand model", f));
+    check_initial_posture(hand_->finger(f), setup.q_initial.col(f));
+    impl_->mounted[static_cast<std::size_t>(f)] = true;
+    build_finger(f, setup.world_T_palm);
+  }
+  place_fingers(setup.q_initial);
+  for (int f = 0; f < hand_->finger_count(); ++f)
+    if (mounted(f)) couple_distal_joint(f);
+}
+
+// the palm: a kinematic box behind the palm frame's xy plane
+void Scene::build_palm(const Eigen::Isometry3d& world_T_palm) {
+  Impl& m = *impl_;
+  const PalmModel& pm = hand_->palm();
   m.palm = dBodyCreate(m.world.get());
   dMass mass;
   dMassSetBoxTotal(&mass, pm.mass, pm.size.x(), pm.size.y(), pm.size.z());
   dBodySetMass(m.palm, &mass);
   dBodySetKinematic(m.palm);
-  const Eigen::Isometry3d palm_T_body(Eigen::Translation3d(0, 0, -0.5 * pm.size.z()));
-  const Eigen::Isometry3d world_T_body = setup.world_T_palm * palm_T_body;
+  const Eigen::Isometry3d world_T_body = palm_body_pose(pm, world_T_palm);
   dBodySetPosition(m.palm, world_T_body.translation().x(), world_T_body.translation().y(),
                    world_T_body.translation().z());
   set_rotation(m.palm, world_T_body.linear());
-  const dMass palm_mass = mass;
   m.tags.push_back({Owner::kPalm, -1, -1});
   dGeomID palm_geom = dCreateBox(m.space.get(), pm.size.x(), pm.size.y(), pm.size.z());
   dGeomSetBody(palm_geom, m.palm);
   dGeomSetData(palm_geom, &m.tags.back());
   m.drawn.push_back({palm_geom, "palm", kPalmColour});
+}
 
-  std::vector<int> fingers = setup.fingers;
-  if (fingers.empty())
-    for (int f = 0; f < hand.finger_count(); ++f)
-      fingers.push_back(f);
-  q_initial_ = setup.q_initial;
-  for (int f : fingers) {
-    if (f < 0 || f >= hand.finger_count())
-      throw ConfigError(fmt::format("simulation: finger {} is not in the hand model", f));
-    const FingerModel& fm = hand.finger(f);
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      const JointLimits& lim = fm.joints[static_cast<std::size_t>(j)];
-      const double q = setup.q_initial(j, f);
-      if (!(q >= lim.lower - 1e-9 && q <= lim.upper + 1e-9))
-        throw ConfigError(
-            fmt::format("simulation: initial position {:.3f} rad of {} joint {} is "
-                        "outside its limits [{:.3f}, {:.3f}]",
-                        q, fm.name, j, lim.lower, lim.upper));
-    }
-    m.mounted[static_cast<std::size_t>(f)] = true;
-    dBodyID mount = dBodyCreate(m.world.get());
-    dBodySetMass(mount, &palm_mass);
-    dBodySetKinematic(mount);
-    dBodySetPosition(mount, world_T_body.translation().x(), world_T_body.translation().y(),
-                     world_T_body.translation().z());
-    set_rotation(mount, world_T_body.linear());
-    m.mount[static_cast<std::size_t>(f)] = mount;
-    // build at the straight posture, so that ODE's joint angles are zero there
-    const auto frames = finger_frames(hand, f, setup.world_T_palm, Eigen::Vector3d::Zero());
-    for (int l = 0; l < kLinksPerFinger; ++l) {
-      const LinkModel& lm = fm.links[static_cast<std::size_t>(l)];
-      dBodyID b = dBodyCreate(m.world.get());
-      // armature (reflected rotor inertia) adds to the link its actuator turns
-      Eigen::Vector3d inertia = lm.inertia;
-      if (l == 0) {
-        inertia.x() += fm.joints[0].armature;
-        inertia.y() += fm.joints[1].armature;
-      } else if (l == 1) {
-        inertia.y() += fm.joints[2].armature;
-      }
-      dMassSetParameters(&mass, lm.mass, 0, 0, 0, inertia.x(), inertia.y(), inertia.z(), 0, 0, 0);
-      dBodySetMass(b, &mass);
-      const Eigen::Isometry3d world_T_link =
-          frames[static_cast<std::size_t>(l)] * Eigen::Translation3d(0, 0, lm.com * lm.length);
-      dBodySetPosition(b, world_T_link.translation().x(), world_T_link.translation().y(),
-                       world_T_link.translation().z());
-      set_rotation(b, world_T_link.linear());
-      m.links[static_cast<std::size_t>(f)][static_cast<std::size_t>(l)] = b;
+// finger f on a kinematic mount of its own that moves as the palm does (docs/simulation.md,
+// Speed: each finger its own island until the object joins them), built at the straight
+// posture so that ODE's joint angles are zero there
+void Scene::build_finger(int f, const Eigen::Isometry3d& world_T_palm) {
+  Impl& m = *impl_;
+  dMass palm_mass;
+  dBodyGetMass(m.palm, &palm_mass);
+  const Eigen::Isometry3d world_T_body = palm_body_pose(hand_->palm(), world_T_palm);
+  dBodyID mount = dBodyCreate(m.world.get());
+  dBodySetMass(mount, &palm_mass);
+  dBodySetKinematic(mount);
+  dBodySetPosition(mount, world_T_body.translation().x(), world_T_body.translation().y(),
+                   world_T_body.translation().z());
+  set_rotation(mount, world_T_body.linear());
+  m.mount[static_cast<std::size_t>(f)] = mount;
+  const auto frames = finger_frames(*hand_, f, world_T_palm, Eigen::Vector3d::Zero());
+  for (int l = 0; l < kLinksPerFinger; ++l)
+    build_link(f, l, frames[static_cast<std::size_t>(l)]);
+  build_finger_joints(f, frames);
+}
 
-      m.tags.push_back({Owner::kFinger, f, l});
-      GeomTag* tag = &m.tags.back();
-      dGeomID capsule = dCreateCapsule(m.space.get(), lm.radius, lm.length);
-      dGeomSetBody(capsule, b);
-      set_geom_offset(capsule,
-                      Eigen::Isometry3d(Eigen::Translation3d(0, 0, (0.5 - lm.com) * lm.length)));
-      dGeomSetData(capsule, tag);
-      const std::string name =
-          fmt::format("{}.{}", fm.name, kLinkNames[static_cast<std::size_t>(l)]);
-      m.drawn.push_back({capsule, name, kLinkColour});
-      if (l == kLinksPerFinger - 1) {
-        // the fingertip: a sphere rigid in the distal link
-        dGeomID tip = dCreateSphere(m.space.get(), fm.tip_radius);
-        dGeomSetBody(tip, b);
-        set_geom_offset(tip,
-                        Eigen::Isometry3d(Eigen::Translation3d(0, 0, (1.0 - lm.com) * lm.length)));
-        dGeomSetData(tip, tag);
-        m.drawn.push_back({tip, fm.name + ".tip", kTipColour});
-      }
-    }
-    const auto& lb = m.links[static_cast<std::size_t>(f)];
-    const Eigen::Vector3d base_p = frames[0].translation();
-    const Eigen::Vector3d base_x = frames[0].linear().col(0);
-    const Eigen::Vector3d base_y = frames[0].linear().col(1);
-    // abduction and base flexion: a universal joint (axis 1 on the palm, axis 2 on the link);
-    // ODE measures its angles with the opposite sign to ours
-    dJointID u = dJointCreateUniversal(m.world.get(), nullptr);
-    dJointAttach(u, mount, lb[0]);
-    dJointSetUniversalAnchor(u, base_p.x(), base_p.y(), base_p.z());
-    dJointSetUniversalAxis1(u, base_x.x(), base_x.y(), base_x.z());
-    dJointSetUniversalAxis2(u, base_y.x(), base_y.y(), base_y.z());
-    dJointSetUniversalParam(u, dParamLoStop, -fm.joints[0].upper);
-    dJointSetUniversalParam(u, dParamHiStop, -fm.joints[0].lower);
-    dJointSetUniversalParam(u, dParamLoStop2, -fm.joints[1].upper);
-    dJointSetUniversalParam(u, dParamHiStop2, -fm.joints[1].lower);
-    m.base_joint[static_cast<std::size_t>(f)] = u;
-    auto hinge = [&](dBodyID parent, dBodyID child, const Eigen::Isometry3d& frame, double lower,
-                     double upper) {
-      dJointID h = dJointCreateHinge(m.world.get(), nullptr);
-      dJointAttach(h, parent, child);
-      const Eigen::Vector3d p = frame.translation();
-      const Eigen::Vector3d y = frame.linear().col(1);
-      dJointSetHingeAnchor(h, p.x(), p.y(), p.z());
-      dJointSetHingeAxis(h, y.x(), y.y(), y.z());
-      dJointSetHingeParam(h, dParamLoStop, -upper);
-      dJointSetHingeParam(h, dParamHiStop, -lower);
-      return h;
-    };
-    const JointLimits& med = fm.joints[2];
-    m.medial_joint[static_cast<std::size_t>(f)] =
-        hinge(lb[0], lb[1], frames[1], med.lower, med.upper);
-    // the distal joint's stops sit a little outside the coupled range, so the tendon (not a
-    // stop) keeps it in place
-    const double c = fm.distal_coupling;
-    const double lo = std::min(c * med.lower, c * med.upper) - 0.1;
-    const double hi = std::max(c * med.lower, c * med.upper) + 0.1;
-    m.distal_joint[static_cast<std::size_t>(f)] = hinge(lb[1], lb[2], frames[2], lo, hi);
+// link l of finger f (a capsule; the distal one carries the fingertip sphere) at its frame
+void Scene::build_link(int f, int l, const Eigen::Isometry3d& frame) {
+  Impl& m = *impl_;
+  const FingerModel& fm = hand_->finger(f);
+  const LinkModel& lm = fm.links[static_cast<std::size_t>(l)];
+  dBodyID b = dBodyCreate(m.world.get());
+  // armature (reflected rotor inertia) adds to the link its actuator turns
+  Eigen::Vector3d inertia = lm.inertia;
+  if (l == 0) {
+    inertia.x() += fm.joints[0].armature;
+    inertia.y() += fm.joints[1].armature;
+  } else if (l == 1) {
+    inertia.y() += fm.joints[2].armature;
   }
-  place_fingers(setup.q_initial);
-  for (int f = 0; f < hand_->finger_count(); ++f)
-    if (mounted(f)) couple_distal_joint(f);
+  dMass mass;
+  dMassSetParameters(&mass, lm.mass, 0, 0, 0, inertia.x(), inertia.y(), inertia.z(), 0, 0, 0);
+  dBodySetMass(b, &mass);
+  const Eigen::Isometry3d world_T_link = frame * Eigen::Translation3d(0, 0, lm.com * lm.length);
+  dBodySetPosition(b, world_T_link.translation().x(), world_T_link.translation().y(),
+                   world_T_link.translation().z());
+  set_rotation(b, world_T_link.linear());
+  m.links[static_cast<std::size_t>(f)][static_cast<std::size_t>(l)] = b;
+
+  m.tags.push_back({Owner::kFinger, f, l});
+  GeomTag* tag = &m.tags.back();
+  dGeomID capsule = dCreateCapsule(m.space.get(), lm.radius, lm.length);
+  dGeomSetBody(capsule, b);
+  set_geom_offset(capsule,
+                  Eigen::Isometry3d(Eigen::Translation3d(0, 0, (0.5 - lm.com) * lm.length)));
+  dGeomSetData(capsule, tag);
+  m.drawn.push_back({capsule,
+                     fmt::format("{}.{}", fm.name, kLinkNames[static_cast<std::size_t>(l)]),
+                     kLinkColour});
+  if (l == kLinksPerFinger - 1) {
+    // the fingertip: a sphere rigid in the distal link
+    dGeomID tip = dCreateSphere(m.space.get(), fm.tip_radius);
+    dGeomSetBody(tip, b);
+    set_geom_offset(tip, Eigen::Isometry3d(Eigen::Translation3d(0, 0, (1.0 - lm.com) * lm.length)));
+    dGeomSetData(tip, tag);
+    m.drawn.push_back({tip, fm.name + ".tip", kTipColour});
+  }
+}
+
+// abduction and base flexion: a universal joint on the mount (axis 1 on the palm, axis 2 on the
+// link); the medial and distal joints: hinges. ODE measures the angles with the opposite sign to
+// ours, so each stop is the negated other limit.
+void Scene::build_finger_joints(int f, const std::array<Eigen::Isometry3d, 4>& frames) {
+  Impl& m = *impl_;
+  const FingerModel& fm = hand_->finger(f);
+  const auto fs = static_cast<std::size_t>(f);
+  const auto& lb = m.links[fs];
+  const Eigen::Vector3d base_p = frames[0].translation();
+  const Eigen::Vector3d base_x = frames[0].linear().col(0);
+  const Eigen::Vector3d base_y = frames[0].linear().col(1);
+  dJointID u = dJointCreateUniversal(m.world.get(), nullptr);
+  dJointAttach(u, m.mount[fs], lb[0]);
+  dJointSetUniversalAnchor(u, base_p.x(), base_p.y(), base_p.z());
+  dJointSetUniversalAxis1(u, base_x.x(), base_x.y(), base_x.z());
+  dJointSetUniversalAxis2(u, base_y.x(), base_y.y(), base_y.z());
+  dJointSetUniversalParam(u, dParamLoStop, -fm.joints[0].upper);
+  dJointSetUniversalParam(u, dParamHiStop, -fm.joints[0].lower);
+  dJointSetUniversalParam(u, dParamLoStop2, -fm.joints[1].upper);
+  dJointSetUniversalParam(u, dParamHiStop2, -fm.joints[1].lower);
+  m.base_joint[fs] = u;
+  auto hinge = [&](dBodyID parent, dBodyID child, const Eigen::Isometry3d& frame, double lower,
+                   double upper) {
+    dJointID h = dJointCreateHinge(m.world.get(), nullptr);
+    dJointAttach(h, parent, child);
+    const Eigen::Vector3d p = frame.translation();
+    const Eigen::Vector3d y = frame.linear().col(1);
+    dJointSetHingeAnchor(h, p.x(), p.y(), p.z());
+    dJointSetHingeAxis(h, y.x(), y.y(), y.z());
+    dJointSetHingeParam(h, dParamLoStop, -upper);
+    dJointSetHingeParam(h, dParamHiStop, -lower);
+    return h;
+  };
+  const JointLimits& med = fm.joints[2];
+  m.medial_joint[fs] = hinge(lb[0], lb[1], frames[1], med.lower, med.upper);
+  // the distal joint's stops sit a little outside the coupled range, so the tendon (not a stop)
+  // keeps it in place
+  const double c = fm.distal_coupling;
+  const double lo = std::min(c * med.lower, c * med.upper) - 0.1;
+  const double hi = std::max(c * med.lower, c * med.upper) + 0.1;
+  m.distal_joint[fs] = hinge(lb[1], lb[2], frames[2], lo, hi);
 }
 
 // The tendon as the mechanism it stands for: a wheel on the proximal link at the medial axis

@@ -184,6 +184,10 @@ class Scene {
 
  private:
   void build_hand(const SceneSetup& setup);
+  void build_palm(const Eigen::Isometry3d& world_T_palm);
+  void build_finger(int f, const Eigen::Isometry3d& world_T_palm);
+  void build_link(int f, int l, const Eigen::Isometry3d& frame);
+  void build_finger_joints(int f, const std::array<Eigen::Isometry3d, 4>& frames);
   void build_object(const SceneSetup& setup);
   void place_fingers(const FingerMatrix& q);
   void drive_palm() noexcept;
