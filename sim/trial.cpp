@@ -1,13 +1,9 @@
 #include "sim/trial.hpp"
 
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <fstream>
 #include <random>
-#include <system_error>
 
 #include "controller/controller_params.hpp"
 #include "controller/errors.hpp"
