@@ -32,6 +32,24 @@ function(graspctl_library name)
   add_library(graspctl::${name} ALIAS graspctl_${name})
 endfunction()
 
+# The tests' own code (the test programs and their support libraries, through
+# graspctl_test_options) is compiled at GRASPCTL_TEST_OPTIMIZE, -O1 by default, after the build
+# type's level: what the tests exercise, the libraries and the graspctl executable, keeps the
+# build type's -O3; the tests' own code is not what they measure, and at -O3 it took almost half
+# of a Release build's compile time (docs/reliability.md, CI's time).
+set(GRASPCTL_TEST_OPTIMIZE "-O1" CACHE STRING
+  "Optimisation level of the tests' own code (empty: the build type's)")
+add_library(graspctl_test_options INTERFACE)
+target_link_libraries(graspctl_test_options INTERFACE graspctl_options)
+if(GRASPCTL_TEST_OPTIMIZE)
+  target_compile_options(graspctl_test_options INTERFACE ${GRASPCTL_TEST_OPTIMIZE})
+endif()
+# GRASPCTL_TEST_PCH: the headers that almost every test includes (GoogleTest, Eigen,
+# nlohmann/json) precompiled once, by graspctl_test_pch (tests/CMakeLists.txt), and reused by
+# every test program. Off, each test compiles them itself: the check that every test includes
+# what it uses.
+option(GRASPCTL_TEST_PCH "Precompile the tests' common headers once" ON)
+
 # graspctl_test(NAME SOURCES... DEPENDS targets... [LABELS labels...] [LONG patterns...]): one
 # GoogleTest program, registered with ctest test by test. The tests that match a LONG pattern
 # (gtest filter patterns: long physics campaigns) are labelled long-LABEL instead (one label:
@@ -40,8 +58,11 @@ endfunction()
 function(graspctl_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPENDS;LABELS;LONG" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} graspctl_options GTest::gtest GTest::gtest_main
-    GTest::gmock)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPENDS} graspctl_test_options GTest::gtest
+    GTest::gtest_main GTest::gmock)
+  if(GRASPCTL_TEST_PCH)
+    target_precompile_headers(${name} REUSE_FROM graspctl_test_pch)
+  endif()
   target_compile_definitions(${name} PRIVATE
     GRASPCTL_DATA_DIR="${GRASPCTL_DATA_DIR}")
   if(NOT ARG_TIMEOUT)

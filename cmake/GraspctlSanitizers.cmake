@@ -60,14 +60,18 @@ if(GRASPCTL_SANITIZE)
   # the run-time options of every test (and of the graspctl processes the tests start). Every
   # report also goes to a file of its own under GRASPCTL_SANITIZER_REPORTS (PREFIX.PID): a test
   # that expects a failing exit status from the graspctl it starts would not notice that a
-  # sanitizer ended it, so scripts/run-tests fails when any report file exists
+  # sanitizer ended it, so scripts/run-tests fails when any report file exists. The property
+  # tests run a tenth of their seeded cases (GRASPCTL_PROPERTY_SCALE, tests/controller/
+  # property.hpp): the Release pass runs them all, and the code they walk is the same; at -O1
+  # under the sanitizers, Eigen's fixed-size arithmetic runs 25 to 75 times slower than in Release
   set(GRASPCTL_LSAN_SUPPRESSIONS "${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
   set(GRASPCTL_SANITIZER_REPORTS "${CMAKE_BINARY_DIR}/sanitizer-reports")
   set(report "log_path=${GRASPCTL_SANITIZER_REPORTS}/report")
   set(GRASPCTL_SANITIZER_ENV
     "ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:check_initialization_order=1:strict_init_order=1:detect_stack_use_after_return=0:${report}"
     "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1:${report}"
-    "LSAN_OPTIONS=suppressions=${GRASPCTL_LSAN_SUPPRESSIONS}:print_suppressions=0")
+    "LSAN_OPTIONS=suppressions=${GRASPCTL_LSAN_SUPPRESSIONS}:print_suppressions=0"
+    "GRASPCTL_PROPERTY_SCALE=0.1")
   # reports name functions, files and lines (Debian: llvm-14)
   find_program(GRASPCTL_LLVM_SYMBOLIZER NAMES llvm-symbolizer-14 llvm-symbolizer
     PATHS /usr/lib/llvm-14/bin)

@@ -2,13 +2,27 @@
 # program per folder, registered through graspctl_test() (cmake/GraspctlHelpers.cmake).
 include(GoogleTest)
 
+# the precompiled header of every test program (GRASPCTL_TEST_PCH, cmake/GraspctlHelpers.cmake):
+# built with the options of the test programs and no compile definitions of its own, so that the
+# definitions a program adds (paths to the binary and the data) do not invalidate it
+if(GRASPCTL_TEST_PCH)
+  file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp" "// the precompiled header's own unit\n")
+  add_library(graspctl_test_pch OBJECT "${CMAKE_CURRENT_BINARY_DIR}/test_pch.cpp")
+  target_link_libraries(graspctl_test_pch PRIVATE graspctl_test_options GTest::gtest GTest::gmock
+    Eigen3::Eigen nlohmann_json::nlohmann_json)
+  target_precompile_headers(graspctl_test_pch PRIVATE <gtest/gtest.h> <gmock/gmock.h>
+    <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <filesystem> <fstream> <map> <string>
+    <vector>)
+endif()
+
 # running real programs (the graspctl binary, git, tmux, qemu) from tests, and the shared fixtures
 add_subdirectory(support)
 add_library(graspctl_test_support STATIC support/process.cpp)
 target_include_directories(graspctl_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_compile_definitions(graspctl_test_support PUBLIC
   GRASPCTL_BINARY="$<TARGET_FILE:graspctl>" GRASPCTL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(graspctl_test_support PUBLIC graspctl_test_fixtures PRIVATE graspctl_options)
+target_link_libraries(graspctl_test_support PUBLIC graspctl_test_fixtures
+  PRIVATE graspctl_test_options)
 add_dependencies(graspctl_test_support graspctl)
 
 foreach(folder controller protocol sim drivers storage render trials console reliability cluster)

@@ -8,7 +8,10 @@ graspctl_test(cluster_mpi_tests
   SOURCES mpi_campaign_test.cpp
   DEPENDS graspctl_reliability_child graspctl_test_support fmt::fmt SQLite::SQLite3
   LABELS integration
-  TIMEOUT 240)
+  TIMEOUT 240
+  # campaigns on three ranks, one of them killed (Release pass only; the refusals run under the
+  # sanitizers too)
+  LONG MpiCampaign.ThreeRanks* MpiCampaign.AKilledRank*)
 add_dependencies(cluster_mpi_tests graspctl-mpi)
 if(MPI_CXX_FOUND)
   target_compile_definitions(cluster_mpi_tests PRIVATE GRASPCTL_HAVE_MPI=1

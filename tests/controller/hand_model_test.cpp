@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 #include <random>
@@ -18,7 +19,7 @@ namespace graspctl {
 namespace {
 
 std::string shipped_text() {
-  std::ifstream in(std::string(GRASPCTL_DATA_DIR) + "/hands/dlr_hit2.toml");
+  std::ifstream in(std::filesystem::path(GRASPCTL_DATA_DIR) / "hands" / "dlr_hit2.toml");
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();

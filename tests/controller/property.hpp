@@ -1,9 +1,13 @@
 #pragma once
 // Seeded random cases for the property tests. The number of cases scales with the environment
 // variable GRASPCTL_PROPERTY_SCALE (default 1): GRASPCTL_PROPERTY_SCALE=100 runs a hundred times
-// as many.
+// as many, and a fraction fewer, never less than one: the sanitizer pass of scripts/run-tests runs
+// a tenth (0.1, cmake/GraspctlSanitizers.cmake), the first cases of the same seeded sequence,
+// since the Release pass runs them all.
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <random>
 
@@ -14,8 +18,9 @@ namespace graspctl::testing {
 
 inline int property_cases(int base) {
   const char* env = std::getenv("GRASPCTL_PROPERTY_SCALE");
-  const long scale = env != nullptr ? std::strtol(env, nullptr, 10) : 1;
-  return static_cast<int>(base * (scale > 0 ? scale : 1));
+  const double scale = env != nullptr ? std::strtod(env, nullptr) : 1.0;
+  if (!(scale > 0.0)) return base;
+  return std::max(1, static_cast<int>(std::lround(base * scale)));
 }
 
 // a posture of finger drawn uniformly within its joint limits

@@ -8,7 +8,7 @@ graspctl_test(drivers_tests
 # runner exits 77 (skipped, with the reason) where qemu or the kernel package is missing.
 add_executable(vcan_tests vcan_test.cpp vcan_sim_test.cpp)
 target_link_libraries(vcan_tests PRIVATE graspctl::drivers graspctl::sim graspctl::trials Threads::Threads
-  graspctl_options
+  graspctl_test_options
   GTest::gtest GTest::gtest_main)
 add_test(NAME drivers_qemu_vcan
   COMMAND "${PROJECT_SOURCE_DIR}/tests/qemu/run-qemu-test.sh" "$<TARGET_FILE:vcan_tests>"

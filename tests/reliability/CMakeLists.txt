@@ -3,11 +3,12 @@
 # (docs/reliability.md says what each test shows).
 add_library(graspctl_reliability_child STATIC child.cpp)
 target_link_libraries(graspctl_reliability_child PUBLIC graspctl_test_support
-  PRIVATE graspctl_options fmt::fmt SQLite::SQLite3)
+  PRIVATE graspctl_test_options fmt::fmt SQLite::SQLite3)
 graspctl_test(reliability_tests
   SOURCES crash_test.cpp concurrency_test.cpp signal_test.cpp storage_fault_test.cpp
     bad_input_test.cpp
   DEPENDS graspctl_reliability_child fmt::fmt
   LABELS reliability
-  # whole campaigns of simulated trials, run and killed again and again (Release pass only)
-  LONG Crash.TwentyKillsDuringACampaign* Concurrency.*)
+  # twenty kills in a row (of a campaign, a migration, an export) and campaigns side by side:
+  # graspctl started again and again (Release pass only)
+  LONG Crash.TwentyKills* Concurrency.*)

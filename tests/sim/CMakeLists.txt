@@ -1,7 +1,13 @@
 graspctl_test(sim_tests
   SOURCES scene_test.cpp trial_test.cpp trial_parameters_test.cpp
-  DEPENDS graspctl::sim fmt::fmt Threads::Threads)
+  DEPENDS graspctl::sim fmt::fmt Threads::Threads
+  # a trial of every object of the catalogue (Release pass only)
+  LONG Trial.EveryPresetObjectCanBePlanned)
 graspctl_test(sim_cli_tests
   SOURCES trial_cli_test.cpp
   DEPENDS graspctl_test_support nlohmann_json::nlohmann_json
-  LABELS integration)
+  LABELS integration
+  # the physics' answers at the paper's offsets, several whole trials each (Release pass only;
+  # the other tests here run the same command under the sanitizers)
+  LONG TrialCli.ZeroOffsetTop* TrialCli.AdaptiveAbsorbs* TrialCli.AtThirty*
+    TrialCli.CalibratedTwoFinger*)
