@@ -46,7 +46,15 @@ if(GRASPCTL_SANITIZE)
   else()
     set(debug_lines -g1)
   endif()
-  set(GRASPCTL_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+  # UndefinedBehaviorSanitizer without three checks that AddressSanitizer does better and that
+  # made the controller's fixed-size Eigen arithmetic 4.7 times slower (22.2 s against 4.7 s for
+  # three controller tests, measured; without them graspctl's own code dominated every sanitized
+  # trial): null (a null dereference is a fault that AddressSanitizer reports with its stack),
+  # object-size (AddressSanitizer checks every access against the bounds of its object) and
+  # alignment (x86-64 faults only on the aligned vector loads, and AddressSanitizer reports the
+  # fault)
+  set(GRASPCTL_SANITIZER_FLAGS -fsanitize=address,undefined
+    -fno-sanitize=null,object-size,alignment -fno-sanitize-recover=all
     -fno-omit-frame-pointer ${debug_lines})
   add_compile_options(${GRASPCTL_SANITIZER_FLAGS})
   add_link_options(${GRASPCTL_SANITIZER_FLAGS})

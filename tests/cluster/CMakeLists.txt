@@ -9,9 +9,11 @@ graspctl_test(cluster_mpi_tests
   DEPENDS graspctl_reliability_child graspctl_test_support fmt::fmt SQLite::SQLite3
   LABELS integration
   TIMEOUT 240
-  # campaigns on three ranks, one of them killed (Release pass only; the refusals run under the
-  # sanitizers too)
-  LONG MpiCampaign.ThreeRanks* MpiCampaign.AKilledRank*)
+  # graspctl-mpi under mpirun (Release pass only): under LeakSanitizer, Open MPI's run-time
+  # leaks at exit, from plugins it has already unloaded, so no suppression can name them;
+  # graspctl-mpi's own code (messages, ranks, command line) runs under the sanitizers in
+  # cluster_tests
+  LONG MpiCampaign.*)
 add_dependencies(cluster_mpi_tests graspctl-mpi)
 if(MPI_CXX_FOUND)
   target_compile_definitions(cluster_mpi_tests PRIVATE GRASPCTL_HAVE_MPI=1
