@@ -220,8 +220,9 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
       ctx.out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
                              m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
       if (m.first_contact_finger >= 0)
-        ctx.out << fmt::format("  first contact: {} at {:.3f} s\n",
-                               hand_file.finger(m.first_contact_finger).name, m.first_contact_time);
+        ctx.out << fmt::format("  first contact: {}, {}\n",
+                               hand_file.finger(m.first_contact_finger).name,
+                               contact_time_text(m.first_contact_time, 3));
       for (int f = 0; f < hand_file.finger_count(); ++f) {
         const auto fi = static_cast<std::size_t>(f);
         if (std::isnan(m.grasp_force[fi])) continue;

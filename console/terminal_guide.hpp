@@ -105,8 +105,9 @@ class TerminalGuide final : public TrialGuide {
       forces += fmt::format("{}{} {:.2f} N", forces.empty() ? "" : ", ", hand.finger(f).name,
                             m.grasp_force[static_cast<std::size_t>(f)]);
     if (m.first_contact_finger >= 0)
-      err_ << fmt::format("  first contact: {} at {:.2f} s; grasp forces: {}\n",
-                          hand.finger(m.first_contact_finger).name, m.first_contact_time, forces);
+      err_ << fmt::format("  first contact: {}, {}; grasp forces: {}\n",
+                          hand.finger(m.first_contact_finger).name,
+                          contact_time_text(m.first_contact_time, 2), forces);
     else
       err_ << "  no finger touched the object\n";
     err_ << "  the hand holds: lift and test the grasp; outcome s(uccess), f(ailure), e(rror), "

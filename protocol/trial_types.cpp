@@ -1,6 +1,15 @@
 #include "protocol/trial_types.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 namespace graspctl {
+
+std::string contact_time_text(double time_from_closing, int decimals) {
+  return fmt::format("{:.{}f} s {} the closing began", std::abs(time_from_closing), decimals,
+                     time_from_closing < 0.0 ? "before" : "after");
+}
 
 const char* to_string(Outcome outcome) noexcept {
   switch (outcome) {

@@ -40,9 +40,14 @@ enum class Outcome : std::uint8_t { kSuccess = 0, kFailure = 1, kError = 2 };
 //! "success", "failure" or "error".
 const char* to_string(Outcome outcome) noexcept;
 
+//! A contact time (TrialMetrics) as a person reads it: "0.44 s after the closing began", or
+//! "0.08 s before the closing began" for a contact made while the hand still approached.
+std::string contact_time_text(double time_from_closing, int decimals);
+
 inline constexpr double kNotSeen = std::numeric_limits<double>::quiet_NaN();
 
-//! What a trial measured. Times are from the start of the finger closing [s]; distances [m];
+//! What a trial measured. Times are from the start of the finger closing [s] (a contact made
+//! while the hand still approached has a negative time); distances [m];
 //! angles [rad]; forces [N]. Per-finger arrays are indexed by the hand model's finger index;
 //! entries of fingers not in the form are NaN.
 struct TrialMetrics {

@@ -271,19 +271,19 @@ class SimulatedTrial {
   void record_ground_truth() {
     const Eigen::Isometry3d obj = scene_.object_pose();
     const auto& contacts = scene_.finger_contacts();
-    if (stage_ == TrialStage::kClose || stage_ == TrialStage::kSqueeze) {
-      const double tc = t_ - close_start_;
+    if (stage_ >= TrialStage::kApproach && stage_ <= TrialStage::kSqueeze) {
+      // a finger that meets the object while the hand still descends touches before the
+      // closing: its time comes out negative (finish_metrics)
       for (int k = 0; k < plan_.form_size; ++k) {
         const int f = plan_.form[static_cast<std::size_t>(k)];
         const auto fi = static_cast<std::size_t>(f);
-        if (contacts[fi].touching && std::isnan(m_.contact_time[fi])) {
-          m_.contact_time[fi] = tc;
-          if (m_.first_contact_finger < 0) {
-            m_.first_contact_finger = f;
-            m_.first_contact_time = tc;
-          }
+        if (contacts[fi].touching && std::isnan(touched_at_[fi])) {
+          touched_at_[fi] = t_;
+          if (m_.first_contact_finger < 0) m_.first_contact_finger = f;
         }
       }
+    }
+    if (stage_ == TrialStage::kClose || stage_ == TrialStage::kSqueeze) {
       const Eigen::Vector3d d = scene_.object_com() - object_at_close_;
       m_.approach_displacement = std::max(m_.approach_displacement, std::hypot(d.x(), d.y()));
       m_.approach_tilt = std::max(m_.approach_tilt, sim::world_tilt(obj));
@@ -414,7 +414,11 @@ class SimulatedTrial {
     for (int k = 0; k < plan_.form_size; ++k) {
       const auto fi = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
       m_.grasp_force[fi] = force_samples_ > 0 ? force_sum_[fi] / force_samples_ : 0.0;
+      // from the start of the closing (TrialMetrics), once it began
+      if (stage_ >= TrialStage::kClose) m_.contact_time[fi] = touched_at_[fi] - close_start_;
     }
+    if (m_.first_contact_finger >= 0)
+      m_.first_contact_time = m_.contact_time[static_cast<std::size_t>(m_.first_contact_finger)];
   }
 
   sim::FinalState final_state(const Eigen::Isometry3d& obj) const {
@@ -469,6 +473,8 @@ class SimulatedTrial {
   Eigen::Vector3d object_at_close_ = Eigen::Vector3d::Zero();
   double max_rise_ = 0.0;
   bool touched_ = false;
+  // when each finger of the form first touched the object, from the approach on [s]
+  std::array<double, kMaxFingers> touched_at_{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
   std::array<double, kMaxFingers> force_sum_{};
   int force_samples_ = 0;
   Clock::duration physics_time_{};

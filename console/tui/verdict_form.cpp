@@ -30,8 +30,8 @@ std::string measured_text(const TrialResult& r) {
   const TrialMetrics& m = r.metrics;
   std::string out;
   if (m.first_contact_finger >= 0 && m.first_contact_finger < hand.finger_count()) {
-    out = fmt::format("first contact {} after {:.2f} s", hand.finger(m.first_contact_finger).name,
-                      m.first_contact_time);
+    out = fmt::format("first contact {}, {}", hand.finger(m.first_contact_finger).name,
+                      contact_time_text(m.first_contact_time, 2));
   } else {
     out = "no contact measured";
   }

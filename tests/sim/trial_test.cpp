@@ -125,6 +125,27 @@ TEST(Trial, NamedParametersChangeTheWorldOfTheTrial) {
   EXPECT_THROW(with({{"trial.max_tilt", 0.1}}), ConfigError);
 }
 
+// a finger that meets the object while the hand still descends touched before the closing began:
+// its contact time is negative (from the start of the closing), the others' positive
+TEST(Trial, ContactsDuringTheApproachHaveNegativeTimes) {
+  const int index = HandModel::default_model().form(2).fingers.at(1);
+  const auto ix = static_cast<std::size_t>(index);
+  const auto th = static_cast<std::size_t>(HandModel::default_model().thumb());
+  // at +40 mm the stick stands under the index's open fingertip
+  const TrialResult early = run_trial(stick_spec(Approach::kTop, Strategy::kAdaptive, 0.04, 0, 1));
+  ASSERT_NE(early.outcome, Outcome::kError) << early.failure_reason;
+  EXPECT_EQ(early.metrics.first_contact_finger, index);
+  EXPECT_LT(early.metrics.contact_time[ix], 0.0);
+  EXPECT_GT(early.metrics.contact_time[ix], -1.0);  // within the approach's 1 s
+  EXPECT_EQ(early.metrics.first_contact_time, early.metrics.contact_time[ix]);
+  EXPECT_GT(early.metrics.contact_time[th], 0.0);
+  // at the expected place nothing touches before the closing
+  const TrialResult centred = run_trial(stick_spec(Approach::kTop, Strategy::kAdaptive, 0, 0, 1));
+  EXPECT_GT(centred.metrics.first_contact_time, 0.0);
+  EXPECT_GT(centred.metrics.contact_time[ix], 0.0);
+  EXPECT_GT(centred.metrics.contact_time[th], 0.0);
+}
+
 // every object of the paper-objects preset can be planned with the form and approach the preset
 // gives it, at its expected place and at the edges of the preset's 30 mm placement disk (a low
 // object once put the thumb's tip into the table: the planner may let a finger touch 20 mm below
