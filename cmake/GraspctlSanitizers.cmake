@@ -70,8 +70,8 @@ if(GRASPCTL_SANITIZE)
   # that expects a failing exit status from the graspctl it starts would not notice that a
   # sanitizer ended it, so scripts/run-tests fails when any report file exists. The property
   # tests run a tenth of their seeded cases (GRASPCTL_PROPERTY_SCALE, tests/controller/
-  # property.hpp): the Release pass runs them all, and the code they walk is the same; at -O1
-  # under the sanitizers, Eigen's fixed-size arithmetic runs 25 to 75 times slower than in Release
+  # property.hpp): the Release pass runs them all, and the code they walk is the same; here the
+  # controller's fixed-size Eigen arithmetic still runs about 9 times slower than in Release
   set(GRASPCTL_LSAN_SUPPRESSIONS "${PROJECT_SOURCE_DIR}/tests/sanitizers/lsan.supp")
   set(GRASPCTL_SANITIZER_REPORTS "${CMAKE_BINARY_DIR}/sanitizer-reports")
   set(report "log_path=${GRASPCTL_SANITIZER_REPORTS}/report")
