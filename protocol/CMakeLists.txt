@@ -2,5 +2,6 @@
 # parameters and the trial's checks and plan. Knows nothing of ODE or CAN.
 graspctl_library(protocol
   SOURCES trial_types.cpp object_catalogue.cpp trial_parameters.cpp trial_plan.cpp
+    trial_script.cpp
   DEPENDS graspctl::controller Eigen3::Eigen
   PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS)

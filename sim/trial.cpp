@@ -9,6 +9,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
+#include "protocol/trial_script.hpp"
 #include "sim/sim_backend.hpp"
 #include "sim/trial_outcome.hpp"
 #include "sim/trial_parameters.hpp"
@@ -17,19 +18,7 @@
 namespace graspctl {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-// why a backend call failed, as a trial's failure reason: a simulation that blew up, or the
-// name of the hand's fault
-std::string fault_reason(const HandBackend& backend) {
-  const FaultCode code = backend.fault().code;
-  if (code == FaultCode::kNumerical || code == FaultCode::kNone) return "blow_up";
-  return to_string(code);
-}
-
-double seconds(Clock::duration d) {
-  return std::chrono::duration<double>(d).count();
-}
+using Clock = ControlCycle::Clock;
 
 // minimum-jerk profile from 0 to 1 over u in [0, 1]
 double smooth(double u) {
@@ -183,6 +172,7 @@ class SimulatedTrial {
         link_(o_.hand_link ? o_.hand_link(simulated_) : nullptr),
         backend_(link_ != nullptr ? *link_ : static_cast<HandBackend&>(simulated_)),
         controller_(in_.hand, plan_, spec.strategy, in_.trial.params),
+        cycle_(backend_, controller_),
         trace_(trace_file_ != nullptr ? std::make_unique<sim::TrialTrace>(in_.hand, plan_)
                                       : nullptr),
         dt_(simulated_.cycle_period()),
@@ -198,7 +188,7 @@ class SimulatedTrial {
   TrialResult run(Clock::time_point wall_start) {
     while (cycle()) {
       record_ground_truth();
-      if (trace_ != nullptr) trace_->add(t_, stage_, controller_.diagnostics(), scene_);
+      if (trace_ != nullptr) trace_->add(t_, script_.stage(), controller_.diagnostics(), scene_);
       observe();
       if (advance_stage()) break;
       if (decided_now()) {
@@ -209,9 +199,7 @@ class SimulatedTrial {
     m_.ended_when_decided = decided_;
     judge();
     if (trace_ != nullptr) trace_file_->commit(trace_->text());
-    result_.timing.physics = seconds(physics_time_);
-    result_.timing.controller = seconds(controller_time_);
-    result_.timing.total = seconds(Clock::now() - wall_start);
+    result_.timing = cycle_.timing(wall_start);
     return result_;
   }
 
@@ -222,24 +210,18 @@ class SimulatedTrial {
       error_ = "stopped";
       return false;
     }
-    if (backend_.read(state_) != BackendStatus::kOk) {
-      error_ = fault_reason(backend_);
-      return false;
-    }
-    const Eigen::Isometry3d palm = scene_.palm_pose();
-    controller_.set_gravity(palm.linear().transpose() * world_g_);
-    const Clock::time_point c0 = Clock::now();
-    controller_.step(state_, command_);
-    controller_time_ += Clock::now() - c0;
     const double t_next = t_ + dt_;
+    Eigen::Isometry3d palm;
+    const auto gravity = [&](const HandState&) {
+      palm = scene_.palm_pose();
+      controller_.set_gravity(palm.linear().transpose() * world_g_);
+    };
     // the palm's target is set before the command goes out: a linked hand may step at once
-    scene_.move_palm_to(arm_target(palm, t_next - stage_start_), steps_);
-    const Clock::time_point p0 = Clock::now();
-    BackendStatus st = backend_.write(command_);
-    if (st == BackendStatus::kOk) st = backend_.wait_next_cycle();
-    physics_time_ += Clock::now() - p0;
-    if (st != BackendStatus::kOk) {
-      error_ = fault_reason(backend_);
+    const auto arm = [&] {
+      scene_.move_palm_to(arm_target(palm, t_next - script_.start()), steps_);
+    };
+    if (!cycle_.run(gravity, arm)) {
+      error_ = cycle_.fault();
       return false;
     }
     t_ = t_next;
@@ -248,7 +230,7 @@ class SimulatedTrial {
 
   // the scripted arm: where the palm is at the end of this cycle, since seconds into the stage
   Eigen::Isometry3d arm_target(const Eigen::Isometry3d& palm, double since) const {
-    switch (stage_) {
+    switch (script_.stage()) {
       case TrialStage::kSettle:
         return world_T_start_;
       case TrialStage::kApproach:
@@ -271,51 +253,40 @@ class SimulatedTrial {
   void record_ground_truth() {
     const Eigen::Isometry3d obj = scene_.object_pose();
     const auto& contacts = scene_.finger_contacts();
-    if (stage_ >= TrialStage::kApproach && stage_ <= TrialStage::kSqueeze) {
+    const TrialStage stage = script_.stage();
+    if (stage >= TrialStage::kApproach && stage <= TrialStage::kSqueeze) {
       // a finger that meets the object while the hand still descends touches before the
       // closing: its time comes out negative (finish_metrics)
       for (int k = 0; k < plan_.form_size; ++k) {
         const int f = plan_.form[static_cast<std::size_t>(k)];
-        const auto fi = static_cast<std::size_t>(f);
-        if (contacts[fi].touching && std::isnan(touched_at_[fi])) {
-          touched_at_[fi] = t_;
-          if (m_.first_contact_finger < 0) m_.first_contact_finger = f;
-        }
+        if (contacts[static_cast<std::size_t>(f)].touching) contacts_.touched(f, t_);
       }
     }
-    if (stage_ == TrialStage::kClose || stage_ == TrialStage::kSqueeze) {
+    if (stage == TrialStage::kClose || stage == TrialStage::kSqueeze) {
       const Eigen::Vector3d d = scene_.object_com() - object_at_close_;
       m_.approach_displacement = std::max(m_.approach_displacement, std::hypot(d.x(), d.y()));
       m_.approach_tilt = std::max(m_.approach_tilt, sim::world_tilt(obj));
     }
     for (const sim::FingerContact& c : contacts)
       touched_ = touched_ || c.touching;
-    if (stage_ == TrialStage::kLift || stage_ == TrialStage::kHold)
+    if (stage == TrialStage::kLift || stage == TrialStage::kHold)
       max_rise_ = std::max(max_rise_, obj.translation().z() - lift_start_z_);
-    if (stage_ == TrialStage::kHold && t_ - stage_start_ > o_.hold_time - 0.1) {
-      for (int k = 0; k < plan_.form_size; ++k) {
-        const auto fi = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
-        force_sum_[fi] += contacts[fi].normal_force;
-      }
-      ++force_samples_;
-    }
+    if (stage == TrialStage::kHold && t_ - script_.start() > o_.hold_time - 0.1)
+      forces_.add(plan_, [&](int f) { return contacts[static_cast<std::size_t>(f)].normal_force; });
   }
 
   void observe() {
     if (!o_.observer) return;
     TrialCycle cycle;
     cycle.time = t_;
-    cycle.stage = stage_;
-    cycle.state = &state_;
+    cycle.stage = script_.stage();
+    cycle.state = &cycle_.state();
     cycle.diagnostics = &controller_.diagnostics();
     cycle.scene = &scene_;
     o_.observer(cycle);
   }
 
-  void enter(TrialStage stage) {
-    stage_ = stage;
-    stage_start_ = t_;
-  }
+  void enter(TrialStage stage) { script_.enter(stage, t_); }
 
   // the lift starts from wherever the palm and the object are now
   void begin_lift() {
@@ -329,8 +300,9 @@ class SimulatedTrial {
 
   // the script's stage changes; true once the script has ended
   bool advance_stage() {
-    const double in_stage = t_ - stage_start_ + 1e-9;
-    switch (stage_) {
+    const double in_stage = script_.elapsed(t_);
+    const HandState& state = cycle_.state();
+    switch (script_.stage()) {
       case TrialStage::kSettle:
         if (in_stage >= o_.settle_time) enter(TrialStage::kApproach);
         break;
@@ -340,13 +312,13 @@ class SimulatedTrial {
           close_start_ = t_;
           object_at_close_ = scene_.object_com();
           palm_T_object_close_ = scene_.palm_pose().inverse() * scene_.object_pose();
-          controller_.start_closing(state_.time + dt_);
+          controller_.start_closing(state.time + dt_);
         }
         break;
       case TrialStage::kClose:
         if (controller_.phase() == GraspPhase::kGrasped)
           enter(TrialStage::kSqueeze);
-        else if (closing_rest_.update(state_, in_stage, dt_) || in_stage >= o_.closing_timeout)
+        else if (closing_rest_.update(state, in_stage, dt_) || in_stage >= o_.closing_timeout)
           begin_lift();
         break;
       case TrialStage::kSqueeze:
@@ -366,10 +338,11 @@ class SimulatedTrial {
 
   // the outcome can no longer change (see SettledWatch)
   bool decided_now() {
-    if (!o_.end_when_decided || stage_ < TrialStage::kClose) return false;
+    const TrialStage stage = script_.stage();
+    if (!o_.end_when_decided || stage < TrialStage::kClose) return false;
     const Eigen::Vector3d path =
-        remaining_palm_path(stage_, lift_from_, scene_.palm_pose(), lift_path_);
-    const bool lifting = stage_ == TrialStage::kLift || stage_ == TrialStage::kHold;
+        remaining_palm_path(stage, lift_from_, scene_.palm_pose(), lift_path_);
+    const bool lifting = stage == TrialStage::kLift || stage == TrialStage::kHold;
     const auto out_of_reach = [&] {
       return scene_.hand_clearance(path) > 0.0 ||
              (lifting && scene_.height_above_object() > kAboveObject);
@@ -384,12 +357,12 @@ class SimulatedTrial {
     const Eigen::Isometry3d obj = scene_.object_pose();
     Eigen::Isometry3d palm_end = scene_.palm_pose();
     if (decided_) {
-      if (stage_ != TrialStage::kLift && stage_ != TrialStage::kHold) {
+      if (script_.stage() != TrialStage::kLift && script_.stage() != TrialStage::kHold) {
         lift_from_ = palm_end;
         palm_T_object_lift_ = palm_end.inverse() * obj;
         lifted_ = true;
       }
-      if (stage_ != TrialStage::kHold) {
+      if (script_.stage() != TrialStage::kHold) {
         palm_end = lift_from_;
         palm_end.translation() += lift_path_;
         palm_T_object_hold_ = palm_end.inverse() * obj;
@@ -412,13 +385,11 @@ class SimulatedTrial {
         Eigen::AngleAxisd(palm_T_object_lift_.linear().transpose() * palm_T_object.linear())
             .angle();
     for (int k = 0; k < plan_.form_size; ++k) {
-      const auto fi = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
-      m_.grasp_force[fi] = force_samples_ > 0 ? force_sum_[fi] / force_samples_ : 0.0;
-      // from the start of the closing (TrialMetrics), once it began
-      if (stage_ >= TrialStage::kClose) m_.contact_time[fi] = touched_at_[fi] - close_start_;
+      const int f = plan_.form[static_cast<std::size_t>(k)];
+      m_.grasp_force[static_cast<std::size_t>(f)] = forces_.empty() ? 0.0 : forces_.mean(f);
     }
-    if (m_.first_contact_finger >= 0)
-      m_.first_contact_time = m_.contact_time[static_cast<std::size_t>(m_.first_contact_finger)];
+    // from the start of the closing (TrialMetrics), once it began
+    contacts_.write(m_, close_start_, script_.stage() >= TrialStage::kClose);
   }
 
   sim::FinalState final_state(const Eigen::Isometry3d& obj) const {
@@ -450,6 +421,7 @@ class SimulatedTrial {
   std::unique_ptr<HandBackend> link_;
   HandBackend& backend_;
   GraspController controller_;
+  ControlCycle cycle_;
   std::unique_ptr<sim::TrialTrace> trace_;
   double dt_;
   int steps_;
@@ -458,11 +430,8 @@ class SimulatedTrial {
 
   TrialResult result_;
   TrialMetrics& m_ = result_.metrics;
-  HandState state_;
-  TorqueCommand command_;
-  TrialStage stage_ = TrialStage::kSettle;
+  StageClock<TrialStage> script_{TrialStage::kSettle};
   double t_ = 0.0;
-  double stage_start_ = 0.0;
   double close_start_ = 0.0;
   double lift_start_z_ = 0.0;
   Eigen::Isometry3d palm_T_object_close_ = Eigen::Isometry3d::Identity();
@@ -473,12 +442,8 @@ class SimulatedTrial {
   Eigen::Vector3d object_at_close_ = Eigen::Vector3d::Zero();
   double max_rise_ = 0.0;
   bool touched_ = false;
-  // when each finger of the form first touched the object, from the approach on [s]
-  std::array<double, kMaxFingers> touched_at_{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
-  std::array<double, kMaxFingers> force_sum_{};
-  int force_samples_ = 0;
-  Clock::duration physics_time_{};
-  Clock::duration controller_time_{};
+  ContactTimes contacts_;  // when each finger of the form first touched, from the approach on
+  ForceAverage forces_;    // over the hold's last 0.1 s
   std::string error_;
   SettledWatch settled_;
   ClosingRest closing_rest_;

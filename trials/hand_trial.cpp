@@ -14,17 +14,14 @@
 #include "drivers/can_hand_backend.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_parameters.hpp"
+#include "protocol/trial_script.hpp"
 
 namespace graspctl {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = ControlCycle::Clock;
 
 constexpr double kGravity = 9.81;  // [m/s^2]
-
-double seconds(Clock::duration d) {
-  return std::chrono::duration<double>(d).count();
-}
 
 // where the trial is in its script
 enum class Step : std::uint8_t { kSettle, kPlace, kClose, kSqueeze, kJudge, kRelease };
@@ -85,6 +82,7 @@ class HandTrial {
         prepared_(prepare(spec, hand_, options)),
         plan_(prepared_.plan),
         controller_(hand_, plan_, spec.strategy, prepared_.params),
+        cycle_(backend, controller_),
         can_hand_(dynamic_cast<can::CanHandBackend*>(&backend)),
         dt_(backend.cycle_period()) {
     // the hand is held at the planned pre-grasp pose above a level table: gravity in the palm
@@ -109,16 +107,14 @@ class HandTrial {
       record_measurements();
       TrialCycle cycle;
       cycle.time = t_;
-      cycle.stage = stage_of(step_);
-      cycle.state = &state_;
+      cycle.stage = stage_of(script_.stage());
+      cycle.state = &cycle_.state();
       cycle.diagnostics = &controller_.diagnostics();
       guide_.on_cycle(cycle);
       if (advance()) break;
     }
     finish();
-    result_.timing.physics = seconds(hand_time_);
-    result_.timing.controller = seconds(controller_time_);
-    result_.timing.total = seconds(Clock::now() - wall_start);
+    result_.timing = cycle_.timing(wall_start);
     return result_;
   }
 
@@ -131,7 +127,7 @@ class HandTrial {
     if (can_hand_ != nullptr) {
       can_hand_->emergency_stop();
     } else {
-      zero_.time = state_.time;
+      zero_.time = cycle_.state().time;
       backend_.write(zero_);
     }
     error_ = "emergency_stop";
@@ -140,66 +136,48 @@ class HandTrial {
 
   // one control cycle: measure, control, command; false when a fault ends the trial
   bool cycle() {
-    if (backend_.read(state_) != BackendStatus::kOk) {
-      fault_name_ = to_string(backend_.fault().code);
-      return false;
-    }
-    if (!started_) {
-      started_ = true;
-      time_origin_ = state_.time;
-    }
-    const Clock::time_point c0 = Clock::now();
-    controller_.step(state_, command_);
-    controller_time_ += Clock::now() - c0;
-    const Clock::time_point h0 = Clock::now();
-    BackendStatus st = backend_.write(command_);
-    if (st == BackendStatus::kOk) st = backend_.wait_next_cycle();
-    hand_time_ += Clock::now() - h0;
-    if (st != BackendStatus::kOk) {
-      fault_name_ = to_string(backend_.fault().code);
-      if (backend_.fault().code == FaultCode::kNone) fault_name_ = to_string(st);
-      return false;
-    }
-    t_ = state_.time - time_origin_ + dt_;
+    const auto clock = [&](const HandState& state) {
+      if (!started_) {
+        started_ = true;
+        time_origin_ = state.time;
+      }
+    };
+    if (!cycle_.run(clock, [] {})) return false;
+    t_ = cycle_.state().time - time_origin_ + dt_;
     return true;
   }
 
   // what the hand itself measures: its contacts while closing, its forces while squeezing
   void record_measurements() {
     const Diagnostics& d = controller_.diagnostics();
-    if (step_ == Step::kClose || step_ == Step::kSqueeze) {
+    const Step step = script_.stage();
+    if (step == Step::kClose || step == Step::kSqueeze) {
       for (int k = 0; k < plan_.form_size; ++k) {
         const int f = plan_.form[static_cast<std::size_t>(k)];
-        const auto fi = static_cast<std::size_t>(f);
-        const FingerDiagnostics& fd = d.fingers[fi];
-        if (fd.in_contact && std::isnan(m_.contact_time[fi])) {
-          m_.contact_time[fi] = fd.contact_time - d.closing_time;
-          if (m_.first_contact_finger < 0 || m_.contact_time[fi] < m_.first_contact_time) {
-            m_.first_contact_finger = f;
-            m_.first_contact_time = m_.contact_time[fi];
-          }
-        }
+        const FingerDiagnostics& fd = d.fingers[static_cast<std::size_t>(f)];
+        if (fd.in_contact) contacts_.touched(f, fd.contact_time);
       }
     }
-    if (step_ == Step::kSqueeze && t_ - step_start_ >= 0.5 * options_.squeeze_wait) {
-      for (int k = 0; k < plan_.form_size; ++k) {
-        const int f = plan_.form[static_cast<std::size_t>(k)];
-        force_sum_[static_cast<std::size_t>(f)] += fingertip_force(
-            hand_, f, state_, d.fingers[static_cast<std::size_t>(f)].filtered_torque);
-      }
-      ++force_samples_;
-    }
+    if (step == Step::kSqueeze && t_ - script_.start() >= 0.5 * options_.squeeze_wait)
+      forces_.add(plan_, [&](int f) { return force_now(f); });
   }
 
-  void enter(Step step) {
-    step_ = step;
-    step_start_ = t_;
+  void enter(Step step) { script_.enter(step, t_); }
+
+  // the force the finger presses with now, from its joint torques [N]
+  double force_now(int f) const noexcept {
+    const Diagnostics& d = controller_.diagnostics();
+    return fingertip_force(hand_, f, cycle_.state(),
+                           d.fingers[static_cast<std::size_t>(f)].filtered_torque);
   }
+
+  // the hand's contacts, timed from the start of the closing
+  void write_contacts() { contacts_.write(m_, controller_.diagnostics().closing_time, true); }
 
   // the script's steps; true once the trial has ended
   bool advance() {
-    const double in_step = t_ - step_start_ + 1e-9;
-    switch (step_) {
+    const double in_step = script_.elapsed(t_);
+    switch (script_.stage()) {
       case Step::kSettle:
         if (in_step >= options_.settle_time) enter(Step::kPlace);
         return false;
@@ -236,7 +214,7 @@ class HandTrial {
     }
     if (a == GuideAnswer::kGo) {
       enter(Step::kClose);
-      controller_.start_closing(state_.time + dt_);
+      controller_.start_closing(cycle_.state().time + dt_);
     }
     return false;
   }
@@ -246,14 +224,12 @@ class HandTrial {
     if (!judged_announced_) {
       judged_announced_ = true;
       // the squeeze's average; after a closing that timed out, what the fingers press now
-      const Diagnostics& d = controller_.diagnostics();
       for (int k = 0; k < plan_.form_size; ++k) {
         const int f = plan_.form[static_cast<std::size_t>(k)];
-        const auto fi = static_cast<std::size_t>(f);
-        m_.grasp_force[fi] = force_samples_ > 0
-                                 ? force_sum_[fi] / force_samples_
-                                 : fingertip_force(hand_, f, state_, d.fingers[fi].filtered_torque);
+        m_.grasp_force[static_cast<std::size_t>(f)] =
+            forces_.empty() ? force_now(f) : forces_.mean(f);
       }
+      write_contacts();
       m_.simulated_time = t_;
       guide_.judge(result_);
     }
@@ -261,7 +237,7 @@ class HandTrial {
     if (a == GuideAnswer::kStop) error_ = "stopped";
     if (a != GuideAnswer::kWait) {
       enter(Step::kRelease);
-      controller_.release(state_.time + dt_);
+      controller_.release(cycle_.state().time + dt_);
     }
   }
 
@@ -270,13 +246,14 @@ class HandTrial {
     m_.simulated_time = t_;
     if (!judged_announced_) {
       for (int k = 0; k < plan_.form_size; ++k) {
-        const auto fi = static_cast<std::size_t>(plan_.form[static_cast<std::size_t>(k)]);
-        m_.grasp_force[fi] = force_samples_ > 0 ? force_sum_[fi] / force_samples_ : kNotSeen;
+        const int f = plan_.form[static_cast<std::size_t>(k)];
+        m_.grasp_force[static_cast<std::size_t>(f)] = forces_.empty() ? kNotSeen : forces_.mean(f);
       }
     }
-    if (error_ != nullptr || !fault_name_.empty()) {
+    write_contacts();
+    if (error_ != nullptr || !cycle_.fault().empty()) {
       result_.outcome = Outcome::kError;
-      result_.failure_reason = error_ != nullptr ? std::string(error_) : fault_name_;
+      result_.failure_reason = error_ != nullptr ? std::string(error_) : cycle_.fault();
     } else {
       result_.outcome = verdict_.outcome;
       result_.failure_reason = verdict_.outcome == Outcome::kSuccess ? "" : verdict_.reason;
@@ -293,28 +270,23 @@ class HandTrial {
   const TrialPlan prepared_;
   const GraspPlan& plan_;
   GraspController controller_;
+  ControlCycle cycle_;
   can::CanHandBackend* can_hand_;
   double dt_;
 
   TrialResult result_;
   TrialMetrics& m_ = result_.metrics;
-  HandState state_;
-  TorqueCommand command_;
   TorqueCommand zero_;
-  Step step_ = Step::kSettle;
-  double step_start_ = 0.0;
+  StageClock<Step> script_{Step::kSettle};
   double t_ = 0.0;
   bool started_ = false;
   double time_origin_ = 0.0;
-  std::array<double, kMaxFingers> force_sum_{};
-  int force_samples_ = 0;
+  ContactTimes contacts_;  // as the controller detected them
+  ForceAverage forces_;    // over the squeeze's second half
   bool placed_announced_ = false;
   bool judged_announced_ = false;
   Verdict verdict_;
-  Clock::duration controller_time_{};
-  Clock::duration hand_time_{};
   const char* error_ = nullptr;
-  std::string fault_name_;
 };
 
 }  // namespace
