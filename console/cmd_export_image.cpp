@@ -154,6 +154,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     const auto settings = select_settings(store.settings(campaign.id), o, filters);
     if (settings.size() > 1) {
       std::vector<std::string> names;
+      names.reserve(settings.size());
       for (const auto& s : settings)
         names.push_back(setting_name(s));
       throw ConfigError(
@@ -186,6 +187,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     std::stable_sort(settings.begin(), settings.end(),
                      [](const GraspSetting& a, const GraspSetting& b) { return a.form < b.form; });
     std::vector<render::SuccessMap> maps;
+    maps.reserve(settings.size());
     for (const GraspSetting& s : settings)
       maps.push_back(build_success_map(store, campaign, s));
     const int n = static_cast<int>(maps.size());

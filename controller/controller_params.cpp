@@ -16,9 +16,9 @@ enum class Kind { kReal, kCount, kMode };
 
 struct Field {
   ControllerParamInfo info;
-  Kind kind;
-  double ControllerParams::*real;
-  int ControllerParams::*count;
+  Kind kind = Kind::kReal;
+  double ControllerParams::*real = nullptr;
+  int ControllerParams::*count = nullptr;
 };
 
 constexpr ParameterRange closed(double min, double max) {

@@ -116,7 +116,7 @@ GraspController::GraspController(const HandModel& model, const GraspPlan& plan, 
   std::array<double, kMaxFingers> safe{};
   for (int k = 1; k + 1 < plan.form_size; ++k) {
     const int a = plan.form[static_cast<std::size_t>(k)];
-    const int b = plan.form[static_cast<std::size_t>(k + 1)];
+    const int b = plan.form[static_cast<std::size_t>(k) + 1];
     double closest = params_.safe_distance;
     for (int i = 0; i <= kTrajectorySamples; ++i) {
       const double sf = static_cast<double>(i) / kTrajectorySamples;

@@ -71,7 +71,7 @@ IkResult solve_ik_from(const FingerModel& f, const Eigen::Vector3d& target, Eige
 IkResult solve_ik(const FingerModel& f, const Eigen::Vector3d& target,
                   const Eigen::Vector3d* warm = nullptr) {
   if (warm != nullptr) {
-    const IkResult r = solve_ik_from(f, target, *warm);
+    IkResult r = solve_ik_from(f, target, *warm);
     if (r.error < kIkTolerance * 10) return r;
   }
   IkResult best{Eigen::Vector3d::Zero(), std::numeric_limits<double>::infinity()};

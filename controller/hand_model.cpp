@@ -99,8 +99,8 @@ class Reader {
   }
   Reader sub(std::string_view key, bool required = true) const {
     const toml::table* t = table(key, required);
-    static const toml::table kEmpty;
-    return Reader(source_, t != nullptr ? *t : kEmpty, field(key));
+    static const toml::table empty;
+    return Reader(source_, t != nullptr ? *t : empty, field(key));
   }
   const toml::table& raw() const { return table_; }
   std::string_view source() const { return source_; }

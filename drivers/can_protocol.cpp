@@ -12,11 +12,11 @@ namespace {
 // all multi-byte fields are little-endian
 void put_u16(Frame& f, int at, std::uint16_t v) noexcept {
   f.data[static_cast<std::size_t>(at)] = static_cast<std::uint8_t>(v & 0xFFu);
-  f.data[static_cast<std::size_t>(at + 1)] = static_cast<std::uint8_t>(v >> 8);
+  f.data[static_cast<std::size_t>(at) + 1] = static_cast<std::uint8_t>(v >> 8);
 }
 void put_u32(Frame& f, int at, std::uint32_t v) noexcept {
-  for (int i = 0; i < 4; ++i) {
-    f.data[static_cast<std::size_t>(at + i)] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFu);
+  for (std::size_t i = 0; i < 4; ++i) {
+    f.data[static_cast<std::size_t>(at) + i] = static_cast<std::uint8_t>((v >> (8 * i)) & 0xFFu);
   }
 }
 void put_i16(Frame& f, int at, std::int16_t v) noexcept {
@@ -24,12 +24,12 @@ void put_i16(Frame& f, int at, std::int16_t v) noexcept {
 }
 std::uint16_t get_u16(const Frame& f, int at) noexcept {
   return static_cast<std::uint16_t>(f.data[static_cast<std::size_t>(at)] |
-                                    (f.data[static_cast<std::size_t>(at + 1)] << 8));
+                                    (f.data[static_cast<std::size_t>(at) + 1] << 8));
 }
 std::uint32_t get_u32(const Frame& f, int at) noexcept {
   std::uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) {
-    v |= static_cast<std::uint32_t>(f.data[static_cast<std::size_t>(at + i)]) << (8 * i);
+  for (std::size_t i = 0; i < 4; ++i) {
+    v |= static_cast<std::uint32_t>(f.data[static_cast<std::size_t>(at) + i]) << (8 * i);
   }
   return v;
 }

@@ -58,7 +58,7 @@ class ManualClock final : public Clock {
   void advance(double dt) noexcept { ns_.fetch_add(to_ns(dt)); }
 
  private:
-  static std::int64_t to_ns(double t) noexcept { return static_cast<std::int64_t>(t * 1e9 + 0.5); }
+  static std::int64_t to_ns(double t) noexcept { return std::llround(t * 1e9); }
   std::atomic<std::int64_t> ns_;
 };
 

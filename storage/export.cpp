@@ -118,6 +118,7 @@ std::string to_table(const QueryResult& result, const std::vector<std::string>& 
     out += l + "\n";
   };
   std::vector<std::string> header;
+  header.reserve(pick.size());
   for (std::size_t i : pick)
     header.push_back(result.columns[i]);
   emit(header);

@@ -43,7 +43,7 @@ void report(benchmark::State& state, const std::array<StageCost, kStages>& cost,
 }
 
 // one trial of a setting, timed per stage
-void BM_TrialStepCost(benchmark::State& state, graspctl::TrialSpec spec) {
+void BM_TrialStepCost(benchmark::State& state, const graspctl::TrialSpec& spec) {
   std::array<StageCost, kStages> cost{};
   int steps = 1;
   for (auto _ : state) {

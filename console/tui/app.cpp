@@ -458,7 +458,7 @@ void App::draw(Canvas& c) {
     std::string keys;
     for (const Choice& ch : choices_)
       keys += narrow(std::wstring(1, static_cast<wchar_t>(ch.key))) + ": " + ch.label + "   ";
-    lines.push_back("");
+    lines.emplace_back("");
     lines.push_back(keys + "Esc: cancel");
     draw_dialog(c, lines);
   }
@@ -474,7 +474,7 @@ std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
   std::vector<std::string> lines;
   std::string line;
   for (const std::string& w : words) {
-    if (!line.empty() && display_width(line + sep + w) > width) {
+    if (!line.empty() && display_width(line) + display_width(sep) + display_width(w) > width) {
       lines.push_back(line);
       line.clear();
     }
@@ -503,7 +503,7 @@ std::vector<std::string> App::banner_lines(int width) const {
     words.push_back(w);
   for (const std::string& l : wrap(words, width - 4))
     lines.push_back(l);
-  lines.push_back("Check the hand and the object, then press Enter.");
+  lines.emplace_back("Check the hand and the object, then press Enter.");
   return lines;
 }
 
@@ -702,11 +702,11 @@ std::vector<std::string> App::help_lines() const {
   std::vector<std::string> lines{"graspctl console: keys", ""};
   for (const KeyHint& h : global)
     lines.push_back(line(h));
-  lines.push_back("");
+  lines.emplace_back("");
   lines.push_back(fmt::format("{} pane:", const_cast<App*>(this)->pane(current_).title()));
   for (const KeyHint& h : local)
     lines.push_back(line(h));
-  lines.push_back("");
+  lines.emplace_back("");
   lines.push_back("Log file: " + log_.path().string());
   return lines;
 }
@@ -727,7 +727,8 @@ void App::draw_help(Canvas& c) {
   for (int i = 0; i < height; ++i)
     c.fill(top + i, left, width, box);
   for (int i = 0; i < shown && help_top_ + i < n; ++i) {
-    c.put(top + 1 + i, left + 2, fit(lines[static_cast<std::size_t>(help_top_ + i)], width - 4),
+    c.put(top + 1 + i, left + 2,
+          fit(lines[static_cast<std::size_t>(help_top_) + static_cast<std::size_t>(i)], width - 4),
           box);
   }
   // where the window is, when it does not show every line

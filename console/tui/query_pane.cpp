@@ -181,7 +181,8 @@ void QueryPane::draw_detail(Canvas& c, int top, int height, const Table& t,
             c.cols() - 4),
         Style{ColorPair::kDefault, true, true});
   for (int i = 0; i < lines && detail_top_ + i < n; ++i) {
-    const std::size_t k = order_[static_cast<std::size_t>(detail_top_ + i)];
+    const std::size_t k =
+        order_[static_cast<std::size_t>(detail_top_) + static_cast<std::size_t>(i)];
     const std::string v = k < row.size() ? row[k] : "";
     c.put(top + 1 + i, 2, fit(fmt::format("{:<{}}  {}", t.columns[k], name_w, v), c.cols() - 4),
           box);

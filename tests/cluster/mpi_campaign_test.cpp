@@ -27,8 +27,6 @@
 #include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 
-extern char** environ;
-
 // whether this test (and so graspctl-mpi) is built with AddressSanitizer
 #if defined(__SANITIZE_ADDRESS__)
 #define GRASPCTL_TEST_UNDER_ASAN 1
@@ -85,6 +83,7 @@ class Job {
  public:
   Job(const std::vector<std::string>& argv, const std::filesystem::path& dir) : err_(dir / "err") {
     std::vector<char*> cargv;
+    cargv.reserve(argv.size() + 1);
     for (const std::string& a : argv)
       cargv.push_back(const_cast<char*>(a.c_str()));
     cargv.push_back(nullptr);

@@ -15,7 +15,8 @@ constexpr Color kObject{0.95f, 0.55f, 0.10f, 1};
 constexpr Color kTable{0.55f, 0.45f, 0.35f, 1};
 constexpr Color kHand{0.75f, 0.77f, 0.80f, 1};
 
-SceneShape shape(std::string body, Primitive p, Eigen::Vector3d size, Eigen::Vector3d at, Color c) {
+SceneShape shape(std::string body, Primitive p, const Eigen::Vector3d& size,
+                 const Eigen::Vector3d& at, Color c) {
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   pose.translation() = at;
   return {std::move(body), p, size, pose, c};

@@ -4,8 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <thread>
 
 #include "controller/errors.hpp"
@@ -17,7 +18,9 @@ namespace {
 bool same_bits(const TrialResult& a, const TrialResult& b) {
   const TrialMetrics& x = a.metrics;
   const TrialMetrics& y = b.metrics;
-  auto eq = [](double u, double v) { return std::memcmp(&u, &v, sizeof u) == 0; };
+  auto eq = [](double u, double v) {
+    return std::bit_cast<std::uint64_t>(u) == std::bit_cast<std::uint64_t>(v);
+  };
   bool same = a.outcome == b.outcome && a.failure_reason == b.failure_reason &&
               eq(x.approach_displacement, y.approach_displacement) &&
               eq(x.approach_tilt, y.approach_tilt) &&
