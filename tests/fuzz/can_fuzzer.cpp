@@ -47,7 +47,19 @@ void require(bool condition) {
   if (!condition) std::abort();
 }
 
-// what a decoder accepted, encoded again, decodes to the same message
+// a message that decode accepted from f, encoded again, decodes to the same message
+template <typename Msg, typename Encode, typename Same>
+void round_trips(const Frame& f, DecodeStatus (*decode)(const Frame&, Msg&) noexcept,
+                 Encode&& encode, Same&& same) {
+  Msg msg;
+  if (decode(f, msg) != DecodeStatus::kOk) return;
+  Frame out;
+  encode(msg, out);
+  Msg again;
+  require(decode(out, again) == DecodeStatus::kOk && same(msg, again));
+}
+
+// what each decoder accepted, encoded again, decodes to the same message
 void round_trip(BusMode bus, const Frame& f) {
   FingerStateMsg state;
   if (decode_state(f, state) == DecodeStatus::kOk && f.fd) {
@@ -60,51 +72,33 @@ void round_trip(BusMode bus, const Frame& f) {
               again.tau == state.tau && again.mode == state.mode && again.finger == state.finger);
     }
   }
-  CommandMsg command;
-  if (decode_command(f, command) == DecodeStatus::kOk) {
-    Frame out;
-    encode_command(f.fd ? BusMode::kFd : BusMode::kClassic, command, out);
-    CommandMsg again;
-    require(decode_command(out, again) == DecodeStatus::kOk);
-    require(again.seq == command.seq && again.enable == command.enable &&
-            again.finger_count == command.finger_count && again.finger == command.finger);
-    for (int i = 0; i < command.finger_count; ++i)
-      require(again.tau[static_cast<std::size_t>(i)] == command.tau[static_cast<std::size_t>(i)]);
-  }
-  ControlMsg control;
-  if (decode_control(f, control) == DecodeStatus::kOk) {
-    Frame out;
-    encode_control(control, out);
-    ControlMsg again;
-    require(decode_control(out, again) == DecodeStatus::kOk && again.op == control.op &&
-            again.token == control.token);
-  }
-  StatusMsg status;
-  if (decode_status(f, status) == DecodeStatus::kOk) {
-    Frame out;
-    encode_status(status, out);
-    StatusMsg again;
-    require(decode_status(out, again) == DecodeStatus::kOk && again.mode == status.mode &&
-            again.last_fault == status.last_fault && again.bus == status.bus &&
-            again.rate_hz == status.rate_hz &&
-            again.command_timeout_ms == status.command_timeout_ms);
-  }
-  StopMsg stop;
-  if (decode_stop(f, stop) == DecodeStatus::kOk) {
-    Frame out;
-    encode_stop(stop, out);
-    StopMsg again;
-    require(decode_stop(out, again) == DecodeStatus::kOk && again.source == stop.source &&
-            again.reason == stop.reason && again.counter == stop.counter);
-  }
-  HandFaultMsg fault;
-  if (decode_hand_fault(f, fault) == DecodeStatus::kOk) {
-    Frame out;
-    encode_hand_fault(fault, out);
-    HandFaultMsg again;
-    require(decode_hand_fault(out, again) == DecodeStatus::kOk && again.fault == fault.fault &&
-            again.finger == fault.finger && again.seq == fault.seq);
-  }
+  round_trips<CommandMsg>(
+      f, decode_command,
+      [&](const CommandMsg& m, Frame& out) {
+        encode_command(f.fd ? BusMode::kFd : BusMode::kClassic, m, out);
+      },
+      [](const CommandMsg& a, const CommandMsg& b) {
+        bool same = a.seq == b.seq && a.enable == b.enable && a.finger_count == b.finger_count &&
+                    a.finger == b.finger;
+        for (int i = 0; i < a.finger_count; ++i)
+          same = same && a.tau[static_cast<std::size_t>(i)] == b.tau[static_cast<std::size_t>(i)];
+        return same;
+      });
+  round_trips<ControlMsg>(
+      f, decode_control, encode_control,
+      [](const ControlMsg& a, const ControlMsg& b) { return a.op == b.op && a.token == b.token; });
+  round_trips<StatusMsg>(
+      f, decode_status, encode_status, [](const StatusMsg& a, const StatusMsg& b) {
+        return a.mode == b.mode && a.last_fault == b.last_fault && a.bus == b.bus &&
+               a.rate_hz == b.rate_hz && a.command_timeout_ms == b.command_timeout_ms;
+      });
+  round_trips<StopMsg>(f, decode_stop, encode_stop, [](const StopMsg& a, const StopMsg& b) {
+    return a.source == b.source && a.reason == b.reason && a.counter == b.counter;
+  });
+  round_trips<HandFaultMsg>(f, decode_hand_fault, encode_hand_fault,
+                            [](const HandFaultMsg& a, const HandFaultMsg& b) {
+                              return a.fault == b.fault && a.finger == b.finger && a.seq == b.seq;
+                            });
   BusErrorInfo error;
   require((decode_bus_error(f, error) == DecodeStatus::kOk) == f.error);
   const double t = frame_time(f, BitTiming{});
