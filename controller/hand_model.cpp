@@ -83,6 +83,8 @@ class Reader {
     for (int i = 0; i < 3; ++i) {
       auto v = (*arr)[static_cast<std::size_t>(i)].value<double>();
       if (!v) fail(key, fmt::format("element {} is not a number", i));
+      if (!std::isfinite(*v))
+        fail(key, fmt::format("element {} is {}, not a finite number", i, *v));
       out[i] = *v;
     }
     return out;

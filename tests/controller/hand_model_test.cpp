@@ -172,6 +172,14 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
        "thumb must come first"},
       {"id = 2", "id = 4", "forms[4]"},
       {"position = [-0.020, 0.035, 0.0]", "position = [-0.020, 0.025]", "fingers[0].position"},
+      // found by the hand_model fuzz target: a NaN in a mount was accepted and gave NaN fingertips
+      {"position = [0.040, 0.015, 0.0]", "position = [0.040, 0.015, nan]",
+       "fingers[2].position: element 2 is nan, not a finite number"},
+      {"rpy_deg = [0.0, -35.0, 0.0]", "rpy_deg = [inf, -35.0, 0.0]",
+       "fingers[0].rpy_deg: element 0 is inf, not a finite number"},
+      {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [6.26e-6, -nan, 9.32e-7]",
+       "inertia: element 1 is"},
+      {"size = [0.090, 0.110, 0.030]", "size = [0.090, 0.110, inf]", "palm.size: element 2 is inf"},
       {"name = \"index\"", "name = \"thumb\"", "fingers[1].name: 'thumb' names two fingers"},
       {"[palm]", "[palm", "test.toml:"},
   };

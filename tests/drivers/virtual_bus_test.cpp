@@ -109,10 +109,12 @@ TEST(VirtualBus, EndpointsAndTheBusGoInAnyOrderWhileOthersSend) {
     SteadyClock clock;
     auto bus = std::make_unique<VirtualBus>(clock, 64);
     std::vector<std::unique_ptr<VirtualEndpoint>> ends;
+    ends.reserve(4);
     for (int k = 0; k < 4; ++k)
       ends.push_back(bus->connect());
     std::atomic<bool> stop{false};
     std::vector<std::thread> senders;
+    senders.reserve(2);
     for (int k = 0; k < 2; ++k) {
       senders.emplace_back([&, k] {
         Frame f;

@@ -24,23 +24,23 @@ namespace {
 class StorageFault : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    source_ = new TempDir;
-    std::ofstream(*source_ / "fault.toml") << short_campaign("fault", 2, 2);
-    const Timed t = run_with_deadline({"campaign", "run", (*source_ / "fault.toml").string(),
-                                       "--db", (*source_ / "fault.db").string(), "--jobs", "2"});
+    source = new TempDir;
+    std::ofstream(*source / "fault.toml") << short_campaign("fault", 2, 2);
+    const Timed t = run_with_deadline({"campaign", "run", (*source / "fault.toml").string(),
+                                       "--db", (*source / "fault.db").string(), "--jobs", "2"});
     ASSERT_EQ(t.status, 0) << t.err;
     // a plan that the file has not run yet, for the writes that meet the fault
-    std::ofstream(*source_ / "more.toml") << short_campaign("more", 4, 3);
+    std::ofstream(*source / "more.toml") << short_campaign("more", 4, 3);
   }
   static void TearDownTestSuite() {
-    delete source_;
-    source_ = nullptr;
+    delete source;
+    source = nullptr;
   }
   void SetUp() override {
     // a folder that the user nobody may enter and write
     std::filesystem::permissions(dir_.path(), std::filesystem::perms::all);
-    std::filesystem::copy_file(*source_ / "fault.db", db_);
-    std::filesystem::copy_file(*source_ / "more.toml", plan_);
+    std::filesystem::copy_file(*source / "fault.db", db_);
+    std::filesystem::copy_file(*source / "more.toml", plan_);
     std::filesystem::permissions(plan_, std::filesystem::perms::all);
     std::filesystem::permissions(db_, std::filesystem::perms::all);
     rows_ = result_rows(db_);
@@ -75,14 +75,14 @@ class StorageFault : public ::testing::Test {
   }
   std::vector<std::string> query() const { return {"query", "--db", db_.string(), "--csv"}; }
 
-  static TempDir* source_;
+  static TempDir* source;
   TempDir dir_;
   std::filesystem::path db_ = dir_ / "fault.db";
   std::filesystem::path plan_ = dir_ / "more.toml";
   std::vector<std::string> rows_;
 };
 
-TempDir* StorageFault::source_ = nullptr;
+TempDir* StorageFault::source = nullptr;
 
 TEST_F(StorageFault, AReadOnlyDatabase) {
   std::filesystem::permissions(db_, std::filesystem::perms::owner_read |
@@ -141,7 +141,7 @@ TEST_F(StorageFault, ATruncatedFile) {
 
 TEST_F(StorageFault, APageOfGarbage) {
   std::string bytes = read_file(db_);
-  ASSERT_GT(bytes.size(), 3 * 4096U);
+  ASSERT_GT(bytes.size(), std::size_t{3} * 4096);
   std::mt19937 rng(3);
   for (std::size_t i = 4096; i < 2 * 4096; ++i)
     bytes[i] = static_cast<char>(rng());
