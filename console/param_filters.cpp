@@ -22,6 +22,7 @@ std::vector<ParamFilter> swept_value_filters(const std::vector<std::string>& ite
         std::find_if(swept.begin(), swept.end(), [&](const auto& e) { return e.first == p.name; });
     if (it == swept.end()) {
       std::vector<std::string> names;
+      names.reserve(swept.size());
       for (const auto& e : swept)
         names.push_back(e.first);
       throw ConfigError(fmt::format(

@@ -206,14 +206,14 @@ std::string ControllerParams::describe() {
 }
 
 const std::vector<ControllerParamInfo>& ControllerParams::info() {
-  static const std::vector<ControllerParamInfo> all = [] {
+  static const std::vector<ControllerParamInfo> kAll = [] {
     std::vector<ControllerParamInfo> out;
     out.reserve(kFields.size());
     for (const Field& f : kFields)
       out.push_back(f.info);
     return out;
   }();
-  return all;
+  return kAll;
 }
 
 bool ParameterRange::contains(double value) const noexcept {

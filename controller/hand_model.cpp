@@ -101,8 +101,8 @@ class Reader {
   }
   Reader sub(std::string_view key, bool required = true) const {
     const toml::table* t = table(key, required);
-    static const toml::table empty;
-    return Reader(source_, t != nullptr ? *t : empty, field(key));
+    static const toml::table kEmpty;
+    return Reader(source_, t != nullptr ? *t : kEmpty, field(key));
   }
   const toml::table& raw() const { return table_; }
   std::string_view source() const { return source_; }
@@ -428,8 +428,8 @@ HandModel HandModel::from_file(const std::filesystem::path& path) {
 }
 
 const HandModel& HandModel::default_model() {
-  static const HandModel model = from_file(data_dir() / "hands" / "dlr_hit2.toml");
-  return model;
+  static const HandModel kModel = from_file(data_dir() / "hands" / "dlr_hit2.toml");
+  return kModel;
 }
 
 int HandModel::finger_index(std::string_view name) const {

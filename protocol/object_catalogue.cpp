@@ -290,8 +290,8 @@ ObjectCatalogue ObjectCatalogue::from_file(const std::filesystem::path& path) {
 }
 
 const ObjectCatalogue& ObjectCatalogue::default_catalogue() {
-  static const ObjectCatalogue catalogue = from_file(data_dir() / "objects.toml");
-  return catalogue;
+  static const ObjectCatalogue kCatalogue = from_file(data_dir() / "objects.toml");
+  return kCatalogue;
 }
 
 bool ObjectCatalogue::contains(std::string_view id) const noexcept {

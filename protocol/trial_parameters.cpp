@@ -64,8 +64,8 @@ TrialParameter described_parameter(ParameterGroup group, std::string_view field,
 }
 
 const std::vector<TrialParameter>& controller_parameters() {
-  static const std::vector<TrialParameter> all = build_controller();
-  return all;
+  static const std::vector<TrialParameter> kAll = build_controller();
+  return kAll;
 }
 
 const TrialParameter* find_controller_parameter(std::string_view name) noexcept {

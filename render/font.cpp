@@ -94,7 +94,7 @@ Font::Font(const std::filesystem::path& file) : impl_(std::make_unique<Impl>()) 
 Font::~Font() = default;
 
 std::filesystem::path Font::default_file(bool bold) {
-  const std::filesystem::path file =
+  std::filesystem::path file =
       std::filesystem::path(kDejaVuDir) / (bold ? "DejaVuSans-Bold.ttf" : "DejaVuSans.ttf");
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) {

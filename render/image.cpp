@@ -16,10 +16,7 @@ namespace {
 // owns a png_image's internal state (freed on every path, also when a call fails)
 class PngImage {
  public:
-  PngImage() {
-    std::memset(&image_, 0, sizeof(image_));
-    image_.version = PNG_IMAGE_VERSION;
-  }
+  PngImage() : image_{} { image_.version = PNG_IMAGE_VERSION; }
   ~PngImage() { png_image_free(&image_); }
   PngImage(const PngImage&) = delete;
   PngImage& operator=(const PngImage&) = delete;

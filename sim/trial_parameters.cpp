@@ -131,8 +131,8 @@ std::vector<WorldParameter> build_world() {
 }
 
 const std::vector<WorldParameter>& world() {
-  static const std::vector<WorldParameter> all = build_world();
-  return all;
+  static const std::vector<WorldParameter> kAll = build_world();
+  return kAll;
 }
 
 std::vector<TrialParameter> build() {
@@ -151,8 +151,8 @@ const WorldParameter& world_parameter(const TrialParameter& p) {
 }  // namespace
 
 const std::vector<TrialParameter>& trial_parameters() {
-  static const std::vector<TrialParameter> all = build();
-  return all;
+  static const std::vector<TrialParameter> kAll = build();
+  return kAll;
 }
 
 const TrialParameter* find_trial_parameter(std::string_view name) noexcept {

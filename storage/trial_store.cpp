@@ -230,6 +230,7 @@ std::vector<CampaignProgress> TrialStore::list_campaigns() const {
   std::vector<std::int64_t> ids;
   while (s.step())
     ids.push_back(s.column_int(0));
+  out.reserve(ids.size());
   for (std::int64_t id : ids)
     out.push_back(progress(id));
   return out;
@@ -425,7 +426,7 @@ std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
       return e.first == g && e.second.strategy == strategy;
     });
     if (it == out.end()) {
-      out.push_back({g, StrategyTally{strategy}});
+      out.emplace_back(g, StrategyTally{strategy});
       it = out.end() - 1;
     }
     const int n = static_cast<int>(s.column_int(5));

@@ -38,6 +38,7 @@ std::vector<double> hand_out(Dispatcher& dispatcher, int trials, int in_flight) 
   std::mutex mutex;
   std::atomic<int> next{0};
   std::vector<std::thread> threads;
+  threads.reserve(static_cast<std::size_t>(in_flight));
   const TrialFunction run = dispatcher.trial_function();
   for (int t = 0; t < in_flight; ++t)
     threads.emplace_back([&] {

@@ -36,7 +36,8 @@ SuccessMap grid_map() {
 Scene hand_scene() {
   Scene s;
   s.caption = "adaptive, t = 1.20 s";
-  auto add = [&](const char* body, Primitive p, Eigen::Vector3d size, Eigen::Vector3d at, Color c) {
+  auto add = [&](const char* body, Primitive p, const Eigen::Vector3d& size,
+                 const Eigen::Vector3d& at, Color c) {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     pose.translation() = at;
     s.shapes.push_back({body, p, size, pose, c});

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "console/tui/panes.hpp"
@@ -47,7 +48,7 @@ std::string bar(double fraction, int width) {
   if (width <= 0) return {};
   if (!(fraction > 0.0)) fraction = 0.0;  // NaN too
   fraction = std::min(fraction, 1.0);
-  const int eighths = static_cast<int>(fraction * width * 8.0 + 0.5);
+  const int eighths = static_cast<int>(std::lround(fraction * width * 8.0));
   std::string out;
   int cols = 0;
   for (int i = 0; i < eighths / 8; ++i, ++cols)
@@ -268,7 +269,7 @@ void CampaignsPane::new_campaign(const std::string& text) {
     start(request);
     return;
   }
-  const CampaignInfo info = *stored;
+  const CampaignInfo& info = *stored;
   const bool complete = info.total > 0 && info.done >= info.total;
   std::vector<Choice> choices;
   if (!complete) {

@@ -16,8 +16,6 @@
 
 #include "tests/support/process.hpp"
 
-extern char** environ;
-
 namespace graspctl::test {
 namespace {
 

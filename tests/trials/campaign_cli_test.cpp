@@ -24,8 +24,6 @@
 #include "tests/support/process.hpp"
 #include "trials/campaign.hpp"
 
-extern char** environ;
-
 namespace graspctl::test {
 namespace {
 

@@ -22,7 +22,6 @@ using test::run_graspctl;
 using test::run_graspctl_on_terminal;
 using test::run_graspctl_with_operator;
 using test::TempDir;
-using test::TerminalStep;
 
 // the prompts of the guide
 constexpr const char* kPlace = "Enter to run the trial";
