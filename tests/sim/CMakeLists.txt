@@ -1,8 +1,6 @@
 graspctl_test(sim_tests
   SOURCES scene_test.cpp trial_test.cpp trial_parameters_test.cpp
-  DEPENDS graspctl::sim fmt::fmt Threads::Threads
-  # a trial of every object of the catalogue (Release pass only)
-  LONG Trial.EveryPresetObjectCanBePlanned)
+  DEPENDS graspctl::sim fmt::fmt Threads::Threads)
 graspctl_test(sim_cli_tests
   SOURCES trial_cli_test.cpp
   DEPENDS graspctl_test_support nlohmann_json::nlohmann_json

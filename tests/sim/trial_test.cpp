@@ -149,28 +149,6 @@ TEST(Trial, ContactsDuringTheApproachHaveNegativeTimes) {
   EXPECT_GT(centred.metrics.contact_time[th], 0.0);
 }
 
-// every object of the paper-objects preset can be planned with the form and approach the preset
-// gives it, at its expected place and at the edges of the preset's 30 mm placement disk (a low
-// object once put the thumb's tip into the table: the planner may let a finger touch 20 mm below
-// the others, but not where its tip meets the table)
-TEST(Trial, EveryPresetObjectCanBePlanned) {
-  const std::pair<const char*, int> grasps[] = {
-      {"glue_stick", 2}, {"marker", 2},       {"pill_bottle", 2},  {"tennis_ball", 3},
-      {"apple", 3},      {"soda_can", 3},     {"sponge", 3},       {"tea_box", 3},
-      {"banana", 3},     {"wooden_block", 3}, {"spray_bottle", 5}, {"paper_cup", 5}};
-  for (const auto& [object, form] : grasps) {
-    for (double x : {-0.03, 0.0, 0.03}) {
-      TrialSpec spec;
-      spec.object = object;
-      spec.form = form;
-      spec.offset_x = x;
-      EXPECT_NO_THROW(
-          plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue()))
-          << object << " at " << x;
-    }
-  }
-}
-
 TEST(Trial, BadInputIsRefusedBeforeAnythingRuns) {
   TrialSpec s;
   s.object = "teapot";

@@ -7,6 +7,9 @@
 #include <set>
 
 #include "controller/errors.hpp"
+#include "controller/hand_model.hpp"
+#include "protocol/object_catalogue.hpp"
+#include "protocol/trial_plan.hpp"
 #include "tests/trials/campaign_error.hpp"
 #include "trials/campaign.hpp"
 
@@ -259,6 +262,27 @@ TEST(Campaign, PresetsShipWithTheirPlans) {
   const Campaign demo = Campaign::preset("demo");
   EXPECT_GE(demo.trial_count(), 40u);
   EXPECT_LE(demo.trial_count(), 100u);
+}
+
+// every grasp of the paper-objects preset can be planned with the form and approach the preset
+// gives its object, at its expected place and at the edges of the preset's 30 mm placement disk
+// (a low object once put the thumb's tip into the table: the planner may let a finger touch
+// 20 mm below the others, but not where its tip meets the table)
+TEST(Campaign, EveryPaperObjectGraspCanBePlanned) {
+  const Campaign objects = Campaign::preset("paper-objects");
+  ASSERT_EQ(objects.grasps.size(), 12u);
+  for (const auto& g : objects.grasps) {
+    for (double x : {-0.03, 0.0, 0.03}) {
+      TrialSpec spec;
+      spec.object = g.object;
+      spec.form = g.form;
+      spec.approach = g.approach;
+      spec.offset_x = x;
+      EXPECT_NO_THROW(
+          plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue()))
+          << g.object << " at " << x;
+    }
+  }
 }
 
 }  // namespace
