@@ -11,6 +11,7 @@
 #include "cluster/rank_info.hpp"
 #include "cluster/worker_rank.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "storage/runner_claims.hpp"
 
 namespace graspctl::cluster {

@@ -16,6 +16,7 @@
 #include "console/progress_reporter.hpp"
 #include "console/stop_signals.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/backend.hpp"

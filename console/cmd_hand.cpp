@@ -23,6 +23,7 @@
 #include "drivers/clock.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
 #include "sim/sim_backend.hpp"
@@ -111,7 +112,7 @@ void print_status(std::ostream& out, const std::string& iface, const Heard& hear
       "{} ms\n",
       iface, can::to_string(s.mode), can::to_string(s.last_fault), s.version,
       s.bus == can::BusMode::kFd ? "FD" : "classic", s.rate_hz, s.command_timeout_ms);
-  const HandModel& model = HandModel::default_model();
+  const HandModel& model = default_hand_model();
   constexpr double kDeg = 180.0 / std::numbers::pi;
   for (int f = 0; f < kMaxFingers; ++f) {
     const auto& m = heard.fingers[static_cast<std::size_t>(f)];
@@ -215,7 +216,7 @@ extern "C" void stop_emulator(int /*signal*/) {
 // the simulated hand (all five fingers, palm held at the pre-grasp pose above the object's
 // expected place, fingers open) and the object, served on the bus until interrupted
 void run_emulator(CliContext& ctx, const EmulatorOptions& o) {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   const ObjectModel& object = ObjectCatalogue::default_catalogue().get(o.object);
   const can::BusMode bus_mode = o.classic ? can::BusMode::kClassic : can::BusMode::kFd;
   const double rate = o.rate_hz > 0 ? o.rate_hz : (o.classic ? 200.0 : 1000.0);

@@ -8,6 +8,7 @@
 #include "console/cli.hpp"
 #include "console/commands.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl {
 
@@ -17,8 +18,7 @@ void add_hand_model_commands(CLI::App& app, CliContext& ctx) {
   auto file = std::make_shared<std::string>();
   cmd->add_option("--file", *file, "A hand model file (default: the shipped five-finger hand)");
   cmd->callback([&ctx, file] {
-    const HandModel model =
-        file->empty() ? HandModel::default_model() : HandModel::from_file(*file);
+    const HandModel model = file->empty() ? default_hand_model() : HandModel::from_file(*file);
     ctx.out << fmt::format(
         "{}: {} fingers, {} actuated joints, {} joints, {:.3f} kg, open {:.0f} mm between the "
         "fingertips\n",

@@ -15,6 +15,7 @@
 #include "console/trial_pictures.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/trial.hpp"
 #include "storage/output_guard.hpp"
@@ -176,7 +177,7 @@ void add_trial_commands(CLI::App& app, CliContext& ctx) {
          {CommandFile::Kind::kOutput, "--snapshot", args->snapshot},
          {CommandFile::Kind::kOutput, "--plot", args->plot}});
     const HandModel hand_file =
-        args->hand.empty() ? HandModel::default_model() : HandModel::from_file(args->hand);
+        args->hand.empty() ? default_hand_model() : HandModel::from_file(args->hand);
     if (const double reach = max_offset(hand_file);
         !(std::abs(ox) <= reach && std::abs(oy) <= reach))
       throw ConfigError(fmt::format(

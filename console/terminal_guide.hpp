@@ -19,6 +19,7 @@
 
 #include "console/stop_signals.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "storage/text_limits.hpp"
 #include "trials/hand_trial.hpp"
 
@@ -99,7 +100,7 @@ class TerminalGuide final : public TrialGuide {
   void judge(const TrialResult& measured) override {
     std::lock_guard lock(mutex_);
     const TrialMetrics& m = measured.metrics;
-    const HandModel& hand = HandModel::default_model();
+    const HandModel& hand = default_hand_model();
     std::string forces;
     for (int f : hand.form(measured.spec.form).fingers)
       forces += fmt::format("{}{} {:.2f} N", forces.empty() ? "" : ", ", hand.finger(f).name,

@@ -9,6 +9,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/virtual_springs.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 
 namespace graspctl {
@@ -41,7 +42,7 @@ TrialPictures::TrialPictures(const TrialSpec& spec, std::string snapshot_path,
                          spec.offset_x * 1e3, spec.offset_y * 1e3);
   if (!plot_path_.empty()) {
     // the spring network of the plan, for the springs' names and order
-    const HandModel& hand = HandModel::default_model();
+    const HandModel& hand = default_hand_model();
     const ObjectModel& o = ObjectCatalogue::default_catalogue().get(spec.object);
     const GraspPlan plan = plan_grasp(hand, spec.form, spec.approach, expected_object(o));
     const SpringNetwork springs(

@@ -6,5 +6,3 @@ graspctl_library(controller
     grasp_controller.cpp closing_rest.cpp text_file.cpp toml_names.cpp
   DEPENDS Eigen3::Eigen
   PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS)
-target_compile_definitions(graspctl_controller PRIVATE
-  GRASPCTL_SOURCE_DATA_DIR="${GRASPCTL_DATA_DIR}")

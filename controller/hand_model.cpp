@@ -427,11 +427,6 @@ HandModel HandModel::from_file(const std::filesystem::path& path) {
   return from_toml(read_text(path), path.string());
 }
 
-const HandModel& HandModel::default_model() {
-  static const HandModel kModel = from_file(data_dir() / "hands" / "dlr_hit2.toml");
-  return kModel;
-}
-
 int HandModel::finger_index(std::string_view name) const {
   for (int i = 0; i < finger_count(); ++i)
     if (fingers_[static_cast<std::size_t>(i)].name == name) return i;
@@ -462,18 +457,6 @@ double HandModel::total_mass() const noexcept {
     for (const LinkModel& l : f.links)
       m += l.mass;
   return m;
-}
-
-std::filesystem::path data_dir() {
-  if (const char* env = std::getenv("GRASPCTL_DATA_DIR"); env != nullptr && *env != '\0')
-    return env;
-#ifdef GRASPCTL_SOURCE_DATA_DIR
-  if (std::filesystem::exists(GRASPCTL_SOURCE_DATA_DIR)) return GRASPCTL_SOURCE_DATA_DIR;
-#endif
-  std::error_code ec;
-  auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) return exe.parent_path().parent_path() / "share" / "graspctl";
-  return "data";
 }
 
 }  // namespace graspctl

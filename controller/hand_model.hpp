@@ -86,8 +86,6 @@ class HandModel {
   static HandModel from_file(const std::filesystem::path& path);
   //! Parses a hand model from TOML text; source names it in error messages.
   static HandModel from_toml(std::string_view text, std::string_view source);
-  //! The default five-finger hand shipped in data/hands/.
-  static const HandModel& default_model();
 
   const std::string& name() const noexcept { return name_; }
   const PalmModel& palm() const noexcept { return palm_; }
@@ -127,9 +125,5 @@ class HandModel {
   double open_gap_ = 0.0;
   int thumb_ = -1;
 };
-
-//! Where the shipped data files live: $GRASPCTL_DATA_DIR if set, else the data folder of the
-//! source tree the program was built from, else ../share/graspctl beside the executable.
-std::filesystem::path data_dir();
 
 }  // namespace graspctl

@@ -1,7 +1,9 @@
 # What both backends share: the trial's types, the object catalogue, the controller's named
 # parameters and the trial's checks and plan. Knows nothing of ODE or CAN.
 graspctl_library(protocol
-  SOURCES trial_types.cpp object_catalogue.cpp trial_parameters.cpp trial_plan.cpp
+  SOURCES data_files.cpp trial_types.cpp object_catalogue.cpp trial_parameters.cpp trial_plan.cpp
     trial_script.cpp
   DEPENDS graspctl::controller Eigen3::Eigen
   PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS)
+target_compile_definitions(graspctl_protocol PRIVATE
+  GRASPCTL_SOURCE_DATA_DIR="${GRASPCTL_DATA_DIR}")

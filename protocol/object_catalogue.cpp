@@ -10,6 +10,7 @@
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl {
 namespace {

@@ -12,6 +12,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
+#include "protocol/data_files.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl::sim {
@@ -60,7 +61,7 @@ void check_writable(const std::filesystem::path& path) {
 
 // one experiment's world, controller and loop
 struct Rig {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   ControllerParams params;
   GraspPlan plan;
   std::unique_ptr<Scene> scene;

@@ -5,20 +5,21 @@
 #include <cmath>
 
 #include "controller/errors.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl::sim {
 namespace {
 
 GraspPlan plan_for(const HeldHandSetup& s) {
   if (s.object == nullptr) throw ConfigError("held hand: no object given");
-  const HandModel& hand = s.hand != nullptr ? *s.hand : HandModel::default_model();
+  const HandModel& hand = s.hand != nullptr ? *s.hand : default_hand_model();
   return plan_grasp(hand, s.form, s.approach, expected_object(*s.object));
 }
 
 }  // namespace
 
 HeldHand::HeldHand(const HeldHandSetup& s) : plan_(plan_for(s)) {
-  const HandModel& hand = s.hand != nullptr ? *s.hand : HandModel::default_model();
+  const HandModel& hand = s.hand != nullptr ? *s.hand : default_hand_model();
   const double steps = s.cycle_period / s.physics.step;
   if (!(s.cycle_period > 0) || std::abs(steps - std::round(steps)) > 1e-6 || steps < 0.5)
     throw ConfigError(

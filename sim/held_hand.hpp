@@ -13,6 +13,7 @@
 #include "controller/grasp_plan.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/sim_backend.hpp"
@@ -21,7 +22,7 @@ namespace graspctl::sim {
 
 //! What the held hand holds and where.
 struct HeldHandSetup {
-  const HandModel* hand = nullptr;      //!< null: HandModel::default_model(); must outlive it
+  const HandModel* hand = nullptr;      //!< null: default_hand_model(); must outlive it
   const ObjectModel* object = nullptr;  //!< required; must outlive it
   int form = 2;                         //!< finger form whose pre-grasp pose the palm holds
   Approach approach = Approach::kTop;

@@ -9,6 +9,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/trial_script.hpp"
 #include "sim/sim_backend.hpp"
 #include "sim/trial_outcome.hpp"
@@ -87,7 +88,7 @@ struct Prepared {
 };
 
 Prepared prepare(const TrialSpec& spec, const TrialOptions& given) {
-  const HandModel& hand = given.hand != nullptr ? *given.hand : HandModel::default_model();
+  const HandModel& hand = given.hand != nullptr ? *given.hand : default_hand_model();
   const ObjectCatalogue& objects =
       given.objects != nullptr ? *given.objects : ObjectCatalogue::default_catalogue();
   Prepared p{hand, plan_trial(spec, hand, objects, &apply_controller_overrides), given, {}};

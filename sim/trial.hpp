@@ -18,6 +18,7 @@
 #include "controller/closing_rest.hpp"
 #include "controller/contact_detector.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "protocol/trial_types.hpp"
@@ -28,7 +29,7 @@ namespace graspctl {
 //! How to run a trial: the hand, the objects, the script's timing, the stability criterion, and
 //! optional outputs. Every default is documented in docs/simulation.md.
 struct TrialOptions {
-  const HandModel* hand = nullptr;                  //!< null: HandModel::default_model()
+  const HandModel* hand = nullptr;                  //!< null: default_hand_model()
   const ObjectCatalogue* objects = nullptr;         //!< null: the shipped catalogue
   std::filesystem::path trace_csv;                  //!< every cycle as CSV; empty: no trace
   std::function<void(const TrialCycle&)> observer;  //!< called after every cycle; may be empty

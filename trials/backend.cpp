@@ -15,6 +15,7 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/clock.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
 #include "sim/scene.hpp"
@@ -125,7 +126,7 @@ void check_grasp_plans(const Campaign& campaign, const std::string& where) {
     spec.form = g.form;
     spec.approach = g.approach;
     try {
-      plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue());
+      plan_trial(spec, default_hand_model(), ObjectCatalogue::default_catalogue());
     } catch (const ConfigError& e) {
       throw ConfigError(fmt::format("{}: the {} {}-finger {} grasp cannot be planned: {}", where,
                                     g.object, g.form, to_string(g.approach), e.what()));
@@ -151,7 +152,7 @@ void check_campaign(const Campaign& campaign) {
       throw ConfigError(fmt::format("{}: no object called '{}' in the catalogue (objects: {})",
                                     where, g.object, ids));
     }
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   for (const CampaignGrasp& g : campaign.grasps)
     if (!hand.has_form(g.form))
       throw ConfigError(
@@ -218,7 +219,7 @@ TrialFunction trial_function(std::string_view backend, const RealHandSetup& real
   }
   auto session = std::make_shared<CanSession>();
   session->backend = std::string(backend);
-  session->hand = can::open_can_backend(std::string(backend), HandModel::default_model(),
+  session->hand = can::open_can_backend(std::string(backend), default_hand_model(),
                                         can::default_config(can::BusMode::kFd));
   return [setup, session](const TrialSpec& spec) { return run_on_can(*session, setup, spec); };
 }

@@ -15,6 +15,7 @@
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
 #include "controller/toml_names.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
@@ -216,7 +217,7 @@ void add_grasps(const Reader& r, std::vector<CampaignGrasp>& out) {
 
 // how far off its expected place an object may stand for the shipped hand, along each axis [mm]
 double reach_mm() {
-  return max_offset(HandModel::default_model()) * 1e3;
+  return max_offset(default_hand_model()) * 1e3;
 }
 
 std::pair<double, double> read_range(const Reader& r, std::string_view key) {

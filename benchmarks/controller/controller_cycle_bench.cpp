@@ -5,6 +5,7 @@
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/kinematics.hpp"
+#include "protocol/data_files.hpp"
 
 namespace {
 
@@ -14,7 +15,7 @@ const ExpectedObject kBottle{0.025, 0.22, 0.13};
 
 // a five-finger controller in the given phase, and a measured state near the planned grasp
 struct Fixture {
-  const HandModel& model = HandModel::default_model();
+  const HandModel& model = default_hand_model();
   GraspPlan plan = plan_grasp(model, 5, Approach::kTop, kBottle);
   ControllerParams params;
   HandState state;
@@ -76,7 +77,7 @@ void BM_HandKinematics(benchmark::State& st) {
 BENCHMARK(BM_HandKinematics);
 
 void BM_PlanGrasp(benchmark::State& st) {
-  const HandModel& model = HandModel::default_model();
+  const HandModel& model = default_hand_model();
   for (auto _ : st)
     benchmark::DoNotOptimize(plan_grasp(model, 5, Approach::kTop, kBottle));
 }

@@ -3,6 +3,7 @@
 
 #include "controller/hand_model.hpp"
 #include "controller/hand_state.hpp"
+#include "protocol/data_files.hpp"
 
 namespace {
 
@@ -14,7 +15,7 @@ void BM_LoadHandModel(benchmark::State& state) {
 BENCHMARK(BM_LoadHandModel);
 
 void BM_ClampCommand(benchmark::State& state) {
-  const graspctl::HandModel& model = graspctl::HandModel::default_model();
+  const graspctl::HandModel& model = graspctl::default_hand_model();
   graspctl::TorqueCommand cmd;
   cmd.finger_count = model.finger_count();
   cmd.tau.setConstant(2.0);

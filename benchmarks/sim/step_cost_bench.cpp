@@ -11,6 +11,7 @@
 
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
@@ -112,7 +113,7 @@ BENCHMARK_CAPTURE(BM_TrialStepCost, glue_2f_side_adaptive_0mm,
 
 // the floor: the hand of a form, no object, held at its open posture by a joint PD
 void BM_BareHandStep(benchmark::State& state) {
-  const graspctl::HandModel& hand = graspctl::HandModel::default_model();
+  const graspctl::HandModel& hand = graspctl::default_hand_model();
   const int form = static_cast<int>(state.range(0));
   const auto& objects = graspctl::ObjectCatalogue::default_catalogue();
   const graspctl::GraspPlan plan = graspctl::plan_grasp(

@@ -11,6 +11,7 @@
 
 #include "console/tui/guide.hpp"
 #include "controller/grasp_controller.hpp"
+#include "protocol/data_files.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
 #include "storage/trial_store.hpp"
@@ -184,7 +185,7 @@ void run_single(const RunRequest& request, const RunContext& context) {
   const auto& progress = context.progress;
   const auto& live = context.live;
   const std::atomic<bool>& stop = context.stop;
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   tui::RunProgress state;
   state.campaign = "single trial";
   state.total = 1;
@@ -228,7 +229,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
       progress(first);
     }
     const bool real_hand = start.real_hand;
-    const HandModel& hand = HandModel::default_model();
+    const HandModel& hand = default_hand_model();
     // the backend's dispatch point refuses what this build cannot run
     const TrialFunction backend =
         real_hand ? hand_trial_function(info.backend, context) : trial_function(info.backend);

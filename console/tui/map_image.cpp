@@ -7,6 +7,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 
 namespace graspctl {
@@ -64,7 +65,7 @@ render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo
   }
   const ObjectModel& object = ObjectCatalogue::default_catalogue().get(setting.object);
   const GraspPlan plan =
-      plan_grasp(HandModel::default_model(), setting.form, *approach, expected_object(object));
+      plan_grasp(default_hand_model(), setting.form, *approach, expected_object(object));
   render::set_plan_geometry(map, plan);
   return map;
 }

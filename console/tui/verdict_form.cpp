@@ -7,6 +7,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl::tui {
 namespace {
@@ -26,7 +27,7 @@ std::string describe(const TrialSpec& s) {
 
 // what the hand measured, in one line: the first contact and the grasp forces
 std::string measured_text(const TrialResult& r) {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   const TrialMetrics& m = r.metrics;
   std::string out;
   if (m.first_contact_finger >= 0 && m.first_contact_finger < hand.finger_count()) {

@@ -1,7 +1,7 @@
 graspctl_test(controller_tests
   SOURCES hand_model_test.cpp kinematics_test.cpp controller_params_test.cpp grasp_plan_test.cpp
     contact_detector_test.cpp virtual_springs_test.cpp grasp_controller_test.cpp text_file_test.cpp
-  DEPENDS graspctl::controller fmt::fmt
+  DEPENDS graspctl::controller graspctl::protocol fmt::fmt
   # 100,000 control cycles of one grasp, a count the property scale does not lower (Release pass
   # only)
   LONG GraspController.NoFalseContactInFreeMotion)
@@ -9,4 +9,4 @@ graspctl_test(controller_tests
 # its own program: the allocation counter replaces the global operator new
 graspctl_test(controller_alloc_tests
   SOURCES alloc_test.cpp
-  DEPENDS graspctl::controller graspctl_allocation_counter)
+  DEPENDS graspctl::controller graspctl::protocol graspctl_allocation_counter)

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "controller/grasp_controller.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/controller/model_sim.hpp"
 #include "tests/support/allocation_counter.hpp"
 
@@ -11,7 +12,7 @@ namespace graspctl {
 namespace {
 
 TEST(ControlCycle, NeverAllocates) {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   // the counter itself works
   const long before_probe = test::allocations();
   // a direct call: unlike a new-expression, the compiler may not leave it out

@@ -12,6 +12,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/kinematics.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/controller/model_sim.hpp"
 #include "tests/controller/property.hpp"
 
@@ -22,7 +23,7 @@ using testing::ModelSim;
 using testing::property_cases;
 
 const HandModel& hand() {
-  return HandModel::default_model();
+  return default_hand_model();
 }
 
 GraspPlan glue_stick_plan(int form = 2) {

@@ -9,12 +9,13 @@
 
 #include "controller/errors.hpp"
 #include "controller/kinematics.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl {
 namespace {
 
 const HandModel& hand() {
-  return HandModel::default_model();
+  return default_hand_model();
 }
 
 // the glue stick (30 mm) and the spray bottle (50 mm) of the paper, grasped near the top from

@@ -14,6 +14,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/hand_state.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl {
 namespace {
@@ -44,7 +45,7 @@ std::string load_error(const std::string& text) {
 }
 
 TEST(HandModel, ShippedHandHasFiveFingersAndTheThumbOpposes) {
-  const HandModel& m = HandModel::default_model();
+  const HandModel& m = default_hand_model();
   ASSERT_EQ(m.finger_count(), 5);
   EXPECT_EQ(m.dof_count(), 15);
   EXPECT_EQ(m.joint_count(), 20);
@@ -71,7 +72,7 @@ TEST(HandModel, ShippedHandHasFiveFingersAndTheThumbOpposes) {
 }
 
 TEST(HandModel, FormsHaveTheRightFingers) {
-  const HandModel& m = HandModel::default_model();
+  const HandModel& m = default_hand_model();
   auto names = [&](int id) {
     std::string out;
     for (int f : m.form(id).fingers)
@@ -95,7 +96,7 @@ TEST(HandModel, FormsHaveTheRightFingers) {
 }
 
 TEST(HandModel, JointLimitsMatchThePublishedHand) {
-  const HandModel& m = HandModel::default_model();
+  const HandModel& m = default_hand_model();
   constexpr double kDeg = std::numbers::pi / 180.0;
   for (const FingerModel& f : m.fingers()) {
     EXPECT_NEAR(f.joints[0].lower, -15 * kDeg, 1e-12);
@@ -113,7 +114,7 @@ TEST(HandModel, JointLimitsMatchThePublishedHand) {
 
 // property: clamping never leaves a torque beyond its limit, and leaves torques inside untouched
 TEST(HandModel, ClampingRespectsEveryTorqueLimit) {
-  const HandModel& m = HandModel::default_model();
+  const HandModel& m = default_hand_model();
   std::mt19937_64 rng(12345);
   std::uniform_real_distribution<double> tau(-3.0, 3.0);
   for (int trial = 0; trial < 10000; ++trial) {

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "controller/dynamics.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/controller/property.hpp"
 
 namespace graspctl {
@@ -19,7 +20,7 @@ using testing::property_cases;
 using testing::random_posture;
 
 const HandModel& hand() {
-  return HandModel::default_model();
+  return default_hand_model();
 }
 
 TEST(Kinematics, StraightFingerPointsAlongItsBaseAxis) {
@@ -60,7 +61,7 @@ TEST(Kinematics, FramesChainTheLinksToTheFingertip) {
           fr.link[static_cast<std::size_t>(k)] *
           Eigen::Vector3d(0, 0, f.links[static_cast<std::size_t>(k)].length);
       const Eigen::Vector3d next =
-          k + 1 < kLinksPerFinger ? fr.link[static_cast<std::size_t>(k + 1)].translation() : fr.tip;
+          k + 1 < kLinksPerFinger ? fr.link[static_cast<std::size_t>(k) + 1].translation() : fr.tip;
       ASSERT_LT((end - next).norm(), 1e-12);
       // each link frame is a rotation
       const Eigen::Matrix3d r = fr.link[static_cast<std::size_t>(k)].linear();

@@ -13,6 +13,7 @@
 #include "controller/dynamics.hpp"
 #include "controller/errors.hpp"
 #include "controller/kinematics.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/controller/property.hpp"
 
 namespace graspctl {
@@ -24,7 +25,7 @@ using testing::random_hand_posture;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 const HandModel& hand() {
-  return HandModel::default_model();
+  return default_hand_model();
 }
 
 HandKinematics kinematics(const FingerMatrix& q, const FingerMatrix& dq) {

@@ -1,7 +1,7 @@
 graspctl_test(drivers_tests
   SOURCES can_protocol_test.cpp can_hand_backend_test.cpp hand_emulator_test.cpp
     virtual_bus_test.cpp can_fault_test.cpp can_fault_realtime_test.cpp fault_bench.cpp
-  DEPENDS graspctl::drivers Threads::Threads)
+  DEPENDS graspctl::drivers graspctl::protocol Threads::Threads)
 
 # On a real kernel CAN bus: vcan_tests runs inside Debian's kernel under qemu (the initramfs
 # builder and the runner are in tests/qemu/), never on the host, whose kernel may lack CAN. The

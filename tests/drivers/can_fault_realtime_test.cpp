@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "drivers/socketcan.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/drivers/fault_bench.hpp"
 
 namespace graspctl::can::test {
@@ -83,7 +84,7 @@ RunResult run_once(int run) {
   auto garbage_end = bus.connect({}, false);
   TimedEnd hand_side(*hand_end, clock);
   TimedEnd host_side(*host_end, clock);
-  graspctl::test::TestHand hand(HandModel::default_model());
+  graspctl::test::TestHand hand(default_hand_model());
   EmulatorConfig ec;
   ec.command_timeout = 0.5;  // the hand's own watchdog is not what this measures
   HandEmulator emulator(hand, hand_side, clock, ec);
@@ -92,7 +93,7 @@ RunResult run_once(int run) {
   std::thread serve([&] { emulator.run(stop_hand); });
   std::thread garbage([&] { flood(*garbage_end, stop_garbage, static_cast<std::uint64_t>(run)); });
 
-  CanHandBackend host(HandModel::default_model(), host_side, clock, default_config(BusMode::kFd));
+  CanHandBackend host(default_hand_model(), host_side, clock, default_config(BusMode::kFd));
   RunResult r;
   try {
     host.start();

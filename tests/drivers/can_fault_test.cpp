@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <random>
 
+#include "protocol/data_files.hpp"
 #include "tests/drivers/fault_bench.hpp"
 
 namespace graspctl::can::test {
@@ -138,7 +139,7 @@ void run_case(std::uint64_t seed, BusMode bus, Fault fault, Worst& worst) {
   const double sent_tau = bus == BusMode::kFd ? resumed.tau[1][1] : resumed.tau[0][1];
   EXPECT_TRUE(resumed.enable);
   TorqueCommand expected = pd(s);
-  clamp_to_limits(HandModel::default_model(), expected);
+  clamp_to_limits(default_hand_model(), expected);
   EXPECT_NEAR(sent_tau, expected.tau(1, 1), 2 * kTorqueScale);
   // and the link runs on under the same load
   st = b.host().wait_next_cycle();

@@ -9,6 +9,7 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/socketcan.hpp"
 #include "drivers/virtual_bus.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl::can {
 namespace {
@@ -20,7 +21,7 @@ struct Rig {
         bus_(clock),
         host_end(bus_.connect()),
         hand_end(bus_.connect()),
-        backend(HandModel::default_model(), *host_end, clock, config) {}
+        backend(default_hand_model(), *host_end, clock, config) {}
 
   void status(HandMode mode) {
     StatusMsg s;
@@ -134,7 +135,7 @@ TEST(CanHandBackend, ExchangesStateAndCommandsEveryCycle) {
 TEST(CanHandBackend, CommandsAreClampedToTheJointTorqueLimits) {
   Rig rig;
   rig.start();
-  const HandModel& model = HandModel::default_model();
+  const HandModel& model = default_hand_model();
   std::mt19937_64 rng(811);
   std::uniform_real_distribution<double> torque(-3.0, 3.0);
   std::uint64_t expected_clamps = 0;
@@ -271,10 +272,10 @@ TEST(CanHandBackend, ClassicRatesBeyondTheBusAreRefused) {
   auto end = bus.connect();
   CanBackendConfig c = default_config(BusMode::kClassic);
   c.rate_hz = 1000;
-  EXPECT_THROW(CanHandBackend(HandModel::default_model(), *end, clock, c), CanError);
+  EXPECT_THROW(CanHandBackend(default_hand_model(), *end, clock, c), CanError);
   c = default_config(BusMode::kFd);
   c.state_timeout = 0;
-  EXPECT_THROW(CanHandBackend(HandModel::default_model(), *end, clock, c), CanError);
+  EXPECT_THROW(CanHandBackend(default_hand_model(), *end, clock, c), CanError);
 }
 
 TEST(CanHandBackend, MalformedAndUnexpectedFramesAreCountedAndIgnored) {

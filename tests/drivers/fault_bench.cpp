@@ -1,4 +1,5 @@
 #include "tests/drivers/fault_bench.hpp"
+#include "protocol/data_files.hpp"
 
 #include <linux/can/error.h>
 
@@ -130,7 +131,7 @@ FaultBench::FaultBench(std::uint64_t seed, BusMode bus, bool flood)
       hand_end_(bus_.connect({}, false)),
       garbage_end_(bus_.connect({}, false)),
       monitor_(bus_.connect({}, false)),
-      hand_(HandModel::default_model(), 1.0 / config_.rate_hz) {
+      hand_(default_hand_model(), 1.0 / config_.rate_hz) {
   host_transport_ = std::make_unique<BenchTransport>(*this);
   hand_transport_ = std::make_unique<HandSide>(*this, *hand_end_);
   EmulatorConfig ec;
@@ -138,8 +139,7 @@ FaultBench::FaultBench(std::uint64_t seed, BusMode bus, bool flood)
   ec.rate_hz = config_.rate_hz;
   ec.command_timeout = bus == BusMode::kFd ? 0.020 : 0.050;  // graspctl hand-emulator's
   emulator_ = std::make_unique<HandEmulator>(hand_, *hand_transport_, clock_, ec);
-  host_ = std::make_unique<CanHandBackend>(HandModel::default_model(), *host_transport_, clock_,
-                                           config_);
+  host_ = std::make_unique<CanHandBackend>(default_hand_model(), *host_transport_, clock_, config_);
   next_garbage_ = flood_ ? 0 : kNever;
 }
 

@@ -11,6 +11,7 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/virtual_bus.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/drivers/test_hand.hpp"
 
 namespace graspctl::can {
@@ -18,7 +19,7 @@ namespace {
 
 struct EmuRig {
   explicit EmuRig(BusMode bus = BusMode::kFd)
-      : hand(HandModel::default_model()),
+      : hand(default_hand_model()),
         bus_(clock),
         host_end(bus_.connect()),
         hand_end(bus_.connect()),
@@ -86,7 +87,7 @@ TEST(HandEmulator, EnablesAndAppliesFreshCommandsClamped) {
   rig.emulator.cycle();
   const TorqueCommand& applied = rig.hand.last_command();
   EXPECT_TRUE(applied.enabled);
-  const HandModel& model = HandModel::default_model();
+  const HandModel& model = default_hand_model();
   for (int f = 0; f < 5; ++f) {
     for (int j = 0; j < 3; ++j) {
       EXPECT_DOUBLE_EQ(applied.tau(j, f),
@@ -274,7 +275,7 @@ TEST(HandEmulator, DriverAndEmulatorRunTogetherUntilTheEmulatorFallsSilent) {
     VirtualBus bus(clock);
     auto host_end = bus.connect();
     auto hand_end = bus.connect();
-    test::TestHand hand(HandModel::default_model());
+    test::TestHand hand(default_hand_model());
     EmulatorConfig ec;
     ec.lockstep = lockstep;
     ec.command_timeout = 0.5;  // a loaded test machine must not trip it
@@ -284,7 +285,7 @@ TEST(HandEmulator, DriverAndEmulatorRunTogetherUntilTheEmulatorFallsSilent) {
 
     CanBackendConfig bc;
     bc.state_timeout = 0.2;
-    CanHandBackend backend(HandModel::default_model(), *host_end, clock, bc);
+    CanHandBackend backend(default_hand_model(), *host_end, clock, bc);
     backend.start();
     const LoopResult r = run_loop(backend, 300, &stop, 200);
     serve.join();
@@ -301,7 +302,7 @@ TEST(HandEmulator, DriverAndEmulatorRunTogetherUntilTheEmulatorFallsSilent) {
       EXPECT_EQ(emulator.counters().commands_lost, 0u);
       // in lockstep the hand went through exactly what an in-process loop gives, up to the
       // quantisation of the frames
-      test::TestHand reference(HandModel::default_model());
+      test::TestHand reference(default_hand_model());
       HandState s;
       for (std::uint64_t k = 0; k < emulator.counters().cycles; ++k) {
         reference.read(s);

@@ -14,6 +14,7 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/drivers/test_hand.hpp"
 #include "tests/drivers/vcan.hpp"
 
@@ -110,7 +111,7 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
     SocketCanOptions hand_side;
     hand_side.fd = mode == BusMode::kFd;
     SocketCanTransport hand_bus(kIface, hand_side);
-    test::TestHand hand(HandModel::default_model());
+    test::TestHand hand(default_hand_model());
     EmulatorConfig ec;
     ec.bus = mode;
     ec.lockstep = true;  // a machine without KVM is slow: the replay must not depend on speed
@@ -125,7 +126,7 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
     bc.rate_hz = ec.rate_hz;
     bc.state_timeout = 0.25;
     const double lateness = scheduling_lateness(clock);
-    auto backend = open_can_backend(std::string("can:") + kIface, HandModel::default_model(), bc);
+    auto backend = open_can_backend(std::string("can:") + kIface, default_hand_model(), bc);
     backend->start();
     constexpr int kCycles = 400;
     HandState s;
@@ -164,7 +165,7 @@ TEST(Vcan, DriverAndEmulatorReplayTheInProcessRunThenTheWatchdogStopsIt) {
         lateness * 1e3, backend->bus_load() * 100.0);
 
     // the same run in process: the hand went through the same motion, up to the quantisation
-    test::TestHand reference(HandModel::default_model());
+    test::TestHand reference(default_hand_model());
     for (std::uint64_t k = 0; k < emulator.counters().cycles; ++k) {
       reference.read(s);
       pd(s, cmd);

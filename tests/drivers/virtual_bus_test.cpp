@@ -12,6 +12,7 @@
 #include "drivers/can_hand_backend.hpp"
 #include "drivers/socketcan.hpp"
 #include "drivers/virtual_bus.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl::can {
 namespace {
@@ -154,7 +155,7 @@ TEST(VirtualBus, ADriverWhoseBusGoesReportsABusErrorAndStopsSafely) {
   auto bus = std::make_unique<VirtualBus>(clock);
   auto host_end = bus->connect();
   auto hand_end = bus->connect();
-  auto backend = std::make_unique<CanHandBackend>(HandModel::default_model(), *host_end, clock,
+  auto backend = std::make_unique<CanHandBackend>(default_hand_model(), *host_end, clock,
                                                   default_config(BusMode::kFd));
   bus.reset();
   hand_end.reset();

@@ -19,6 +19,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "sim/object_catalogue.hpp"
 #include "trials/backend.hpp"
 #include "trials/campaign.hpp"
@@ -50,7 +51,7 @@ void check(const Campaign& campaign) {
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   // loaded once per process, as in the program
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   for (const sim::ObjectModel& object : sim::ObjectCatalogue::default_catalogue().objects())
     for (const FingerForm& form : hand.forms())
       for (const Approach approach : {Approach::kTop, Approach::kSide})

@@ -19,6 +19,7 @@
 #include "drivers/clock.hpp"
 #include "drivers/hand_emulator.hpp"
 #include "drivers/virtual_bus.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/drivers/test_hand.hpp"
 #include "tests/fuzz/fuzz_input.hpp"
 
@@ -112,14 +113,14 @@ constexpr std::size_t kQueue = 512;
 // the two ends of the link, each on a bus of its own, with a listener that takes what they send
 struct Link {
   explicit Link(BusMode bus)
-      : host_bus(clock, kQueue), hand_bus(clock, kQueue), hand(HandModel::default_model()) {
+      : host_bus(clock, kQueue), hand_bus(clock, kQueue), hand(default_hand_model()) {
     host_end = host_bus.connect();
     host_sink = host_bus.connect();
     hand_end = hand_bus.connect();
     hand_sink = hand_bus.connect();
     CanBackendConfig config = default_config(bus);
     config.connect_timeout = 0.01;
-    host = std::make_unique<CanHandBackend>(HandModel::default_model(), *host_end, clock, config);
+    host = std::make_unique<CanHandBackend>(default_hand_model(), *host_end, clock, config);
     EmulatorConfig emulated;
     emulated.bus = bus;
     emulator = std::make_unique<HandEmulator>(hand, *hand_end, clock, emulated);
@@ -203,7 +204,7 @@ void step(Link& link, std::uint8_t op, fuzz::Input& in, BusMode bus) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  (void)HandModel::default_model();
+  (void)default_hand_model();
   return 0;
 }
 

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "tests/controller/property.hpp"
@@ -21,7 +22,7 @@ namespace {
 class FailingHand final : public HandBackend {
  public:
   FailingHand(BackendStatus status, FaultCode code) : status_(status) { fault_.code = code; }
-  const HandModel& model() const noexcept override { return HandModel::default_model(); }
+  const HandModel& model() const noexcept override { return default_hand_model(); }
   double cycle_period() const noexcept override { return 0.001; }
   BackendStatus read(HandState& out) noexcept override {
     out.finger_count = model().finger_count();
@@ -37,7 +38,7 @@ class FailingHand final : public HandBackend {
 };
 
 struct Controlled {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   TrialPlan trial = plan_trial(TrialSpec{}, hand, ObjectCatalogue::default_catalogue());
   GraspController controller{hand, trial.plan, Strategy::kAdaptive, trial.params};
 };

@@ -7,6 +7,7 @@
 
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "render/success_map.hpp"
 #include "storage/database.hpp"
@@ -106,7 +107,7 @@ render::SuccessMap expected_map(const std::string& object, int form) {
   }
   const ObjectModel& o = ObjectCatalogue::default_catalogue().get(object);
   render::set_plan_geometry(
-      map, plan_grasp(HandModel::default_model(), form, Approach::kTop, expected_object(o)));
+      map, plan_grasp(default_hand_model(), form, Approach::kTop, expected_object(o)));
   return map;
 }
 

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "controller/errors.hpp"
+#include "protocol/data_files.hpp"
 #include "sim/object_catalogue.hpp"
 #include "sim/ode_support.hpp"
 #include "sim/scene.hpp"
@@ -19,7 +20,7 @@ namespace graspctl::sim {
 namespace {
 
 const HandModel& hand() {
-  return HandModel::default_model();
+  return default_hand_model();
 }
 
 // palm facing down at height z above the table origin (the top approach)

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "controller/errors.hpp"
+#include "protocol/data_files.hpp"
 
 namespace graspctl {
 namespace {
@@ -131,9 +132,9 @@ TEST(Trial, NamedParametersChangeTheWorldOfTheTrial) {
 // a finger that meets the object while the hand still descends touched before the closing began:
 // its contact time is negative (from the start of the closing), the others' positive
 TEST(Trial, ContactsDuringTheApproachHaveNegativeTimes) {
-  const int index = HandModel::default_model().form(2).fingers.at(1);
+  const int index = default_hand_model().form(2).fingers.at(1);
   const auto ix = static_cast<std::size_t>(index);
-  const auto th = static_cast<std::size_t>(HandModel::default_model().thumb());
+  const auto th = static_cast<std::size_t>(default_hand_model().thumb());
   // at +40 mm the stick stands under the index's open fingertip
   const TrialResult early = run_trial(stick_spec(Approach::kTop, Strategy::kAdaptive, 0.04, 0, 1));
   ASSERT_NE(early.outcome, Outcome::kError) << early.failure_reason;

@@ -8,6 +8,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "tests/trials/campaign_error.hpp"
@@ -278,8 +279,7 @@ TEST(Campaign, EveryPaperObjectGraspCanBePlanned) {
       spec.form = g.form;
       spec.approach = g.approach;
       spec.offset_x = x;
-      EXPECT_NO_THROW(
-          plan_trial(spec, HandModel::default_model(), ObjectCatalogue::default_catalogue()))
+      EXPECT_NO_THROW(plan_trial(spec, default_hand_model(), ObjectCatalogue::default_catalogue()))
           << g.object << " at " << x;
     }
   }

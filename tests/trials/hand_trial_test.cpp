@@ -15,6 +15,7 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "drivers/socketcan.hpp"
+#include "protocol/data_files.hpp"
 #include "sim/held_hand.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
@@ -117,7 +118,7 @@ TEST(HandTrial, EmulatorFingersCloseOnTheObjectAndTheVerdictIsTheOperators) {
   // the fingers closed on the object the emulated hand holds: both touched it, and squeezed
   EXPECT_TRUE(guide.grasped);
   const TrialMetrics& m = guide.measured.metrics;
-  const FingerForm& form = HandModel::default_model().form(2);
+  const FingerForm& form = default_hand_model().form(2);
   EXPECT_GE(m.first_contact_finger, 0);
   EXPECT_GT(m.first_contact_time, 0.0);
   for (int f : form.fingers) {
@@ -157,7 +158,7 @@ TEST(HandTrial, AClosingThatTimesOutIsStillJudged) {
   EXPECT_FALSE(guide.grasped);
   const TrialMetrics& m = guide.measured.metrics;
   EXPECT_EQ(m.first_contact_finger, -1);
-  for (int f : HandModel::default_model().form(2).fingers) {
+  for (int f : default_hand_model().form(2).fingers) {
     EXPECT_TRUE(std::isnan(m.contact_time[static_cast<std::size_t>(f)]));
     EXPECT_GE(m.grasp_force[static_cast<std::size_t>(f)], 0.0);  // measured, if small
   }
@@ -260,7 +261,7 @@ TEST(HandTrial, EmergencyStopMidClosingEndsAsErrorAndLeavesTheHandLimp) {
   EXPECT_EQ(link.driver().hand_mode(), can::HandMode::kEstop);
   // commands after the stop move nothing: the hand cycles with its motors off
   TorqueCommand push;
-  push.finger_count = HandModel::default_model().finger_count();
+  push.finger_count = default_hand_model().finger_count();
   push.tau.setConstant(0.2);
   for (int i = 0; i < 5; ++i) {
     EXPECT_NE(link.driver().write(push), BackendStatus::kOk);

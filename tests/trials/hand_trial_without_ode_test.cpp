@@ -9,6 +9,7 @@
 
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/data_files.hpp"
 #include "tests/drivers/test_hand.hpp"
 #include "trials/can_link.hpp"
 #include "trials/hand_trial.hpp"
@@ -47,7 +48,7 @@ HandTrialOptions short_script() {
 }
 
 TEST(HandTrialWithoutOde, RunsATrialThroughTheCanDriverAndTheEmulator) {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   test::TestHand served(hand);
   CanLink link(served, CanLinkConfig{});
   QuickGuide guide;
@@ -70,7 +71,7 @@ TEST(HandTrialWithoutOde, RunsATrialThroughTheCanDriverAndTheEmulator) {
 }
 
 TEST(HandTrialWithoutOde, RefusesWhatOnlyASimulatedWorldCanHonour) {
-  const HandModel& hand = HandModel::default_model();
+  const HandModel& hand = default_hand_model();
   test::TestHand served(hand);
   CanLink link(served, CanLinkConfig{});
   QuickGuide guide;
