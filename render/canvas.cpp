@@ -10,7 +10,8 @@ namespace graspctl::render {
 namespace {
 
 // points of an ellipse outline, fine enough that no facet is longer than about 2 pixels
-std::vector<Eigen::Vector2d> ellipse_points(Eigen::Vector2d c, Eigen::Vector2d r, double angle) {
+std::vector<Eigen::Vector2d> ellipse_points(const Eigen::Vector2d& c, const Eigen::Vector2d& r,
+                                            double angle) {
   const double longest = std::max(r.x(), r.y());
   const int n =
       std::clamp(static_cast<int>(std::ceil(2 * std::numbers::pi * longest / 2.0)), 24, 720);
@@ -84,7 +85,8 @@ void Canvas::stroke_rect(const Rect& r, Color color, double line_width) {
   stroke_polygon(pts, color, line_width);
 }
 
-void Canvas::line(Eigen::Vector2d a, Eigen::Vector2d b, Color color, double line_width) {
+void Canvas::line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Color color,
+                  double line_width) {
   const Eigen::Vector2d pts[] = {a, b};
   polyline(pts, color, line_width);
 }
@@ -146,13 +148,13 @@ void Canvas::stroke_polygon(std::span<const Eigen::Vector2d> points, Color color
   glEnd();
 }
 
-void Canvas::fill_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double angle,
+void Canvas::fill_ellipse(const Eigen::Vector2d& centre, const Eigen::Vector2d& radii, double angle,
                           Color color) {
   fill_polygon(ellipse_points(centre, radii, angle), color);
 }
 
-void Canvas::stroke_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double angle,
-                            Color color, double line_width) {
+void Canvas::stroke_ellipse(const Eigen::Vector2d& centre, const Eigen::Vector2d& radii,
+                            double angle, Color color, double line_width) {
   // a ring of quads between an inner and an outer ellipse: even width, no overlapping line ends
   const double half = line_width / 2;
   const auto outer = ellipse_points(centre, radii + Eigen::Vector2d::Constant(half), angle);
@@ -179,8 +181,8 @@ void Canvas::stroke_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, doubl
   glEnd();
 }
 
-void Canvas::arrow(Eigen::Vector2d from, Eigen::Vector2d to, Color color, double line_width,
-                   double head) {
+void Canvas::arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, Color color,
+                   double line_width, double head) {
   const Eigen::Vector2d d = to - from;
   const double len = d.norm();
   if (len < 1e-9) return;

@@ -51,18 +51,20 @@ class Canvas {
   void clear(Color color);
   void fill_rect(const Rect& rect, Color color);
   void stroke_rect(const Rect& rect, Color color, double line_width);
-  void line(Eigen::Vector2d a, Eigen::Vector2d b, Color color, double line_width);
+  void line(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Color color, double line_width);
   //! Connected line segments through the points.
   void polyline(std::span<const Eigen::Vector2d> points, Color color, double line_width);
   //! A filled convex polygon.
   void fill_polygon(std::span<const Eigen::Vector2d> points, Color color);
   void stroke_polygon(std::span<const Eigen::Vector2d> points, Color color, double line_width);
   //! An ellipse with semi-axes radii [pixels], turned by angle [rad] (screen x towards y).
-  void fill_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double angle, Color color);
-  void stroke_ellipse(Eigen::Vector2d centre, Eigen::Vector2d radii, double angle, Color color,
-                      double line_width);
+  void fill_ellipse(const Eigen::Vector2d& centre, const Eigen::Vector2d& radii, double angle,
+                    Color color);
+  void stroke_ellipse(const Eigen::Vector2d& centre, const Eigen::Vector2d& radii, double angle,
+                      Color color, double line_width);
   //! A shaft from `from` to `to` with a filled head of length head [pixels] at `to`.
-  void arrow(Eigen::Vector2d from, Eigen::Vector2d to, Color color, double line_width, double head);
+  void arrow(const Eigen::Vector2d& from, const Eigen::Vector2d& to, Color color, double line_width,
+             double head);
   //! Draws a UTF-8 string at size px [pixels]; pos is the anchor given by the alignments.
   void text(Eigen::Vector2d pos, std::string_view utf8, int px, Color color,
             HAlign h = HAlign::kLeft, VAlign v = VAlign::kBaseline, bool bold = false);

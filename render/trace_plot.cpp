@@ -21,8 +21,7 @@ std::vector<double> scaled(const std::vector<double>& v, double k) {
 }
 
 Color series_color(std::size_t i) {
-  constexpr std::size_t n = std::size(palette::kSeries);
-  return palette::kSeries[i % n];
+  return palette::kSeries[i % std::size(palette::kSeries)];
 }
 
 }  // namespace

@@ -581,9 +581,9 @@ void Scene::drive_palm() noexcept {
 namespace {
 
 struct CollideContext {
-  Scene::Impl* impl;
-  const HandModel* hand;
-  const PhysicsParams* physics;
+  Scene::Impl* impl = nullptr;
+  const HandModel* hand = nullptr;
+  const PhysicsParams* physics = nullptr;
   StepLoad load;
   bool object_on_table = false;
 };

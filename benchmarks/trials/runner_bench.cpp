@@ -26,7 +26,7 @@ std::filesystem::path run_each_iteration(benchmark::State& state, const Campaign
   const int jobs = static_cast<int>(state.range(0));
   check_campaign(campaign);
   const TrialFunction trial = trial_function("sim");
-  const std::filesystem::path path = test::temp_database_path("graspctl-runner-bench");
+  std::filesystem::path path = test::temp_database_path("graspctl-runner-bench");
   std::int64_t trials = 0;
   for (auto _ : state) {
     state.PauseTiming();

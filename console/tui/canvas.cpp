@@ -68,7 +68,7 @@ std::vector<std::string> wrap_text(std::string_view utf8, int width) {
     const std::string word(utf8.substr(pos, end - pos));
     pos = end + 1;
     if (word.empty()) continue;
-    if (!line.empty() && display_width(line + " " + word) > width) {
+    if (!line.empty() && display_width(line) + 1 + display_width(word) > width) {
       lines.push_back(line);
       line.clear();
     }
@@ -125,10 +125,10 @@ int TextCanvas::put(int y, int x, std::string_view utf8, Style style) {
     const int w = wcwidth(c) < 0 ? 1 : wcwidth(c);
     if (col + w > cols_) break;
     if (col >= 0) {
-      cells_[static_cast<std::size_t>(y * cols_ + col)] = Cell{c, style};
+      cells_[index(y, col)] = Cell{c, style};
       // the second column of a double-width character
       for (int k = 1; k < w; ++k)
-        cells_[static_cast<std::size_t>(y * cols_ + col + k)] = {L'\0', style};
+        cells_[index(y, col + k)] = {L'\0', style};
     }
     col += w;
   }
@@ -138,7 +138,7 @@ int TextCanvas::put(int y, int x, std::string_view utf8, Style style) {
 std::string TextCanvas::line(int y) const {
   std::wstring wide;
   for (int x = 0; x < cols_; ++x) {
-    const wchar_t c = cells_[static_cast<std::size_t>(y * cols_ + x)].ch;
+    const wchar_t c = cells_[index(y, x)].ch;
     if (c != L'\0') wide.push_back(c);
   }
   while (!wide.empty() && wide.back() == L' ')
@@ -165,7 +165,7 @@ std::string TextCanvas::text() const {
 }
 
 Style TextCanvas::style_at(int y, int x) const {
-  return cells_[static_cast<std::size_t>(y * cols_ + x)].style;
+  return cells_[index(y, x)].style;
 }
 
 }  // namespace graspctl::tui

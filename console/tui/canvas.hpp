@@ -83,6 +83,12 @@ class TextCanvas final : public Canvas {
     wchar_t ch = L' ';
     Style style;
   };
+  // the cell at row y, column x
+  std::size_t index(int y, int x) const noexcept {
+    return static_cast<std::size_t>(y) * static_cast<std::size_t>(cols_) +
+           static_cast<std::size_t>(x);
+  }
+
   int rows_;
   int cols_;
   std::vector<Cell> cells_;

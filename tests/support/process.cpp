@@ -15,8 +15,6 @@
 #include <sstream>
 #include <stdexcept>
 
-extern char** environ;
-
 namespace graspctl::test {
 namespace {
 

@@ -223,7 +223,7 @@ TEST(Sweep, RandomSweepsExpandToEveryCombinationOnceWithSeedsIndependentOfTheVal
     const int reps = std::uniform_int_distribution<int>(1, 2)(rng);
     const bool two_grasps = rng() % 2 == 0;
     const int x_max = std::uniform_int_distribution<int>(0, 2)(rng) * 10 - 10;  // -10, 0 or 10
-    const std::size_t cells = static_cast<std::size_t>((x_max + 10) / 10 + 1);
+    const auto cells = static_cast<std::size_t>((x_max + 10) / 10) + 1;
     const std::string text = fmt::format(
         "name = \"p{}\"\nobjects = [{}]\nforms = [2]\napproaches = [\"top\"]\nrepetitions = "
         "{}\nseed = {}\n[grid]\nx_mm = [-10, {}]\ny_mm = [0, 0]\nstep_mm = 10\n{}",
