@@ -13,7 +13,6 @@
 #include "controller/grasp_plan.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
-#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/sim_backend.hpp"

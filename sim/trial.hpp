@@ -18,7 +18,6 @@
 #include "controller/closing_rest.hpp"
 #include "controller/contact_detector.hpp"
 #include "controller/hand_model.hpp"
-#include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "protocol/trial_types.hpp"

@@ -26,8 +26,8 @@ class StorageFault : public ::testing::Test {
   static void SetUpTestSuite() {
     source = new TempDir;
     std::ofstream(*source / "fault.toml") << short_campaign("fault", 2, 2);
-    const Timed t = run_with_deadline({"campaign", "run", (*source / "fault.toml").string(),
-                                       "--db", (*source / "fault.db").string(), "--jobs", "2"});
+    const Timed t = run_with_deadline({"campaign", "run", (*source / "fault.toml").string(), "--db",
+                                       (*source / "fault.db").string(), "--jobs", "2"});
     ASSERT_EQ(t.status, 0) << t.err;
     // a plan that the file has not run yet, for the writes that meet the fault
     std::ofstream(*source / "more.toml") << short_campaign("more", 4, 3);
@@ -143,7 +143,7 @@ TEST_F(StorageFault, APageOfGarbage) {
   std::string bytes = read_file(db_);
   ASSERT_GT(bytes.size(), std::size_t{3} * 4096);
   std::mt19937 rng(3);
-  for (std::size_t i = 4096; i < 2 * 4096; ++i)
+  for (std::size_t i = 4096; i < std::size_t{2} * 4096; ++i)
     bytes[i] = static_cast<char>(rng());
   std::ofstream(db_, std::ios::binary | std::ios::trunc) << bytes;
   expect_refused(query(), {db_.string(), "damaged"});
