@@ -4,10 +4,10 @@
 // the torque command goes to zero within the documented deadline (docs/can-protocol.md,
 // "Watchdogs"; the worst of the runs is printed), the driver reports the fault, and recovery
 // re-syncs the command to the measured state before the hand moves again.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <random>
 
 #include "protocol/data_files.hpp"
@@ -17,6 +17,10 @@ namespace graspctl::can::test {
 namespace {
 
 constexpr int kRunsPerCase = 40;
+
+const char* bus_name(BusMode bus) {
+  return bus == BusMode::kFd ? "fd_1khz" : "classic_200hz";
+}
 
 // the host's control law: joints drawn to 0.3 rad
 TorqueCommand pd(const HandState& s, double target = 0.3) {
@@ -155,9 +159,10 @@ void run_cases(Fault fault) {
       run_case(1000 * static_cast<std::uint64_t>(fault) + static_cast<std::uint64_t>(k), bus, fault,
                worst);
     }
-    std::printf("%s, %s: worst time to zero torque %.3f ms of %d runs, lowest bus load %.2f\n",
-                to_string(fault), bus == BusMode::kFd ? "FD 1 kHz" : "classic 200 Hz", worst.ms,
-                kRunsPerCase, worst.load);
+    // the figures go to the test report (--gtest_output=xml), not to the console
+    const std::string key = fmt::format("{}_{}", to_string(fault), bus_name(bus));
+    testing::Test::RecordProperty(key + "_worst_ms", fmt::format("{:.3f}", worst.ms));
+    testing::Test::RecordProperty(key + "_lowest_load", fmt::format("{:.2f}", worst.load));
     EXPECT_GE(worst.load, 0.95);
   }
 }
@@ -197,8 +202,8 @@ TEST(CanFaults, HandGoesLimpWithinItsDeadlineWhenTheHostDiesUnderFullBusLoad) {
       EXPECT_LE(took_ms, (timeout + 2.0 * b.period_ns() * 1e-9) * 1e3);
       worst_ms = std::max(worst_ms, took_ms);
     }
-    std::printf("host dies, %s: worst time to limp motors %.3f ms of %d runs\n",
-                bus == BusMode::kFd ? "FD 1 kHz" : "classic 200 Hz", worst_ms, kRunsPerCase);
+    testing::Test::RecordProperty(fmt::format("host_dies_{}_worst_ms", bus_name(bus)),
+                                  fmt::format("{:.3f}", worst_ms));
   }
 }
 

@@ -9,7 +9,6 @@
 #include <sys/stat.h>
 
 #include <fstream>
-#include <iostream>
 #include <map>
 #include <string>
 #include <vector>
@@ -463,10 +462,10 @@ TEST(BadInput, EveryOneIsRefusedNamingWhatIsWrongAndChangingNothing) {
                     << t.err.substr(0, 600);
     }
   }
-  std::cout << fmt::format(
-      "[ figures  ] {} bad inputs tried, {} not refused cleanly; the "
-      "slowest took {:.2f} s\n",
-      inputs.size(), failed, slowest);
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("bad_inputs", static_cast<int>(inputs.size()));
+  RecordProperty("not_refused_cleanly", failed);
+  RecordProperty("slowest_seconds", fmt::format("{:.2f}", slowest));
   EXPECT_GE(inputs.size(), 100U);
 }
 

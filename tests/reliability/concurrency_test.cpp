@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <fstream>
-#include <iostream>
 #include <regex>
 #include <string>
 #include <thread>
@@ -68,8 +67,9 @@ TEST_F(Concurrency, TwoRunsAtOnceShareTheTrialsAndBothEndDone) {
   const std::string both = a.err() + b.err();
   EXPECT_NE(both.find("runs this campaign too"), std::string::npos) << both;
   expect_complete_and_single();
-  std::cout << fmt::format("[ figures  ] two runs at once: {} + {} trials\n", ran(a.err()),
-                           ran(b.err()));
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("first_run_trials", ran(a.err()));
+  RecordProperty("second_run_trials", ran(b.err()));
 }
 
 TEST_F(Concurrency, AKilledRunsTrialsAreTakenOverByTheNext) {
@@ -117,7 +117,7 @@ TEST_F(Concurrency, ReadersInALoopBesideARunAlwaysSucceed) {
   EXPECT_EQ(run.wait(std::chrono::seconds(0)), 0) << run.err();
   EXPECT_GT(reads, 3);
   expect_complete_and_single();
-  std::cout << fmt::format("[ figures  ] {} reads beside a run, none failed\n", reads);
+  RecordProperty("reads_beside_a_run", reads);
 }
 
 }  // namespace

@@ -10,7 +10,6 @@
 
 #include <chrono>
 #include <fstream>
-#include <iostream>
 #include <random>
 #include <string>
 #include <thread>
@@ -111,11 +110,12 @@ TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
   EXPECT_EQ(result_rows(db), reference_rows_);
   EXPECT_EQ(integrity(db), "ok");
   EXPECT_EQ(runners_and_claims(db), std::make_pair(0LL, 0LL));
-  std::cout << fmt::format(
-      "[ figures  ] {} kills within {:.2f} s of a start, results stored after each: {}; "
-      "reference run {:.1f} s, resume {:.1f} s\n",
-      kills, idle.seconds + 2.0 * trial_s, fmt::join(progress, " "), reference_seconds_,
-      resume.seconds);
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("kills", kills);
+  RecordProperty("kill_window_seconds", fmt::format("{:.2f}", idle.seconds + 2.0 * trial_s));
+  RecordProperty("results_after_each_kill", fmt::format("{}", fmt::join(progress, " ")));
+  RecordProperty("reference_seconds", fmt::format("{:.1f}", reference_seconds_));
+  RecordProperty("resume_seconds", fmt::format("{:.1f}", resume.seconds));
 }
 
 // the reference file as a graspctl of schema version 4 left it (version 5 only added tables)
@@ -166,10 +166,9 @@ TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
   ASSERT_EQ(resume.status, 0) << resume.err;
   EXPECT_EQ(count_of(db, "PRAGMA user_version"), 5);
   EXPECT_EQ(result_rows(db), reference_rows_);
-  std::cout << fmt::format(
-      "[ figures  ] {} kills during a run that migrates ({:.2f} s whole): {} "
-      "after the migration's commit, {} before\n",
-      kKills, migrating_run_s, migrated_before, kKills - migrated_before);
+  RecordProperty("migrating_run_seconds", fmt::format("{:.2f}", migrating_run_s));
+  RecordProperty("kills_after_the_migration", migrated_before);
+  RecordProperty("kills_before_the_migration", kKills - migrated_before);
 }
 
 TEST_F(Crash, TwentyKillsDuringAnExportLeaveTheDatabaseAndTheOutputWhole) {
@@ -204,10 +203,9 @@ TEST_F(Crash, TwentyKillsDuringAnExportLeaveTheDatabaseAndTheOutputWhole) {
     for (const auto& e : std::filesystem::directory_iterator(out.parent_path()))
       std::filesystem::remove(e.path());
   }
-  std::cout << fmt::format(
-      "[ figures  ] {} kills during an export ({:.2f} s whole): {} left the "
-      "whole output, {} none\n",
-      kKills, whole.seconds, complete, kKills - complete);
+  RecordProperty("export_seconds", fmt::format("{:.2f}", whole.seconds));
+  RecordProperty("kills_that_left_the_whole_output", complete);
+  RecordProperty("kills_that_left_no_output", kKills - complete);
 }
 
 }  // namespace

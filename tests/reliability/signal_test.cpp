@@ -9,7 +9,6 @@
 
 #include <chrono>
 #include <fstream>
-#include <iostream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -67,10 +66,9 @@ TEST_P(Signals, StopAfterTheTrialsInProgressStoredAndTellTheTruth) {
   const Timed resume = run_with_deadline(run_args(), 120.0);
   ASSERT_EQ(resume.status, 0) << resume.err;
   EXPECT_EQ(count_of(db_, "SELECT count(*) FROM results"), 24);
-  std::cout << fmt::format(
-      "[ figures  ] {}: stopped {:.2f} s after the signal, {} trials stored "
-      "by then\n",
-      GetParam() == SIGINT ? "SIGINT" : "SIGTERM", seconds, after);
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("seconds_to_stop", fmt::format("{:.2f}", seconds));
+  RecordProperty("trials_stored_by_then", static_cast<int>(after));
 }
 
 INSTANTIATE_TEST_SUITE_P(IntAndTerm, Signals, ::testing::Values(SIGINT, SIGTERM),
@@ -102,7 +100,7 @@ TEST_F(DoubleSignal, TwoQuickSigintsEndAtOnceAndLeaveNoFilesBehind) {
   const Timed resume = run_with_deadline(run_args(), 120.0);
   ASSERT_EQ(resume.status, 0) << resume.err;
   EXPECT_EQ(count_of(db_, "SELECT count(*) FROM results"), 24);
-  std::cout << fmt::format("[ figures  ] two SIGINTs: ended {:.3f} s after the first\n", seconds);
+  RecordProperty("seconds_to_stop", fmt::format("{:.3f}", seconds));
 }
 
 }  // namespace

@@ -126,10 +126,9 @@ TEST_F(StorageFault, AFullDiskStopsTheRunKeepingWhatItStored) {
   const Timed resume = run_with_deadline(run_more(), 120.0);
   ASSERT_EQ(resume.status, 0) << resume.err;
   EXPECT_EQ(count_of(db_, "SELECT count(*) FROM results"), 8 + 24);
-  std::cout << fmt::format(
-      "[ figures  ] a limit of {} KiB: {} results stored before the fault, "
-      "message: {}",
-      limit_kb, kept - 8, t.err);
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("limit_kib", limit_kb);
+  RecordProperty("results_stored_before_the_fault", static_cast<int>(kept - 8));
 }
 
 TEST_F(StorageFault, ATruncatedFile) {
