@@ -13,7 +13,7 @@
 #include <string>
 
 #include "tests/controller/property.hpp"
-#include "tests/drivers/trial_compare.hpp"
+#include "tests/support/trial_compare.hpp"
 
 namespace graspctl::cluster {
 namespace {

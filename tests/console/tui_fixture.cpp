@@ -6,6 +6,7 @@
 
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/trial_builders.hpp"
 
 namespace graspctl::test {
 
@@ -49,24 +50,10 @@ void write_fixture_db(const std::filesystem::path& path) {
   Database db = Database::open(path, Database::Mode::kCreate);
   TrialStore store(db);
 
-  std::vector<PlannedTrial> plan;
-  int position = 0;
-  for (double x = -kFixtureHalfRangeMm; x <= kFixtureHalfRangeMm + 1e-9; x += kFixtureStepMm) {
-    for (double y = -kFixtureHalfRangeMm; y <= kFixtureHalfRangeMm + 1e-9; y += kFixtureStepMm) {
-      for (const char* strategy : {"adaptive", "non_adaptive"}) {
-        PlannedTrial t;
-        t.position = position++;
-        t.object = "glue_stick";
-        t.form = 2;
-        t.approach = "top";
-        t.strategy = strategy;
-        t.offset_x_mm = x;
-        t.offset_y_mm = y;
-        t.seed = 1000 + position / 2;
-        plan.push_back(t);
-      }
-    }
-  }
+  test::TrialGrid grid;
+  grid.x_mm = grid.y_mm = test::offsets_mm(kFixtureHalfRangeMm, kFixtureStepMm);
+  grid.first_seed = 1000;
+  const std::vector<PlannedTrial> plan = test::grid_trials(grid);
   const CampaignInfo fig5 =
       store.create_campaign(info("fig5-mini", "glue stick from the top"), plan);
   for (const PlannedTrial& t : store.planned_trials(fig5.id, true)) {
@@ -77,7 +64,7 @@ void write_fixture_db(const std::filesystem::path& path) {
   }
 
   std::vector<PlannedTrial> side;
-  position = 0;
+  int position = 0;
   for (int rep = 0; rep < 4; ++rep) {
     for (double x = -kFixtureHalfRangeMm; x <= kFixtureHalfRangeMm + 1e-9; x += kFixtureStepMm) {
       PlannedTrial t;

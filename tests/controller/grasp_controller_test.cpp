@@ -22,12 +22,8 @@ namespace {
 using testing::ModelSim;
 using testing::property_cases;
 
-const HandModel& hand() {
-  return default_hand_model();
-}
-
 GraspPlan glue_stick_plan(int form = 2) {
-  return plan_grasp(hand(), form, Approach::kTop, ExpectedObject{0.015, 0.11, 0.02});
+  return plan_grasp(default_hand_model(), form, Approach::kTop, ExpectedObject{0.015, 0.11, 0.02});
 }
 
 // runs the loop: controller and model, closing after start_after cycles
@@ -39,7 +35,7 @@ struct Loop {
   double displacement_at_grasp = std::numeric_limits<double>::quiet_NaN();
 
   Loop(const GraspPlan& plan, Strategy s, const ControllerParams& p, std::uint64_t seed)
-      : controller(hand(), plan, s, p), sim(hand(), seed) {
+      : controller(default_hand_model(), plan, s, p), sim(default_hand_model(), seed) {
     sim.coriolis = false;
     sim.substeps = 5;
     sim.state.q = plan.open_posture();
@@ -63,7 +59,7 @@ struct Loop {
     }
   }
   double tip_error(int f) const {
-    const Eigen::Vector3d tip = fingertip_position(hand(), f, sim.state.q.col(f));
+    const Eigen::Vector3d tip = fingertip_position(default_hand_model(), f, sim.state.q.col(f));
     return (tip - controller.diagnostics().fingers[static_cast<std::size_t>(f)].tip_desired).norm();
   }
 };
@@ -75,7 +71,7 @@ TEST(GraspController, HoldsTheOpenPostureUntilToldToClose) {
   loop.sim.state.q.col(0) += Eigen::Vector3d(0.05, 0.1, 0.1);
   loop.run(1500, 1 << 30);
   EXPECT_EQ(loop.controller.phase(), GraspPhase::kOpen);
-  for (int f = 0; f < hand().finger_count(); ++f)
+  for (int f = 0; f < default_hand_model().finger_count(); ++f)
     EXPECT_LT((loop.sim.state.q.col(f) - plan.fingers[static_cast<std::size_t>(f)].q_open).norm(),
               0.01)
         << f;
@@ -93,7 +89,8 @@ TEST(GraspController, ClosesAlongThePlannedTrajectoriesAndGraspsTheExpectedObjec
       const int f = plan.form[static_cast<std::size_t>(k)];
       EXPECT_LT(loop.tip_error(f), 0.003) << to_string(s) << " finger " << f;
       const FingerPlan& fp = plan.fingers[static_cast<std::size_t>(f)];
-      const Eigen::Vector3d tip = fingertip_position(hand(), f, loop.sim.state.q.col(f));
+      const Eigen::Vector3d tip =
+          fingertip_position(default_hand_model(), f, loop.sim.state.q.col(f));
       const Eigen::Vector3d off = tip - fp.open_point;
       EXPECT_LT((off - off.dot(fp.closing_direction) * fp.closing_direction).norm(), 0.003);
       EXPECT_GT(off.dot(fp.closing_direction), 0.01);
@@ -110,8 +107,8 @@ TEST(GraspController, ClosesAlongThePlannedTrajectoriesAndGraspsTheExpectedObjec
 // k_p = 0) and the springs draw the other finger onto the object where it really is
 TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject) {
   const GraspPlan plan = glue_stick_plan();
-  const int thumb = hand().thumb();
-  const int index = hand().finger_index("index");
+  const int thumb = default_hand_model().thumb();
+  const int index = default_hand_model().finger_index("index");
   Loop loop(plan, Strategy::kAdaptive, ControllerParams{}, 3);
   // the object sits 25 mm towards the thumb: the thumb touches first
   loop.place(plan, -0.025, 0.0);
@@ -132,8 +129,9 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
         if (!saw_drawn) q_tc = d.fingers[static_cast<std::size_t>(thumb)].q_desired;
         ASSERT_EQ(d.fingers[static_cast<std::size_t>(thumb)].q_desired, q_tc);
         saw_drawn = true;
-        const Eigen::Vector3d v = fingertip_jacobian(hand(), index, loop.sim.state.q.col(index)) *
-                                  loop.sim.state.dq.col(index);
+        const Eigen::Vector3d v =
+            fingertip_jacobian(default_hand_model(), index, loop.sim.state.q.col(index)) *
+            loop.sim.state.dq.col(index);
         fastest_drawn = std::max(fastest_drawn, v.norm());
       }
     } else {
@@ -152,7 +150,8 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
   // the unplanned motion of the object is small: the thumb yielded instead of pushing
   EXPECT_LT(loop.displacement_at_grasp, 0.004);
   // the index met the object where it really is, 25 mm short of its planned point
-  const Eigen::Vector3d tip = fingertip_position(hand(), index, loop.sim.state.q.col(index));
+  const Eigen::Vector3d tip =
+      fingertip_position(default_hand_model(), index, loop.sim.state.q.col(index));
   EXPECT_NEAR((tip.head<2>() - loop.sim.centre).norm(), 0.015 + 0.009, 0.004);
   EXPECT_GT((tip - plan.fingers[static_cast<std::size_t>(index)].grasp_point).norm(), 0.015);
   // once grasped, the rest lengths ramp down by preload plus squeeze
@@ -167,7 +166,7 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
 // literal law), and the drawn finger moves much faster
 TEST(GraspController, WithoutDrawingSpeedTheRestLengthsJumpToTheirTargets) {
   const GraspPlan plan = glue_stick_plan();
-  const int index = hand().finger_index("index");
+  const int index = default_hand_model().finger_index("index");
   ControllerParams p;
   p.drawing_speed = 0.0;
   Loop loop(plan, Strategy::kAdaptive, p, 3);
@@ -181,8 +180,9 @@ TEST(GraspController, WithoutDrawingSpeedTheRestLengthsJumpToTheirTargets) {
     if (d.fingers[static_cast<std::size_t>(index)].mode != FingerMode::kDrawn) continue;
     drawn = true;
     ASSERT_NEAR(d.springs[0].rest_length, plan.rest_lengths[0] - p.contact_preload, 1e-12);
-    const Eigen::Vector3d v = fingertip_jacobian(hand(), index, loop.sim.state.q.col(index)) *
-                              loop.sim.state.dq.col(index);
+    const Eigen::Vector3d v =
+        fingertip_jacobian(default_hand_model(), index, loop.sim.state.q.col(index)) *
+        loop.sim.state.dq.col(index);
     fastest = std::max(fastest, v.norm());
   }
   EXPECT_TRUE(drawn);
@@ -193,7 +193,7 @@ TEST(GraspController, WithoutDrawingSpeedTheRestLengthsJumpToTheirTargets) {
 // the baseline: whatever it touches, every finger keeps driving to its planned point
 TEST(GraspController, NonAdaptiveKeepsDrivingToItsPlannedPointsThroughAContact) {
   const GraspPlan plan = glue_stick_plan();
-  const int thumb = hand().thumb();
+  const int thumb = default_hand_model().thumb();
   for (double offset : {-0.025, 0.025}) {
     Loop loop(plan, Strategy::kNonAdaptive, ControllerParams{}, 4);
     loop.place(plan, offset, 0.0);
@@ -201,13 +201,14 @@ TEST(GraspController, NonAdaptiveKeepsDrivingToItsPlannedPointsThroughAContact) 
     const Diagnostics& d = loop.controller.diagnostics();
     ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
     // the first finger touched long before the end and still never went compliant
-    const int first = offset < 0 ? thumb : hand().finger_index("index");
+    const int first = offset < 0 ? thumb : default_hand_model().finger_index("index");
     EXPECT_LT(d.fingers[static_cast<std::size_t>(first)].contact_time, 0.5);
     for (int k = 0; k < plan.form_size; ++k) {
       const int f = plan.form[static_cast<std::size_t>(k)];
       EXPECT_EQ(d.fingers[static_cast<std::size_t>(f)].mode, FingerMode::kGrasp);
       // both fingertips ended near their planned grasp points, having pushed the object there
-      const Eigen::Vector3d tip = fingertip_position(hand(), f, loop.sim.state.q.col(f));
+      const Eigen::Vector3d tip =
+          fingertip_position(default_hand_model(), f, loop.sim.state.q.col(f));
       EXPECT_LT((tip - plan.fingers[static_cast<std::size_t>(f)].grasp_point).norm(), 0.004) << f;
     }
     // the object was pushed back to the expected place: the unplanned motion of the paper
@@ -220,9 +221,10 @@ TEST(GraspController, NonAdaptiveKeepsDrivingToItsPlannedPointsThroughAContact) 
 // pushes the index off its line while the impedance holds it, and throws it round the bottle
 // when the first contact releases the impedance (the index then never touched the bottle)
 TEST(GraspController, CollisionSpringsAreSlackAlongThePlannedTrajectoriesOfFiveFingers) {
-  const GraspPlan plan = plan_grasp(hand(), 5, Approach::kTop, ExpectedObject{0.025, 0.20, 0.13});
-  const int index = hand().finger_index("index");
-  const int middle = hand().finger_index("middle");
+  const GraspPlan plan =
+      plan_grasp(default_hand_model(), 5, Approach::kTop, ExpectedObject{0.025, 0.20, 0.13});
+  const int index = default_hand_model().finger_index("index");
+  const int middle = default_hand_model().finger_index("middle");
   // the plan does fan index and middle closer than l_safe: the case this test is about
   ASSERT_LT((plan.fingers[static_cast<std::size_t>(index)].grasp_point -
              plan.fingers[static_cast<std::size_t>(middle)].grasp_point)
@@ -241,7 +243,8 @@ TEST(GraspController, CollisionSpringsAreSlackAlongThePlannedTrajectoriesOfFiveF
     }
     const FingerPlan& fp = plan.fingers[static_cast<std::size_t>(index)];
     const Eigen::Vector3d off =
-        fingertip_position(hand(), index, loop.sim.state.q.col(index)) - fp.open_point;
+        fingertip_position(default_hand_model(), index, loop.sim.state.q.col(index)) -
+        fp.open_point;
     worst_off_line = std::max(worst_off_line,
                               (off - off.dot(fp.closing_direction) * fp.closing_direction).norm());
   }
@@ -289,16 +292,16 @@ TEST(GraspController, ReleaseReturnsEveryFingerToItsOpenPosture) {
   loop.controller.release(loop.sim.state.time);
   loop.run(1500, -1);
   EXPECT_EQ(loop.controller.phase(), GraspPhase::kReleased);
-  for (int f = 0; f < hand().finger_count(); ++f)
+  for (int f = 0; f < default_hand_model().finger_count(); ++f)
     EXPECT_LT((loop.sim.state.q.col(f) - plan.fingers[static_cast<std::size_t>(f)].q_open).norm(),
               0.02);
 }
 
 TEST(GraspController, GravityIsCompensatedInAnyPalmOrientation) {
   const GraspPlan plan = glue_stick_plan();
-  GraspController c(hand(), plan, Strategy::kAdaptive, ControllerParams{});
+  GraspController c(default_hand_model(), plan, Strategy::kAdaptive, ControllerParams{});
   HandState s;
-  s.finger_count = hand().finger_count();
+  s.finger_count = default_hand_model().finger_count();
   s.q = plan.open_posture();
   TorqueCommand cmd;
   c.step(s, cmd);
@@ -306,9 +309,9 @@ TEST(GraspController, GravityIsCompensatedInAnyPalmOrientation) {
   const Eigen::Vector3d g(0.0, kStandardGravity, 0.0);
   c.set_gravity(g);
   c.step(s, cmd);
-  for (int f = 0; f < hand().finger_count(); ++f) {
+  for (int f = 0; f < default_hand_model().finger_count(); ++f) {
     const Eigen::Vector3d expected =
-        gravity_torque(hand().finger(f), s.q.col(f), g) + without.col(f);
+        gravity_torque(default_hand_model().finger(f), s.q.col(f), g) + without.col(f);
     EXPECT_LT((cmd.tau.col(f) - expected).norm(), 1e-12) << f;
   }
 }
@@ -316,7 +319,7 @@ TEST(GraspController, GravityIsCompensatedInAnyPalmOrientation) {
 // property: no NaN leaves a step, whatever comes in
 TEST(GraspController, NoNaNLeavesAStep) {
   const GraspPlan plan = glue_stick_plan(3);
-  GraspController c(hand(), plan, Strategy::kAdaptive, ControllerParams{});
+  GraspController c(default_hand_model(), plan, Strategy::kAdaptive, ControllerParams{});
   std::mt19937_64 rng(23);
   std::uniform_real_distribution<double> wild(-50.0, 50.0);
   std::uniform_int_distribution<int> pick(0, 9);
@@ -325,7 +328,7 @@ TEST(GraspController, NoNaNLeavesAStep) {
   for (int i = 0; i < property_cases(20000); ++i) {
     if (i == 100) c.start_closing(i * 1e-3);
     HandState s;
-    s.finger_count = hand().finger_count();
+    s.finger_count = default_hand_model().finger_count();
     s.time = i * 1e-3;
     for (int f = 0; f < kMaxFingers; ++f) {
       for (int j = 0; j < kDofPerFinger; ++j) {
@@ -354,11 +357,11 @@ TEST(GraspController, NoNaNLeavesAStep) {
     }
     const StepStatus st = c.step(s, cmd);
     ASSERT_TRUE(cmd.tau.allFinite()) << "cycle " << i;
-    ASSERT_EQ(cmd.finger_count, hand().finger_count());
-    for (int f = 0; f < hand().finger_count(); ++f)
+    ASSERT_EQ(cmd.finger_count, default_hand_model().finger_count());
+    for (int f = 0; f < default_hand_model().finger_count(); ++f)
       for (int j = 0; j < kDofPerFinger; ++j)
         ASSERT_LE(std::abs(cmd.tau(j, f)),
-                  hand().finger(f).joints[static_cast<std::size_t>(j)].max_torque);
+                  default_hand_model().finger(f).joints[static_cast<std::size_t>(j)].max_torque);
     if (st == StepStatus::kBadMeasurement) {
       ++bad;
       ASSERT_EQ(cmd.tau.norm(), 0.0);
@@ -374,7 +377,7 @@ TEST(GraspController, InvalidSetUpIsRefusedNamingTheParameter) {
   ControllerParams p;
   p.grasp_stiffness = -1.0;
   try {
-    GraspController c(hand(), plan, Strategy::kAdaptive, p);
+    GraspController c(default_hand_model(), plan, Strategy::kAdaptive, p);
     FAIL() << "accepted a negative stiffness";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("grasp_stiffness"), std::string::npos) << e.what();
@@ -382,7 +385,7 @@ TEST(GraspController, InvalidSetUpIsRefusedNamingTheParameter) {
   ControllerParams q;
   q.contact_window = 0;
   try {
-    GraspController c(hand(), plan, Strategy::kAdaptive, q);
+    GraspController c(default_hand_model(), plan, Strategy::kAdaptive, q);
     FAIL() << "accepted an empty window";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("contact_window"), std::string::npos) << e.what();
@@ -390,16 +393,19 @@ TEST(GraspController, InvalidSetUpIsRefusedNamingTheParameter) {
   // a plan that does not belong to the model
   GraspPlan broken = plan;
   broken.form[1] = 2;
-  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
-               ConfigError);
+  EXPECT_THROW(
+      GraspController(default_hand_model(), broken, Strategy::kAdaptive, ControllerParams{}),
+      ConfigError);
   broken = plan;
   broken.finger_count = 4;
-  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
-               ConfigError);
+  EXPECT_THROW(
+      GraspController(default_hand_model(), broken, Strategy::kAdaptive, ControllerParams{}),
+      ConfigError);
   broken = plan;
   broken.fingers[0].q_open(1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW(GraspController(hand(), broken, Strategy::kAdaptive, ControllerParams{}),
-               ConfigError);
+  EXPECT_THROW(
+      GraspController(default_hand_model(), broken, Strategy::kAdaptive, ControllerParams{}),
+      ConfigError);
 }
 
 }  // namespace

@@ -14,10 +14,6 @@
 namespace graspctl {
 namespace {
 
-const HandModel& hand() {
-  return default_hand_model();
-}
-
 // the glue stick (30 mm) and the spray bottle (50 mm) of the paper, grasped near the top from
 // above and at mid-height from the side
 ExpectedObject glue_stick(Approach a) {
@@ -47,14 +43,14 @@ std::vector<Case> cases() {
 
 TEST(GraspPlan, OpenPostureIsTheOpenDistanceApartWithinTheLimits) {
   for (const Case& c : cases()) {
-    const GraspPlan p = plan_grasp(hand(), c.form, c.approach, c.object);
-    const int thumb = hand().thumb();
+    const GraspPlan p = plan_grasp(default_hand_model(), c.form, c.approach, c.object);
+    const int thumb = default_hand_model().thumb();
     ASSERT_EQ(p.form_size, c.form);
     for (int k = 0; k < p.form_size; ++k) {
       const int f = p.form[static_cast<std::size_t>(k)];
       const FingerPlan& fp = p.fingers[static_cast<std::size_t>(f)];
       ASSERT_TRUE(fp.in_form);
-      const FingerModel& fm = hand().finger(f);
+      const FingerModel& fm = default_hand_model().finger(f);
       // within the joint limits, and the open point is where the posture puts the fingertip
       EXPECT_LT((clamp_to_joint_limits(fm, fp.q_open) - fp.q_open).norm(), 1e-15);
       EXPECT_LT((clamp_to_joint_limits(fm, fp.q_grasp) - fp.q_grasp).norm(), 1e-15);
@@ -64,8 +60,8 @@ TEST(GraspPlan, OpenPostureIsTheOpenDistanceApartWithinTheLimits) {
         // the tip surfaces 120 mm apart along the closing direction
         const double centres =
             fp.open_point.x() - p.fingers[static_cast<std::size_t>(thumb)].open_point.x();
-        EXPECT_NEAR(centres - fm.tip_radius - hand().finger(thumb).tip_radius, hand().open_gap(),
-                    1e-6)
+        EXPECT_NEAR(centres - fm.tip_radius - default_hand_model().finger(thumb).tip_radius,
+                    default_hand_model().open_gap(), 1e-6)
             << fm.name;
       }
     }
@@ -75,20 +71,20 @@ TEST(GraspPlan, OpenPostureIsTheOpenDistanceApartWithinTheLimits) {
 
 TEST(GraspPlan, GraspPointsLieOnTheExpectedSurfaceAlongStraightClosingLines) {
   for (const Case& c : cases()) {
-    const GraspPlan p = plan_grasp(hand(), c.form, c.approach, c.object);
+    const GraspPlan p = plan_grasp(default_hand_model(), c.form, c.approach, c.object);
     for (int k = 0; k < p.form_size; ++k) {
       const int f = p.form[static_cast<std::size_t>(k)];
       const FingerPlan& fp = p.fingers[static_cast<std::size_t>(f)];
-      const double reach = c.object.radius + hand().finger(f).tip_radius;
+      const double reach = c.object.radius + default_hand_model().finger(f).tip_radius;
       // distance from the object's axis in the object frame: the fingertip sphere touches it
       const Eigen::Vector3d o = p.to_object(fp.grasp_point);
-      EXPECT_NEAR(o.head<2>().norm(), reach, 1e-9) << hand().finger(f).name;
+      EXPECT_NEAR(o.head<2>().norm(), reach, 1e-9) << default_hand_model().finger(f).name;
       EXPECT_GT(o.z(), 0.0);
       EXPECT_LT(o.z(), c.object.height);
       // the fingertip closes horizontally along the object frame's x axis
       const Eigen::Vector3d dir = p.object_T_palm.linear() * fp.closing_direction;
       EXPECT_NEAR(std::abs(dir.x()), 1.0, 1e-9);
-      EXPECT_EQ(dir.x() > 0.0, f == hand().thumb());
+      EXPECT_EQ(dir.x() > 0.0, f == default_hand_model().thumb());
       EXPECT_NEAR(fp.trajectory_length, (fp.grasp_point - fp.open_point).norm(), 1e-15);
       EXPECT_LT((p.trajectory_point(f, 1.0) - fp.grasp_point).norm(), 1e-15);
       EXPECT_LT((p.trajectory_point(f, 0.0) - fp.open_point).norm(), 1e-15);
@@ -100,7 +96,7 @@ TEST(GraspPlan, GraspPointsLieOnTheExpectedSurfaceAlongStraightClosingLines) {
     for (int k = 1; k < p.form_size; ++k) {
       const int f = p.form[static_cast<std::size_t>(k)];
       EXPECT_NEAR(p.rest_lengths[static_cast<std::size_t>(k - 1)],
-                  (p.fingers[static_cast<std::size_t>(hand().thumb())].grasp_point -
+                  (p.fingers[static_cast<std::size_t>(default_hand_model().thumb())].grasp_point -
                    p.fingers[static_cast<std::size_t>(f)].grasp_point)
                       .norm(),
                   1e-15);
@@ -109,7 +105,8 @@ TEST(GraspPlan, GraspPointsLieOnTheExpectedSurfaceAlongStraightClosingLines) {
 }
 
 TEST(GraspPlan, PalmPoseFacesDownFromTheTopAndSidewaysFromTheSide) {
-  const GraspPlan top = plan_grasp(hand(), 2, Approach::kTop, glue_stick(Approach::kTop));
+  const GraspPlan top =
+      plan_grasp(default_hand_model(), 2, Approach::kTop, glue_stick(Approach::kTop));
   const Eigen::Matrix3d rt = top.object_T_palm.linear();
   EXPECT_LT((rt.col(2) + Eigen::Vector3d::UnitZ()).norm(), 1e-12);  // palm z points down
   EXPECT_LT((rt.col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-12);  // closing along x
@@ -118,7 +115,8 @@ TEST(GraspPlan, PalmPoseFacesDownFromTheTopAndSidewaysFromTheSide) {
   const Eigen::Vector3d axis = top.to_object(top.palm_p_object);
   EXPECT_LT((axis - Eigen::Vector3d(0, 0, glue_stick(Approach::kTop).grasp_height)).norm(), 1e-12);
 
-  const GraspPlan side = plan_grasp(hand(), 2, Approach::kSide, glue_stick(Approach::kSide));
+  const GraspPlan side =
+      plan_grasp(default_hand_model(), 2, Approach::kSide, glue_stick(Approach::kSide));
   const Eigen::Matrix3d rs = side.object_T_palm.linear();
   EXPECT_NEAR(rs.col(2).z(), 0.0, 1e-12);  // the palm faces the object horizontally
   EXPECT_LT((rs.col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
@@ -129,17 +127,18 @@ TEST(GraspPlan, PalmPoseFacesDownFromTheTopAndSidewaysFromTheSide) {
 }
 
 TEST(GraspPlan, TopViewShowsTheFootprintsAndTrajectoriesFromAbove) {
-  const GraspPlan p = plan_grasp(hand(), 3, Approach::kTop, glue_stick(Approach::kTop));
+  const GraspPlan p =
+      plan_grasp(default_hand_model(), 3, Approach::kTop, glue_stick(Approach::kTop));
   for (int f = 0; f < p.finger_count; ++f) {
     const TopViewFinger& v = p.top_view[static_cast<std::size_t>(f)];
     const FingerPlan& fp = p.fingers[static_cast<std::size_t>(f)];
     EXPECT_EQ(v.in_form, fp.in_form);
     EXPECT_LT((v.footprint - p.to_object(fp.open_point).head<2>()).norm(), 1e-15);
     EXPECT_LT((v.arrow_to - p.to_object(fp.grasp_point).head<2>()).norm(), 1e-15);
-    EXPECT_EQ(v.footprint_radius, hand().finger(f).tip_radius);
+    EXPECT_EQ(v.footprint_radius, default_hand_model().finger(f).tip_radius);
     if (fp.in_form) {
       // open footprints are half the opening and a tip radius from the expected centre along x
-      EXPECT_NEAR(std::abs(v.footprint.x()), hand().open_half_width(f), 1e-6);
+      EXPECT_NEAR(std::abs(v.footprint.x()), default_hand_model().open_half_width(f), 1e-6);
     }
   }
   // fingers outside the form are parked, and do not move
@@ -150,7 +149,7 @@ TEST(GraspPlan, TopViewShowsTheFootprintsAndTrajectoriesFromAbove) {
 TEST(GraspPlan, ImpossibleGraspsAreRefusedWithAClearMessage) {
   auto message = [](int form, Approach a, ExpectedObject o) {
     try {
-      plan_grasp(hand(), form, a, o);
+      plan_grasp(default_hand_model(), form, a, o);
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }

@@ -19,12 +19,8 @@ namespace {
 using testing::property_cases;
 using testing::random_posture;
 
-const HandModel& hand() {
-  return default_hand_model();
-}
-
 TEST(Kinematics, StraightFingerPointsAlongItsBaseAxis) {
-  for (const FingerModel& f : hand().fingers()) {
+  for (const FingerModel& f : default_hand_model().fingers()) {
     const double length = f.links[0].length + f.links[1].length + f.links[2].length;
     const Eigen::Vector3d expected =
         f.palm_T_base.translation() + f.palm_T_base.linear().col(2) * length;
@@ -33,7 +29,7 @@ TEST(Kinematics, StraightFingerPointsAlongItsBaseAxis) {
 }
 
 TEST(Kinematics, FlexionBendsTowardsTheBaseXAxisAndAbductionAboutIt) {
-  const FingerModel& f = hand().finger(hand().finger_index("index"));
+  const FingerModel& f = default_hand_model().finger(default_hand_model().finger_index("index"));
   const Eigen::Vector3d base_x = f.palm_T_base.linear().col(0);
   const Eigen::Vector3d straight = fingertip_position(f, Eigen::Vector3d::Zero());
   const Eigen::Vector3d bent = fingertip_position(f, Eigen::Vector3d(0.0, 0.5, 0.0));
@@ -53,7 +49,7 @@ TEST(Kinematics, FlexionBendsTowardsTheBaseXAxisAndAbductionAboutIt) {
 TEST(Kinematics, FramesChainTheLinksToTheFingertip) {
   std::mt19937_64 rng(11);
   for (int i = 0; i < property_cases(500); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const FingerFrames fr = finger_frames(f, q);
     for (int k = 0; k < kLinksPerFinger; ++k) {
@@ -81,7 +77,7 @@ TEST(Kinematics, JacobianMatchesFiniteDifferences) {
   std::mt19937_64 rng(21);
   const double h = 1e-6;
   for (int i = 0; i < property_cases(3000); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const Eigen::Matrix3d j = fingertip_jacobian(f, q);
     for (int c = 0; c < kDofPerFinger; ++c) {
@@ -99,7 +95,7 @@ TEST(Kinematics, LinkJacobiansMatchFiniteDifferences) {
   std::mt19937_64 rng(22);
   const double h = 1e-6;
   for (int i = 0; i < property_cases(1000); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const auto jac = link_jacobians(f, q);
     for (int c = 0; c < kDofPerFinger; ++c) {
@@ -127,7 +123,7 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAcrossTheRange) {
   std::mt19937_64 rng(31);
   double smallest = 1e9;
   for (int i = 0; i < property_cases(3000); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const Eigen::Matrix3d m = mass_matrix(f, q);
     ASSERT_LT((m - m.transpose()).norm(), 1e-18);
@@ -138,7 +134,7 @@ TEST(Dynamics, MassMatrixIsSymmetricPositiveDefiniteAcrossTheRange) {
   // the armature alone bounds the smallest eigenvalue from below
   EXPECT_GT(smallest, 0.5e-5);
   // and at the limits' corners too
-  const FingerModel& f = hand().finger(0);
+  const FingerModel& f = default_hand_model().finger(0);
   for (double a : {f.joints[0].lower, f.joints[0].upper})
     for (double b : {f.joints[1].lower, f.joints[1].upper})
       for (double c : {f.joints[2].lower, f.joints[2].upper})
@@ -151,7 +147,7 @@ TEST(Dynamics, MassMatrixGivesTheLinksKineticEnergy) {
   std::normal_distribution<double> speed(0.0, 2.0);
   const double h = 1e-6;
   for (int i = 0; i < property_cases(1000); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const Eigen::Vector3d dq(speed(rng), speed(rng), speed(rng));
     const FingerFrames a = finger_frames(f, q - h * dq);
@@ -181,7 +177,7 @@ TEST(Dynamics, GravityTorqueIsThePotentialGradient) {
   std::normal_distribution<double> n(0.0, 1.0);
   const double h = 1e-6;
   for (int i = 0; i < property_cases(2000); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     const Eigen::Vector3d q = random_posture(f, rng);
     const Eigen::Vector3d g =
         Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized() * kStandardGravity;
@@ -196,7 +192,7 @@ TEST(Dynamics, GravityTorqueIsThePotentialGradient) {
   }
   // palm facing down, straight finger hanging: base flexion carries no gravity torque about a
   // vertical line, while a horizontal finger does
-  const FingerModel& f = hand().finger(1);
+  const FingerModel& f = default_hand_model().finger(1);
   const Eigen::Vector3d down = f.palm_T_base.linear().col(2) * kStandardGravity;
   EXPECT_NEAR(gravity_torque(f, Eigen::Vector3d::Zero(), down).norm(), 0.0, 1e-12);
   const Eigen::Vector3d across = f.palm_T_base.linear().col(0) * kStandardGravity;
@@ -208,7 +204,7 @@ TEST(Dynamics, CoriolisTermConservesEnergyOfFreeMotion) {
   std::mt19937_64 rng(34);
   std::normal_distribution<double> speed(0.0, 3.0);
   for (int i = 0; i < property_cases(20); ++i) {
-    const FingerModel& f = hand().finger(i % hand().finger_count());
+    const FingerModel& f = default_hand_model().finger(i % default_hand_model().finger_count());
     Eigen::Vector3d q = random_posture(f, rng);
     Eigen::Vector3d dq(speed(rng), speed(rng), speed(rng));
     const double e0 = kinetic_energy(f, q, dq);
@@ -232,18 +228,20 @@ TEST(Dynamics, CoriolisTermConservesEnergyOfFreeMotion) {
 
 TEST(Dynamics, HandKinematicsCollectsEveryFinger) {
   std::mt19937_64 rng(35);
-  const FingerMatrix q = testing::random_hand_posture(hand(), rng);
+  const FingerMatrix q = testing::random_hand_posture(default_hand_model(), rng);
   FingerMatrix dq = FingerMatrix::Random();
   HandKinematics k;
-  compute_hand_kinematics(hand(), q, dq, k);
-  for (int f = 0; f < hand().finger_count(); ++f) {
+  compute_hand_kinematics(default_hand_model(), q, dq, k);
+  for (int f = 0; f < default_hand_model().finger_count(); ++f) {
     const auto fs = static_cast<std::size_t>(f);
-    EXPECT_LT((k[fs].tip - fingertip_position(hand(), f, q.col(f))).norm(), 1e-15);
-    EXPECT_LT((k[fs].tip_velocity - fingertip_jacobian(hand(), f, q.col(f)) * dq.col(f)).norm(),
-              1e-12);
+    EXPECT_LT((k[fs].tip - fingertip_position(default_hand_model(), f, q.col(f))).norm(), 1e-15);
+    EXPECT_LT(
+        (k[fs].tip_velocity - fingertip_jacobian(default_hand_model(), f, q.col(f)) * dq.col(f))
+            .norm(),
+        1e-12);
     EXPECT_LT((k[fs].mass * k[fs].mass_inverse - Eigen::Matrix3d::Identity()).norm(), 1e-9);
   }
-  const auto tips = fingertip_positions(hand(), q);
+  const auto tips = fingertip_positions(default_hand_model(), q);
   EXPECT_LT((tips.col(2) - k[2].tip).norm(), 1e-15);
 }
 

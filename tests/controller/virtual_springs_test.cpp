@@ -24,18 +24,14 @@ using testing::random_hand_posture;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-const HandModel& hand() {
-  return default_hand_model();
-}
-
 HandKinematics kinematics(const FingerMatrix& q, const FingerMatrix& dq) {
   HandKinematics k;
-  compute_hand_kinematics(hand(), q, dq, k);
+  compute_hand_kinematics(default_hand_model(), q, dq, k);
   return k;
 }
 
 std::vector<int> form_fingers(int n) {
-  const FingerForm& form = hand().form(n);
+  const FingerForm& form = default_hand_model().form(n);
   return form.fingers;
 }
 
@@ -68,13 +64,13 @@ TEST(VirtualSprings, GraspSpringTorquesPullTheFingertipsTogetherThroughTheJacobi
   ControllerParams p;
   const SpringNetwork net = network(2, p);
   std::mt19937_64 rng(3);
-  const FingerMatrix q = random_hand_posture(hand(), rng);
+  const FingerMatrix q = random_hand_posture(default_hand_model(), rng);
   const HandKinematics k = kinematics(q, FingerMatrix::Zero());
   FingerMatrix tau = FingerMatrix::Zero();
   SpringReadings r;
   net.evaluate(k, kAll, kAll, 0.0, p.cycle_period, kInf, tau, r);
-  const int a = hand().thumb();
-  const int b = hand().finger_index("index");
+  const int a = default_hand_model().thumb();
+  const int b = default_hand_model().finger_index("index");
   const Eigen::Vector3d d = k[static_cast<std::size_t>(a)].tip - k[static_cast<std::size_t>(b)].tip;
   const double l = d.norm();
   const Eigen::Vector3d force_on_a = -220.0 * (l - 0.05) * d / l;
@@ -117,7 +113,7 @@ TEST(VirtualSprings, CollisionSpringIsExactlyZeroAboveSafeDistanceAndRepelsBelow
   int inside = 0;
   int outside = 0;
   for (int c = 0; c < property_cases(2000); ++c) {
-    const FingerMatrix q = random_hand_posture(hand(), rng);
+    const FingerMatrix q = random_hand_posture(default_hand_model(), rng);
     const FingerMatrix dq = FingerMatrix::Random();
     const HandKinematics k = kinematics(q, dq);
     FingerMatrix tau = FingerMatrix::Zero();
@@ -164,7 +160,7 @@ TEST(VirtualSprings, TwoNMinusThreeSpringsForTwoThreeAndFiveFingers) {
       const SpringSpec& s = net.spring(i);
       if (s.kind == SpringKind::kGrasp) {
         // thumb to every other finger, with the paper's 220 N/m
-        EXPECT_EQ(s.a, hand().thumb());
+        EXPECT_EQ(s.a, default_hand_model().thumb());
         EXPECT_EQ(s.b, f[static_cast<std::size_t>(1 + grasp)]);
         EXPECT_EQ(s.stiffness, 220.0);
         EXPECT_EQ(s.rest_length, 0.05);
@@ -231,7 +227,7 @@ TEST(VirtualSprings, TorquesAreTheNegativeEnergyGradient) {
     for (double& l : rl)
       l = rest(rng);
     const SpringNetwork net(f, rl, p);
-    const FingerMatrix q = random_hand_posture(hand(), rng);
+    const FingerMatrix q = random_hand_posture(default_hand_model(), rng);
     const HandKinematics k = kinematics(q, FingerMatrix::Zero());
     FingerMatrix tau = FingerMatrix::Zero();
     SpringReadings r;
@@ -262,7 +258,7 @@ TEST(VirtualSprings, DoubleDiagonalizationMatchesTheOneDimensionalClosedForm) {
   std::uniform_real_distribution<double> xi_d(0.1, 1.5);
   std::uniform_real_distribution<double> k_d(50.0, 500.0);
   for (int c = 0; c < property_cases(2000); ++c) {
-    const FingerMatrix q = random_hand_posture(hand(), rng);
+    const FingerMatrix q = random_hand_posture(default_hand_model(), rng);
     const HandKinematics k = kinematics(q, FingerMatrix::Zero());
     const auto& a = k[0];
     const auto& b = k[1];
@@ -296,7 +292,7 @@ TEST(VirtualSprings, DampingOpposesTheSpringsRateAndIsBoundedForTheSampledLoop) 
   p.damping_mode = DampingMode::kGiven;  // the paper's 100 Ns/m
   const SpringNetwork net = network(2, p);
   std::mt19937_64 rng(12);
-  const FingerMatrix q = random_hand_posture(hand(), rng);
+  const FingerMatrix q = random_hand_posture(default_hand_model(), rng);
   const FingerMatrix dq = FingerMatrix::Random();
   const HandKinematics k = kinematics(q, dq);
   FingerMatrix tau = FingerMatrix::Zero();
@@ -313,8 +309,9 @@ TEST(VirtualSprings, DampingOpposesTheSpringsRateAndIsBoundedForTheSampledLoop) 
 // total energy: kinetic energy of every finger plus V
 double total_energy(const SpringNetwork& net, const FingerMatrix& q, const FingerMatrix& dq) {
   double e = net.energy(kinematics(q, dq));
-  for (int f = 0; f < hand().finger_count(); ++f)
-    e += kinetic_energy(hand().fingers()[static_cast<std::size_t>(f)], q.col(f), dq.col(f));
+  for (int f = 0; f < default_hand_model().finger_count(); ++f)
+    e += kinetic_energy(default_hand_model().fingers()[static_cast<std::size_t>(f)], q.col(f),
+                        dq.col(f));
   return e;
 }
 
@@ -326,8 +323,8 @@ FingerMatrix accelerations(const SpringNetwork& net, const ControllerParams& p,
   SpringReadings r;
   net.evaluate(k, kAll, kAll, 0.0, p.cycle_period, kInf, tau, r);
   FingerMatrix ddq = FingerMatrix::Zero();
-  for (int f = 0; f < hand().finger_count(); ++f) {
-    const FingerModel& fm = hand().fingers()[static_cast<std::size_t>(f)];
+  for (int f = 0; f < default_hand_model().finger_count(); ++f) {
+    const FingerModel& fm = default_hand_model().fingers()[static_cast<std::size_t>(f)];
     Eigen::Vector3d friction;
     for (int j = 0; j < kDofPerFinger; ++j)
       friction(j) = fm.joints[static_cast<std::size_t>(j)].damping * dq(j, f);
@@ -357,9 +354,9 @@ TEST(VirtualSprings, EnergyNeverRisesUnderTheSpringNetworkAndDamping) {
     for (double& l : rl)
       l = rest(rng);
     const SpringNetwork net(form_fingers(n), rl, p);
-    FingerMatrix q = random_hand_posture(hand(), rng);
+    FingerMatrix q = random_hand_posture(default_hand_model(), rng);
     FingerMatrix dq = FingerMatrix::Zero();
-    for (int f = 0; f < hand().finger_count(); ++f)
+    for (int f = 0; f < default_hand_model().finger_count(); ++f)
       for (int j = 0; j < kDofPerFinger; ++j)
         dq(j, f) = speed(rng);
     double e = total_energy(net, q, dq);

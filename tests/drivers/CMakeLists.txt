@@ -31,10 +31,3 @@ graspctl_test(drivers_cli_tests
   SOURCES hand_cli_test.cpp
   DEPENDS graspctl_test_support
   LABELS integration)
-
-# whole trials through the CAN link on the in-process virtual bus
-graspctl_test(can_link_tests
-  SOURCES can_link_test.cpp
-  DEPENDS graspctl::trials Threads::Threads
-  # several whole simulated trials side by side (Release pass only)
-  LONG CanLink.TrialsSideBySide*)

@@ -17,8 +17,8 @@
 #include "protocol/object_catalogue.hpp"
 #include "sim/held_hand.hpp"
 #include "sim/ode_support.hpp"
-#include "tests/drivers/trial_compare.hpp"
 #include "tests/drivers/vcan.hpp"
+#include "tests/support/trial_compare.hpp"
 #include "trials/can_link.hpp"
 
 namespace graspctl {

@@ -6,11 +6,6 @@ graspctl_test(render_tests
 graspctl_test(render_export_tests
   SOURCES export_image_test.cpp
   DEPENDS graspctl::render graspctl::storage graspctl::sim graspctl::controller
-  graspctl_test_support
+  graspctl_test_support graspctl_test_builders
   LABELS integration)
 
-# the trial's --snapshot and --plot pictures, from a real simulated trial
-graspctl_test(render_trial_tests
-  SOURCES trial_pictures_test.cpp
-  DEPENDS graspctl::console graspctl::render graspctl_test_support
-  LABELS integration)

@@ -13,6 +13,7 @@
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/trial_builders.hpp"
 
 namespace graspctl {
 namespace {
@@ -46,35 +47,16 @@ void make_campaign(const fs::path& db_path, const std::string& name,
                    const std::vector<Campaign>& settings, bool finished = true) {
   Database db = Database::open(db_path, Database::Mode::kCreate);
   TrialStore store(db);
-  CampaignInfo info;
-  info.name = name;
-  info.label = "known cells";
-  info.backend = "sim";
-  info.placement = "grid";
-  info.grid_step_mm = kStep;
-  info.plan = "{}";
+  const CampaignInfo info = test::grid_campaign_info(name, kStep);
   std::vector<PlannedTrial> plan;
-  int pos = 0;
   for (const Campaign& c : settings) {
-    for (double x = -10; x <= 10; x += kStep) {
-      for (double y = -10; y <= 10; y += kStep) {
-        for (const char* strategy : {"adaptive", "non_adaptive"}) {
-          for (int rep = 0; rep < 2; ++rep) {
-            PlannedTrial t;
-            t.position = pos++;
-            t.object = c.object;
-            t.form = c.form;
-            t.approach = c.approach;
-            t.strategy = strategy;
-            t.offset_x_mm = x;
-            t.offset_y_mm = y;
-            t.repetition = rep;
-            t.seed = 100 + pos;
-            plan.push_back(t);
-          }
-        }
-      }
-    }
+    test::TrialGrid grid;
+    grid.object = c.object;
+    grid.form = c.form;
+    grid.approach = c.approach;
+    grid.x_mm = grid.y_mm = test::offsets_mm(10.0, kStep);
+    grid.repetitions = 2;
+    test::append_trials(plan, grid);
   }
   const CampaignInfo stored = store.create_campaign(info, plan);
   if (!finished) return;

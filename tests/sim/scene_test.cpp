@@ -19,10 +19,6 @@
 namespace graspctl::sim {
 namespace {
 
-const HandModel& hand() {
-  return default_hand_model();
-}
-
 // palm facing down at height z above the table origin (the top approach)
 Eigen::Isometry3d palm_down(double z, double x = 0.0) {
   Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
@@ -33,7 +29,7 @@ Eigen::Isometry3d palm_down(double z, double x = 0.0) {
 
 FingerMatrix posture(double abduction, double base, double medial) {
   FingerMatrix q = FingerMatrix::Zero();
-  for (int f = 0; f < hand().finger_count(); ++f)
+  for (int f = 0; f < default_hand_model().finger_count(); ++f)
     q.col(f) << abduction, base, medial;
   return q;
 }
@@ -52,14 +48,14 @@ TEST(Scene, HandIsBuiltWhereItsModelSays) {
   std::mt19937_64 rng(42);
   for (int trial = 0; trial < 40; ++trial) {
     FingerMatrix q = FingerMatrix::Zero();
-    for (int f = 0; f < hand().finger_count(); ++f) {
+    for (int f = 0; f < default_hand_model().finger_count(); ++f) {
       for (int j = 0; j < kDofPerFinger; ++j) {
-        const JointLimits& lim = hand().finger(f).joints[static_cast<std::size_t>(j)];
+        const JointLimits& lim = default_hand_model().finger(f).joints[static_cast<std::size_t>(j)];
         q(j, f) = std::uniform_real_distribution<double>(lim.lower, lim.upper)(rng);
       }
     }
     SceneSetup setup;
-    setup.hand = &hand();
+    setup.hand = &default_hand_model();
     setup.world_T_palm = palm_down(0.3 + 0.1 * trial / 40.0, 0.01 * trial);
     setup.q_initial = q;
     const Scene scene(setup);
@@ -67,8 +63,8 @@ TEST(Scene, HandIsBuiltWhereItsModelSays) {
     scene.joint_state(q_read, dq_read);
     EXPECT_LT((q_read - q).cwiseAbs().maxCoeff(), 1e-9) << trial;
     EXPECT_EQ(dq_read.cwiseAbs().maxCoeff(), 0.0);
-    for (int f = 0; f < hand().finger_count(); ++f) {
-      const auto frames = finger_frames(hand(), f, setup.world_T_palm, q.col(f));
+    for (int f = 0; f < default_hand_model().finger_count(); ++f) {
+      const auto frames = finger_frames(default_hand_model(), f, setup.world_T_palm, q.col(f));
       EXPECT_LT((scene.fingertip(f) - frames[3].translation()).norm(), 1e-9);
       EXPECT_LT(std::abs(scene.coupling_error(f)), 1e-9);
     }
@@ -79,7 +75,7 @@ TEST(Scene, HandIsBuiltWhereItsModelSays) {
 
 TEST(Scene, PalmFollowsTheScriptedPathExactly) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   Scene scene(setup);
@@ -98,8 +94,8 @@ TEST(Scene, PalmFollowsTheScriptedPathExactly) {
   EXPECT_LT((scene.palm_pose().linear() - target.linear()).norm(), 1e-6);
   // every finger rode along (each hangs from a mount of its own that moves as the palm does)
   scene.joint_state(q, dq);
-  for (int f = 0; f < hand().finger_count(); ++f) {
-    const auto frames = finger_frames(hand(), f, scene.palm_pose(), q.col(f));
+  for (int f = 0; f < default_hand_model().finger_count(); ++f) {
+    const auto frames = finger_frames(default_hand_model(), f, scene.palm_pose(), q.col(f));
     EXPECT_LT((scene.fingertip(f) - frames[3].translation()).norm(), 2e-4) << f;
   }
   // it stays there
@@ -113,7 +109,7 @@ TEST(Scene, PalmFollowsTheScriptedPathExactly) {
 TEST(Scene, EveryCatalogueObjectStandsStillOnTheTable) {
   for (const ObjectModel& o : ObjectCatalogue::default_catalogue().objects()) {
     SceneSetup setup;
-    setup.hand = &hand();
+    setup.hand = &default_hand_model();
     setup.world_T_palm = palm_down(0.6);
     setup.q_initial = posture(0.0, 0.3, 0.3);
     setup.object = &o;
@@ -136,7 +132,7 @@ TEST(Scene, EveryCatalogueObjectStandsStillOnTheTable) {
 TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
   const ObjectModel& stick = ObjectCatalogue::default_catalogue().get("glue_stick");
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.6);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.fingers = {0, 1, 2};
@@ -175,9 +171,9 @@ TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
 
 TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   // one finger, so that no other finger is in its way
-  const int index = hand().finger_index("index");
+  const int index = default_hand_model().finger_index("index");
   setup.fingers = {index};
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
@@ -186,7 +182,8 @@ TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
   // full torque beyond every upper limit
   FingerMatrix tau = FingerMatrix::Zero();
   for (int j = 0; j < kDofPerFinger; ++j)
-    tau(j, index) = hand().finger(index).joints[static_cast<std::size_t>(j)].max_torque;
+    tau(j, index) =
+        default_hand_model().finger(index).joints[static_cast<std::size_t>(j)].max_torque;
   double worst_coupling = 0.0;
   for (int i = 0; i < 1000; ++i) {
     scene.step(tau);
@@ -195,7 +192,7 @@ TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
   scene.joint_state(q, dq);
   for (int f : {index}) {
     for (int j = 0; j < kDofPerFinger; ++j) {
-      const JointLimits& lim = hand().finger(f).joints[static_cast<std::size_t>(j)];
+      const JointLimits& lim = default_hand_model().finger(f).joints[static_cast<std::size_t>(j)];
       EXPECT_LT(q(j, f), lim.upper + 0.03) << f << " " << j;
       EXPECT_GT(q(j, f), lim.upper - 0.03) << f << " " << j;
     }
@@ -221,17 +218,17 @@ TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
 struct PressFixture {
   ObjectModel block;
   SceneSetup setup;
-  int index = hand().finger_index("index");
+  int index = default_hand_model().finger_index("index");
   PressFixture() {
-    setup.hand = &hand();
+    setup.hand = &default_hand_model();
     setup.fingers = {index};
     setup.q_initial = posture(0.0, 0.3, 0.3);
     setup.world_T_palm = palm_down(0.2);
     const auto frames =
-        finger_frames(hand(), index, setup.world_T_palm, setup.q_initial.col(index));
+        finger_frames(default_hand_model(), index, setup.world_T_palm, setup.q_initial.col(index));
     const Eigen::Vector3d tip = frames[3].translation();
     // the block's +x face 3 mm from the fingertip sphere
-    const double face = tip.x() - hand().finger(index).tip_radius - 0.003;
+    const double face = tip.x() - default_hand_model().finger(index).tip_radius - 0.003;
     block.id = "block";
     block.mass = 5.0;
     block.friction = 1.0;
@@ -253,7 +250,7 @@ TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
   const int index = fx.index;
   HandState s;
   TorqueCommand cmd;
-  cmd.finger_count = hand().finger_count();
+  cmd.finger_count = default_hand_model().finger_count();
   // free motion first: the reading minus the command is the sensor noise
   double sum = 0.0, sum2 = 0.0;
   int n = 0;
@@ -310,7 +307,7 @@ std::pair<FingerMatrix, Eigen::Matrix4d> run_press(std::uint64_t seed) {
   SimBackend backend(scene, 0.001, SensorParams{kTorqueSensorNoise, seed});
   HandState s;
   TorqueCommand cmd;
-  cmd.finger_count = hand().finger_count();
+  cmd.finger_count = default_hand_model().finger_count();
   for (int i = 0; i < 600; ++i) {
     backend.read(s);
     cmd.tau = pd(s.q, s.dq, posture(0.0, 0.9, 0.8), 2.0, 0.02);
@@ -343,7 +340,7 @@ TEST(SimBackend, SameInputsReplayExactlyAlsoInThreads) {
 
 TEST(SimBackend, BlowUpIsAFaultNotACrash) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   Scene scene(setup);
@@ -358,7 +355,7 @@ TEST(SimBackend, BlowUpIsAFaultNotACrash) {
   Scene scene2(setup, strict);
   SimBackend backend(scene2);
   TorqueCommand cmd;
-  cmd.finger_count = hand().finger_count();
+  cmd.finger_count = default_hand_model().finger_count();
   BackendStatus st = BackendStatus::kOk;
   for (int i = 0; i < 100 && st == BackendStatus::kOk; ++i) {
     backend.write(cmd);
@@ -373,7 +370,7 @@ TEST(SimBackend, BlowUpIsAFaultNotACrash) {
 
 TEST(SimBackend, CountsTheOdeMessagesOfItsOwnStepsOnWhicheverThreadSteps) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   Scene scene(setup);  // ODE is ready on this thread from here on
@@ -391,7 +388,7 @@ TEST(SimBackend, CountsTheOdeMessagesOfItsOwnStepsOnWhicheverThreadSteps) {
     ensure_ode_thread();
     const int before = ode_messages_on_this_thread();
     TorqueCommand cmd;
-    cmd.finger_count = hand().finger_count();
+    cmd.finger_count = default_hand_model().finger_count();
     for (int i = 0; i < kCycles; ++i) {
       cmd.tau.row(1).setConstant(0.3);
       backend.write(cmd);
@@ -408,7 +405,7 @@ TEST(SimBackend, CountsTheOdeMessagesOfItsOwnStepsOnWhicheverThreadSteps) {
 
 TEST(SimBackend, CommandsAreClampedAndStopStops) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   Scene scene(setup);
@@ -416,10 +413,11 @@ TEST(SimBackend, CommandsAreClampedAndStopStops) {
   EXPECT_EQ(backend.steps_per_cycle(), 2);
   EXPECT_DOUBLE_EQ(backend.cycle_period(), 0.001);
   TorqueCommand cmd;
-  cmd.finger_count = hand().finger_count();
+  cmd.finger_count = default_hand_model().finger_count();
   cmd.tau(1, 0) = 50.0;
   EXPECT_EQ(backend.write(cmd), BackendStatus::kOk);
-  EXPECT_DOUBLE_EQ(backend.applied_torque()(1, 0), hand().finger(0).joints[1].max_torque);
+  EXPECT_DOUBLE_EQ(backend.applied_torque()(1, 0),
+                   default_hand_model().finger(0).joints[1].max_torque);
   EXPECT_EQ(backend.clamped_commands(), 1);
   cmd.enabled = false;
   backend.write(cmd);
@@ -433,7 +431,7 @@ TEST(SimBackend, CommandsAreClampedAndStopStops) {
 TEST(Scene, MisuseIsRefused) {
   SceneSetup setup;
   EXPECT_THROW(Scene{setup}, ConfigError);  // no hand
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.q_initial = posture(0.0, 2.0, 0.3);  // beyond the base flexion limit
   EXPECT_THROW(Scene{setup}, ConfigError);
   setup.q_initial = posture(0.0, 0.3, 0.3);
@@ -450,7 +448,7 @@ TEST(Scene, MisuseIsRefused) {
 
 TEST(Scene, SnapshotHasEveryShape) {
   SceneSetup setup;
-  setup.hand = &hand();
+  setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.object = &ObjectCatalogue::default_catalogue().get("mug");
@@ -465,7 +463,7 @@ TEST(Scene, SnapshotHasEveryShape) {
     EXPECT_GT(s.size.minCoeff(), 0.0) << s.body;
   }
   EXPECT_EQ(objects, 2);
-  const int index = hand().finger_index("index");
+  const int index = default_hand_model().finger_index("index");
   bool tip_found = false;
   for (const ShapeSnapshot& s : snap.shapes) {
     if (s.body != "index.tip") continue;

@@ -17,6 +17,7 @@
 #include "storage/schema.hpp"
 #include "storage/trial_store.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/trial_builders.hpp"
 
 namespace graspctl {
 namespace {
@@ -25,12 +26,8 @@ using test::TempDir;
 
 // a campaign of six trials: forms 2, 5, 3, 2, 5, 3 at positions 0 to 5
 std::int64_t six_trials(TrialStore& store, const std::string& backend = "sim") {
-  CampaignInfo c;
-  c.name = "six";
+  CampaignInfo c = test::grid_campaign_info("six", 10.0);
   c.backend = backend;
-  c.placement = "grid";
-  c.grid_step_mm = 10.0;
-  c.plan = "{}";
   std::vector<PlannedTrial> plan;
   for (int i = 0; i < 6; ++i) {
     PlannedTrial t;
@@ -44,12 +41,6 @@ std::int64_t six_trials(TrialStore& store, const std::string& backend = "sim") {
     plan.push_back(t);
   }
   return store.create_campaign(c, plan).id;
-}
-
-StoredResult success() {
-  StoredResult r;
-  r.outcome = "success";
-  return r;
 }
 
 // the id of a process that has ended and been collected
@@ -96,9 +87,9 @@ TEST_F(ClaimsFixture, StoringDropsTheClaimAndASecondResultIsRefused) {
   RunnerClaims a(db, campaign);
   const auto t = a.claim_next();
   ASSERT_TRUE(t.has_value());
-  EXPECT_TRUE(a.store(t->id, success()));
+  EXPECT_TRUE(a.store(t->id, test::finished_result("success")));
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM claims"), 0);
-  EXPECT_FALSE(a.store(t->id, success()));
+  EXPECT_FALSE(a.store(t->id, test::finished_result("success")));
   EXPECT_EQ(a.planned_and_unfinished(), std::make_pair(6, 5));
   // a released claim is free for the next runner
   const auto u = a.claim_next();
@@ -246,7 +237,7 @@ TEST(Migration, Version4FileGetsRunnersAndClaimsAndKeepsItsRows) {
   const auto t = runner.claim_next();
   ASSERT_TRUE(t.has_value());
   EXPECT_EQ(t->id, 2);
-  EXPECT_TRUE(runner.store(t->id, success()));
+  EXPECT_TRUE(runner.store(t->id, test::finished_result("success")));
   EXPECT_EQ(store.progress(1).done, 2);
   // every trial has its result now: none is free
   EXPECT_EQ(runner.claim_next(), std::nullopt);

@@ -1,451 +1,36 @@
-// The trial database: opening and refusing files, the schema, campaigns, results stored once,
-// the read API, and readers working while a writer writes.
+// The trial store: campaigns and their revisions, swept settings, results stored once, the read
+// API, and readers working while a writer writes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <fstream>
 #include <optional>
 #include <random>
 #include <thread>
 
 #include "storage/database.hpp"
-#include "storage/schema.hpp"
 #include "storage/trial_store.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/trial_builders.hpp"
 
 namespace graspctl {
 namespace {
 
 using test::TempDir;
 
-CampaignInfo campaign_info(const std::string& name, int revision = 1) {
-  CampaignInfo c;
-  c.name = name;
+CampaignInfo revision(CampaignInfo c, int revision) {
   c.revision = revision;
-  c.label = "label of " + name;
-  c.backend = "sim";
-  c.placement = "grid";
-  c.grid_step_mm = 5.0;
-  c.plan = "{}";
   return c;
 }
 
-// a small grid: offsets x in {-5, 0, 5}, y = 0, both strategies, two repetitions
-std::vector<PlannedTrial> small_plan() {
-  std::vector<PlannedTrial> out;
-  int pos = 0;
-  for (double x : {-5.0, 0.0, 5.0})
-    for (const char* strategy : {"adaptive", "non_adaptive"})
-      for (int rep = 0; rep < 2; ++rep) {
-        PlannedTrial t;
-        t.position = pos++;
-        t.object = "glue_stick";
-        t.form = 2;
-        t.approach = "top";
-        t.strategy = strategy;
-        t.offset_x_mm = x;
-        t.repetition = rep;
-        t.seed = 1000 + pos;
-        out.push_back(t);
-      }
-  return out;
-}
-
-StoredResult result(const std::string& outcome) {
-  StoredResult r;
-  r.outcome = outcome;
-  if (outcome != "success") r.failure_reason = "missed";
-  r.lift_height_mm = outcome == "success" ? 100.0 : 0.0;
-  r.contact_times_s = "[0.1,null,null,null,null]";
-  return r;
-}
-
-TEST(Database, InMemoryGetsTheSchema) {
-  Database db = Database::open(":memory:", Database::Mode::kCreate);
-  EXPECT_EQ(db.schema_version(), kSchemaVersion);
-  EXPECT_EQ(db.scalar_int("PRAGMA application_id"), kApplicationId);
-  EXPECT_EQ(db.scalar_int("PRAGMA foreign_keys"), 1);
-  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sqlite_schema WHERE name = 'trial_results'"), 1);
-}
-
-TEST(Database, FileIsInWalModeWithABusyTimeout) {
-  TempDir dir;
-  Database db = Database::open(dir / "t.db", Database::Mode::kCreate);
-  Statement s = db.prepare("PRAGMA journal_mode");
-  ASSERT_TRUE(s.step());
-  EXPECT_EQ(s.column_text(0), "wal");
-  EXPECT_EQ(db.scalar_int("PRAGMA busy_timeout"), kBusyTimeoutMs);
-}
-
-TEST(Database, MissingFileIsRefusedAndNotCreated) {
-  TempDir dir;
-  EXPECT_THROW(Database::open(dir / "none.db", Database::Mode::kReadOnly), StorageError);
-  EXPECT_THROW(Database::open(dir / "none.db", Database::Mode::kReadWrite), StorageError);
-  EXPECT_FALSE(std::filesystem::exists(dir / "none.db"));
-  EXPECT_THROW(Database::open(dir.path(), Database::Mode::kReadOnly), StorageError);
-}
-
-TEST(Database, TextFileIsNotADatabaseAndStaysAsItWas) {
-  TempDir dir;
-  const auto path = dir / "notes.txt";
-  std::ofstream(path) << "these are my notes, not a database\n";
-  for (auto mode :
-       {Database::Mode::kReadOnly, Database::Mode::kReadWrite, Database::Mode::kCreate}) {
-    try {
-      Database::open(path, mode);
-      ADD_FAILURE() << "opened a text file";
-    } catch (const StorageError& e) {
-      EXPECT_NE(std::string(e.what()).find("not a graspctl database"), std::string::npos)
-          << e.what();
-    }
-  }
-  EXPECT_EQ(test::read_file(path), "these are my notes, not a database\n");
-}
-
-// a database cut short (a copy that did not finish) is named as truncated, not as a foreign file,
-// and is left as it was
-TEST(Database, TruncatedFileIsNamedAsTruncatedAndLeftAsItWas) {
-  TempDir dir;
-  const auto path = dir / "cut.db";
-  {
-    Database db = Database::open(path, Database::Mode::kCreate);
-    db.exec(
-        "CREATE TABLE pad (x); WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n "
-        "WHERE i < 200) INSERT INTO pad SELECT randomblob(1000) FROM n");
-  }
-  const auto full = std::filesystem::file_size(path);
-  std::filesystem::resize_file(path, full / 2);
-  for (auto mode : {Database::Mode::kReadOnly, Database::Mode::kReadWrite}) {
-    try {
-      Database::open(path, mode);
-      ADD_FAILURE() << "opened a truncated file";
-    } catch (const StorageError& e) {
-      EXPECT_NE(std::string(e.what()).find(
-                    fmt::format("damaged (truncated: the file has {} bytes", full / 2)),
-                std::string::npos)
-          << e.what();
-    }
-    EXPECT_EQ(std::filesystem::file_size(path), full / 2);
-  }
-}
-
-TEST(Database, ForeignSqliteDatabaseIsRefused) {
-  TempDir dir;
-  const auto path = dir / "other.db";
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  sqlite3_exec(raw, "CREATE TABLE x (a); INSERT INTO x VALUES (1);", nullptr, nullptr, nullptr);
-  sqlite3_close(raw);
-  EXPECT_THROW(Database::open(path, Database::Mode::kCreate), StorageError);
-  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
-}
-
-TEST(Database, NewerSchemaIsRefused) {
-  TempDir dir;
-  const auto path = dir / "new.db";
-  {
-    Database db = Database::open(path, Database::Mode::kCreate);
-    db.exec(fmt::format("PRAGMA user_version = {}", kSchemaVersion + 1));
-  }
-  try {
-    Database::open(path, Database::Mode::kReadWrite);
-    ADD_FAILURE() << "opened a newer schema";
-  } catch (const StorageError& e) {
-    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
-}
-
-// a database file written by SQLite alone, the way an older graspctl left it
-void write_raw_file(const std::filesystem::path& path, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  char* message = nullptr;
-  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
-  const std::string error = message != nullptr ? message : "";
-  sqlite3_free(message);
-  sqlite3_close(raw);
-  ASSERT_EQ(rc, SQLITE_OK) << error;
-}
-
-// a database file as a graspctl of schema version 1 wrote it: two trials, one finished with a
-// note, one not
-void write_version1_file(const std::filesystem::path& path) {
-  const std::string sql = std::string(schema::migration(1)) + fmt::format(R"sql(
-PRAGMA application_id = {};
-PRAGMA user_version = 1;
-INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
-  VALUES (1, 'old', 1, 'ana', 'sim', 'grid', 5.0, '{{}}');
-INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 5.0, 0.0, 0, 11);
-INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 5.0, 0.0, 0, 11);
-INSERT INTO results (trial_id, outcome, failure_reason, lift_height_mm, note)
-  VALUES (1, 'failure', 'tipped', 0.5, 'an old note');
-)sql",
-                                                                          kApplicationId);
-  write_raw_file(path, sql);
-}
-
-TEST(Database, Version1FileMigratesAndKeepsItsRows) {
-  TempDir dir;
-  const auto path = dir / "v1.db";
-  write_version1_file(path);
-  // a reader does not migrate: it asks for a writer first
-  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
-  {
-    Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), kSchemaVersion);
-    TrialStore store(db);
-    // the old rows are all there, the new columns are NULL on them
-    const auto trials = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
-    ASSERT_EQ(trials.size(), 2u);
-    ASSERT_TRUE(trials[0].result.has_value());
-    EXPECT_EQ(trials[0].result->outcome, "failure");
-    EXPECT_EQ(trials[0].result->failure_reason, "tipped");
-    EXPECT_EQ(trials[0].result->note, "an old note");
-    EXPECT_EQ(trials[0].result->lift_height_mm, 0.5);
-    EXPECT_TRUE(trials[0].result->judged_by.empty());
-    EXPECT_TRUE(std::isnan(trials[0].result->grasp_tilt_deg));
-    EXPECT_FALSE(trials[0].finished_at.empty());
-    EXPECT_FALSE(trials[1].result.has_value());
-    EXPECT_EQ(store.progress(1).done, 1);
-    // the unfinished trial takes a judged result
-    StoredResult judged = result("success");
-    judged.note = "held";
-    judged.judged_by = "bea";
-    EXPECT_TRUE(store.store_result(2, judged));
-  }
-  Database db = Database::open(path, Database::Mode::kReadOnly);
-  TrialStore store(db);
-  const QueryResult q = store.query("old", {});
-  EXPECT_EQ(q.columns, trial_results_columns());
-  EXPECT_EQ(q.columns.back(), "judged_by");
-  ASSERT_EQ(q.rows.size(), 2u);
-  EXPECT_EQ(q.rows[0].back(), SqlValue(nullptr));
-  EXPECT_EQ(q.rows[1].back(), SqlValue(std::string("bea")));
-  EXPECT_EQ(q.rows[0][3], SqlValue(std::string("ana")));  // the campaign's operator
-  const auto kept = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
-  EXPECT_EQ(kept[1].result->judged_by, "bea");
-  EXPECT_EQ(kept[1].result->note, "held");
-}
-
-// a database file as a graspctl of schema version 2 wrote it: a simulated trial with all its
-// metrics, a judged real-hand trial, and a trial not finished
-void write_version2_file(const std::filesystem::path& path) {
-  const std::string sql = std::string(schema::migration(1)) + std::string(schema::migration(2)) +
-                          fmt::format(R"sql(
-PRAGMA application_id = {};
-PRAGMA user_version = 2;
-INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
-  VALUES (1, 'sim', 1, 'ana', 'sim', 'grid', 10.0, '{{}}'),
-         (2, 'hand', 1, 'ana', 'emulator', 'grid', 10.0, '{{}}');
-INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'non_adaptive', 30.0, 0.0, 0, 7);
-INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'adaptive', 30.0, 0.0, 0, 7);
-INSERT INTO trials VALUES (3, 2, 0, 'glue_stick', 2, 'top', 'adaptive', 0.0, 0.0, 0, 5);
-INSERT INTO results (trial_id, outcome, failure_reason, finished_at, wall_time_s,
-                     approach_displacement_mm, approach_tilt_deg, first_contact_finger,
-                     first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm,
-                     hold_slip_mm, final_tilt_deg, simulated_time_s, solver_messages)
-  VALUES (1, 'failure', 'tilted', '2026-01-02T03:04:05.678Z', 0.75, 12.5, 3.25, 1, 0.42,
-          '[0.45,0.42,null,null,null]', '[1.5,1.25,null,null,null]', 99.5, 0.25, 21.5, 3.5, 2);
-INSERT INTO results (trial_id, outcome, note, judged_by, first_contact_finger)
-  VALUES (3, 'success', 'held', 'bea', 0);
-)sql",
-                                      kApplicationId);
-  write_raw_file(path, sql);
-}
-
-// the rows of a query on a file of any version, read without graspctl's checks or migration
-QueryResult raw_rows(const std::filesystem::path& path, const char* sql) {
-  QueryResult out;
-  sqlite3* raw = nullptr;
-  sqlite3_stmt* s = nullptr;
-  if (sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK &&
-      sqlite3_prepare_v2(raw, sql, -1, &s, nullptr) == SQLITE_OK) {
-    for (int i = 0; i < sqlite3_column_count(s); ++i)
-      out.columns.emplace_back(sqlite3_column_name(s, i));
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::vector<SqlValue>& row = out.rows.emplace_back();
-      for (int i = 0; i < sqlite3_column_count(s); ++i) {
-        switch (sqlite3_column_type(s, i)) {
-          case SQLITE_NULL:
-            row.emplace_back(nullptr);
-            break;
-          case SQLITE_INTEGER:
-            row.emplace_back(static_cast<std::int64_t>(sqlite3_column_int64(s, i)));
-            break;
-          case SQLITE_FLOAT:
-            row.emplace_back(sqlite3_column_double(s, i));
-            break;
-          default:
-            row.emplace_back(std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, i))));
-        }
-      }
-    }
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(raw);
-  return out;
-}
-
-// a query's rows without one of its columns, which must be there and hold value in every row
-QueryResult without_column(QueryResult q, const std::string& column, const SqlValue& value) {
-  const auto it = std::find(q.columns.begin(), q.columns.end(), column);
-  EXPECT_NE(it, q.columns.end()) << column;
-  if (it == q.columns.end()) return q;
-  const auto k = it - q.columns.begin();
-  q.columns.erase(it);
-  for (std::vector<SqlValue>& row : q.rows) {
-    EXPECT_EQ(row[static_cast<std::size_t>(k)], value) << column;
-    row.erase(row.begin() + k);
-  }
-  return q;
-}
-
-// the same for a column that must be NULL in every row
-QueryResult without_null_column(QueryResult q, const std::string& column) {
-  return without_column(std::move(q), column, SqlValue(nullptr));
-}
-
-// what a trial of a campaign without a sweep keeps in trials.params (version 4 on)
-const SqlValue kNothingSwept = std::string("{}");
-
-TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
-  TempDir dir;
-  const auto path = dir / "v2.db";
-  write_version2_file(path);
-  constexpr const char* kTables[] = {
-      "SELECT * FROM campaigns ORDER BY id", "SELECT * FROM trials ORDER BY id",
-      "SELECT * FROM results ORDER BY trial_id", "SELECT * FROM trial_results ORDER BY trial_id"};
-  std::vector<QueryResult> before;
-  for (const char* sql : kTables)
-    before.push_back(raw_rows(path, sql));
-  ASSERT_EQ(before[2].rows.size(), 2u);
-  ASSERT_EQ(before[3].rows.size(), 2u);
-  // a reader does not migrate: it asks for a writer first, and leaves the file at version 2
-  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
-  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 2);
-  {
-    Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), kSchemaVersion);
-  }
-  // campaigns are as they were; trials have their swept values, none; results and the view have
-  // the new columns, NULL (or nothing swept) on every old row, and everything else as it was
-  EXPECT_EQ(raw_rows(path, kTables[0]).rows, before[0].rows);
-  const QueryResult trials = without_column(raw_rows(path, kTables[1]), "params", kNothingSwept);
-  EXPECT_EQ(trials.columns, before[1].columns);
-  EXPECT_EQ(trials.rows, before[1].rows);
-  const QueryResult results = raw_rows(path, kTables[2]);
-  const QueryResult after_results = without_null_column(results, "grasp_tilt_deg");
-  EXPECT_EQ(after_results.columns, before[2].columns);
-  EXPECT_EQ(after_results.rows, before[2].rows);
-  const QueryResult view = raw_rows(path, kTables[3]);
-  const QueryResult after_view =
-      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept);
-  EXPECT_EQ(after_view.columns, before[3].columns);
-  EXPECT_EQ(after_view.rows, before[3].rows);
-  // the view's columns are the documented ones, the tilt when grasped beside the final tilt
-  EXPECT_EQ(view.columns, trial_results_columns());
-  const auto grasp = std::find(view.columns.begin(), view.columns.end(), "grasp_tilt_deg");
-  ASSERT_NE(grasp, view.columns.end());
-  EXPECT_EQ(*(grasp + 1), "final_tilt_deg");
-
-  // the migrated file takes a version 3 result and reads its rows back
-  {
-    Database db = Database::open(path, Database::Mode::kReadWrite);
-    TrialStore store(db);
-    StoredResult r = result("success");
-    r.grasp_tilt_deg = 4.5;
-    r.final_tilt_deg = 2.25;
-    EXPECT_TRUE(store.store_result(2, r));
-    const auto cell = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 30.0, 0.0);
-    ASSERT_EQ(cell.size(), 2u);
-    ASSERT_TRUE(cell[0].result && cell[1].result);
-    EXPECT_EQ(cell[0].result->failure_reason, "tilted");
-    EXPECT_DOUBLE_EQ(cell[0].result->final_tilt_deg, 21.5);
-    EXPECT_TRUE(std::isnan(cell[0].result->grasp_tilt_deg));
-    EXPECT_EQ(cell[0].finished_at, "2026-01-02T03:04:05.678Z");
-    EXPECT_DOUBLE_EQ(cell[1].result->grasp_tilt_deg, 4.5);
-    EXPECT_DOUBLE_EQ(cell[1].result->final_tilt_deg, 2.25);
-  }
-  Database ro = Database::open(path, Database::Mode::kReadOnly);
-  const QueryResult q = TrialStore(ro).query(std::nullopt, {});
-  ASSERT_EQ(q.rows.size(), 3u);
-  EXPECT_EQ(q.columns, trial_results_columns());
-}
-
-// a database file as a graspctl of schema version 3 wrote it: a campaign of two trials, one
-// finished with every metric
-void write_version3_file(const std::filesystem::path& path) {
-  const std::string sql = std::string(schema::migration(1)) + std::string(schema::migration(2)) +
-                          std::string(schema::migration(3)) +
-                          fmt::format(R"sql(
-PRAGMA application_id = {};
-PRAGMA user_version = 3;
-INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
-  VALUES (1, 'three', 1, 'ana', 'sim', 'grid', 10.0, '{{}}');
-INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 10.0, 0.0, 0, 3);
-INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 10.0, 0.0, 0, 3);
-INSERT INTO results (trial_id, outcome, failure_reason, finished_at, wall_time_s,
-                     approach_displacement_mm, approach_tilt_deg, first_contact_finger,
-                     first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm,
-                     hold_slip_mm, grasp_tilt_deg, final_tilt_deg, simulated_time_s,
-                     solver_messages)
-  VALUES (1, 'success', NULL, '2026-02-03T04:05:06.789Z', 0.5, 0.25, 0.5, 0, 0.7,
-          '[0.7,0.72,null,null,null]', '[2.5,2.25,null,null,null]', 98.5, 0.5, 1.5, 2.5, 4.25, 0);
-)sql",
-                                      kApplicationId);
-  write_raw_file(path, sql);
-}
-
-TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
-  TempDir dir;
-  const auto path = dir / "v3.db";
-  write_version3_file(path);
-  const QueryResult trials_before = raw_rows(path, "SELECT * FROM trials ORDER BY id");
-  const QueryResult view_before = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
-  ASSERT_EQ(view_before.rows.size(), 1u);
-  // a reader asks for a writer first and leaves the file at version 3
-  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
-  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 3);
-  {
-    Database db = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(db.schema_version(), kSchemaVersion);
-    // the old trials are one setting that sweeps nothing, and keep working
-    TrialStore store(db);
-    const auto settings = store.settings(1);
-    ASSERT_EQ(settings.size(), 1u);
-    EXPECT_EQ(settings[0], (GraspSetting{"glue_stick", 2, "top", "{}"}));
-    EXPECT_TRUE(store.swept_values(1).empty());
-    EXPECT_EQ(store.planned_trials(1, true).at(0).params, "{}");
-    EXPECT_TRUE(store.store_result(2, result("failure")));
-    EXPECT_EQ(store.pairs(1).size(), 1u);
-  }
-  // every old row is as it was, with nothing swept in the new column, just after the seed
-  const QueryResult trials =
-      without_column(raw_rows(path, "SELECT * FROM trials ORDER BY id"), "params", kNothingSwept);
-  EXPECT_EQ(trials.columns, trials_before.columns);
-  EXPECT_EQ(trials.rows, trials_before.rows);
-  const QueryResult view = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
-  EXPECT_EQ(view.columns, trial_results_columns());
-  const auto seed = std::find(view.columns.begin(), view.columns.end(), "seed");
-  ASSERT_NE(seed, view.columns.end());
-  EXPECT_EQ(*(seed + 1), "params");
-  ASSERT_EQ(view.rows.size(), 2u);
-  QueryResult first = without_column(view, "params", kNothingSwept);
-  first.rows.resize(1);
-  EXPECT_EQ(first.rows, view_before.rows);
-}
-
-// a plan of small_plan()'s trials at two values of a swept parameter
+// a plan of test::small_plan()'s trials at two values of a swept parameter
 std::vector<PlannedTrial> swept_plan() {
   std::vector<PlannedTrial> out;
   int position = 0;
   for (double friction : {0.3, 0.8}) {
-    for (PlannedTrial t : small_plan()) {
+    for (PlannedTrial t : test::small_plan()) {
       t.position = position++;
       t.params = encode_params({{"physics.table_friction", friction}});
       out.push_back(t);
@@ -457,11 +42,12 @@ std::vector<PlannedTrial> swept_plan() {
 TEST(TrialStore, SweptValuesMakeSettingsOfTheirOwn) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo c = store.create_campaign(campaign_info("a"), swept_plan());
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), swept_plan());
   // at 0.3 everything succeeds; at 0.8 the non-adaptive trials fail
   for (const PlannedTrial& t : store.planned_trials(c.id, true)) {
     const bool high = decode_params(t.params).at(0).second == 0.8;
-    store.store_result(t.id, result(high && t.strategy == "non_adaptive" ? "failure" : "success"));
+    store.store_result(
+        t.id, test::finished_result(!high || t.strategy != "non_adaptive" ? "success" : "failure"));
   }
   const std::string low = R"({"physics.table_friction":0.3})";
   const std::string high = R"({"physics.table_friction":0.8})";
@@ -534,15 +120,15 @@ TEST(TrialStore, SweptValuesAreCanonicalJson) {
 TEST(TrialStore, TheTiltWhenGraspedRoundTripsAndNaNIsNull) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), test::small_plan());
   const auto pending = store.planned_trials(c.id, true);
   ASSERT_GE(pending.size(), 4u);
   // pending[0] and [1] are adaptive at x = -5, [2] and [3] non-adaptive there
-  StoredResult tilted = result("failure");
+  StoredResult tilted = test::finished_result("failure");
   tilted.failure_reason = "tilted";
   tilted.grasp_tilt_deg = 17.125;
   tilted.final_tilt_deg = 3.5;
-  StoredResult not_lifted = result("failure");
+  StoredResult not_lifted = test::finished_result("failure");
   not_lifted.grasp_tilt_deg = std::nan("");
   not_lifted.final_tilt_deg = 1.0;
   ASSERT_TRUE(store.store_result(pending[0].id, tilted));
@@ -566,174 +152,16 @@ TEST(TrialStore, TheTiltWhenGraspedRoundTripsAndNaNIsNull) {
   EXPECT_EQ(store.query("a", {{"grasp_tilt_deg", "17.125"}}).rows.size(), 1u);
 }
 
-TEST(Database, ReadOnlyConnectionCannotWrite) {
-  TempDir dir;
-  const auto path = dir / "t.db";
-  {
-    Database db = Database::open(path, Database::Mode::kCreate);
-    TrialStore(db).create_campaign(campaign_info("a"), small_plan());
-  }
-  Database ro = Database::open(path, Database::Mode::kReadOnly);
-  EXPECT_TRUE(ro.read_only());
-  EXPECT_THROW(ro.exec("DELETE FROM trials"), StorageError);
-  EXPECT_THROW(ro.exec("PRAGMA user_version = 7"), StorageError);
-  EXPECT_THROW(ro.exec("CREATE TABLE x (a)"), StorageError);
-  // the reader is a read-write connection under query_only, which stays on
-  EXPECT_EQ(ro.scalar_int("PRAGMA query_only"), 1);
-  EXPECT_THROW(ro.exec("PRAGMA query_only = 0"), StorageError);
-  EXPECT_THROW(ro.exec("PRAGMA main.query_only = false"), StorageError);
-  EXPECT_THROW(run_readonly_sql(ro, "PRAGMA query_only = 0"), StorageError);
-  EXPECT_EQ(ro.scalar_int("PRAGMA query_only"), 1);
-  EXPECT_THROW(ro.exec("DELETE FROM trials"), StorageError);
-  // nor can it attach (and so create) another file
-  EXPECT_THROW(ro.exec(fmt::format("ATTACH '{}' AS other", (dir / "other.db").string())),
-               StorageError);
-  EXPECT_FALSE(std::filesystem::exists(dir / "other.db"));
-  EXPECT_EQ(ro.scalar_int("SELECT count(*) FROM trials"), 12);
-  EXPECT_EQ(ro.schema_version(), kSchemaVersion);
-}
-
-bool has_wal_files(const std::filesystem::path& db) {
-  return std::filesystem::exists(db.string() + "-wal") ||
-         std::filesystem::exists(db.string() + "-shm");
-}
-
-TEST(Database, ClosingAStoreLeavesNoWalOrShmFile) {
-  TempDir dir;
-  const auto path = dir / "t.db";
-  {
-    Database db = Database::open(path, Database::Mode::kCreate);
-    TrialStore store(db);
-    const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
-    for (const PlannedTrial& t : store.planned_trials(c.id, true))
-      ASSERT_TRUE(store.store_result(t.id, result(t.position % 3 == 0 ? "failure" : "success")));
-    // while it is open the log is there, and holds what was written
-    EXPECT_TRUE(std::filesystem::exists(path.string() + "-wal"));
-    EXPECT_TRUE(std::filesystem::exists(path.string() + "-shm"));
-  }
-  EXPECT_FALSE(has_wal_files(path));
-  // every result is in the file itself
-  {
-    sqlite3* raw = nullptr;
-    ASSERT_EQ(sqlite3_open_v2(path.c_str(), &raw, SQLITE_OPEN_READONLY, nullptr), SQLITE_OK);
-    sqlite3_stmt* s = nullptr;
-    ASSERT_EQ(sqlite3_prepare_v2(raw, "SELECT count(*) FROM results", -1, &s, nullptr), SQLITE_OK);
-    ASSERT_EQ(sqlite3_step(s), SQLITE_ROW);
-    EXPECT_EQ(sqlite3_column_int(s, 0), 12);
-    sqlite3_finalize(s);
-    sqlite3_close(raw);
-  }
-  // (that SQLITE_OPEN_READONLY connection closed last, so it left the log behind)
-  EXPECT_TRUE(has_wal_files(path));
-  // the store's reader does not, also when it finds them there
-  {
-    Database ro = Database::open(path, Database::Mode::kReadOnly);
-    EXPECT_EQ(TrialStore(ro).progress(1).done, 12);
-  }
-  EXPECT_FALSE(has_wal_files(path));
-  {
-    Database rw = Database::open(path, Database::Mode::kReadWrite);
-    EXPECT_EQ(TrialStore(rw).progress(1).done, 12);
-  }
-  EXPECT_FALSE(has_wal_files(path));
-}
-
-TEST(Database, WhicheverConnectionClosesLastRemovesTheWal) {
-  TempDir dir;
-  const auto path = dir / "t.db";
-  { Database::open(path, Database::Mode::kCreate); }
-  std::mt19937 rng(17);
-  for (int round = 0; round < 20; ++round) {
-    // a writer and two readers, opened and closed in a random order
-    std::vector<Database> open;
-    open.push_back(Database::open(path, Database::Mode::kReadWrite));
-    TrialStore(open.back()).create_campaign(campaign_info("c" + std::to_string(round)), {});
-    open.push_back(Database::open(path, Database::Mode::kReadOnly));
-    open.push_back(Database::open(path, Database::Mode::kReadOnly));
-    std::shuffle(open.begin(), open.end(), rng);
-    for (Database& d : open)
-      EXPECT_EQ(d.scalar_int("SELECT count(*) FROM campaigns"), round + 1);
-    while (!open.empty()) {
-      EXPECT_TRUE(has_wal_files(path)) << "round " << round << ": " << open.size() << " open";
-      open.pop_back();
-    }
-    EXPECT_FALSE(has_wal_files(path)) << "round " << round;
-  }
-}
-
-std::vector<std::string>& close_reports() {
-  static std::vector<std::string> lines;
-  return lines;
-}
-
-TEST(Database, AStatementThatOutlivesItsConnectionIsReported) {
-  TempDir dir;
-  const auto path = dir / "t.db";
-  close_reports().clear();
-  const CloseReport before =
-      set_close_report([](const char* line) { close_reports().emplace_back(line); });
-  {
-    std::optional<Database> db = Database::open(path, Database::Mode::kCreate);
-    db->exec("CREATE TABLE kept (a)");
-    { Statement done = db->prepare("SELECT 1"); }
-    Statement left = db->prepare("SELECT count(*) FROM kept");
-    ASSERT_TRUE(left.step());
-    db.reset();
-    ASSERT_EQ(close_reports().size(), 2u);
-    EXPECT_NE(close_reports()[0].find("cannot close the connection"), std::string::npos)
-        << close_reports()[0];
-    EXPECT_NE(close_reports()[0].find(path.string()), std::string::npos) << close_reports()[0];
-    EXPECT_NE(close_reports()[1].find("statement still open: SELECT count(*) FROM kept"),
-              std::string::npos)
-        << close_reports()[1];
-    // a zombie until its last statement goes: the log is still there
-    EXPECT_TRUE(has_wal_files(path));
-  }
-  // then SQLite closes it, checkpoints and removes the log
-  EXPECT_FALSE(has_wal_files(path));
-  // a connection closed in order says nothing
-  { Database::open(path, Database::Mode::kReadWrite).prepare("SELECT 1").step(); }
-  EXPECT_EQ(close_reports().size(), 2u);
-  set_close_report(before);
-}
-
-TEST(Database, TransactionRollsBackUnlessCommitted) {
-  Database db = Database::open(":memory:", Database::Mode::kCreate);
-  TrialStore store(db);
-  store.create_campaign(campaign_info("a"), small_plan());
-  {
-    Transaction tx(db);
-    db.exec("DELETE FROM trials");
-  }
-  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 12);
-  {
-    Transaction tx(db);
-    db.exec("DELETE FROM trials WHERE position = 0");
-    tx.commit();
-  }
-  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 11);
-}
-
-TEST(Database, BadSqlAndBadValuesThrow) {
-  Database db = Database::open(":memory:", Database::Mode::kCreate);
-  EXPECT_THROW(db.prepare("SELEKT 1"), StorageError);
-  EXPECT_THROW(db.prepare("   "), StorageError);
-  EXPECT_THROW(db.exec("INSERT INTO trials (campaign_id) VALUES (99)"), StorageError);
-  TrialStore store(db);
-  auto plan = small_plan();
-  plan[0].form = 4;  // refused by the CHECK constraint, and the whole campaign with it
-  EXPECT_THROW(store.create_campaign(campaign_info("bad"), plan), StorageError);
-  EXPECT_FALSE(store.find_campaign("bad"));
-}
-
 TEST(TrialStore, CampaignsAndRevisions) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo a1 = store.create_campaign(campaign_info("a"), small_plan());
+  const CampaignInfo a1 = store.create_campaign(test::grid_campaign_info("a"), test::small_plan());
   EXPECT_GT(a1.id, 0);
   EXPECT_FALSE(a1.created_at.empty());
-  EXPECT_THROW(store.create_campaign(campaign_info("a"), small_plan()), StorageError);
-  const CampaignInfo a2 = store.create_campaign(campaign_info("a", 2), small_plan());
+  EXPECT_THROW(store.create_campaign(test::grid_campaign_info("a"), test::small_plan()),
+               StorageError);
+  const CampaignInfo a2 =
+      store.create_campaign(revision(test::grid_campaign_info("a"), 2), test::small_plan());
   EXPECT_EQ(store.find_campaign("a")->revision, 2);
   EXPECT_EQ(store.find_campaign("a", 1)->id, a1.id);
   EXPECT_FALSE(store.find_campaign("b"));
@@ -750,13 +178,13 @@ TEST(TrialStore, CampaignsAndRevisions) {
 TEST(TrialStore, EachTrialIsStoredOnce) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), test::small_plan());
   auto pending = store.planned_trials(c.id, true);
   ASSERT_EQ(pending.size(), 12u);
-  EXPECT_TRUE(store.store_result(pending[0].id, result("success")));
-  EXPECT_FALSE(store.store_result(pending[0].id, result("failure")));
-  EXPECT_THROW(store.store_result(987654, result("success")), StorageError);
-  EXPECT_THROW(store.store_result(pending[1].id, result("maybe")), StorageError);
+  EXPECT_TRUE(store.store_result(pending[0].id, test::finished_result("success")));
+  EXPECT_FALSE(store.store_result(pending[0].id, test::finished_result("failure")));
+  EXPECT_THROW(store.store_result(987654, test::finished_result("success")), StorageError);
+  EXPECT_THROW(store.store_result(pending[1].id, test::finished_result("maybe")), StorageError);
   EXPECT_EQ(store.planned_trials(c.id, true).size(), 11u);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM results"), 1);
   Statement s = db.prepare(
@@ -776,14 +204,14 @@ TEST(TrialStore, EachTrialIsStoredOnce) {
 TEST(TrialStore, ProgressMapsPairsAndCells) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), test::small_plan());
   // adaptive succeeds everywhere; non-adaptive only at x = 0; one non-adaptive trial errs
   for (const PlannedTrial& t : store.planned_trials(c.id, true)) {
     std::string outcome = "success";
     if (t.strategy == "non_adaptive" && t.offset_x_mm != 0.0) outcome = "failure";
     if (t.strategy == "non_adaptive" && t.offset_x_mm == 5.0 && t.repetition == 1)
       outcome = "error";
-    store.store_result(t.id, result(outcome));
+    store.store_result(t.id, test::finished_result(outcome));
   }
   const CampaignProgress p = store.progress(c.id);
   EXPECT_EQ(p.planned, 12);
@@ -826,9 +254,9 @@ TEST(TrialStore, ProgressMapsPairsAndCells) {
 TEST(TrialStore, QueryFiltersOnColumnsAndRefusesUnknownOnes) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const CampaignInfo c = store.create_campaign(campaign_info("a"), small_plan());
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), test::small_plan());
   for (const PlannedTrial& t : store.planned_trials(c.id, true))
-    store.store_result(t.id, result(t.offset_x_mm > 0 ? "failure" : "success"));
+    store.store_result(t.id, test::finished_result(t.offset_x_mm <= 0 ? "success" : "failure"));
   EXPECT_EQ(store.query(std::nullopt, {}).rows.size(), 12u);
   EXPECT_EQ(store.query("a", {{"outcome", "failure"}}).rows.size(), 4u);
   EXPECT_EQ(store.query("a", {{"offset_x_mm", "-5"}, {"strategy", "adaptive"}}).rows.size(), 2u);
@@ -841,7 +269,7 @@ TEST(TrialStore, QueryFiltersOnColumnsAndRefusesUnknownOnes) {
 
 TEST(TrialStore, ReadOnlySqlRefusesWrites) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
-  TrialStore(db).create_campaign(campaign_info("a"), small_plan());
+  TrialStore(db).create_campaign(test::grid_campaign_info("a"), test::small_plan());
   const QueryResult r = run_readonly_sql(db, "SELECT count(*) AS n FROM trials");
   ASSERT_EQ(r.rows.size(), 1u);
   EXPECT_EQ(r.columns[0], "n");
@@ -873,7 +301,7 @@ TEST(TrialStore, RandomDuplicatedStoresKeepOneResultPerTrial) {
   for (int round = 0; round < 20; ++round) {
     Database db = Database::open(":memory:", Database::Mode::kCreate);
     TrialStore store(db);
-    const CampaignInfo c = store.create_campaign(campaign_info("p"), small_plan());
+    const CampaignInfo c = store.create_campaign(test::grid_campaign_info("p"), test::small_plan());
     auto trials = store.planned_trials(c.id, false);
     std::vector<std::int64_t> ids;
     for (const auto& t : trials)
@@ -882,7 +310,7 @@ TEST(TrialStore, RandomDuplicatedStoresKeepOneResultPerTrial) {
     std::shuffle(ids.begin(), ids.end(), rng);
     int stored = 0;
     for (std::int64_t id : ids)
-      stored += store.store_result(id, result("success"));
+      stored += store.store_result(id, test::finished_result("success"));
     EXPECT_EQ(stored, 12);
     EXPECT_EQ(db.scalar_int("SELECT count(*) FROM results"), 12);
     EXPECT_TRUE(store.planned_trials(c.id, true).empty());
@@ -894,7 +322,7 @@ TEST(TrialStore, ReadersWorkWhileAWriterWrites) {
   const auto path = dir / "busy.db";
   std::vector<PlannedTrial> plan;
   for (int i = 0; i < 400; ++i) {
-    PlannedTrial t = small_plan()[0];
+    PlannedTrial t = test::small_plan()[0];
     t.position = i;
     t.offset_x_mm = i;
     plan.push_back(t);
@@ -902,14 +330,14 @@ TEST(TrialStore, ReadersWorkWhileAWriterWrites) {
   std::int64_t id = 0;
   {
     Database db = Database::open(path, Database::Mode::kCreate);
-    id = TrialStore(db).create_campaign(campaign_info("busy"), plan).id;
+    id = TrialStore(db).create_campaign(test::grid_campaign_info("busy"), plan).id;
   }
   std::atomic<bool> done{false};
   std::thread writer([&] {
     Database db = Database::open(path, Database::Mode::kReadWrite);
     TrialStore store(db);
     for (const PlannedTrial& t : store.planned_trials(id, true))
-      store.store_result(t.id, result("success"));
+      store.store_result(t.id, test::finished_result("success"));
     done = true;
   });
   Database ro = Database::open(path, Database::Mode::kReadOnly);

@@ -21,6 +21,12 @@ graspctl_test(hand_campaign_cli_tests
 graspctl_test(hand_trial_alloc_tests
   SOURCES hand_trial_alloc_test.cpp
   DEPENDS graspctl::trials graspctl_allocation_counter)
+# whole trials through the CAN link on the in-process virtual bus
+graspctl_test(can_link_tests
+  SOURCES can_link_test.cpp
+  DEPENDS graspctl::trials Threads::Threads
+  # several whole simulated trials side by side (Release pass only)
+  LONG CanLink.TrialsSideBySide*)
 # what trials through a hand link record (blow-ups, ODE messages)
 graspctl_test(link_records_tests
   SOURCES link_records_test.cpp

@@ -17,7 +17,7 @@
 #include "controller/errors.hpp"
 #include "drivers/socketcan.hpp"
 #include "sim/sim_backend.hpp"
-#include "tests/drivers/trial_compare.hpp"
+#include "tests/support/trial_compare.hpp"
 
 #include <linux/can/error.h>
 

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "sim/trial.hpp"
-#include "tests/drivers/trial_compare.hpp"
+#include "tests/support/trial_compare.hpp"
 #include "trials/can_link.hpp"
 
 namespace graspctl {
