@@ -1,29 +1,15 @@
 #pragma once
 //! Contact detection from the joint torque sensors.
 //!
-//! Sensor model (agreed with the simulation and the drivers): the reading of the torque sensor of
-//! joint j is
+//! Sensor model (agreed with the simulation and the drivers): the torque sensor of joint j reads
 //!     tau_meas(j) = tau_cmd(j) + tau_ext(j) + noise,
-//! where tau_cmd is the actuator torque commanded in the previous cycle (after clamping to the
-//! joint's torque limit, which is what the actuator applies until the next command), tau_ext is
-//! the torque that external contact forces exert on the joint (tau_ext = J_c^T F_c for a force F_c
-//! acting on the finger at a point with Jacobian J_c, in actuated coordinates), and the noise is
-//! Gaussian with sigma kTorqueSensorNoise = 0.005 Nm: the paper gives the noise as "less than
-//! 0.01 Nm", read here as a two-sigma bound (with sigma = 0.01 Nm the noise would exceed the bound
-//! in a third of the samples). Gravity, inertia, joint friction and joint-limit stops do
-//! not appear in the reading. Sign convention: a positive tau_ext turns the joint in its positive
-//! direction, the same sign as a positive command.
-//!
-//! The detector estimates tau_ext = tau_meas - tau_cmd per joint, smooths it with a moving average
-//! of `window` cycles, and declares contact on a finger when the magnitude of any of its joints'
-//! smoothed estimates exceeds `threshold` for `debounce` consecutive cycles. Defaults (0.01 Nm,
-//! 8 cycles, 3 cycles): the smoothed noise has sigma 0.005/sqrt(8) = 0.0018 Nm, so the threshold is
-//! 5.7 sigma (no false contact in free motion: none in 10^6 cycles of 15 noisy joints), and a
-//! step of 0.015 Nm (three times the sensor noise) is declared after 8 cycles in the median, within
-//! 11 cycles in 99.5% of cases and within latency_bound_cycles() = window + debounce + 10 = 21
-//! cycles (21 ms at 1 kHz) in every one of 50,000 seeded trials (the worst took 19). The noise is
-//! Gaussian, hence unbounded: the bound is a measured one, not a certainty. A contact, once
-//! declared, is latched until reset.
+//! with tau_cmd the (clamped) torque commanded in the previous cycle, tau_ext = J_c^T F_c the
+//! torque of the external contact forces, and Gaussian noise (sigma kTorqueSensorNoise: the
+//! paper's "less than 0.01 Nm" read as two sigma). A positive tau_ext turns the joint in its
+//! positive direction. The detector averages tau_meas - tau_cmd over `window` cycles and declares
+//! contact on a finger when any of its joints' average exceeds `threshold` for `debounce`
+//! consecutive cycles; a declared contact is latched until reset. The false-contact rate and the
+//! latency are measured in docs/controller.md, "Contact detection and the sensor model".
 
 #include <Eigen/Core>
 #include <array>

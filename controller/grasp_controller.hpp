@@ -2,44 +2,18 @@
 //! The approach-to-grasp controller: one state machine per grasp with a state per finger, on one
 //! joint-torque based impedance controller, for both strategies.
 //!
-//! Phases. kOpen: every finger holds its planned open (or parked) posture by joint impedance while
-//! the arm moves. kClosing (from start_closing()): the fingers of the form approach along their
-//! planned trajectories; contacts are handled per strategy. kGrasped: every finger of the form is
-//! in contact and the grasp squeezes; the arm may lift. kReleased (from release()): every finger
-//! returns to its open posture by joint impedance.
+//! Phases: kOpen (the fingers hold their open or parked postures while the arm moves), kClosing
+//! (from start_closing(): the form's fingers approach along their planned trajectories), kGrasped
+//! (every finger of the form is in contact; the grasp squeezes and the arm may lift), kReleased
+//! (from release(): every finger returns to its open posture). Adaptive strategy: a finger whose
+//! contact is declared goes compliant (Section III), and from the first contact on the grasp and
+//! collision springs (eq. 2-9, 15-17) draw the untouched fingers towards it; non-adaptive: every
+//! finger keeps its Cartesian impedance to its planned trajectory through any contact. The rule
+//! for which fingers the springs act on, and why, is in docs/controller.md, "The strategies".
 //!
-//! The rule for which fingers the springs act on (adaptive strategy):
-//!  - before any contact, each finger of the form follows its trajectory under the Cartesian
-//!    impedance; the grasp springs are evaluated (diagnostics) but drive no finger; the collision
-//!    springs drive every finger (they only repel inside l_safe, which for each pair is at most
-//!    the closest its fingertips come along the planned trajectories: eq. 15-17 stay slack on the
-//!    planned motion);
-//!  - a finger whose contact is declared goes compliant (Section III: q_d = q(t_c), k_p = 0):
-//!    gravity compensation and joint damping only, no trajectory, no spring torque;
-//!  - from the first contact on, every finger not yet in contact leaves its trajectory and is
-//!    driven by the grasp and collision springs alone (their torques on the compliant fingers are
-//!    dropped), with rest lengths that shrink at drawing_speed from the fingers' distances at the
-//!    first contact to contact_preload below the planned inter-finger distances: the springs draw
-//!    it towards the compliant fingers, i.e. around the object where it really is, at about
-//!    drawing_speed, and it meets the object with a force the detector sees;
-//!  - when every finger of the form is in contact, the springs drive every finger of the form and
-//!    their rest lengths ramp down by squeeze over squeeze_time, so that the grasp closes with a
-//!    force that can lift the object (kGrasped).
-//! Why: a touched finger must not push the misplaced object (that is what tips it over in the
-//! non-adaptive case), so it yields; the untouched fingers must reach the object where it is, not
-//! where it was expected, and the only information about that is where the touched fingers are,
-//! which is exactly what a spring from them encodes; and only when every finger holds the object
-//! may the network squeeze, because a squeeze with one finger free would push the object.
-//!
-//! Non-adaptive strategy (the paper's baseline): every finger of the form keeps its Cartesian
-//! impedance to its planned trajectory, which ends squeeze_depth beyond the planned surface point,
-//! through any contact; contacts are detected and reported but change nothing; collision springs
-//! stay on. kGrasped once every finger is in contact and every trajectory has ended.
-//!
-//! Every command is tau = K_tau tau_c + (1 - K_tau) tau_j (eq. 14, 18), where tau_c is the
-//! controller's torque including gravity compensation, and tau_j = tau_c - tau_ext is the
-//! transmitted joint torque, with tau_ext estimated by the contact detector; i.e. tau = tau_c +
-//! (K_tau - 1) tau_ext. Commands are clamped to the joint torque limits.
+//! Every command is tau = K_tau tau_c + (1 - K_tau) tau_j (eq. 14, 18), with tau_c the
+//! controller's torque including gravity compensation and tau_j = tau_c - tau_ext; commands are
+//! clamped to the joint torque limits.
 
 #include <Eigen/Core>
 #include <array>

@@ -749,7 +749,7 @@ void App::run(Terminal& terminal) {
     }
     draw(canvas);
     terminal.present();
-    // a short timeout: the screen follows the workers' snapshots about ten times a second
+    // a short timeout: the screen follows what the workers publish about ten times a second
     handle(terminal.read_key(100));
   }
   log_.write("console ended");

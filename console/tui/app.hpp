@@ -1,6 +1,6 @@
 #pragma once
 //! The operator console: four panes (campaigns, live, map, query) under a title bar with the pane
-//! tabs, a status line and an htop-style key bar. The screen is drawn from the workers' snapshots
+//! tabs, a status line and an htop-style key bar. The screen is drawn from what the workers publish
 //! and the console's own state only, so a resize or any redraw shows the same thing. App is
 //! separate from Terminal so that its drawing and key handling can be tested on a TextCanvas.
 
@@ -100,7 +100,7 @@ class App {
   App(const App&) = delete;
   App& operator=(const App&) = delete;
 
-  //! Draws the whole screen from the current state and snapshots.
+  //! Draws the whole screen from the current state and what the workers publish.
   void draw(Canvas& canvas);
   //! Handles one key.
   void handle(const Key& key);

@@ -1,5 +1,5 @@
 #pragma once
-//! What the console shows, as plain values: the snapshots that worker threads publish and the
+//! What the console shows, as plain values: the values that worker threads publish and the
 //! screen draws. Offsets here are millimetres, because they are shown to the operator; joint
 //! values are SI (rad, Nm, m, N) and converted where they are drawn.
 

@@ -64,7 +64,7 @@ void DbWorker::loop() {
       images.swap(images_);
     }
     for (const MapImageRequest& request : images) {
-      JobSnapshot job;
+      JobData job;
       try {
         if (!source) source = factory_();
         job.message = source->write_map(request);
@@ -76,7 +76,7 @@ void DbWorker::loop() {
       jobs.publish(std::move(job));
     }
     // each read on its own: a failing map query must not hide the campaign list
-    CampaignsSnapshot cs;
+    CampaignsData cs;
     try {
       if (!source) source = factory_();
       cs.campaigns = source->campaigns();
@@ -90,9 +90,9 @@ void DbWorker::loop() {
     campaigns.publish(std::move(cs));
     if (!ok || !focus_set) continue;
 
-    MapsSnapshot ms;
+    MapsData ms;
     ms.campaign = focus;
-    TableSnapshot ts;
+    TableData ts;
     ts.campaign = focus;
     try {
       ms.maps = source->maps(focus);

@@ -1,7 +1,8 @@
 #pragma once
 //! The worker threads of the console. DbWorker reads the database (campaigns, maps, trials) every
-//! poll period and on request; RunWorker runs one campaign at a time. Both publish snapshots; the
-//! screen only reads those and sends requests, so it never blocks on their work.
+//! poll period and on request; RunWorker runs one campaign at a time. Both publish their results
+//! (Published<T>); the screen only reads those and sends requests, so it never blocks on their
+//! work.
 
 #include <atomic>
 #include <chrono>
@@ -14,17 +15,17 @@
 #include "console/tui/data.hpp"
 #include "console/tui/guide.hpp"
 #include "console/tui/log.hpp"
-#include "console/tui/snapshot.hpp"
+#include "console/tui/published.hpp"
 
 namespace graspctl::tui {
 
-struct CampaignsSnapshot {
+struct CampaignsData {
   std::vector<CampaignInfo> campaigns;
   bool loaded = false;  //!< false until the first read finished
   std::string error;    //!< the last read's error, if any
 };
 
-struct MapsSnapshot {
+struct MapsData {
   std::string campaign;
   std::vector<SuccessMap> maps;
   bool loaded = false;
@@ -32,12 +33,12 @@ struct MapsSnapshot {
 };
 
 //! How the last job of the database worker (a map written as PNG) ended.
-struct JobSnapshot {
+struct JobData {
   std::string message;  //!< what it did, or why it failed
   bool error = false;
 };
 
-struct TableSnapshot {
+struct TableData {
   std::string campaign;  //!< whose trials ("" for all)
   Table table;
   bool loaded = false;
@@ -60,10 +61,10 @@ class DbWorker {
   //! Writes a map as PNG in the worker thread; the outcome is published in jobs.
   void write_map(MapImageRequest request);
 
-  Snapshot<CampaignsSnapshot> campaigns;
-  Snapshot<MapsSnapshot> maps;
-  Snapshot<TableSnapshot> trials;
-  Snapshot<JobSnapshot> jobs;  //!< a new version after every finished job
+  Published<CampaignsData> campaigns;
+  Published<MapsData> maps;
+  Published<TableData> trials;
+  Published<JobData> jobs;  //!< a new version after every finished job
 
  private:
   void loop();
@@ -108,8 +109,8 @@ class RunWorker {
   //! The operator's side of the run's real-hand trials.
   ConsoleGuide& guide() noexcept { return guide_; }
 
-  Snapshot<RunProgress> progress;
-  Snapshot<LiveView> live;
+  Published<RunProgress> progress;
+  Published<LiveView> live;
 
  private:
   void join();

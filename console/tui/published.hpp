@@ -10,9 +10,9 @@
 namespace graspctl::tui {
 
 template <typename T>
-class Snapshot {
+class Published {
  public:
-  Snapshot() : value_(std::make_shared<const T>()) {}
+  Published() : value_(std::make_shared<const T>()) {}
 
   //! Replaces the value; readers holding the old one keep it until they drop it.
   void publish(T value) {
