@@ -116,18 +116,6 @@ TEST(Database, NewerSchemaIsRefused) {
   EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
 }
 
-// a database file written by SQLite alone, the way an older graspctl left it
-void write_raw_file(const std::filesystem::path& path, const std::string& sql) {
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  char* message = nullptr;
-  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
-  const std::string error = message != nullptr ? message : "";
-  sqlite3_free(message);
-  sqlite3_close(raw);
-  ASSERT_EQ(rc, SQLITE_OK) << error;
-}
-
 // a database file as a graspctl of schema version 1 wrote it: two trials, one finished with a
 // note, one not
 void write_version1_file(const std::filesystem::path& path) {
@@ -142,7 +130,7 @@ INSERT INTO results (trial_id, outcome, failure_reason, lift_height_mm, note)
   VALUES (1, 'failure', 'tipped', 0.5, 'an old note');
 )sql",
                                                                           kApplicationId);
-  write_raw_file(path, sql);
+  test::write_raw_database(path, sql);
 }
 
 TEST(Database, Version1FileMigratesAndKeepsItsRows) {
@@ -211,7 +199,7 @@ INSERT INTO results (trial_id, outcome, note, judged_by, first_contact_finger)
   VALUES (3, 'success', 'held', 'bea', 0);
 )sql",
                                       kApplicationId);
-  write_raw_file(path, sql);
+  test::write_raw_database(path, sql);
 }
 
 // the rows of a query on a file of any version, read without graspctl's checks or migration
@@ -354,7 +342,7 @@ INSERT INTO results (trial_id, outcome, failure_reason, finished_at, wall_time_s
           '[0.7,0.72,null,null,null]', '[2.5,2.25,null,null,null]', 98.5, 0.5, 1.5, 2.5, 4.25, 0);
 )sql",
                                       kApplicationId);
-  write_raw_file(path, sql);
+  test::write_raw_database(path, sql);
 }
 
 TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {

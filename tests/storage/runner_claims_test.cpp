@@ -4,7 +4,6 @@
 // runner; and the migration of a version 4 file to version 5, which adds the two tables.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -210,14 +209,7 @@ INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 10.0
 INSERT INTO results (trial_id, outcome, finished_at) VALUES (1, 'success', '2026-02-03T04:05:06.789Z');
 )sql",
                      kApplicationId);
-  sqlite3* raw = nullptr;
-  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
-  char* message = nullptr;
-  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
-  const std::string error = message != nullptr ? message : "";
-  sqlite3_free(message);
-  sqlite3_close(raw);
-  ASSERT_EQ(rc, SQLITE_OK) << error;
+  test::write_raw_database(path, sql);
 }
 
 TEST(Migration, Version4FileGetsRunnersAndClaimsAndKeepsItsRows) {

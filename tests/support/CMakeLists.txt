@@ -12,4 +12,5 @@ target_link_libraries(graspctl_allocation_counter PRIVATE graspctl_test_options)
 # builders of stored campaigns, trials and results, for tests that write a database directly
 add_library(graspctl_test_builders STATIC trial_builders.cpp)
 target_include_directories(graspctl_test_builders PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(graspctl_test_builders PUBLIC graspctl::storage PRIVATE graspctl_test_options)
+target_link_libraries(graspctl_test_builders PUBLIC graspctl::storage
+  PRIVATE GTest::gtest SQLite::SQLite3 graspctl_test_options)

@@ -1,5 +1,8 @@
 #include "tests/support/trial_builders.hpp"
 
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
 #include <cmath>
 
 namespace graspctl::test {
@@ -71,6 +74,17 @@ StoredResult finished_result(std::string_view outcome, std::string_view failure_
   r.lift_height_mm = success ? 100.0 : 0.0;
   r.contact_times_s = "[0.1,null,null,null,null]";
   return r;
+}
+
+void write_raw_database(const std::filesystem::path& path, const std::string& sql) {
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+  char* message = nullptr;
+  const int rc = sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, &message);
+  const std::string error = message != nullptr ? message : "";
+  sqlite3_free(message);
+  sqlite3_close(raw);
+  ASSERT_EQ(rc, SQLITE_OK) << error;
 }
 
 }  // namespace graspctl::test

@@ -1,8 +1,10 @@
 #pragma once
 // Builders of the rows that storage, export and console tests write to a trial database without
-// running a trial: a campaign's description, the planned trials of a grid, a finished result.
+// running a trial: a campaign's description, the planned trials of a grid, a finished result, and
+// a file written by SQLite alone.
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -45,5 +47,9 @@ std::vector<PlannedTrial> small_plan();
 //! A finished trial's result: outcome "success", "failure" or "error", a failure with the reason
 //! given, a success lifted 100 mm; the thumb touched at 0.1 s.
 StoredResult finished_result(std::string_view outcome, std::string_view failure_reason = "missed");
+
+//! Writes a database file with SQLite alone, running sql on it, the way an older graspctl (or
+//! another program) left it; a gtest failure if SQLite refuses.
+void write_raw_database(const std::filesystem::path& path, const std::string& sql);
 
 }  // namespace graspctl::test
