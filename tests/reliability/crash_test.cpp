@@ -98,6 +98,9 @@ TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
     ++kills;
     if (!std::filesystem::exists(db)) continue;  // killed before the file was made
     ASSERT_EQ(integrity(db), "ok") << "after kill " << kills;
+    // killed after SQLite made the file and before the schema's transaction committed: an empty
+    // database, which the next run fills
+    if (count_of(db, "SELECT count(*) FROM sqlite_master") == 0) continue;
     ASSERT_NO_FATAL_FAILURE(expect_stored_rows_match(result_rows(db), reference_rows_, stored));
     progress.push_back(stored);
   }
