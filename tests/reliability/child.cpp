@@ -14,6 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 
 namespace graspctl::test {
@@ -217,22 +218,14 @@ bool wait_for_two_in_progress(const std::filesystem::path& db, double timeout_s)
 }
 
 std::string short_campaign(const std::string& name, int cells, int reps, int seed) {
-  return fmt::format(R"(name = "{}"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-repetitions = {}
-seed = {}
-[grid]
-x_mm = [0, {}]
-y_mm = [0, 0]
-step_mm = 10
-[sweep]
-trial.squeeze_wait = [0]
-trial.lift_time = [0.25]
-trial.hold_time = [0.2]
-)",
-                     name, reps, seed, 10 * (cells - 1));
+  CampaignFile file;
+  file.name = name;
+  file.repetitions = reps;
+  file.seed = seed;
+  file.x_mm = {0.0, 10.0 * (cells - 1)};
+  file.tables =
+      "[sweep]\ntrial.squeeze_wait = [0]\ntrial.lift_time = [0.25]\ntrial.hold_time = [0.2]\n";
+  return file.toml();
 }
 
 std::vector<std::string> as_unprivileged() {

@@ -27,17 +27,15 @@ using test::TempDir;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 // the non-adaptive 2-finger glue stick at 0 and +30 mm: the second catches the stick tipped
-constexpr const char* kSimPlan = R"(name = "tilt"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-strategies = ["non_adaptive"]
-seed = 7
-[grid]
-x_mm = [0, 30]
-y_mm = [0, 0]
-step_mm = 30
-)";
+test::CampaignFile tilt_plan() {
+  test::CampaignFile f;
+  f.name = "tilt";
+  f.strategies = {"non_adaptive"};
+  f.seed = 7;
+  f.x_mm = {0.0, 30.0};
+  f.step_mm = 30.0;
+  return f;
+}
 
 // stores a campaign's plan in a new file and returns its id
 std::int64_t store_plan(const std::filesystem::path& path, const std::string& toml) {
@@ -51,7 +49,7 @@ std::int64_t store_plan(const std::filesystem::path& path, const std::string& to
 TEST(TrialRecord, ASimulatedTrialsTiltWhenGraspedRoundTrips) {
   TempDir dir;
   const auto path = dir / "sim.db";
-  const std::int64_t id = store_plan(path, kSimPlan);
+  const std::int64_t id = store_plan(path, tilt_plan().toml());
   // the physics' own results, by offset, as the runner got them
   std::mutex m;
   std::map<double, TrialResult> ran;

@@ -278,17 +278,12 @@ TEST(CampaignCli, CtrlCStopsAfterTheTrialsInProgress) {
 TEST(CampaignCli, SummaryMatchesHandComputedStatistics) {
   TempDir dir;
   const auto db = dir / "known.db";
-  const Campaign c = Campaign::from_toml(R"(name = "known"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-repetitions = 10
-[grid]
-x_mm = [-5, 5]
-y_mm = [0, 0]
-step_mm = 5
-)",
-                                         "known.toml");
+  test::CampaignFile file;
+  file.name = "known";
+  file.repetitions = 10;
+  file.x_mm = {-5.0, 5.0};
+  file.step_mm = 5.0;
+  const Campaign c = Campaign::from_toml(file.toml(), "known.toml");
   {
     Database d = Database::open(db, Database::Mode::kCreate);
     TrialStore store(d);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "controller/errors.hpp"
+#include "tests/support/fixtures.hpp"
 #include "tests/support/process.hpp"
 #include "trials/runner.hpp"
 
@@ -18,19 +19,17 @@ namespace {
 
 using test::TempDir;
 
-constexpr const char* kPlan = R"(name = "unit"
-objects = ["glue_stick"]
-forms = [2, 3]
-approaches = ["top"]
-repetitions = 2
-seed = 9
-[grid]
-x_mm = [-20, 20]
-y_mm = [0, 10]
-step_mm = 10
-[controller]
-grasp_stiffness = 250.0
-)";
+test::CampaignFile unit_plan() {
+  test::CampaignFile f;
+  f.name = "unit";
+  f.forms = {2, 3};
+  f.repetitions = 2;
+  f.seed = 9;
+  f.x_mm = {-20.0, 20.0};
+  f.y_mm = {0.0, 10.0};
+  f.tables = "[controller]\ngrasp_stiffness = 250.0\n";
+  return f;
+}
 
 // a deterministic stand-in for the physics: the adaptive grasp tolerates 15 mm, the other 5 mm
 TrialResult rule(const TrialSpec& spec) {
@@ -51,7 +50,7 @@ TrialResult rule(const TrialSpec& spec) {
 struct Fixture {
   TempDir dir;
   std::filesystem::path path = dir / "runner.db";
-  Campaign campaign = Campaign::from_toml(kPlan, "unit.toml");
+  Campaign campaign = Campaign::from_toml(unit_plan().toml(), "unit.toml");
   CampaignInfo info;
   Fixture() {
     Database db = Database::open(path, Database::Mode::kCreate);
@@ -186,9 +185,9 @@ TEST(Runner, ChangedPlanNeedsANewRevision) {
   EXPECT_FALSE(again.created);
   EXPECT_EQ(again.info.id, f.info.id);
 
-  std::string changed = kPlan;
-  changed.replace(changed.find("repetitions = 2"), 15, "repetitions = 3");
-  const Campaign other = Campaign::from_toml(changed, "unit.toml");
+  test::CampaignFile changed = unit_plan();
+  changed.repetitions = 3;
+  const Campaign other = Campaign::from_toml(changed.toml(), "unit.toml");
   try {
     prepare_campaign(store, other, false);
     ADD_FAILURE() << "a changed plan was accepted";
@@ -210,18 +209,17 @@ TEST(Runner, ChangedPlanNeedsANewRevision) {
 TEST(Runner, EachTrialGetsItsSweptValuesOnTopOfTheControllerOverrides) {
   TempDir dir;
   const auto path = dir / "sweep.db";
-  const std::string text =
-      std::string(kPlan) +
-      "[sweep]\nphysics.table_friction = [0.3, 0.8]\ncontroller.squeeze = [0.02]\n";
-  const Campaign campaign = Campaign::from_toml(text, "sweep.toml");
+  test::CampaignFile file = unit_plan();
+  file.tables += "[sweep]\nphysics.table_friction = [0.3, 0.8]\ncontroller.squeeze = [0.02]\n";
+  const Campaign campaign = Campaign::from_toml(file.toml(), "sweep.toml");
   CampaignInfo info;
   {
     Database db = Database::open(path, Database::Mode::kCreate);
     TrialStore store(db);
     info = prepare_campaign(store, campaign, false).info;
-    std::string changed = text;
-    changed.replace(changed.find("[0.3, 0.8]"), 10, "[0.3, 0.9]");
-    EXPECT_THROW(prepare_campaign(store, Campaign::from_toml(changed, "sweep.toml"), false),
+    test::CampaignFile changed = file;
+    changed.tables.replace(changed.tables.find("[0.3, 0.8]"), 10, "[0.3, 0.9]");
+    EXPECT_THROW(prepare_campaign(store, Campaign::from_toml(changed.toml(), "sweep.toml"), false),
                  ConfigError);
   }
   std::mutex m;

@@ -11,6 +11,7 @@
 
 #include "controller/errors.hpp"
 #include "storage/trial_store.hpp"
+#include "tests/support/fixtures.hpp"
 #include "trials/campaign.hpp"
 #include "trials/statistics.hpp"
 
@@ -100,17 +101,13 @@ bool non_adaptive_succeeds(double x, double y, int rep) {
 class KnownGrid : public ::testing::Test {
  protected:
   void SetUp() override {
-    const Campaign c = Campaign::from_toml(R"(name = "known"
-objects = ["glue_stick"]
-forms = [2]
-approaches = ["top"]
-repetitions = 2
-[grid]
-x_mm = [-10, 10]
-y_mm = [-5, 5]
-step_mm = 5
-)",
-                                           "known.toml");
+    test::CampaignFile file;
+    file.name = "known";
+    file.repetitions = 2;
+    file.x_mm = {-10.0, 10.0};
+    file.y_mm = {-5.0, 5.0};
+    file.step_mm = 5.0;
+    const Campaign c = Campaign::from_toml(file.toml(), "known.toml");
     info_ = store_.create_campaign(c.info(1), c.expand());
     for (const PlannedTrial& t : store_.planned_trials(info_.id, true)) {
       const bool ok = t.strategy == "adaptive"
@@ -204,19 +201,13 @@ TEST_F(KnownGrid, TextJsonAndCsvAgree) {
 TEST(SweptSummary, EveryValueIsSummarisedWithItsOwnPairedTest) {
   Database db = Database::open(":memory:", Database::Mode::kCreate);
   TrialStore store(db);
-  const Campaign c = Campaign::from_toml(R"(name = "swept"
-objects = ["glue_stick", "mug"]
-forms = [2]
-approaches = ["top"]
-repetitions = 3
-[grid]
-x_mm = [0, 10]
-y_mm = [0, 0]
-step_mm = 10
-[sweep]
-controller.closing_speed = [0.05, 0.08]
-)",
-                                         "swept.toml");
+  test::CampaignFile file;
+  file.name = "swept";
+  file.objects = {"glue_stick", "mug"};
+  file.repetitions = 3;
+  file.x_mm = {0.0, 10.0};
+  file.tables = "[sweep]\ncontroller.closing_speed = [0.05, 0.08]\n";
+  const Campaign c = Campaign::from_toml(file.toml(), "swept.toml");
   const CampaignInfo info = store.create_campaign(c.info(1), c.expand());
   // at 0.05 both strategies succeed everywhere; at 0.08 the non-adaptive one fails at x = 10 mm
   for (const PlannedTrial& t : store.planned_trials(info.id, true)) {
