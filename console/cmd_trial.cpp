@@ -127,123 +127,135 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"ended_when_decided", m.ended_when_decided}}}};
 }
 
+void add_trial_options(CLI::App& cmd, TrialArgs& args) {
+  cmd.add_option("--object", args.object, "Object catalogue id (default glue_stick)");
+  cmd.add_option("--form", args.form, "Finger form: 2, 3 or 5 (default 2)");
+  cmd.add_option("--approach", args.approach, "top or side (default top)");
+  cmd.add_option("--strategy", args.strategy, "adaptive or non-adaptive (default adaptive)");
+  cmd.add_option("--offset", args.offset,
+                 "Object's offset from its expected position, x,y in mm (default 0,0; "
+                 "write --offset=-20,0 for negative values)");
+  cmd.add_option("--seed", args.seed, "Seed of jitter, friction spread and sensor noise")
+      ->check(seed_value());
+  cmd.add_option(
+         "--param", args.params,
+         "Parameter override name=value (SI units): a controller parameter, or any qualified name "
+         "of graspctl parameters (physics.table_friction=0.3)")
+      ->allow_extra_args(false);
+  cmd.add_option("--trace", args.trace, "Write every cycle to this CSV file");
+  cmd.add_option("--snapshot", args.snapshot,
+                 "Write a shaded 3D picture of hand, object and table (PNG)");
+  cmd.add_option("--at", args.at,
+                 "When the snapshot is taken: SECONDS from the start, or a phase (settle, "
+                 "approach, close, squeeze, lift, hold); default: the end");
+  cmd.add_option("--plot", args.plot,
+                 "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
+  cmd.add_option("--objects", args.objects, "Object catalogue file (default: the shipped one)");
+  cmd.add_option("--hand", args.hand, "Hand model file (default: the shipped hand)");
+  cmd.add_flag("--json", args.json, "Print the result as JSON");
+}
+
+// the trial the options ask for, every option checked (bad input throws ConfigError)
+TrialSpec trial_spec(const TrialArgs& args, const HandModel& hand) {
+  const auto [ox, oy] = parse_offset(args.offset);
+  const auto approach = parse_approach(args.approach);
+  if (!approach)
+    throw ConfigError(fmt::format("--approach: expected top or side, found \"{}\"", args.approach));
+  const auto strategy = parse_strategy(args.strategy);
+  if (!strategy)
+    throw ConfigError(
+        fmt::format("--strategy: expected adaptive or non-adaptive, found \"{}\"", args.strategy));
+  if (args.form != 2 && args.form != 3 && args.form != 5)
+    throw ConfigError(fmt::format("--form: expected 2, 3 or 5, found {}", args.form));
+  if (const double reach = max_offset(hand); !(std::abs(ox) <= reach && std::abs(oy) <= reach))
+    throw ConfigError(fmt::format(
+        "--offset {}: ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm along "
+        "each axis)",
+        args.offset, ox * 1e3, oy * 1e3, reach * 1e3));
+  if (!args.at.empty() && args.snapshot.empty())
+    throw ConfigError("--at: only meaningful with --snapshot FILE.png");
+  TrialSpec spec;
+  spec.object = args.object;
+  spec.form = args.form;
+  spec.approach = *approach;
+  spec.strategy = *strategy;
+  spec.offset_x = ox;
+  spec.offset_y = oy;
+  spec.seed = args.seed;
+  spec.params = parse_param_overrides(args.params);
+  return spec;
+}
+
+// the result as text: the outcome, the approach, each finger's contact and force, the lift, the
+// files written
+void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
+                 const HandModel& hand, const TrialArgs& args) {
+  const TrialMetrics& m = r.metrics;
+  out << fmt::format("{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}: {}{}\n",
+                     spec.object, spec.form, to_string(spec.approach), to_string(spec.strategy),
+                     spec.offset_x * 1e3, spec.offset_y * 1e3, spec.seed, to_string(r.outcome),
+                     r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
+  out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
+                     m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
+  if (m.first_contact_finger >= 0)
+    out << fmt::format("  first contact: {}, {}\n", hand.finger(m.first_contact_finger).name,
+                       contact_time_text(m.first_contact_time, 3));
+  for (int f = 0; f < hand.finger_count(); ++f) {
+    const auto fi = static_cast<std::size_t>(f);
+    if (std::isnan(m.grasp_force[fi])) continue;
+    out << fmt::format("  {:<7} contact {} grasp force {:.2f} N\n", hand.finger(f).name,
+                       std::isnan(m.contact_time[fi]) ? std::string("never  ")
+                                                      : fmt::format("{:.3f} s", m.contact_time[fi]),
+                       m.grasp_force[fi]);
+  }
+  out << fmt::format(
+      "  lift {:.1f} mm, slip during the hold {:.1f} mm, tilt {:.1f} deg when grasped and "
+      "{:.1f} deg at the end, {:.2f} s simulated\n",
+      m.lift_height * 1e3, m.hold_slip * 1e3, m.grasp_tilt * 180.0 / M_PI,
+      m.final_tilt * 180.0 / M_PI, m.simulated_time);
+  if (!args.trace.empty()) out << "  trace: " << args.trace << "\n";
+  if (!args.snapshot.empty()) out << "  snapshot: " << args.snapshot << "\n";
+  if (!args.plot.empty()) out << "  plot: " << args.plot << "\n";
+}
+
+void run_trial_command(CliContext& ctx, const TrialArgs& args) {
+  refuse_outputs_over_inputs(
+      {{CommandFile::Kind::kInput, "the hand model (--hand)", args.hand},
+       {CommandFile::Kind::kInput, "the object catalogue (--objects)", args.objects},
+       {CommandFile::Kind::kOutput, "--trace", args.trace},
+       {CommandFile::Kind::kOutput, "--snapshot", args.snapshot},
+       {CommandFile::Kind::kOutput, "--plot", args.plot}});
+  const HandModel hand_file =
+      args.hand.empty() ? default_hand_model() : HandModel::from_file(args.hand);
+  const TrialSpec spec = trial_spec(args, hand_file);
+  std::unique_ptr<ObjectCatalogue> catalogue;
+  if (!args.objects.empty())
+    catalogue = std::make_unique<ObjectCatalogue>(ObjectCatalogue::from_file(args.objects));
+  TrialOptions options;
+  options.hand = &hand_file;
+  options.objects = catalogue.get();
+  options.trace_csv = args.trace;
+  std::unique_ptr<TrialPictures> pictures;
+  if (!args.snapshot.empty() || !args.plot.empty()) {
+    pictures = std::make_unique<TrialPictures>(spec, args.snapshot, args.at, args.plot);
+    options.observer = [p = pictures.get()](const TrialCycle& c) { p->observe(c); };
+  }
+  const TrialResult r = run_trial(spec, options);
+  if (pictures) pictures->write();
+  if (args.json)
+    ctx.out << to_json(r, hand_file).dump(2) << "\n";
+  else
+    print_trial(ctx.out, spec, r, hand_file, args);
+  ctx.status = r.outcome == Outcome::kError ? kExitFailure : kExitOk;
+}
+
 }  // namespace
 
 void add_trial_commands(CLI::App& app, CliContext& ctx) {
   auto args = std::make_shared<TrialArgs>();
   auto* cmd = app.add_subcommand("trial", "Run one simulated grasp trial and show its outcome");
-  cmd->add_option("--object", args->object, "Object catalogue id (default glue_stick)");
-  cmd->add_option("--form", args->form, "Finger form: 2, 3 or 5 (default 2)");
-  cmd->add_option("--approach", args->approach, "top or side (default top)");
-  cmd->add_option("--strategy", args->strategy, "adaptive or non-adaptive (default adaptive)");
-  cmd->add_option("--offset", args->offset,
-                  "Object's offset from its expected position, x,y in mm (default 0,0; "
-                  "write --offset=-20,0 for negative values)");
-  cmd->add_option("--seed", args->seed, "Seed of jitter, friction spread and sensor noise")
-      ->check(seed_value());
-  cmd->add_option(
-         "--param", args->params,
-         "Parameter override name=value (SI units): a controller parameter, or any qualified name "
-         "of graspctl parameters (physics.table_friction=0.3)")
-      ->allow_extra_args(false);
-  cmd->add_option("--trace", args->trace, "Write every cycle to this CSV file");
-  cmd->add_option("--snapshot", args->snapshot,
-                  "Write a shaded 3D picture of hand, object and table (PNG)");
-  cmd->add_option("--at", args->at,
-                  "When the snapshot is taken: SECONDS from the start, or a phase (settle, "
-                  "approach, close, squeeze, lift, hold); default: the end");
-  cmd->add_option(
-      "--plot", args->plot,
-      "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
-  cmd->add_option("--objects", args->objects, "Object catalogue file (default: the shipped one)");
-  cmd->add_option("--hand", args->hand, "Hand model file (default: the shipped hand)");
-  cmd->add_flag("--json", args->json, "Print the result as JSON");
-  cmd->callback([&ctx, args] {
-    const auto [ox, oy] = parse_offset(args->offset);
-    const auto approach = parse_approach(args->approach);
-    if (!approach)
-      throw ConfigError(
-          fmt::format("--approach: expected top or side, found \"{}\"", args->approach));
-    const auto strategy = parse_strategy(args->strategy);
-    if (!strategy)
-      throw ConfigError(fmt::format("--strategy: expected adaptive or non-adaptive, found \"{}\"",
-                                    args->strategy));
-    if (args->form != 2 && args->form != 3 && args->form != 5)
-      throw ConfigError(fmt::format("--form: expected 2, 3 or 5, found {}", args->form));
-    refuse_outputs_over_inputs(
-        {{CommandFile::Kind::kInput, "the hand model (--hand)", args->hand},
-         {CommandFile::Kind::kInput, "the object catalogue (--objects)", args->objects},
-         {CommandFile::Kind::kOutput, "--trace", args->trace},
-         {CommandFile::Kind::kOutput, "--snapshot", args->snapshot},
-         {CommandFile::Kind::kOutput, "--plot", args->plot}});
-    const HandModel hand_file =
-        args->hand.empty() ? default_hand_model() : HandModel::from_file(args->hand);
-    if (const double reach = max_offset(hand_file);
-        !(std::abs(ox) <= reach && std::abs(oy) <= reach))
-      throw ConfigError(fmt::format(
-          "--offset {}: ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm along "
-          "each axis)",
-          args->offset, ox * 1e3, oy * 1e3, reach * 1e3));
-    std::unique_ptr<ObjectCatalogue> catalogue;
-    if (!args->objects.empty())
-      catalogue = std::make_unique<ObjectCatalogue>(ObjectCatalogue::from_file(args->objects));
-    TrialSpec spec;
-    spec.object = args->object;
-    spec.form = args->form;
-    spec.approach = *approach;
-    spec.strategy = *strategy;
-    spec.offset_x = ox;
-    spec.offset_y = oy;
-    spec.seed = args->seed;
-    spec.params = parse_param_overrides(args->params);
-    TrialOptions options;
-    options.hand = &hand_file;
-    options.objects = catalogue.get();
-    options.trace_csv = args->trace;
-    if (!args->at.empty() && args->snapshot.empty())
-      throw ConfigError("--at: only meaningful with --snapshot FILE.png");
-    std::unique_ptr<TrialPictures> pictures;
-    if (!args->snapshot.empty() || !args->plot.empty()) {
-      pictures = std::make_unique<TrialPictures>(spec, args->snapshot, args->at, args->plot);
-      options.observer = [p = pictures.get()](const TrialCycle& c) { p->observe(c); };
-    }
-    const TrialResult r = run_trial(spec, options);
-    if (pictures) pictures->write();
-    if (args->json) {
-      ctx.out << to_json(r, hand_file).dump(2) << "\n";
-    } else {
-      const TrialMetrics& m = r.metrics;
-      ctx.out << fmt::format(
-          "{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}: {}{}\n", spec.object,
-          spec.form, to_string(spec.approach), to_string(spec.strategy), ox * 1e3, oy * 1e3,
-          spec.seed, to_string(r.outcome),
-          r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
-      ctx.out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
-                             m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
-      if (m.first_contact_finger >= 0)
-        ctx.out << fmt::format("  first contact: {}, {}\n",
-                               hand_file.finger(m.first_contact_finger).name,
-                               contact_time_text(m.first_contact_time, 3));
-      for (int f = 0; f < hand_file.finger_count(); ++f) {
-        const auto fi = static_cast<std::size_t>(f);
-        if (std::isnan(m.grasp_force[fi])) continue;
-        ctx.out << fmt::format(
-            "  {:<7} contact {} grasp force {:.2f} N\n", hand_file.finger(f).name,
-            std::isnan(m.contact_time[fi]) ? std::string("never  ")
-                                           : fmt::format("{:.3f} s", m.contact_time[fi]),
-            m.grasp_force[fi]);
-      }
-      ctx.out << fmt::format(
-          "  lift {:.1f} mm, slip during the hold {:.1f} mm, tilt {:.1f} deg when grasped and "
-          "{:.1f} deg at the end, {:.2f} s simulated\n",
-          m.lift_height * 1e3, m.hold_slip * 1e3, m.grasp_tilt * 180.0 / M_PI,
-          m.final_tilt * 180.0 / M_PI, m.simulated_time);
-      if (!args->trace.empty()) ctx.out << "  trace: " << args->trace << "\n";
-      if (!args->snapshot.empty()) ctx.out << "  snapshot: " << args->snapshot << "\n";
-      if (!args->plot.empty()) ctx.out << "  plot: " << args->plot << "\n";
-    }
-    ctx.status = r.outcome == Outcome::kError ? kExitFailure : kExitOk;
-  });
+  add_trial_options(*cmd, *args);
+  cmd->callback([&ctx, args] { run_trial_command(ctx, *args); });
 }
 
 }  // namespace graspctl

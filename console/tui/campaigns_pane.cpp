@@ -73,9 +73,9 @@ std::vector<std::string> filter_row(const CampaignInfo& c) {
 }  // namespace
 
 std::vector<CampaignInfo> CampaignsPane::visible() const {
-  const auto snap = app_.db().campaigns.get();
+  const auto data = app_.db().campaigns.get();
   std::vector<CampaignInfo> out;
-  for (const CampaignInfo& c : snap->campaigns) {
+  for (const CampaignInfo& c : data->campaigns) {
     if (filter_.matches(filter_row(c))) out.push_back(c);
   }
   return out;
@@ -87,7 +87,7 @@ void CampaignsPane::set_filter(const std::string& text) {
 }
 
 void CampaignsPane::draw(Canvas& c, int top, int height) {
-  const auto snap = app_.db().campaigns.get();
+  const auto data = app_.db().campaigns.get();
   const std::vector<CampaignInfo> list = visible();
   cursor_.set_count(static_cast<int>(list.size()));
   for (std::size_t i = 0; !follow_.empty() && i < list.size(); ++i) {
@@ -129,14 +129,14 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
   c.put(top, 0,
         fit(row_text("Campaign", "Label", "Backend", "Progress", "Results so far"), c.cols()),
         kHeading);
-  if (!snap->loaded) {
+  if (!data->loaded) {
     c.put(top + 2, 1, "Reading the database...", kDimmed);
     return;
   }
-  if (!snap->error.empty()) {
+  if (!data->error.empty()) {
     // the whole reason, over as many lines as it takes
     int y = top + 2;
-    for (const std::string& line : wrap_text(snap->error, c.cols() - 2)) {
+    for (const std::string& line : wrap_text(data->error, c.cols() - 2)) {
       if (y >= top + height) break;
       c.put(y++, 1, line, Style{ColorPair::kBad, true});
     }
@@ -175,7 +175,7 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
   }
   const int x =
       c.put(top + height - 1, 1,
-            fmt::format("{} of {} campaigns", list.size(), snap->campaigns.size()), kDimmed);
+            fmt::format("{} of {} campaigns", list.size(), data->campaigns.size()), kDimmed);
   const CampaignInfo& ci = list[static_cast<std::size_t>(cursor_.selected())];
   const std::string why = app_.run_failure(ci.name);
   if (!why.empty() && ci.name != running) {
@@ -262,10 +262,10 @@ void CampaignsPane::new_campaign(const std::string& text) {
   // read now: a mistake in the name or the file is named at once, on the prompt
   const Campaign campaign =
       request.file.empty() ? Campaign::preset(text) : Campaign::from_file(request.file);
-  const auto snap = app_.db().campaigns.get();
-  const auto stored = std::find_if(snap->campaigns.begin(), snap->campaigns.end(),
+  const auto data = app_.db().campaigns.get();
+  const auto stored = std::find_if(data->campaigns.begin(), data->campaigns.end(),
                                    [&](const CampaignInfo& c) { return c.name == campaign.name; });
-  if (stored == snap->campaigns.end()) {
+  if (stored == data->campaigns.end()) {
     start(request);
     return;
   }

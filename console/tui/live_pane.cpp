@@ -111,75 +111,90 @@ int draw_placement(Canvas& c, int y, int bottom, const TrialSpec& spec,
   return y + 1;
 }
 
-}  // namespace
+// the campaign's line: its count (every run's) apart from this run's outcomes, and its error
+int draw_progress(Canvas& c, int y, const RunProgress& progress) {
+  const bool single = progress.campaign == "single trial";
+  const int this_run = progress.successes + progress.failures + progress.errors;
+  const std::string outcomes = fmt::format(
+      "{}, {}, {}", plural(progress.successes, "success", "successes"),
+      plural(progress.failures, "failure", "failures"), plural(progress.errors, "error", "errors"));
+  const std::string ended =
+      progress.finished ? (progress.stopped ? " (stopped)" : " (finished)") : "";
+  c.put(
+      y++, 1,
+      fit(single ? fmt::format("Single trial: {} of 1 done{}", progress.done, ended)
+                 : fmt::format("Campaign {}{}: {} of {} stored; this run: {} stored ({}), {:.0f} s",
+                               progress.campaign, ended, progress.done, progress.total, this_run,
+                               outcomes, progress.elapsed),
+          c.cols() - 2),
+      kHeading);
+  if (!progress.error.empty())
+    c.put(y++, 1, fit(progress.error, c.cols() - 2), Style{ColorPair::kBad, true});
+  return y;
+}
 
-void LivePane::draw(Canvas& c, int top, int height) {
-  const auto live = app_.runner().live.get();
-  const auto progress = app_.runner().progress.get();
-  int y = top;
-  const bool guided = app_.runner().running() && progress->real_hand;
-  const GuideStage stage = guided ? app_.runner().guide().stage() : GuideStage::kIdle;
-  const bool single = progress->campaign == "single trial";
-  if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty()) {
-    // the campaign's count (every run's) apart from this run's outcomes
-    const int this_run = progress->successes + progress->failures + progress->errors;
-    const std::string outcomes =
-        fmt::format("{}, {}, {}", plural(progress->successes, "success", "successes"),
-                    plural(progress->failures, "failure", "failures"),
-                    plural(progress->errors, "error", "errors"));
-    const std::string ended =
-        progress->finished ? (progress->stopped ? " (stopped)" : " (finished)") : "";
-    c.put(y++, 1,
-          fit(single ? fmt::format("Single trial: {} of 1 done{}", progress->done, ended)
-                     : fmt::format(
-                           "Campaign {}{}: {} of {} stored; this run: {} stored ({}), {:.0f} s",
-                           progress->campaign, ended, progress->done, progress->total, this_run,
-                           outcomes, progress->elapsed),
-              c.cols() - 2),
-          kHeading);
-    if (!progress->error.empty()) {
-      c.put(y++, 1, fit(progress->error, c.cols() - 2), Style{ColorPair::kBad, true});
-    }
-  }
-  if (stage == GuideStage::kPlace) {
-    y = draw_placement(c, y + 1, top + height, app_.guide_request().spec, app_.operator_name());
-  } else if (stage == GuideStage::kJudge) {
-    c.put(y++, 1,
-          "The hand holds the grasp: lift and test it, then judge it (Enter opens the form).",
-          kGuideTitle);
-  } else if (guided) {
-    c.put(y++, 1, "Real-hand trial: keep clear of the hand.   F12: emergency stop", kGuideTitle);
-  }
-  if (y >= top + height) return;
-  if (live->trial.empty()) {
-    if (guided) {
-      c.put(y + 1, 1, "The hand is starting: the first trial asks for its object in a moment.",
-            kDimmed);
-    } else {
-      c.put(y + 1, 1, "No trial is running.", kDimmed);
-      c.put(y + 2, 1, "Start a campaign in the Campaigns pane (r) to watch its trials here,",
-            kDimmed);
-      c.put(y + 3, 1, "or set up a single trial with t.", kDimmed);
-    }
+void draw_no_trial(Canvas& c, int y, bool guided) {
+  if (guided) {
+    c.put(y + 1, 1, "The hand is starting: the first trial asks for its object in a moment.",
+          kDimmed);
     return;
   }
-  c.put(y++, 1, fit("Trial: " + live->trial, c.cols() - 2), kBold);
+  c.put(y + 1, 1, "No trial is running.", kDimmed);
+  c.put(y + 2, 1, "Start a campaign in the Campaigns pane (r) to watch its trials here,", kDimmed);
+  c.put(y + 3, 1, "or set up a single trial with t.", kDimmed);
+}
+
+// the trial, its phase, time and energy, and how far the object is off its start
+int draw_trial_header(Canvas& c, int y, const LiveView& live) {
+  c.put(y++, 1, fit("Trial: " + live.trial, c.cols() - 2), kBold);
   c.put(y++, 1,
-        fmt::format("Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J", live->phase,
-                    live->elapsed, live->wall, live->energy),
+        fmt::format("Phase {:<12} t {:6.3f} s (wall {:5.1f} s)   V {:8.5f} J", live.phase,
+                    live.elapsed, live.wall, live.energy),
         kPlain);
   // not the approach displacement of the stored results: this one is measured from the start
   // of the trial to now, through every stage
   c.put(y++, 1,
         fit(fmt::format("{}object off its start {:.1f} mm (horizontal, since the trial began)",
-                        live->finished ? "outcome: " + live->outcome + "   " : "",
-                        live->object_displacement * 1e3),
+                        live.finished ? "outcome: " + live.outcome + "   " : "",
+                        live.object_displacement * 1e3),
             c.cols() - 2),
-        live->finished ? kBold : kPlain);
-  ++y;
-  // per finger: contact marker, then the three joints as angle bars and torque bars
-  const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
+        live.finished ? kBold : kPlain);
+  return y + 1;
+}
+
+// the torque bars' full scale: the smallest of 10, 25, 50 and 100 % of each joint's limit that
+// holds every torque shown (a grasp uses little of the limits: bars of the whole limit stay empty)
+double torque_scale(const LiveView& live) {
+  double used = 0.0;
+  for (const LiveFinger& f : live.fingers)
+    for (std::size_t k = 0; k < f.q.size(); ++k)
+      if (f.tau_max[k] > 0) used = std::max(used, std::abs(f.tau[k]) / f.tau_max[k]);
+  for (const double s : {0.1, 0.25, 0.5})
+    if (used <= s) return s;
+  return 1.0;
+}
+
+// one finger's row: contact marker, then the three joints as angle bars and torque bars
+void draw_finger(Canvas& c, int y, const LiveFinger& f, int bar_w, double scale) {
+  int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);
+  x = c.put(y, x, f.contact ? "● " : "○ ", f.contact ? kContact : kFree);
+  for (std::size_t k = 0; k < f.q.size(); ++k) {
+    const double span = f.q_upper[k] - f.q_lower[k];
+    const double frac = span > 0 ? (f.q[k] - f.q_lower[k]) / span : 0.0;
+    x = c.put(y, x + 1, bar(frac, bar_w), kBarStyle);
+    x = c.put(y, x, fmt::format("{:5.1f}", deg(f.q[k])), kPlain);
+  }
+  x += 2;
+  for (std::size_t k = 0; k < f.q.size(); ++k) {
+    const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] / scale : 0.0;
+    x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
+    x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
+  }
+}
+
+int draw_fingers(Canvas& c, int y, int bottom, const LiveView& live) {
   // each angle takes a bar, a space and 5 digits; each torque half a bar and 6 digits
+  const int bar_w = std::clamp((c.cols() - 30) / 6 - 8, 4, 14);
   c.put(y, 1, "finger", kHeading);
   // the angles' heading in the columns of the three angle bars, shortened to fit them
   const int angles_w = 3 * (bar_w + 6);
@@ -187,58 +202,60 @@ void LivePane::draw(Canvas& c, int top, int height) {
   c.put(y, 11,
         display_width(angles) <= angles_w ? angles : fit("angles [deg]: abd, base, med", angles_w),
         kHeading);
-  // the torque bars' full scale: the smallest of 10, 25, 50 and 100 % of each joint's limit that
-  // holds every torque shown (a grasp uses little of the limits: bars of the whole limit stay
-  // empty)
-  double used = 0.0;
-  for (const LiveFinger& f : live->fingers)
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      const std::size_t k = static_cast<std::size_t>(j);
-      if (f.tau_max[k] > 0) used = std::max(used, std::abs(f.tau[k]) / f.tau_max[k]);
-    }
-  double scale = 1.0;
-  for (const double s : {0.1, 0.25, 0.5}) {
-    if (used <= s) {
-      scale = s;
-      break;
-    }
-  }
+  const double scale = torque_scale(live);
   c.put(y++, 11 + 3 * (bar_w + 6) + 2,
         fmt::format("joint torques [Nm], bars full at {:.0f}% of the limit", scale * 100.0),
         kHeading);
-  for (const LiveFinger& f : live->fingers) {
-    if (y >= top + height) return;
-    int x = c.put(y, 1, fmt::format("{:<8}", f.name), f.in_form ? kBold : kDimmed);
-    x = c.put(y, x, f.contact ? "● " : "○ ", f.contact ? kContact : kFree);
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      const std::size_t k = static_cast<std::size_t>(j);
-      const double span = f.q_upper[k] - f.q_lower[k];
-      const double frac = span > 0 ? (f.q[k] - f.q_lower[k]) / span : 0.0;
-      x = c.put(y, x + 1, bar(frac, bar_w), kBarStyle);
-      x = c.put(y, x, fmt::format("{:5.1f}", deg(f.q[k])), kPlain);
-    }
-    x += 2;
-    for (int j = 0; j < kDofPerFinger; ++j) {
-      const std::size_t k = static_cast<std::size_t>(j);
-      const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] / scale : 0.0;
-      x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
-      x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
-    }
-    ++y;
+  for (const LiveFinger& f : live.fingers) {
+    if (y >= bottom) return y;
+    draw_finger(c, y++, f, bar_w, scale);
   }
-  ++y;
-  if (y >= top + height) return;
+  return y + 1;
+}
+
+void draw_springs(Canvas& c, int y, int bottom, const LiveView& live) {
+  if (y >= bottom) return;
   c.put(y++, 1,
         fmt::format("{:<16} {:>10} {:>10} {:>10} {:>12}", "spring", "length mm", "rest mm",
                     "force N", "damping N"),
         kHeading);
-  for (const LiveSpring& s : live->springs) {
-    if (y >= top + height) return;
+  for (const LiveSpring& s : live.springs) {
+    if (y >= bottom) return;
     c.put(y++, 1,
           fmt::format("{:<16} {:>10.1f} {:>10.1f} {:>10.3f} {:>12.3f}", s.name, s.length * 1e3,
                       s.rest_length * 1e3, s.force, s.damping_force),
           s.collision ? kDimmed : kPlain);
   }
+}
+
+}  // namespace
+
+void LivePane::draw(Canvas& c, int top, int height) {
+  const auto live = app_.runner().live.get();
+  const auto progress = app_.runner().progress.get();
+  const int bottom = top + height;
+  int y = top;
+  const bool guided = app_.runner().running() && progress->real_hand;
+  const GuideStage stage = guided ? app_.runner().guide().stage() : GuideStage::kIdle;
+  if (app_.runner().running() || progress->done > 0 || !progress->campaign.empty())
+    y = draw_progress(c, y, *progress);
+  if (stage == GuideStage::kPlace) {
+    y = draw_placement(c, y + 1, bottom, app_.guide_request().spec, app_.operator_name());
+  } else if (stage == GuideStage::kJudge) {
+    c.put(y++, 1,
+          "The hand holds the grasp: lift and test it, then judge it (Enter opens the form).",
+          kGuideTitle);
+  } else if (guided) {
+    c.put(y++, 1, "Real-hand trial: keep clear of the hand.   F12: emergency stop", kGuideTitle);
+  }
+  if (y >= bottom) return;
+  if (live->trial.empty()) {
+    draw_no_trial(c, y, guided);
+    return;
+  }
+  y = draw_trial_header(c, y, *live);
+  y = draw_fingers(c, y, bottom, *live);
+  draw_springs(c, y, bottom, *live);
 }
 
 namespace {

@@ -131,124 +131,161 @@ std::string repeat(const std::string& unit, int n) {
   return out;
 }
 
+// a line in place of the map while there is none to draw; false when there is one
+bool draw_no_map(Canvas& c, int top, const std::string& campaign, const MapsData& data) {
+  if (campaign.empty()) {
+    c.put(top + 1, 1, "No campaign selected: choose one in the Campaigns pane.", kDimmed);
+  } else if (!data.loaded || data.campaign != campaign) {
+    c.put(top + 1, 1, "Reading the map of " + campaign + "...", kDimmed);
+  } else if (!data.error.empty()) {
+    c.put(top + 1, 1, fit(data.error, c.cols() - 2), Style{ColorPair::kBad, true});
+  } else if (data.maps.empty()) {
+    c.put(top + 1, 1, "Campaign " + campaign + " has no finished trials yet.", kDimmed);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void draw_legend(Canvas& c, int y) {
+  int x = c.put(y, 1, "██", cell_style(CellClass::kBoth));
+  x = c.put(y, x, " both succeed  ", kPlain);
+  x = c.put(y, x, "AA", cell_style(CellClass::kAdaptiveOnly));
+  x = c.put(y, x, " only adaptive  ", kPlain);
+  x = c.put(y, x, "NN", cell_style(CellClass::kNonAdaptiveOnly));
+  x = c.put(y, x, " only non-adaptive  ", kPlain);
+  x = c.put(y, x, "··", cell_style(CellClass::kNeither));
+  x = c.put(y, x, " neither", kPlain);
+  const std::string rates = "   rate: █ ≥90% ▓ ≥70% ▒ ≥50%, A ≥70% a ≥50%";
+  if (x + display_width(rates) <= c.cols()) c.put(y, x, rates, kDimmed);
+}
+
+// which cells are shown where: as large as the space allows (s rows, 2s columns each, up to 4),
+// scrolled to keep the cursor in view when even one character row per cell does not fit
+struct Layout {
+  static constexpr int kLabelWidth = 8;
+  int top = 0;  // the grid's first row
+  int scale = 1;
+  int cell_w = 2;
+  int row0 = 0;  // the first row and column shown
+  int col0 = 0;
+  int rows = 0;  // how many are shown
+  int cols = 0;
+};
+
+Layout layout(const Canvas& c, int grid_top, int height, const Grid& g, int cx, int cy) {
+  const int nx = static_cast<int>(g.xs.size());
+  const int ny = static_cast<int>(g.ys.size());
+  const int rows_room = std::max(1, height - 5);
+  const int cols_room = std::max(2, c.cols() - Layout::kLabelWidth - 2);
+  Layout l;
+  l.top = grid_top;
+  l.scale = std::clamp(std::min(cols_room / (2 * nx), rows_room / ny), 1, 4);
+  l.cell_w = 2 * l.scale;
+  const int rows_fit = std::max(1, rows_room / l.scale);
+  const int cols_fit = std::max(1, cols_room / l.cell_w);
+  l.row0 = std::clamp((ny - 1 - cy) - rows_fit / 2, 0, std::max(0, ny - rows_fit));
+  l.col0 = std::clamp(cx - cols_fit / 2, 0, std::max(0, nx - cols_fit));
+  l.rows = std::min(rows_fit, ny);
+  l.cols = std::min(cols_fit, nx);
+  return l;
+}
+
+// one cell's text: its glyph cell_w times; the cursor in brackets, so that it shows without
+// colour, and in reverse video
+void draw_cell(Canvas& c, int y, int x, const Layout& l, const MapCell* cell, bool cursor) {
+  const std::string unit = cell == nullptr ? " " : cell_glyph(*cell);
+  Style s = cell == nullptr ? kPlain : cell_style(classify(*cell));
+  std::string text = repeat(unit, l.cell_w);
+  if (cursor) {
+    text = std::string(1, '[');
+    text.append(repeat(unit, l.cell_w - 2)).push_back(']');
+    s.reverse = true;
+    s.bold = true;
+  }
+  c.put(y, x, text, s);
+}
+
+void draw_cells(Canvas& c, const Layout& l, const Grid& g, int cx, int cy) {
+  const int ny = static_cast<int>(g.ys.size());
+  for (int r = 0; r < l.rows; ++r) {
+    const int iy = ny - 1 - (l.row0 + r);  // the largest y at the top
+    for (int line = 0; line < l.scale; ++line) {
+      const int y = l.top + r * l.scale + line;
+      if (line == l.scale / 2) {
+        c.put(
+            y, 0,
+            fmt::format("{:>{}} ", mm(g.ys[static_cast<std::size_t>(iy)]), Layout::kLabelWidth - 1),
+            kDimmed);
+      }
+      for (int k = 0; k < l.cols; ++k) {
+        const int ix = l.col0 + k;
+        const auto it = g.cells.find({ix, iy});
+        draw_cell(c, y, Layout::kLabelWidth + l.cell_w * k, l,
+                  it == g.cells.end() ? nullptr : it->second, ix == cx && iy == cy);
+      }
+    }
+  }
+}
+
+// x labels under the grid: the first and the last column shown; returns the row below them
+int draw_x_labels(Canvas& c, const Layout& l, const Grid& g) {
+  const int xl = l.top + l.rows * l.scale;
+  const int left = Layout::kLabelWidth;
+  const int first_end = c.put(xl, left, mm(g.xs[static_cast<std::size_t>(l.col0)]), kDimmed);
+  if (l.cols > 1) {
+    const std::string last = mm(g.xs[static_cast<std::size_t>(l.col0 + l.cols - 1)]);
+    c.put(xl, std::max(first_end + 1, left + l.cell_w * l.cols - display_width(last)), last,
+          kDimmed);
+  }
+  c.put(xl + 1, left, "offset x [mm] →   (offset y [mm] ↑)", kDimmed);
+  return xl + 2;
+}
+
+std::string cursor_info(const Grid& g, int cx, int cy) {
+  std::string info =
+      fmt::format("cursor x {} mm, y {} mm: ", mm(g.xs[static_cast<std::size_t>(cx)]),
+                  mm(g.ys[static_cast<std::size_t>(cy)]));
+  const auto it = g.cells.find({cx, cy});
+  if (it == g.cells.end()) return info + "no trials";
+  const MapCell& cell = *it->second;
+  return info + fmt::format("adaptive {}/{}, non-adaptive {}/{}   Enter: its trials",
+                            cell.adaptive_successes, cell.adaptive_attempts,
+                            cell.non_adaptive_successes, cell.non_adaptive_attempts);
+}
+
 }  // namespace
 
 void MapPane::draw(Canvas& c, int top, int height) {
-  const auto snap = app_.db().maps.get();
-  if (app_.campaign().empty()) {
-    c.put(top + 1, 1, "No campaign selected: choose one in the Campaigns pane.", kDimmed);
-    return;
-  }
-  if (!snap->loaded || snap->campaign != app_.campaign()) {
-    c.put(top + 1, 1, "Reading the map of " + app_.campaign() + "...", kDimmed);
-    return;
-  }
-  if (!snap->error.empty()) {
-    c.put(top + 1, 1, fit(snap->error, c.cols() - 2), Style{ColorPair::kBad, true});
-    return;
-  }
-  if (snap->maps.empty()) {
-    c.put(top + 1, 1, "Campaign " + app_.campaign() + " has no finished trials yet.", kDimmed);
-    return;
-  }
-  map_ = std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1);
-  const SuccessMap& m = snap->maps[static_cast<std::size_t>(map_)];
+  const auto data = app_.db().maps.get();
+  if (draw_no_map(c, top, app_.campaign(), *data)) return;
+  map_ = std::clamp(map_, 0, static_cast<int>(data->maps.size()) - 1);
+  const SuccessMap& m = data->maps[static_cast<std::size_t>(map_)];
   const Grid g = make_grid(m);
-  const int nx = static_cast<int>(g.xs.size());
-  const int ny = static_cast<int>(g.ys.size());
   // the cursor is an offset: cells that come in later keep it where it was (at first, 0 mm)
   const int cx = nearest(g.xs, cursor_x_mm_);
   const int cy = nearest(g.ys, cursor_y_mm_);
 
   c.put(top, 1,
         fit(fmt::format("{}: map {} of {}: {}, form {}, {}{}{}", app_.campaign(), map_ + 1,
-                        snap->maps.size(), m.object, m.form, m.approach,
+                        data->maps.size(), m.object, m.form, m.approach,
                         m.params_label.empty() ? "" : ", " + m.params_label,
                         m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
             c.cols() - 2),
         kHeading);
-  int x = c.put(top + 1, 1, "██", cell_style(CellClass::kBoth));
-  x = c.put(top + 1, x, " both succeed  ", kPlain);
-  x = c.put(top + 1, x, "AA", cell_style(CellClass::kAdaptiveOnly));
-  x = c.put(top + 1, x, " only adaptive  ", kPlain);
-  x = c.put(top + 1, x, "NN", cell_style(CellClass::kNonAdaptiveOnly));
-  x = c.put(top + 1, x, " only non-adaptive  ", kPlain);
-  x = c.put(top + 1, x, "··", cell_style(CellClass::kNeither));
-  x = c.put(top + 1, x, " neither", kPlain);
-  const std::string rates = "   rate: █ ≥90% ▓ ≥70% ▒ ≥50%, A ≥70% a ≥50%";
-  if (x + display_width(rates) <= c.cols()) c.put(top + 1, x, rates, kDimmed);
-
-  // the cells as large as the space allows (s rows, 2s columns each, up to 4), scrolled to keep
-  // the cursor in view when even one character row per cell does not fit
-  const int label_w = 8;
-  const int grid_top = top + 2;
-  const int rows_room = std::max(1, height - 5);
-  const int cols_room = std::max(2, c.cols() - label_w - 2);
-  const int scale = std::clamp(std::min(cols_room / (2 * nx), rows_room / ny), 1, 4);
-  const int cell_w = 2 * scale;
-  const int rows_fit = std::max(1, rows_room / scale);
-  const int cols_fit = std::max(1, cols_room / cell_w);
-  const int row0 = std::clamp((ny - 1 - cy) - rows_fit / 2, 0, std::max(0, ny - rows_fit));
-  const int col0 = std::clamp(cx - cols_fit / 2, 0, std::max(0, nx - cols_fit));
-  const int shown_rows = std::min(rows_fit, ny);
-  const int shown_cols = std::min(cols_fit, nx);
-  for (int r = 0; r < shown_rows; ++r) {
-    const int iy = ny - 1 - (row0 + r);  // the largest y at the top
-    for (int line = 0; line < scale; ++line) {
-      const int y = grid_top + r * scale + line;
-      if (line == scale / 2) {
-        c.put(y, 0, fmt::format("{:>{}} ", mm(g.ys[static_cast<std::size_t>(iy)]), label_w - 1),
-              kDimmed);
-      }
-      for (int k = 0; k < shown_cols; ++k) {
-        const int ix = col0 + k;
-        const auto it = g.cells.find({ix, iy});
-        const bool cursor = ix == cx && iy == cy;
-        const std::string unit = it == g.cells.end() ? " " : cell_glyph(*it->second);
-        Style s = it == g.cells.end() ? kPlain : cell_style(classify(*it->second));
-        // the cursor in brackets, so that it shows without colour, and in reverse video
-        std::string text = repeat(unit, cell_w);
-        if (cursor) {
-          text = std::string(1, '[');
-          text.append(repeat(unit, cell_w - 2)).push_back(']');
-          s.reverse = true;
-          s.bold = true;
-        }
-        c.put(y, label_w + cell_w * k, text, s);
-      }
-    }
-  }
-  // x labels under the grid: the first and the last column shown
-  const int xl = grid_top + shown_rows * scale;
-  const int first_end = c.put(xl, label_w, mm(g.xs[static_cast<std::size_t>(col0)]), kDimmed);
-  if (shown_cols > 1) {
-    const std::string last = mm(g.xs[static_cast<std::size_t>(col0 + shown_cols - 1)]);
-    c.put(xl, std::max(first_end + 1, label_w + cell_w * shown_cols - display_width(last)), last,
-          kDimmed);
-  }
-  c.put(xl + 1, label_w, "offset x [mm] →   (offset y [mm] ↑)", kDimmed);
-
-  const auto it = g.cells.find({cx, cy});
-  std::string info =
-      fmt::format("cursor x {} mm, y {} mm: ", mm(g.xs[static_cast<std::size_t>(cx)]),
-                  mm(g.ys[static_cast<std::size_t>(cy)]));
-  if (it == g.cells.end()) {
-    info += "no trials";
-  } else {
-    const MapCell& cell = *it->second;
-    info += fmt::format("adaptive {}/{}, non-adaptive {}/{}   Enter: its trials",
-                        cell.adaptive_successes, cell.adaptive_attempts,
-                        cell.non_adaptive_successes, cell.non_adaptive_attempts);
-  }
-  c.put(std::min(top + height - 1, xl + 2), 1, fit(info, c.cols() - 2), kBold);
+  draw_legend(c, top + 1);
+  const Layout l = layout(c, top + 2, height, g, cx, cy);
+  draw_cells(c, l, g, cx, cy);
+  const int below = draw_x_labels(c, l, g);
+  c.put(std::min(top + height - 1, below), 1, fit(cursor_info(g, cx, cy), c.cols() - 2), kBold);
 }
 
 bool MapPane::handle(const Key& key) {
   using K = Key::Kind;
-  const auto snap = app_.db().maps.get();
-  const bool have = !snap->maps.empty() && snap->campaign == app_.campaign();
-  const SuccessMap* m = have ? &snap->maps[static_cast<std::size_t>(
-                                   std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))]
+  const auto data = app_.db().maps.get();
+  const bool have = !data->maps.empty() && data->campaign == app_.campaign();
+  const SuccessMap* m = have ? &data->maps[static_cast<std::size_t>(
+                                   std::clamp(map_, 0, static_cast<int>(data->maps.size()) - 1))]
                              : nullptr;
   const Grid g = m != nullptr ? make_grid(*m) : Grid{};
   // moves by a cell of the grid; the cursor keeps the offset it lands on
@@ -282,7 +319,7 @@ bool MapPane::handle(const Key& key) {
       return true;
     case K::kPageDown:
     case K::kPageUp: {
-      const int n = static_cast<int>(snap->maps.size());
+      const int n = static_cast<int>(data->maps.size());
       if (n > 0) map_ = (map_ + (key.kind == K::kPageDown ? 1 : n - 1)) % n;
       cursor_x_mm_ = cursor_y_mm_ = 0.0;  // each map starts at the zero-offset cell
       return true;
@@ -318,14 +355,14 @@ bool MapPane::handle(const Key& key) {
 }
 
 void MapPane::export_png() {
-  const auto snap = app_.db().maps.get();
-  if (app_.campaign().empty() || !snap->loaded || snap->campaign != app_.campaign() ||
-      snap->maps.empty()) {
+  const auto data = app_.db().maps.get();
+  if (app_.campaign().empty() || !data->loaded || data->campaign != app_.campaign() ||
+      data->maps.empty()) {
     app_.message("No map to export: choose a campaign with finished trials.", true);
     return;
   }
-  const SuccessMap& m = snap->maps[static_cast<std::size_t>(
-      std::clamp(map_, 0, static_cast<int>(snap->maps.size()) - 1))];
+  const SuccessMap& m = data->maps[static_cast<std::size_t>(
+      std::clamp(map_, 0, static_cast<int>(data->maps.size()) - 1))];
   MapImageRequest request{app_.campaign(), m.object, m.form, m.approach, {}};
   request.params = m.params;
   // named after the campaign, the setting and the swept values

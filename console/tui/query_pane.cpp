@@ -37,12 +37,12 @@ Style outcome_style(const std::string& outcome) {
 }  // namespace
 
 void QueryPane::set_filter(const std::string& text) {
-  const auto snap = app_.db().trials.get();
-  if (!snap->loaded && !text.empty()) {
+  const auto data = app_.db().trials.get();
+  if (!data->loaded && !text.empty()) {
     throw ConfigError("the trials are still being read; filter again in a moment");
   }
-  filter_ = Filter::parse(text, snap->table.columns);
-  filter_columns_ = snap->table.columns;
+  filter_ = Filter::parse(text, data->table.columns);
+  filter_columns_ = data->table.columns;
   cursor_.select(0);
 }
 
@@ -88,20 +88,20 @@ std::vector<int> column_widths(const Table& t,
 }  // namespace
 
 void QueryPane::draw(Canvas& c, int top, int height) {
-  const auto snap = app_.db().trials.get();
+  const auto data = app_.db().trials.get();
   if (app_.campaign().empty()) {
     c.put(top + 1, 1, "No campaign selected: choose one in the Campaigns pane.", kDimmed);
     return;
   }
-  if (!snap->loaded || snap->campaign != app_.campaign()) {
+  if (!data->loaded || data->campaign != app_.campaign()) {
     c.put(top + 1, 1, "Reading the trials of " + app_.campaign() + "...", kDimmed);
     return;
   }
-  if (!snap->error.empty()) {
-    c.put(top + 1, 1, fit(snap->error, c.cols() - 2), Style{ColorPair::kBad, true});
+  if (!data->error.empty()) {
+    c.put(top + 1, 1, fit(data->error, c.cols() - 2), Style{ColorPair::kBad, true});
     return;
   }
-  const Table& t = snap->table;
+  const Table& t = data->table;
   const auto shown = rows(t);
   cursor_.set_count(static_cast<int>(shown.size()));
   cursor_.set_page(height - 2);
@@ -239,11 +239,11 @@ bool QueryPane::handle(const Key& key) {
   if (cursor_.handle(key)) return true;
   if (key.is(U'o') && !order_.empty()) {
     // ascending, then descending, then the database's order again
-    const auto snap = app_.db().trials.get();
+    const auto data = app_.db().trials.get();
     const std::size_t k = order_[static_cast<std::size_t>(
         std::clamp(column_, 0, static_cast<int>(order_.size()) - 1))];
-    if (k >= snap->table.columns.size()) return true;
-    const std::string& name = snap->table.columns[k];
+    if (k >= data->table.columns.size()) return true;
+    const std::string& name = data->table.columns[k];
     if (sort_column_ != name) {
       sort_column_ = name;
       sort_descending_ = false;
@@ -279,8 +279,8 @@ bool QueryPane::handle(const Key& key) {
 void QueryPane::export_csv(const std::string& path) {
   refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", app_.config().db_path},
                               {CommandFile::Kind::kOutput, "the CSV file", path}});
-  const auto snap = app_.db().trials.get();
-  const auto shown = rows(snap->table);
+  const auto data = app_.db().trials.get();
+  const auto shown = rows(data->table);
   std::string csv;
   const auto line = [&csv](const std::vector<std::string>& fields) {
     for (std::size_t k = 0; k < fields.size(); ++k) {
@@ -289,7 +289,7 @@ void QueryPane::export_csv(const std::string& path) {
     }
     csv += "\n";
   };
-  line(snap->table.columns);
+  line(data->table.columns);
   for (const auto* row : shown)
     line(*row);
   write_file_atomically(path, csv);
