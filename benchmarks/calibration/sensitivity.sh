@@ -1,20 +1,38 @@
 #!/usr/bin/env bash
-# sensitivity.sh GRASPCTL [OUT_DIR]
-# The sensitivity study of docs/results.md: each parameter that the paper does not give, one at a
-# time, at two values across its documented range (docs/parameters.md), on the calibration target
-# only (the 2-finger top grasp of the glue stick along x, -45 to 45 mm, three seeds per cell, both
-# strategies: 114 trials per value), every other parameter at its shipped default. One campaign
-# per parameter (a [sweep] of that parameter), plus the defaults, all in OUT_DIR/sensitivity.db.
-# Writes OUT_DIR/sensitivity.txt: per value and strategy, the successes of 3 per cell and the limit
-# held, meaning at least 2 of 3 seeds succeed at -x and +x and at every offset nearer zero (-1:
-# not even at zero); and OUT_DIR/CAMPAIGN.png, the maps at each value. 3306 trials: 2547 s on 2
-# cores that other work shared.
+# sensitivity.sh GRASPCTL [OUT_DIR] [TARGET]
+# The sensitivity studies of docs/results.md: each parameter that the paper does not give, one at
+# a time, at two values across its documented range (docs/parameters.md), every other parameter at
+# its shipped default, three seeds per 5 mm cell, both strategies. One campaign per parameter (a
+# [sweep] of that parameter), plus the defaults, all in OUT_DIR/sensitivity-TARGET.db. TARGET:
+#   calibration  the calibration target: the 2-finger top grasp of the glue stick along x, -45 to
+#                45 mm (114 trials per value; 3306 trials: 2547 s on 2 cores that other work
+#                shared)
+#   top5-x       the 5-finger top grasp of the spray bottle along x, -45 to 45 mm
+#   side2-x      the 2-finger side grasp of the glue stick along x, -45 to 45 mm
+#   top2-y       the 2-finger top grasp of the glue stick across the closing direction, y from -30
+#                to 30 mm at x = 0
+# Only the first was calibrated on; the others are validation targets, studied to show what the
+# parameters inside their ranges can and cannot change there (nothing was tuned on them).
+# Writes OUT_DIR/sensitivity-TARGET.txt: per value and strategy, the successes of 3 per cell and
+# the limit held, meaning at least 2 of 3 seeds succeed on both sides and at every offset nearer
+# zero (-1: not even at zero); and OUT_DIR/CAMPAIGN.png, the maps at each value.
 set -euo pipefail
 [ $# -ge 1 ] || { echo "usage: $0 GRASPCTL [OUT_DIR]" >&2; exit 1; }
 g="$(realpath "$1")"
 out="${2:-$(mktemp -d)}"
+target="${3:-calibration}"
+# per target: the campaigns' seed, object, form, approach, grid and the axis of the slice
+case "$target" in
+  calibration) seed=21 object=glue_stick form=2 approach=top x=45 y=0 axis=x ;;
+  top5-x) seed=22 object=spray_bottle form=5 approach=top x=45 y=0 axis=x ;;
+  side2-x) seed=23 object=glue_stick form=2 approach=side x=45 y=0 axis=x ;;
+  top2-y) seed=24 object=glue_stick form=2 approach=top x=0 y=30 axis=y ;;
+  *) echo "TARGET: expected calibration, top5-x, side2-x or top2-y, found '$target'" >&2; exit 1 ;;
+esac
 mkdir -p "$out"
-db="$out/sensitivity.db"
+db="$out/sensitivity-$target.db"
+prefix="sens"
+[ "$target" = calibration ] || prefix="sens-$target"
 
 # name, then the two values (SI); the defaults are those of `graspctl parameters`
 studied=(
@@ -37,20 +55,20 @@ studied=(
 campaign() {  # campaign NAME [SWEEP_LINE]
   cat <<EOF
 name = "$1"
-label = "sensitivity study: $1"
+label = "sensitivity study ($target): $1"
 backend = "sim"
-seed = 21
+seed = $seed
 repetitions = 3
 strategies = ["adaptive", "non_adaptive"]
 
 [[grasps]]
-object = "glue_stick"
-forms = [2]
-approaches = ["top"]
+object = "$object"
+forms = [$form]
+approaches = ["$approach"]
 
 [grid]
-x_mm = [-45, 45]
-y_mm = [0, 0]
+x_mm = [-$x, $x]
+y_mm = [-$y, $y]
 step_mm = 5
 EOF
   if [ $# -ge 2 ]; then printf '\n[sweep]\n%s\n' "$2"; fi
@@ -63,18 +81,18 @@ run() {  # run NAME [SWEEP_LINE]
   echo "$1: $((SECONDS - begin)) s"
 }
 
-run sens-defaults
+run "$prefix-defaults"
 for entry in "${studied[@]}"; do
   read -r name low high <<<"$entry"
-  run "sens-${name//./-}" "\"$name\" = [$low, $high]"
+  run "$prefix-${name//./-}" "\"$name\" = [$low, $high]"
 done
 
-# successes of 3 per cell, x = -45 ... +45 mm, per campaign, swept value and strategy; then the
+# successes of 3 per cell along the axis, per campaign, swept value and strategy; then the
 # limit held: the largest L (5 mm steps) with at least 2 of 3 at every |x| <= L (-1: not at 0)
 sqlite3 -separator ' ' "$db" "
   SELECT campaign, replace(params, ' ', ''), strategy, group_concat(n, '')
-  FROM (SELECT campaign, params, strategy, offset_x_mm, sum(outcome = 'success') AS n
-        FROM trial_results WHERE campaign LIKE 'sens-%'
+  FROM (SELECT campaign, params, strategy, offset_${axis}_mm, sum(outcome = 'success') AS n
+        FROM trial_results WHERE campaign LIKE '$prefix-%'
         GROUP BY 1, 2, 3, 4 ORDER BY 1, 2, 3, 4)
   GROUP BY 1, 2, 3 ORDER BY 1, 2, 3" |
   awk '{
@@ -84,8 +102,8 @@ sqlite3 -separator ' ' "$db" "
       held = 5 * k
     }
     printf "%-40s %-44s %-13s %s held %d mm\n", $1, $2, $3, cells, held
-  }' >"$out/sensitivity.txt"
-cat "$out/sensitivity.txt"
+  }' >"$out/sensitivity-$target.txt"
+cat "$out/sensitivity-$target.txt"
 # each parameter's maps at its two values, side by side (the defaults' alone)
 for campaign in $(sqlite3 "$db" "SELECT DISTINCT name FROM campaigns ORDER BY name"); do
   "$g" export panel --db "$db" --campaign "$campaign" --out "$out/$campaign.png" >/dev/null
