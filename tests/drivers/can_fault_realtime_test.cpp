@@ -1,15 +1,16 @@
 // The hand falling silent in real time: the emulator in its own thread, free-running at 1 kHz, a
 // thread that keeps the virtual bus at full load with garbage, the host's loop in the test's
 // thread, all on the steady clock. Many runs; the time from the hand's last state to the host's
-// first zero-torque command is printed (worst and median). It is a measurement, not a pass/fail
-// bound: a loaded machine may hold any thread for longer than the deadline, which the simulated-
-// time tests (can_fault_test.cpp) take out of the picture. What is asserted holds on any machine:
+// first zero-torque command goes to the test report (worst and median; run the program with
+// --gtest_output=xml:FILE to keep it). It is a measurement, not a pass/fail bound: a loaded
+// machine may hold any thread for longer than the deadline, which the simulated-time tests
+// (can_fault_test.cpp) take out of the picture. What is asserted holds on any machine:
 // the host notices, says why, and commands zero torque with the motors off.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <random>
 #include <thread>
 #include <vector>
@@ -148,11 +149,11 @@ TEST(CanFaultsRealTime, SilentHandUnderFullBusLoadIsStoppedAndTheTimeIsMeasured)
   }
   ASSERT_FALSE(took.empty()) << "every run's watchdog fired before the hand fell silent";
   std::sort(took.begin(), took.end());
-  std::printf(
-      "real time, FD 1 kHz, full bus load: last state to zero torque: worst %.2f ms, median "
-      "%.2f ms, of %zu runs (deadline %.0f ms; %d more runs tripped before the silence)\n",
-      took.back() * 1e3, took[took.size() / 2] * 1e3, took.size(),
-      default_config(BusMode::kFd).state_timeout * 1e3, early);
+  // the figures go to the test report (--gtest_output=xml), not to the console
+  RecordProperty("worst_ms", fmt::format("{:.2f}", took.back() * 1e3));
+  RecordProperty("median_ms", fmt::format("{:.2f}", took[took.size() / 2] * 1e3));
+  RecordProperty("runs_timed", static_cast<int>(took.size()));
+  RecordProperty("runs_tripped_before_the_silence", early);
   // the watchdog never fires before its deadline
   EXPECT_GE(took.front(), default_config(BusMode::kFd).state_timeout - 1e-4);
 }
