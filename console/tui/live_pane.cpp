@@ -167,7 +167,7 @@ int draw_trial_header(Canvas& c, int y, const LiveView& live) {
 double torque_scale(const LiveView& live) {
   double used = 0.0;
   for (const LiveFinger& f : live.fingers)
-    for (std::size_t k = 0; k < f.q.size(); ++k)
+    for (std::size_t k = 0; k < f.tau.size(); ++k)
       if (f.tau_max[k] > 0) used = std::max(used, std::abs(f.tau[k]) / f.tau_max[k]);
   for (const double s : {0.1, 0.25, 0.5})
     if (used <= s) return s;
@@ -185,7 +185,7 @@ void draw_finger(Canvas& c, int y, const LiveFinger& f, int bar_w, double scale)
     x = c.put(y, x, fmt::format("{:5.1f}", deg(f.q[k])), kPlain);
   }
   x += 2;
-  for (std::size_t k = 0; k < f.q.size(); ++k) {
+  for (std::size_t k = 0; k < f.tau.size(); ++k) {
     const double frac = f.tau_max[k] > 0 ? std::abs(f.tau[k]) / f.tau_max[k] / scale : 0.0;
     x = c.put(y, x + 1, bar(frac, bar_w / 2), kTorqueStyle);
     x = c.put(y, x, fmt::format("{:+6.3f}", f.tau[k]), kPlain);
