@@ -24,6 +24,12 @@ target_compile_definitions(graspctl_test_support PUBLIC
 target_link_libraries(graspctl_test_support PUBLIC graspctl_test_fixtures
   PRIVATE graspctl_test_options)
 add_dependencies(graspctl_test_support graspctl)
+# builders of stored campaigns, trials and results, for tests that write a database directly
+# (here, not in support/: it needs GoogleTest, which a build without the tests does not find)
+add_library(graspctl_test_builders STATIC support/trial_builders.cpp)
+target_include_directories(graspctl_test_builders PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(graspctl_test_builders PUBLIC graspctl::storage
+  PRIVATE GTest::gtest SQLite::SQLite3 graspctl_test_options)
 
 foreach(folder controller protocol sim drivers storage render trials console reliability cluster)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")

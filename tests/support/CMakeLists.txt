@@ -8,9 +8,3 @@ target_link_libraries(graspctl_test_fixtures PRIVATE graspctl_test_options)
 add_library(graspctl_allocation_counter OBJECT allocation_counter.cpp)
 target_include_directories(graspctl_allocation_counter PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(graspctl_allocation_counter PRIVATE graspctl_test_options)
-
-# builders of stored campaigns, trials and results, for tests that write a database directly
-add_library(graspctl_test_builders STATIC trial_builders.cpp)
-target_include_directories(graspctl_test_builders PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(graspctl_test_builders PUBLIC graspctl::storage
-  PRIVATE GTest::gtest SQLite::SQLite3 graspctl_test_options)
