@@ -1,47 +1,63 @@
 #include "protocol/trial_script.hpp"
 
-#include <cmath>
+#include <string>
 
 namespace graspctl {
 
-std::string fault_reason(const HandBackend& backend, BackendStatus status) {
-  const FaultCode code = backend.fault().code;
-  if (code == FaultCode::kNumerical) return "blow_up";
-  if (code == FaultCode::kNone) return to_string(status);
-  return to_string(code);
-}
-
-bool ControlCycle::failed(BackendStatus status) {
-  fault_ = fault_reason(backend_, status);
+bool TrialScript::run(ScriptedTrial& trial) {
+  while (trial.cycle()) {
+    trial.after_cycle();
+    if (advance(trial)) return false;
+    if (trial.decided()) return true;
+  }
   return false;
 }
 
-TrialTiming ControlCycle::timing(Clock::time_point wall_start) const {
-  const auto seconds = [](Clock::duration d) { return std::chrono::duration<double>(d).count(); };
-  TrialTiming t;
-  t.physics = seconds(backend_time_);
-  t.controller = seconds(controller_time_);
-  t.total = seconds(Clock::now() - wall_start);
-  return t;
+void TrialScript::enter(ScriptedTrial& trial, TrialStage stage) {
+  stage_ = stage;
+  start_ = trial.time();
+  if (stage == TrialStage::kClose) controller_.start_closing(cycle_.state().time + dt_);
+  trial.entered(stage);
 }
 
-void ContactTimes::touched(int finger, double time) noexcept {
-  const auto fi = static_cast<std::size_t>(finger);
-  if (!std::isnan(at_[fi])) return;
-  at_[fi] = time;
-  if (first_ < 0 || time < at_[static_cast<std::size_t>(first_)]) first_ = finger;
+bool TrialScript::advance(ScriptedTrial& trial) {
+  const double in_stage = elapsed(trial.time());
+  switch (stage_) {
+    case TrialStage::kSettle:
+      if (in_stage >= times_.settle) enter(trial, TrialStage::kApproach);
+      break;
+    case TrialStage::kApproach: {
+      bool stop = false;
+      if (trial.approached(in_stage, stop)) enter(trial, TrialStage::kClose);
+      return stop;
+    }
+    case TrialStage::kClose:
+      if (controller_.phase() == GraspPhase::kGrasped)
+        enter(trial, TrialStage::kSqueeze);
+      else if (trial.closing_at_rest(in_stage) || in_stage >= times_.closing_timeout)
+        enter(trial, TrialStage::kLift);
+      break;
+    case TrialStage::kSqueeze:
+      if (in_stage >= times_.squeeze) enter(trial, TrialStage::kLift);
+      break;
+    case TrialStage::kLift:
+      if (trial.lifted(in_stage)) enter(trial, TrialStage::kHold);
+      break;
+    case TrialStage::kHold:
+      return in_stage >= times_.hold;
+  }
+  return false;
 }
 
-bool ContactTimes::seen(int finger) const noexcept {
-  return !std::isnan(at_[static_cast<std::size_t>(finger)]);
-}
-
-void ContactTimes::write(TrialMetrics& m, double origin, bool origin_known) const noexcept {
-  m.first_contact_finger = first_;
-  if (!origin_known) return;
-  for (std::size_t f = 0; f < at_.size(); ++f)
-    m.contact_time[f] = at_[f] - origin;
-  if (first_ >= 0) m.first_contact_time = m.contact_time[static_cast<std::size_t>(first_)];
+void classify_outcome(TrialResult& result, std::string_view error, Outcome judged,
+                      std::string_view reason) {
+  if (!error.empty()) {
+    result.outcome = Outcome::kError;
+    result.failure_reason = std::string(error);
+    return;
+  }
+  result.outcome = judged;
+  result.failure_reason = judged == Outcome::kSuccess ? "" : std::string(reason);
 }
 
 }  // namespace graspctl

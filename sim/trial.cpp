@@ -9,7 +9,9 @@
 #include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
+#include "protocol/control_cycle.hpp"
 #include "protocol/data_files.hpp"
+#include "protocol/metric_recorders.hpp"
 #include "protocol/trial_script.hpp"
 #include "sim/sim_backend.hpp"
 #include "sim/trial_outcome.hpp"
@@ -153,9 +155,13 @@ sim::PhysicsParams scene_physics(const Prepared& p, const Variability& v) {
   return physics;
 }
 
-// One simulated trial: the script's stages around the controller's cycles, the ground truth
-// recorded as it runs, and the verdict at the end.
-class SimulatedTrial {
+ScriptTimes script_times(const TrialOptions& o) {
+  return {o.settle_time, o.closing_timeout, o.squeeze_wait, o.hold_time};
+}
+
+// One simulated trial: the script's stages around the controller's cycles, the arm that moves
+// through them, the ground truth recorded as it runs, and the verdict at the end.
+class SimulatedTrial final : public ScriptedTrial {
  public:
   SimulatedTrial(const TrialSpec& spec, const TrialOptions& given)
       : in_(prepare(spec, given)),
@@ -187,16 +193,7 @@ class SimulatedTrial {
   }
 
   TrialResult run(Clock::time_point wall_start) {
-    while (cycle()) {
-      record_ground_truth();
-      if (trace_ != nullptr) trace_->add(t_, script_.stage(), controller_.diagnostics(), scene_);
-      observe();
-      if (advance_stage()) break;
-      if (decided_now()) {
-        decided_ = true;
-        break;
-      }
-    }
+    decided_ = script_.run(*this);
     m_.ended_when_decided = decided_;
     judge();
     if (trace_ != nullptr) trace_file_->commit(trace_->text());
@@ -204,9 +201,8 @@ class SimulatedTrial {
     return result_;
   }
 
- private:
   // one control cycle: measure, control, move the arm, command; false when the trial ends here
-  bool cycle() {
+  bool cycle() override {
     if (o_.stop != nullptr && o_.stop->load(std::memory_order_relaxed)) {
       error_ = "stopped";
       return false;
@@ -250,6 +246,35 @@ class SimulatedTrial {
     return palm;
   }
 
+  double time() const noexcept override { return t_; }
+
+  void after_cycle() override {
+    record_ground_truth();
+    if (trace_ != nullptr) trace_->add(t_, script_.stage(), controller_.diagnostics(), scene_);
+    observe();
+  }
+
+  // what the verdict compares against is taken as each stage begins
+  void entered(TrialStage stage) override {
+    if (stage == TrialStage::kClose) {
+      close_start_ = t_;
+      object_at_close_ = scene_.object_com();
+      palm_T_object_close_ = scene_.palm_pose().inverse() * scene_.object_pose();
+    } else if (stage == TrialStage::kLift) {
+      begin_lift();
+    } else if (stage == TrialStage::kHold) {
+      palm_T_object_hold_ = scene_.palm_pose().inverse() * scene_.object_pose();
+    }
+  }
+
+  bool approached(double in_stage, bool& /*stop*/) override { return in_stage >= o_.approach_time; }
+  bool closing_at_rest(double in_stage) override {
+    return closing_rest_.update(cycle_.state(), in_stage, dt_);
+  }
+  bool lifted(double in_stage) override { return in_stage >= o_.lift_time; }
+  bool decided() override { return decided_now(); }
+
+ private:
   // ground truth for the metrics, after each cycle
   void record_ground_truth() {
     const Eigen::Isometry3d obj = scene_.object_pose();
@@ -287,54 +312,13 @@ class SimulatedTrial {
     o_.observer(cycle);
   }
 
-  void enter(TrialStage stage) { script_.enter(stage, t_); }
-
   // the lift starts from wherever the palm and the object are now
   void begin_lift() {
     const Eigen::Isometry3d palm = scene_.palm_pose();
-    enter(TrialStage::kLift);
     lift_from_ = palm;
     lift_start_z_ = scene_.object_pose().translation().z();
     palm_T_object_lift_ = palm.inverse() * scene_.object_pose();
     lifted_ = true;
-  }
-
-  // the script's stage changes; true once the script has ended
-  bool advance_stage() {
-    const double in_stage = script_.elapsed(t_);
-    const HandState& state = cycle_.state();
-    switch (script_.stage()) {
-      case TrialStage::kSettle:
-        if (in_stage >= o_.settle_time) enter(TrialStage::kApproach);
-        break;
-      case TrialStage::kApproach:
-        if (in_stage >= o_.approach_time) {
-          enter(TrialStage::kClose);
-          close_start_ = t_;
-          object_at_close_ = scene_.object_com();
-          palm_T_object_close_ = scene_.palm_pose().inverse() * scene_.object_pose();
-          controller_.start_closing(state.time + dt_);
-        }
-        break;
-      case TrialStage::kClose:
-        if (controller_.phase() == GraspPhase::kGrasped)
-          enter(TrialStage::kSqueeze);
-        else if (closing_rest_.update(state, in_stage, dt_) || in_stage >= o_.closing_timeout)
-          begin_lift();
-        break;
-      case TrialStage::kSqueeze:
-        if (in_stage >= o_.squeeze_wait) begin_lift();
-        break;
-      case TrialStage::kLift:
-        if (in_stage >= o_.lift_time) {
-          enter(TrialStage::kHold);
-          palm_T_object_hold_ = scene_.palm_pose().inverse() * scene_.object_pose();
-        }
-        break;
-      case TrialStage::kHold:
-        return in_stage >= o_.hold_time;
-    }
-    return false;
   }
 
   // the outcome can no longer change (see SettledWatch)
@@ -370,7 +354,9 @@ class SimulatedTrial {
       }
     }
     finish_metrics(obj, palm_end.inverse() * obj);
-    sim::classify_outcome(m_, final_state(obj), o_, result_);
+    const char* failure = sim::stability_failure(m_, final_state(obj), o_);
+    classify_outcome(result_, error_, *failure == '\0' ? Outcome::kSuccess : Outcome::kFailure,
+                     failure);
   }
 
   void finish_metrics(const Eigen::Isometry3d& obj, const Eigen::Isometry3d& palm_T_object) {
@@ -395,7 +381,6 @@ class SimulatedTrial {
 
   sim::FinalState final_state(const Eigen::Isometry3d& obj) const {
     sim::FinalState end;
-    end.error = error_;
     end.touched = touched_;
     const auto& contacts = scene_.finger_contacts();
     for (int k = 0; k < plan_.form_size; ++k)
@@ -431,7 +416,7 @@ class SimulatedTrial {
 
   TrialResult result_;
   TrialMetrics& m_ = result_.metrics;
-  StageClock<TrialStage> script_{TrialStage::kSettle};
+  TrialScript script_{cycle_, controller_, script_times(o_), dt_};
   double t_ = 0.0;
   double close_start_ = 0.0;
   double lift_start_z_ = 0.0;

@@ -44,17 +44,11 @@ const char* unlifted_failure(const TrialMetrics& m, const FinalState& end,
 
 }  // namespace
 
-void classify_outcome(const TrialMetrics& m, const FinalState& end, const TrialOptions& options,
-                      TrialResult& result) {
-  if (!end.error.empty()) {
-    result.outcome = Outcome::kError;
-    result.failure_reason = end.error;
-    return;
-  }
+const char* stability_failure(const TrialMetrics& m, const FinalState& end,
+                              const TrialOptions& options) noexcept {
   const bool lifted = m.lift_height >= options.min_lift_fraction * options.lift_height &&
                       end.holding >= 2 && end.thumb_holds;
-  result.failure_reason = lifted ? lifted_failure(m, options) : unlifted_failure(m, end, options);
-  result.outcome = result.failure_reason.empty() ? Outcome::kSuccess : Outcome::kFailure;
+  return lifted ? lifted_failure(m, options) : unlifted_failure(m, end, options);
 }
 
 }  // namespace graspctl::sim

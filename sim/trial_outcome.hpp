@@ -3,7 +3,6 @@
 //! reason from where the object ended up relative to the hand.
 
 #include <Eigen/Geometry>
-#include <string>
 
 #include "protocol/trial_types.hpp"
 
@@ -22,7 +21,6 @@ double relative_tilt(const Eigen::Isometry3d& palm_T_object_ref,
 
 //! What the outcome is judged from besides the metrics, at the end of the trial.
 struct FinalState {
-  std::string error;             //!< why the trial ended early (stopped, a fault), empty otherwise
   bool touched = false;          //!< a finger touched the object at some time
   int holding = 0;               //!< fingers of the form touching it at the end
   bool thumb_holds = false;      //!< the thumb touches it at the end
@@ -31,9 +29,9 @@ struct FinalState {
   double expected_radius = 0.0;  //!< the radius of the object the hand expects [m]
 };
 
-//! Sets result's outcome and failure reason: an error when the trial ended early, else the
-//! stability criterion's first reason that applies (options' thresholds).
-void classify_outcome(const TrialMetrics& m, const FinalState& end, const TrialOptions& options,
-                      TrialResult& result);
+//! The stability criterion's first failure reason that applies (options' thresholds); empty
+//! when the trial succeeded.
+const char* stability_failure(const TrialMetrics& m, const FinalState& end,
+                              const TrialOptions& options) noexcept;
 
 }  // namespace graspctl::sim

@@ -5,6 +5,7 @@
 #include <Eigen/QR>
 #include <chrono>
 #include <cmath>
+#include <string_view>
 
 #include "controller/controller_params.hpp"
 #include "controller/errors.hpp"
@@ -12,6 +13,8 @@
 #include "controller/grasp_plan.hpp"
 #include "controller/kinematics.hpp"
 #include "drivers/can_hand_backend.hpp"
+#include "protocol/control_cycle.hpp"
+#include "protocol/metric_recorders.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_parameters.hpp"
 #include "protocol/trial_script.hpp"
@@ -23,23 +26,22 @@ using Clock = ControlCycle::Clock;
 
 constexpr double kGravity = 9.81;  // [m/s^2]
 
-// where the trial is in its script
-enum class Step : std::uint8_t { kSettle, kPlace, kClose, kSqueeze, kJudge, kRelease };
-
-TrialStage stage_of(Step step) noexcept {
-  switch (step) {
-    case Step::kSettle:
-    case Step::kPlace:
-    case Step::kRelease:
+// what the operator's view calls each of the script's stages on a hand: the approach is the
+// operator placing the object, the lift their test of the grasp, the hold the fingers' release
+TrialStage shown_stage(TrialStage stage) noexcept {
+  switch (stage) {
+    case TrialStage::kApproach:
+    case TrialStage::kHold:
       return TrialStage::kSettle;
-    case Step::kClose:
-      return TrialStage::kClose;
-    case Step::kSqueeze:
-      return TrialStage::kSqueeze;
-    case Step::kJudge:
+    case TrialStage::kLift:
       return TrialStage::kHold;
+    default:
+      return stage;
   }
-  return TrialStage::kSettle;
+}
+
+ScriptTimes script_times(const HandTrialOptions& o) {
+  return {o.settle_time, o.closing_timeout, o.squeeze_wait, o.release_time};
 }
 
 // the force at a fingertip that explains the finger's external joint torques: tau_ext = J^T f,
@@ -68,9 +70,9 @@ TrialPlan prepare(const TrialSpec& spec, const HandModel& hand, const HandTrialO
   return prepared;
 }
 
-// One trial on a hand: the controller's cycles, the script's steps with the operator's guide,
-// and the hand's own metrics.
-class HandTrial {
+// One trial on a hand: the script's stages with the operator's guide, and the hand's own
+// metrics.
+class HandTrial final : public ScriptedTrial {
  public:
   HandTrial(const TrialSpec& spec, HandBackend& backend, TrialGuide& guide,
             const HandTrialOptions& options)
@@ -103,20 +105,45 @@ class HandTrial {
   }
 
   TrialResult run(Clock::time_point wall_start) {
-    while (!emergency_stopped() && cycle()) {
-      record_measurements();
-      TrialCycle cycle;
-      cycle.time = t_;
-      cycle.stage = stage_of(script_.stage());
-      cycle.state = &cycle_.state();
-      cycle.diagnostics = &controller_.diagnostics();
-      guide_.on_cycle(cycle);
-      if (advance()) break;
-    }
+    script_.run(*this);
     finish();
     result_.timing = cycle_.timing(wall_start);
     return result_;
   }
+
+  // one control cycle: measure, control, command; false when a fault or a stop ends the trial
+  bool cycle() override {
+    if (emergency_stopped()) return false;
+    const auto clock = [&](const HandState& state) {
+      if (!started_) {
+        started_ = true;
+        time_origin_ = state.time;
+      }
+    };
+    if (!cycle_.run(clock, [] {})) return false;
+    t_ = cycle_.state().time - time_origin_ + dt_;
+    return true;
+  }
+
+  double time() const noexcept override { return t_; }
+
+  void after_cycle() override {
+    record_measurements();
+    TrialCycle cycle;
+    cycle.time = t_;
+    cycle.stage = shown_stage(script_.stage());
+    cycle.state = &cycle_.state();
+    cycle.diagnostics = &controller_.diagnostics();
+    guide_.on_cycle(cycle);
+  }
+
+  // after the verdict the fingers open
+  void entered(TrialStage stage) override {
+    if (stage == TrialStage::kHold) controller_.release(cycle_.state().time + dt_);
+  }
+
+  bool approached(double /*in_stage*/, bool& stop) override { return place(stop); }
+  bool lifted(double /*in_stage*/) override { return judge(); }
 
  private:
   // the hand stops at once: its own emergency stop when it has one, else zero torque
@@ -134,35 +161,20 @@ class HandTrial {
     return true;
   }
 
-  // one control cycle: measure, control, command; false when a fault ends the trial
-  bool cycle() {
-    const auto clock = [&](const HandState& state) {
-      if (!started_) {
-        started_ = true;
-        time_origin_ = state.time;
-      }
-    };
-    if (!cycle_.run(clock, [] {})) return false;
-    t_ = cycle_.state().time - time_origin_ + dt_;
-    return true;
-  }
-
   // what the hand itself measures: its contacts while closing, its forces while squeezing
   void record_measurements() {
     const Diagnostics& d = controller_.diagnostics();
-    const Step step = script_.stage();
-    if (step == Step::kClose || step == Step::kSqueeze) {
+    const TrialStage stage = script_.stage();
+    if (stage == TrialStage::kClose || stage == TrialStage::kSqueeze) {
       for (int k = 0; k < plan_.form_size; ++k) {
         const int f = plan_.form[static_cast<std::size_t>(k)];
         const FingerDiagnostics& fd = d.fingers[static_cast<std::size_t>(f)];
         if (fd.in_contact) contacts_.touched(f, fd.contact_time);
       }
     }
-    if (step == Step::kSqueeze && t_ - script_.start() >= 0.5 * options_.squeeze_wait)
+    if (stage == TrialStage::kSqueeze && t_ - script_.start() >= 0.5 * options_.squeeze_wait)
       forces_.add(plan_, [&](int f) { return force_now(f); });
   }
-
-  void enter(Step step) { script_.enter(step, t_); }
 
   // the force the finger presses with now, from its joint torques [N]
   double force_now(int f) const noexcept {
@@ -171,38 +183,21 @@ class HandTrial {
                            d.fingers[static_cast<std::size_t>(f)].filtered_torque);
   }
 
-  // the hand's contacts, timed from the start of the closing
-  void write_contacts() { contacts_.write(m_, controller_.diagnostics().closing_time, true); }
-
-  // the script's steps; true once the trial has ended
-  bool advance() {
-    const double in_step = script_.elapsed(t_);
-    switch (script_.stage()) {
-      case Step::kSettle:
-        if (in_step >= options_.settle_time) enter(Step::kPlace);
-        return false;
-      case Step::kPlace:
-        return place();
-      case Step::kClose:
-        if (controller_.phase() == GraspPhase::kGrasped)
-          enter(Step::kSqueeze);
-        else if (in_step >= options_.closing_timeout)
-          enter(Step::kJudge);  // the fingers hold anyway: the operator judges what they got
-        return false;
-      case Step::kSqueeze:
-        if (in_step >= options_.squeeze_wait) enter(Step::kJudge);
-        return false;
-      case Step::kJudge:
-        judge();
-        return false;
-      case Step::kRelease:
-        return in_step >= options_.release_time;
+  // the hand's own metrics: its contacts, timed from the start of the closing, and its grasp
+  // forces, the squeeze's average, else (no squeeze) unmeasured
+  template <typename Unmeasured>
+  void write_hand_metrics(Unmeasured&& unmeasured) {
+    m_.simulated_time = t_;
+    for (int k = 0; k < plan_.form_size; ++k) {
+      const int f = plan_.form[static_cast<std::size_t>(k)];
+      m_.grasp_force[static_cast<std::size_t>(f)] =
+          forces_.empty() ? unmeasured(f) : forces_.mean(f);
     }
-    return false;
+    contacts_.write(m_, controller_.diagnostics().closing_time, true);
   }
 
-  // the operator places the object and gives the go; true when they stop instead
-  bool place() {
+  // the operator places the object and gives the go (true), or stops the trial (stop set)
+  bool place(bool& stop) {
     if (!placed_announced_) {
       placed_announced_ = true;
       guide_.place(spec_);
@@ -210,56 +205,36 @@ class HandTrial {
     const GuideAnswer a = guide_.placed();
     if (a == GuideAnswer::kStop) {
       error_ = "stopped";
-      return true;
+      stop = true;
     }
-    if (a == GuideAnswer::kGo) {
-      enter(Step::kClose);
-      controller_.start_closing(cycle_.state().time + dt_);
-    }
-    return false;
+    return a == GuideAnswer::kGo;
   }
 
-  // the operator tests the grasp and judges it; then the fingers open
-  void judge() {
+  // the operator tests the grasp and judges it; true once they have
+  bool judge() {
     if (!judged_announced_) {
       judged_announced_ = true;
-      // the squeeze's average; after a closing that timed out, what the fingers press now
-      for (int k = 0; k < plan_.form_size; ++k) {
-        const int f = plan_.form[static_cast<std::size_t>(k)];
-        m_.grasp_force[static_cast<std::size_t>(f)] =
-            forces_.empty() ? force_now(f) : forces_.mean(f);
-      }
-      write_contacts();
-      m_.simulated_time = t_;
+      // after a closing that timed out, the forces the fingers press with now
+      write_hand_metrics([&](int f) { return force_now(f); });
       guide_.judge(result_);
     }
     const GuideAnswer a = guide_.verdict(verdict_);
     if (a == GuideAnswer::kStop) error_ = "stopped";
-    if (a != GuideAnswer::kWait) {
-      enter(Step::kRelease);
-      controller_.release(cycle_.state().time + dt_);
-    }
+    return a != GuideAnswer::kWait;
   }
 
   // the result: an error (a fault, a stop) or the operator's verdict
   void finish() {
-    m_.simulated_time = t_;
-    if (!judged_announced_) {
-      for (int k = 0; k < plan_.form_size; ++k) {
-        const int f = plan_.form[static_cast<std::size_t>(k)];
-        m_.grasp_force[static_cast<std::size_t>(f)] = forces_.empty() ? kNotSeen : forces_.mean(f);
-      }
-    }
-    write_contacts();
-    if (error_ != nullptr || !cycle_.fault().empty()) {
-      result_.outcome = Outcome::kError;
-      result_.failure_reason = error_ != nullptr ? std::string(error_) : cycle_.fault();
-    } else {
-      result_.outcome = verdict_.outcome;
-      result_.failure_reason = verdict_.outcome == Outcome::kSuccess ? "" : verdict_.reason;
-      result_.note = verdict_.note;
-      result_.judged_by = verdict_.operator_name.empty() ? "operator" : verdict_.operator_name;
-    }
+    // judged: as the operator saw them; else (a fault, a stop) what was measured until then
+    if (judged_announced_)
+      m_.simulated_time = t_;
+    else
+      write_hand_metrics([](int) { return kNotSeen; });
+    classify_outcome(result_, error_ != nullptr ? std::string_view(error_) : cycle_.fault(),
+                     verdict_.outcome, verdict_.reason);
+    if (result_.outcome == Outcome::kError) return;
+    result_.note = verdict_.note;
+    result_.judged_by = verdict_.operator_name.empty() ? "operator" : verdict_.operator_name;
   }
 
   const TrialSpec& spec_;
@@ -277,7 +252,7 @@ class HandTrial {
   TrialResult result_;
   TrialMetrics& m_ = result_.metrics;
   TorqueCommand zero_;
-  StageClock<Step> script_{Step::kSettle};
+  TrialScript script_{cycle_, controller_, script_times(options_), dt_};
   double t_ = 0.0;
   bool started_ = false;
   double time_origin_ = 0.0;

@@ -1,15 +1,18 @@
 // The parts of the trial script that both backends run: the control cycle's order and its
-// faults, the stage clock, the contact-time and grasp-force recorders.
+// faults, the script's stages and the outcome, the contact-time and grasp-force recorders.
 #include "protocol/trial_script.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "controller/hand_model.hpp"
+#include "protocol/control_cycle.hpp"
 #include "protocol/data_files.hpp"
+#include "protocol/metric_recorders.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "tests/controller/property.hpp"
@@ -70,7 +73,7 @@ TEST(ControlCycle, ABlowUpEndsTheCycleWithItsReason) {
   hand.blow_up_at(5);
   ControlCycle cycle(hand, c.controller);
   int cycles = 0;
-  while (cycle.run() && cycles < 100)
+  while (cycle.run([](const HandState&) {}, [] {}) && cycles < 100)
     ++cycles;
   EXPECT_EQ(cycles, 4);
   EXPECT_EQ(cycle.fault(), "blow_up");
@@ -90,23 +93,162 @@ TEST(FaultReason, NamesTheFaultElseTheStatus) {
   Controlled c;
   FailingHand stale(BackendStatus::kTimeout, FaultCode::kStaleState);
   ControlCycle cycle(stale, c.controller);
-  EXPECT_FALSE(cycle.run());
+  EXPECT_FALSE(cycle.run([](const HandState&) {}, [] {}));
   EXPECT_EQ(cycle.fault(), to_string(FaultCode::kStaleState));
 }
 
-TEST(StageClock, ElapsedCountsFromTheStagesEntry) {
-  enum class S { kA, kB };
-  StageClock<S> clock(S::kA);
-  EXPECT_EQ(clock.stage(), S::kA);
-  clock.enter(S::kB, 0.3);
-  EXPECT_EQ(clock.stage(), S::kB);
-  EXPECT_DOUBLE_EQ(clock.start(), 0.3);
-  // 0.1 s of 1 ms cycles summed one by one falls short of 0.1 by rounding; the slack covers it
-  double t = 0.3;
-  for (int i = 0; i < 100; ++i)
-    t += 0.001;
-  EXPECT_GE(clock.elapsed(t), 0.1);
-  EXPECT_LT(clock.elapsed(t), 0.1 + 1e-6);
+// A trial whose hooks answer from chosen times, on a test hand, recording what the script did.
+class ScriptedTestTrial final : public ScriptedTrial {
+ public:
+  struct Answers {
+    double approach = 0.3;       // the approach is done after this long [s]
+    double closing_rest = 1e9;   // a closing that has not grasped rests after this long [s]
+    double lift = 0.5;           // the lift is done after this long [s]
+    double stop_approach = 1e9;  // the approach stops the trial after this long [s]
+    double decided_after = 1e9;  // the outcome is decided from this time on [s]
+  };
+  struct Entry {
+    TrialStage stage;
+    double time;
+    GraspPhase phase;  // the controller's, when the stage was entered
+  };
+
+  ScriptedTestTrial(Controlled& c, const Answers& answers, const ScriptTimes& times)
+      : hand_(c.hand),
+        controller_(c.controller),
+        cycle_(hand_, c.controller),
+        answers_(answers),
+        script_(cycle_, c.controller, times, hand_.cycle_period()) {}
+
+  bool run() { return script_.run(*this); }
+  bool cycle() override {
+    if (!cycle_.run([](const HandState&) {}, [] {})) return false;
+    t_ += hand_.cycle_period();
+    ++cycles_;
+    return true;
+  }
+  double time() const noexcept override { return t_; }
+  void after_cycle() override {
+    phase_ = controller_.phase();
+    // the controller reports its closing from the first cycle after the script started it
+    if (script_.stage() == TrialStage::kClose && std::isnan(closing_started_at_))
+      closing_started_at_ = controller_.diagnostics().closing_time;
+  }
+  void entered(TrialStage stage) override { entries_.push_back({stage, t_, phase_}); }
+  bool approached(double in_stage, bool& stop) override {
+    stop = in_stage >= answers_.stop_approach;
+    return !stop && in_stage >= answers_.approach;
+  }
+  bool closing_at_rest(double in_stage) override { return in_stage >= answers_.closing_rest; }
+  bool lifted(double in_stage) override { return in_stage >= answers_.lift; }
+  bool decided() override { return t_ >= answers_.decided_after; }
+
+  const std::vector<Entry>& entries() const { return entries_; }
+  int cycles() const { return cycles_; }
+  double closing_started_at() const { return closing_started_at_; }
+  const TrialScript& script() const { return script_; }
+  test::TestHand& hand() { return hand_; }
+
+ private:
+  test::TestHand hand_;
+  GraspController& controller_;
+  ControlCycle cycle_;
+  Answers answers_;
+  TrialScript script_;
+  double t_ = 0.0;
+  int cycles_ = 0;
+  GraspPhase phase_ = GraspPhase::kOpen;
+  std::vector<Entry> entries_;
+  double closing_started_at_ = kNotSeen;
+};
+
+TEST(TrialScript, RunsEveryStageForItsTimeInOrder) {
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> span(0.0, 0.4);
+  for (int c = 0; c < testing::property_cases(40); ++c) {
+    Controlled controlled;
+    ScriptedTestTrial::Answers answers;
+    answers.approach = span(rng);
+    answers.lift = span(rng);
+    answers.closing_rest = std::bernoulli_distribution(0.5)(rng) ? span(rng) : 1e9;
+    const ScriptTimes times{span(rng), span(rng), span(rng), span(rng)};
+    ScriptedTestTrial trial(controlled, answers, times);
+    EXPECT_FALSE(trial.run());
+    const auto& e = trial.entries();
+    ASSERT_GE(e.size(), 4U);
+    EXPECT_EQ(e[0].stage, TrialStage::kApproach);
+    EXPECT_EQ(e[1].stage, TrialStage::kClose);
+    // each stage lasts its time to the cycle (the slack of 1 ns absorbs the sums' rounding)
+    const double dt = 0.001 + 1e-9;
+    EXPECT_NEAR(e[0].time, times.settle, dt);
+    EXPECT_NEAR(e[1].time - e[0].time, answers.approach, dt);
+    // the closing starts with the cycle after the approach's last
+    EXPECT_NEAR(trial.closing_started_at(), e[1].time, 1e-9);
+    std::size_t lift = 2;
+    if (e[2].stage == TrialStage::kSqueeze) {
+      // only a grasp squeezes, for the squeeze's time
+      EXPECT_EQ(e[2].phase, GraspPhase::kGrasped);
+      ASSERT_EQ(e.size(), 5U);
+      EXPECT_NEAR(e[3].time - e[2].time, times.squeeze, dt);
+      lift = 3;
+    } else {
+      // a closing that did not grasp ends at its rest or its timeout, whichever comes first
+      EXPECT_NE(e[2].phase, GraspPhase::kGrasped);
+      EXPECT_NEAR(e[2].time - e[1].time, std::min(answers.closing_rest, times.closing_timeout), dt);
+      ASSERT_EQ(e.size(), 4U);
+    }
+    EXPECT_EQ(e[lift].stage, TrialStage::kLift);
+    EXPECT_EQ(e[lift + 1].stage, TrialStage::kHold);
+    EXPECT_NEAR(e[lift + 1].time - e[lift].time, answers.lift, dt);
+    EXPECT_EQ(trial.script().stage(), TrialStage::kHold);
+    EXPECT_NEAR(trial.time() - e[lift + 1].time, times.hold, dt);
+    EXPECT_DOUBLE_EQ(trial.script().start(), e[lift + 1].time);
+  }
+}
+
+TEST(TrialScript, AStopInTheApproachEndsTheTrialBeforeTheClosing) {
+  Controlled controlled;
+  ScriptedTestTrial::Answers answers;
+  answers.approach = 1.0;
+  answers.stop_approach = 0.1;
+  ScriptedTestTrial trial(controlled, answers, ScriptTimes{});
+  EXPECT_FALSE(trial.run());
+  ASSERT_EQ(trial.entries().size(), 1U);
+  EXPECT_EQ(trial.script().stage(), TrialStage::kApproach);
+  EXPECT_TRUE(std::isnan(trial.closing_started_at()));
+  EXPECT_NEAR(trial.time(), 0.2 + 0.1, 0.0011);
+}
+
+TEST(TrialScript, ADecidedOutcomeEndsTheTrialEarly) {
+  Controlled controlled;
+  ScriptedTestTrial::Answers answers;
+  answers.decided_after = 0.7;
+  ScriptedTestTrial trial(controlled, answers, ScriptTimes{});
+  EXPECT_TRUE(trial.run());
+  EXPECT_EQ(trial.cycles(), 700);
+}
+
+TEST(TrialScript, AFailingCycleEndsTheTrial) {
+  Controlled controlled;
+  ScriptedTestTrial::Answers answers;
+  ScriptedTestTrial trial(controlled, answers, ScriptTimes{});
+  trial.hand().blow_up_at(250);
+  EXPECT_FALSE(trial.run());
+  EXPECT_EQ(trial.cycles(), 249);
+  EXPECT_EQ(trial.script().stage(), TrialStage::kApproach);
+}
+
+TEST(ClassifyOutcome, AnErrorWinsElseTheJudgedOutcomeWithItsReason) {
+  TrialResult r;
+  classify_outcome(r, "stopped", Outcome::kSuccess, "");
+  EXPECT_EQ(r.outcome, Outcome::kError);
+  EXPECT_EQ(r.failure_reason, "stopped");
+  classify_outcome(r, "", Outcome::kSuccess, "tipped");
+  EXPECT_EQ(r.outcome, Outcome::kSuccess);
+  EXPECT_EQ(r.failure_reason, "");
+  classify_outcome(r, "", Outcome::kFailure, "tipped");
+  EXPECT_EQ(r.outcome, Outcome::kFailure);
+  EXPECT_EQ(r.failure_reason, "tipped");
 }
 
 TEST(ContactTimes, FirstTouchesCountAndTheEarliestIsFirst) {
@@ -127,13 +269,11 @@ TEST(ContactTimes, FirstTouchesCountAndTheEarliestIsFirst) {
       first[fi] = t;
       if (earliest < 0 || t < first[static_cast<std::size_t>(earliest)]) earliest = f;
     }
-    EXPECT_EQ(times.first_finger(), earliest);
     const double origin = when(rng);
     TrialMetrics m;
     times.write(m, origin, true);
     EXPECT_EQ(m.first_contact_finger, earliest);
     for (std::size_t f = 0; f < first.size(); ++f) {
-      EXPECT_EQ(times.seen(static_cast<int>(f)), !std::isnan(first[f]));
       if (std::isnan(first[f]))
         EXPECT_TRUE(std::isnan(m.contact_time[f]));
       else
