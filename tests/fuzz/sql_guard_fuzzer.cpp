@@ -12,7 +12,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,14 +32,19 @@ struct Fixture {
   std::filesystem::path path;
   std::optional<Database> db;
   std::string original;  // the file's bytes
+  std::string now;       // the file's bytes after an input, read into the same buffer each time
   int progress_calls = 0;
 };
 
 Fixture* g_fixture = nullptr;
 
-std::string file_bytes(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+// the file's bytes into out, in one read (a read per character took a third of the run's time)
+void read_file(const std::filesystem::path& path, std::string& out) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  out.resize(static_cast<std::size_t>(in.tellg()));
+  in.seekg(0);
+  in.read(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!in) out.clear();
 }
 
 int on_progress(void* fixture) {
@@ -61,7 +65,8 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
   g_fixture->path = std::filesystem::temp_directory_path() /
                     ("graspctl-fuzz-sql-" + std::to_string(::getpid()) + ".db");
   fuzz::write_fuzz_database(g_fixture->path);
-  g_fixture->original = file_bytes(g_fixture->path);
+  read_file(g_fixture->path, g_fixture->original);
+  if (g_fixture->original.empty()) std::abort();
   g_fixture->db.emplace(Database::open(g_fixture->path, Database::Mode::kReadOnly));
   sqlite3* handle = g_fixture->db->handle();
   sqlite3_progress_handler(handle, kProgressPeriod, on_progress, g_fixture);
@@ -81,6 +86,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // nothing the statement did may have changed the file or lifted the guard
   if (g_fixture->db->scalar_int("PRAGMA query_only") != 1) std::abort();
   if (sqlite3_total_changes(g_fixture->db->handle()) != 0) std::abort();
-  if (file_bytes(g_fixture->path) != g_fixture->original) std::abort();
+  read_file(g_fixture->path, g_fixture->now);
+  if (g_fixture->now != g_fixture->original) std::abort();
   return 0;
 }
