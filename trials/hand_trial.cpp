@@ -230,9 +230,10 @@ class HandTrial final : public ScriptedTrial {
       m_.simulated_time = t_;
     else
       write_hand_metrics([](int) { return kNotSeen; });
-    classify_outcome(result_, error_ != nullptr ? std::string_view(error_) : cycle_.fault(),
-                     verdict_.outcome, verdict_.reason);
-    if (result_.outcome == Outcome::kError) return;
+    const std::string_view error = error_ != nullptr ? std::string_view(error_) : cycle_.fault();
+    classify_outcome(result_, error, verdict_.outcome, verdict_.reason);
+    if (!error.empty()) return;
+    // the operator's verdict, which may itself be an error
     result_.note = verdict_.note;
     result_.judged_by = verdict_.operator_name.empty() ? "operator" : verdict_.operator_name;
   }
