@@ -27,6 +27,7 @@ set(GRASPCTL_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # bottom to top: every folder depends only on the ones listed before it
 add_subdirectory(controller)
+add_subdirectory(quality)
 add_subdirectory(protocol)
 add_subdirectory(sim)
 add_subdirectory(drivers)

@@ -4,7 +4,8 @@
 #   cmake --build build --target tidy           (clang-tidy on every source: scripts/run-tidy --all)
 #   cmake --build build --target tidy-changed   (only what changed: scripts/run-tidy --changed)
 file(GLOB_RECURSE GRASPCTL_LINT_SOURCES CONFIGURE_DEPENDS
-  ${PROJECT_SOURCE_DIR}/controller/*.[ch]pp ${PROJECT_SOURCE_DIR}/protocol/*.[ch]pp
+  ${PROJECT_SOURCE_DIR}/controller/*.[ch]pp ${PROJECT_SOURCE_DIR}/quality/*.[ch]pp
+  ${PROJECT_SOURCE_DIR}/protocol/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/sim/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/drivers/*.[ch]pp ${PROJECT_SOURCE_DIR}/storage/*.[ch]pp
   ${PROJECT_SOURCE_DIR}/trials/*.[ch]pp ${PROJECT_SOURCE_DIR}/console/*.[ch]pp

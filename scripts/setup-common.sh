@@ -14,7 +14,7 @@ GRASPCTL_BUILD_PACKAGES=(
   build-essential cmake ninja-build pkg-config git
   libeigen3-dev libode-dev libccd-dev libsqlite3-dev sqlite3 libncurses-dev
   libosmesa6-dev libpng-dev libfreetype-dev fonts-dejavu-core
-  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libqhull-dev
 )
 # what the test suite needs on top: the test frameworks, a terminal for the console tests,
 # Open MPI for graspctl-mpi and its tests under mpirun (optional for a build: without it

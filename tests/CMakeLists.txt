@@ -31,7 +31,7 @@ target_include_directories(graspctl_test_builders PUBLIC "${PROJECT_SOURCE_DIR}"
 target_link_libraries(graspctl_test_builders PUBLIC graspctl::storage
   PRIVATE GTest::gtest SQLite::SQLite3 graspctl_test_options)
 
-foreach(folder controller protocol sim drivers storage render trials console reliability cluster)
+foreach(folder controller quality protocol sim drivers storage render trials console reliability cluster)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/CMakeLists.txt")
     add_subdirectory(${folder})
   endif()
