@@ -124,6 +124,10 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"lift_rotation_deg", m.lift_rotation * 180.0 / M_PI},
             {"simulated_time_s", m.simulated_time},
             {"solver_messages", m.solver_messages},
+            {"grasp_epsilon", number_or_null(m.grasp_epsilon)},
+            {"grasp_volume", number_or_null(m.grasp_volume)},
+            {"grasp_contacts",
+             m.grasp_contacts >= 0 ? nlohmann::json(m.grasp_contacts) : nlohmann::json(nullptr)},
             {"ended_when_decided", m.ended_when_decided}}}};
 }
 
@@ -213,6 +217,10 @@ void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
       "{:.1f} deg at the end, {:.2f} s simulated\n",
       m.lift_height * 1e3, m.hold_slip * 1e3, m.grasp_tilt * 180.0 / M_PI,
       m.final_tilt * 180.0 / M_PI, m.simulated_time);
+  if (m.grasp_contacts >= 0)
+    out << fmt::format("  grasp quality from {} contact points: epsilon {:.4f}, volume {:.3g}{}\n",
+                       m.grasp_contacts, m.grasp_epsilon, m.grasp_volume,
+                       m.grasp_epsilon > 0.0 ? "" : " (not force closure)");
   if (!args.trace.empty()) out << "  trace: " << args.trace << "\n";
   if (!args.snapshot.empty()) out << "  snapshot: " << args.snapshot << "\n";
   if (!args.plot.empty()) out << "  plot: " << args.plot << "\n";
@@ -235,6 +243,7 @@ void run_trial_command(CliContext& ctx, const TrialArgs& args) {
   options.hand = &hand_file;
   options.objects = catalogue.get();
   options.trace_csv = args.trace;
+  options.grasp_quality = true;
   std::unique_ptr<TrialPictures> pictures;
   if (!args.snapshot.empty() || !args.plot.empty()) {
     pictures = std::make_unique<TrialPictures>(spec, args.snapshot, args.at, args.plot);

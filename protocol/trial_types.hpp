@@ -68,6 +68,13 @@ struct TrialMetrics {
   double lift_rotation = 0.0;
   double simulated_time = 0.0;  //!< [s]
   int solver_messages = 0;      //!< ODE messages (LCP warnings) during the trial
+  //! the grasp's quality from the fingers' contacts with the object at the end of the trial
+  //! (docs/quality.md): the Ferrari-Canny epsilon [-], the wrench space's volume [-] and the
+  //! contact points it was built from; NaN and -1 where not measured (a real hand, an error, a
+  //! trial that did not ask for it)
+  double grasp_epsilon = kNotSeen;
+  double grasp_volume = kNotSeen;
+  int grasp_contacts = -1;
   //! the trial ended before its script did, once its outcome could no longer change (the object
   //! left alone at rest out of the hand's reach); simulated_time is then the time it ran
   bool ended_when_decided = false;

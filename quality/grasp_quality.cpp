@@ -22,17 +22,14 @@ void check(std::span<const Contact> contacts, const QualityParams& p) {
   if (!(p.torque_scale > 0.0 && std::isfinite(p.torque_scale)))
     throw ConfigError(fmt::format("grasp quality: torque_scale: expected a length > 0 m, found {}",
                                   p.torque_scale));
-  if (!(p.torsional_friction >= 0.0 && std::isfinite(p.torsional_friction)))
-    throw ConfigError(
-        fmt::format("grasp quality: torsional_friction: expected a length >= 0 m, found {}",
-                    p.torsional_friction));
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Contact& c = contacts[i];
     if (!c.point.allFinite() || !(c.friction >= 0.0 && std::isfinite(c.friction)) ||
+        !(c.torsion >= 0.0 && std::isfinite(c.torsion)) ||
         !(std::abs(c.normal.norm() - 1.0) < 1e-6))
       throw ConfigError(fmt::format(
-          "grasp quality: contact {}: expected a finite point, a unit normal and a friction "
-          ">= 0",
+          "grasp quality: contact {}: expected a finite point, a unit normal, and a friction and "
+          "a torsion >= 0",
           i));
   }
 }
@@ -64,7 +61,7 @@ Wrenches contact_wrenches(const Contact& contact, const Eigen::Vector3d& centre,
   const Eigen::Vector3d t1 = n.unitOrthogonal();
   const Eigen::Vector3d t2 = n.cross(t1);
   const Eigen::Vector3d arm = contact.point - centre;
-  const int torsion = p.torsional_friction > 0.0 ? 2 : 0;
+  const int torsion = contact.torsion > 0.0 ? 2 : 0;
   Wrenches w(6, p.cone_edges + torsion);
   for (int j = 0; j < p.cone_edges; ++j) {
     const double a = 2.0 * std::numbers::pi * j / p.cone_edges;
@@ -74,7 +71,7 @@ Wrenches contact_wrenches(const Contact& contact, const Eigen::Vector3d& centre,
   // a soft contact also twists about its normal, either way
   for (int s = 0; s < torsion; ++s) {
     const double sign = s == 0 ? 1.0 : -1.0;
-    w.col(p.cone_edges + s) << n, (arm.cross(n) + sign * p.torsional_friction * n) / p.torque_scale;
+    w.col(p.cone_edges + s) << n, (arm.cross(n) + sign * contact.torsion * n) / p.torque_scale;
   }
   return w;
 }

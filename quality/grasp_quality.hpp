@@ -18,6 +18,9 @@ struct Contact {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    //!< where [m]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  //!< unit, pointing into the object
   double friction = 0.5;                              //!< Coulomb coefficient [-]
+  //! a soft contact's torque about its normal per unit normal force [m]; 0: a point contact with
+  //! friction (two of which cannot resist a torque about the line that joins them)
+  double torsion = 0.0;
 };
 
 //! How the wrench space is built.
@@ -26,9 +29,6 @@ struct QualityParams {
   //! the characteristic length that torques are divided by, so that a unit force and a unit
   //! torque weigh alike [m]
   double torque_scale = 0.05;
-  //! a soft contact's torque about its normal per unit normal force [m]; 0: point contacts with
-  //! friction, which cannot resist a torque about the line joining two of them
-  double torsional_friction = 0.0;
 };
 
 //! The measures of one grasp on its L1 wrench space (the contacts' normal forces sum to at most
@@ -40,7 +40,7 @@ struct GraspQuality {
 };
 
 //! The wrenches of contact's cone edges about centre, scaled by params (6 x edges, plus two
-//! columns of torsional friction when params has it): a unit normal force plus friction times a
+//! columns of torsion when the contact has it): a unit normal force plus friction times a
 //! unit tangent on each edge.
 Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const Contact& contact,
                                                           const Eigen::Vector3d& centre,

@@ -31,6 +31,7 @@ struct FingerContactRecord {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();       // from the finger towards the other geom
   Eigen::Vector3d link_origin = Eigen::Vector3d::Zero();  // the link body's position in the step
+  double mu = 0.0;                                        // the contact's friction
   dJointFeedback* feedback = nullptr;
 };
 
@@ -685,6 +686,7 @@ void Scene::collide() noexcept {
         r.link = t->link;
         r.finger_is_body1 = side == 0;
         r.with_object = other->owner == Owner::kObject;
+        r.mu = mu;
         r.position = to_eigen(ct.geom.pos);
         r.link_origin = to_eigen(dBodyGetPosition(side == 0 ? ba : bb));
         // ODE's normal points into geom 1 (from b towards a)
@@ -752,6 +754,21 @@ void Scene::measure_contacts() noexcept {
     const Eigen::Vector3d& push = external_force_[static_cast<std::size_t>(f)];
     if (mounted(f) && !push.isZero()) add_load(f, 2, fingertip(f), push, Eigen::Vector3d::Zero());
   }
+}
+
+std::vector<ObjectContact> Scene::object_contacts() const {
+  std::vector<ObjectContact> out;
+  for (const FingerContactRecord& r : impl_->records) {
+    if (!r.with_object) continue;
+    ObjectContact c;
+    c.finger = r.finger;
+    c.point = r.position;
+    c.normal = r.normal.normalized();  // from the finger towards the object: into it
+    c.friction = r.mu;
+    c.torsion = 2.0 / 3.0 * r.mu * physics_.finger_patch_radius;
+    out.push_back(c);
+  }
+  return out;
 }
 
 PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {

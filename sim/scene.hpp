@@ -64,6 +64,16 @@ struct FingerContact {
   double normal_force = 0.0;  //!< sum of the normal forces on the object [N]
 };
 
+//! One point where a finger touched the object in the last step, as a grasp's quality reads it.
+struct ObjectContact {
+  int finger = -1;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();    //!< in the world [m]
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  //!< unit, into the object
+  double friction = 0.0;                              //!< the contact's Coulomb coefficient [-]
+  //! the soft skin's torque about the normal per unit normal force, (2/3) mu a [m]
+  double torsion = 0.0;
+};
+
 //! What the last step's constraint system held: the contact joints by the bodies they join, and
 //! the rows they add. A soft contact (a finger or the palm on anything) has 6 rows: the normal,
 //! two friction directions, two rolling and one spinning row; a rigid one (the object on the
@@ -160,6 +170,10 @@ class Scene {
   const std::array<FingerContact, kMaxFingers>& finger_contacts() const noexcept {
     return finger_contacts_;
   }
+  //! Every point where a finger touched the object in the last step.
+  std::vector<ObjectContact> object_contacts() const;
+  //! The object's bounding radius about its centre of mass [m] (0 without object).
+  double object_bound() const noexcept { return object_bound_; }
   //! Fingertip centre of finger f in the world [m].
   Eigen::Vector3d fingertip(int f) const noexcept;
   //! How far the hand stays from ever touching the object while the palm translates by

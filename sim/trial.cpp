@@ -13,6 +13,7 @@
 #include "protocol/data_files.hpp"
 #include "protocol/metric_recorders.hpp"
 #include "protocol/trial_script.hpp"
+#include "quality/grasp_quality.hpp"
 #include "sim/sim_backend.hpp"
 #include "sim/trial_outcome.hpp"
 #include "sim/trial_parameters.hpp"
@@ -354,6 +355,7 @@ class SimulatedTrial final : public ScriptedTrial {
       }
     }
     finish_metrics(obj, palm_end.inverse() * obj);
+    if (o_.grasp_quality && error_.empty()) measure_quality();
     const char* failure = sim::stability_failure(m_, final_state(obj), o_);
     classify_outcome(result_, error_, *failure == '\0' ? Outcome::kSuccess : Outcome::kFailure,
                      failure);
@@ -377,6 +379,19 @@ class SimulatedTrial final : public ScriptedTrial {
     }
     // from the start of the closing (TrialMetrics), once it began
     contacts_.write(m_, close_start_, script_.stage() >= TrialStage::kClose);
+  }
+
+  // the quality of what the fingers hold now, torques scaled by the object's bounding radius
+  void measure_quality() {
+    std::vector<quality::Contact> contacts;
+    for (const sim::ObjectContact& c : scene_.object_contacts())
+      contacts.push_back({c.point, c.normal, c.friction, c.torsion});
+    quality::QualityParams params;
+    params.torque_scale = scene_.object_bound();
+    const quality::GraspQuality q = quality::grasp_quality(contacts, scene_.object_com(), params);
+    m_.grasp_epsilon = q.epsilon;
+    m_.grasp_volume = q.volume;
+    m_.grasp_contacts = static_cast<int>(contacts.size());
   }
 
   sim::FinalState final_state(const Eigen::Isometry3d& obj) const {

@@ -106,8 +106,9 @@ TEST(ContactWrenches, EachEdgeIsAUnitNormalForceAndItsFrictionWithItsTorque) {
     const Eigen::Vector3d torque = (c.point - centre).cross(f) / 0.02;
     EXPECT_NEAR((w.col(j).tail<3>() - torque).norm(), 0.0, 1e-12);
   }
-  p.torsional_friction = 0.005;
-  const Wrenches soft = contact_wrenches(c, centre, p);
+  Contact soft_contact = c;
+  soft_contact.torsion = 0.005;
+  const Wrenches soft = contact_wrenches(soft_contact, centre, p);
   ASSERT_EQ(soft.cols(), p.cone_edges + 2);
   const Eigen::Vector3d twist =
       soft.col(p.cone_edges).tail<3>() * 0.02 - (c.point - centre).cross(c.normal);
@@ -123,11 +124,13 @@ TEST(GraspQuality, AnAntipodalPinchOfPointContactsCannotResistATwistAboutItsAxis
   EXPECT_EQ(point.epsilon, 0.0);
   EXPECT_EQ(point.volume, 0.0);
   // soft fingertips twist: the same pinch holds against every wrench
-  p.torsional_friction = 0.004;
-  const GraspQuality soft = grasp_quality(pinch, Eigen::Vector3d::Zero(), p);
+  std::vector<Contact> soft_pinch = pinch;
+  for (Contact& c : soft_pinch)
+    c.torsion = 0.004;
+  const GraspQuality soft = grasp_quality(soft_pinch, Eigen::Vector3d::Zero(), p);
   EXPECT_TRUE(soft.force_closure);
   EXPECT_GT(soft.volume, 0.0);
-  EXPECT_NEAR(soft.epsilon, brute_force_epsilon(pinch, p), 1e-9);
+  EXPECT_NEAR(soft.epsilon, brute_force_epsilon(soft_pinch, p), 1e-9);
 }
 
 TEST(GraspQuality, FingersOnOneSideAreNeverForceClosure) {
@@ -207,10 +210,10 @@ TEST(GraspQuality, RefusesParametersAndContactsOutOfRange) {
   p = QualityParams{};
   p.torque_scale = 0.0;
   EXPECT_THROW((void)grasp_quality(grasp, centre, p), ConfigError);
-  p = QualityParams{};
-  p.torsional_friction = -1.0;
-  EXPECT_THROW((void)grasp_quality(grasp, centre, p), ConfigError);
   std::vector<Contact> bad = grasp;
+  bad[2].torsion = -1.0;
+  EXPECT_THROW((void)grasp_quality(bad, centre, QualityParams{}), ConfigError);
+  bad = grasp;
   bad[1].normal = Eigen::Vector3d(0, 0, 2);
   EXPECT_THROW((void)grasp_quality(bad, centre, QualityParams{}), ConfigError);
   bad = grasp;

@@ -34,6 +34,10 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
       EXPECT_EQ(j["outcome"], "success")
           << g.object << " " << g.form << " " << strategy << ": " << j.dump();
       EXPECT_GT(j["metrics"]["lift_height_mm"].get<double>(), 80.0);
+      // held by at least one contact point per finger of the form, force closure
+      EXPECT_GE(j["metrics"]["grasp_contacts"].get<int>(), std::stoi(g.form)) << j.dump();
+      EXPECT_GT(j["metrics"]["grasp_epsilon"].get<double>(), 0.0) << j.dump();
+      EXPECT_GT(j["metrics"]["grasp_volume"].get<double>(), 0.0) << j.dump();
     }
   }
 }

@@ -97,6 +97,39 @@ TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
   }
 }
 
+// The grasp's quality comes from the fingers' contacts at the end: a held 2-finger grasp of soft
+// fingertips is force closure (their skin resists the twist about the line between them; with
+// point fingertips the same grasp is not), a trial that misses the object has no contact and
+// epsilon 0, and without asking nothing is measured and nothing else changes.
+TEST(Trial, MeasuresTheGraspsQualityFromItsContactsWhenAsked) {
+  const TrialSpec spec = stick_spec(Approach::kTop, Strategy::kAdaptive, 0.0, 0.0, 2);
+  TrialOptions asked;
+  asked.grasp_quality = true;
+  const TrialResult held = run_trial(spec, asked);
+  ASSERT_EQ(held.outcome, Outcome::kSuccess) << held.failure_reason;
+  EXPECT_GE(held.metrics.grasp_contacts, 2);
+  EXPECT_GT(held.metrics.grasp_epsilon, 0.0);
+  EXPECT_GT(held.metrics.grasp_volume, 0.0);
+  const TrialResult plain = run_trial(spec);
+  EXPECT_TRUE(same_bits(held, plain));
+  EXPECT_TRUE(std::isnan(plain.metrics.grasp_epsilon));
+  EXPECT_EQ(plain.metrics.grasp_contacts, -1);
+
+  TrialOptions point = asked;
+  point.physics.finger_patch_radius = 0.0;
+  point.physics.finger_rolling_resistance = 0.0;
+  const TrialResult bare = run_trial(spec, point);
+  ASSERT_EQ(bare.metrics.grasp_contacts, 2) << bare.failure_reason;
+  EXPECT_EQ(bare.metrics.grasp_epsilon, 0.0);
+
+  // 60 mm off along y the fingers close beside the stick
+  const TrialResult missed =
+      run_trial(stick_spec(Approach::kTop, Strategy::kAdaptive, 0.0, 0.06, 2), asked);
+  ASSERT_EQ(missed.failure_reason, "missed");
+  EXPECT_EQ(missed.metrics.grasp_contacts, 0);
+  EXPECT_EQ(missed.metrics.grasp_epsilon, 0.0);
+}
+
 // A trial's named parameters act on its own world: the non-adaptive 2-finger grasp 20 mm off
 // pushes the glue stick over the table before it closes, so the table's and the object's friction
 // change how far it travels, and the object's mass how high the lift takes it. The same values
