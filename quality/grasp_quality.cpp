@@ -34,24 +34,6 @@ void check(std::span<const Contact> contacts, const QualityParams& p) {
   }
 }
 
-// every contact's wrenches side by side
-Wrenches all_wrenches(std::span<const Contact> contacts, const Eigen::Vector3d& centre,
-                      const QualityParams& p) {
-  std::vector<Wrenches> each;
-  Eigen::Index columns = 0;
-  for (const Contact& c : contacts) {
-    each.push_back(contact_wrenches(c, centre, p));
-    columns += each.back().cols();
-  }
-  Wrenches all(6, columns);
-  Eigen::Index at = 0;
-  for (const Wrenches& w : each) {
-    all.middleCols(at, w.cols()) = w;
-    at += w.cols();
-  }
-  return all;
-}
-
 }  // namespace
 
 Wrenches contact_wrenches(const Contact& contact, const Eigen::Vector3d& centre,
@@ -76,13 +58,30 @@ Wrenches contact_wrenches(const Contact& contact, const Eigen::Vector3d& centre,
   return w;
 }
 
+Wrenches grasp_wrenches(std::span<const Contact> contacts, const Eigen::Vector3d& centre,
+                        const QualityParams& p) {
+  std::vector<Wrenches> each;
+  Eigen::Index columns = 0;
+  for (const Contact& c : contacts) {
+    each.push_back(contact_wrenches(c, centre, p));
+    columns += each.back().cols();
+  }
+  Wrenches all(6, columns);
+  Eigen::Index at = 0;
+  for (const Wrenches& w : each) {
+    all.middleCols(at, w.cols()) = w;
+    at += w.cols();
+  }
+  return all;
+}
+
 GraspQuality grasp_quality(std::span<const Contact> contacts, const Eigen::Vector3d& centre,
                            const QualityParams& params) {
   check(contacts, params);
   GraspQuality q;
   if (contacts.empty()) return q;
   const Eigen::VectorXd origin = Eigen::VectorXd::Zero(6);
-  const ConvexHull l1 = convex_hull(all_wrenches(contacts, centre, params));
+  const ConvexHull l1 = convex_hull(grasp_wrenches(contacts, centre, params));
   q.epsilon = inner_distance(l1, origin);
   q.volume = l1.volume;
   q.force_closure = q.epsilon > 0.0;

@@ -46,6 +46,12 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> contact_wrenches(const Contact& contact
                                                           const Eigen::Vector3d& centre,
                                                           const QualityParams& params);
 
+//! Every contact's wrenches (contact_wrenches) side by side: the points whose hull is the grasp
+//! wrench space.
+Eigen::Matrix<double, 6, Eigen::Dynamic> grasp_wrenches(std::span<const Contact> contacts,
+                                                        const Eigen::Vector3d& centre,
+                                                        const QualityParams& params);
+
 //! The quality of the grasp of contacts about the object's centre of mass. Throws ConfigError for
 //! params out of range, a non-finite contact or a normal that is not of unit length.
 GraspQuality grasp_quality(std::span<const Contact> contacts, const Eigen::Vector3d& centre,

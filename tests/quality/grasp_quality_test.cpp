@@ -77,19 +77,7 @@ double brute_force_epsilon(const Wrenches& w) {
 }
 
 double brute_force_epsilon(const std::vector<Contact>& grasp, const QualityParams& p) {
-  Eigen::Index columns = 0;
-  std::vector<Wrenches> each;
-  for (const Contact& c : grasp) {
-    each.push_back(contact_wrenches(c, Eigen::Vector3d::Zero(), p));
-    columns += each.back().cols();
-  }
-  Wrenches all(6, columns);
-  Eigen::Index at = 0;
-  for (const Wrenches& w : each) {
-    all.middleCols(at, w.cols()) = w;
-    at += w.cols();
-  }
-  return brute_force_epsilon(all);
+  return brute_force_epsilon(grasp_wrenches(grasp, Eigen::Vector3d::Zero(), p));
 }
 
 TEST(ContactWrenches, EachEdgeIsAUnitNormalForceAndItsFrictionWithItsTorque) {
