@@ -244,8 +244,10 @@ class Planner {
       }
     }
     if (approach_ == Approach::kTop && m >= 2) spread_parallel_lines();
-    lateral_[static_cast<std::size_t>(thumb_)] =
-        approach_ == Approach::kTop ? y_c_ : finger(thumb_).palm_T_base.translation().y();
+    // the thumb opposes the fingers' middle in both approaches, so that its force and theirs
+    // meet on one line and make no couple (from the side, a thumb on its own base's line met
+    // the stick 10 mm below the index and tilted it as it pushed)
+    lateral_[static_cast<std::size_t>(thumb_)] = y_c_;
   }
 
   // the lines are parallel, so adjacent fingertips stay as far apart across them as the lines

@@ -126,6 +126,24 @@ TEST(GraspPlan, PalmPoseFacesDownFromTheTopAndSidewaysFromTheSide) {
   EXPECT_GT(std::abs(side.object_T_palm.translation().y()), glue_stick(Approach::kSide).radius);
 }
 
+// The thumb closes on the line through the middle of the form's other fingers, from the top and
+// from the side, so that the grasp's forces make no couple about the object.
+TEST(GraspPlan, TheThumbOpposesTheFingersMiddleInBothApproaches) {
+  for (Approach a : {Approach::kTop, Approach::kSide}) {
+    for (int form : {2, 3}) {
+      const GraspPlan p = plan_grasp(default_hand_model(), form, a, glue_stick(a));
+      double middle = 0.0;
+      for (int k = 1; k < p.form_size; ++k)
+        middle += p.fingers[static_cast<std::size_t>(p.form[static_cast<std::size_t>(k)])]
+                      .grasp_point.y();
+      middle /= p.form_size - 1;
+      const FingerPlan& thumb = p.fingers[static_cast<std::size_t>(p.form[0])];
+      EXPECT_NEAR(thumb.grasp_point.y(), middle, 1e-9) << to_string(a) << " form " << form;
+      EXPECT_NEAR(thumb.open_point.y(), middle, 1e-6) << to_string(a) << " form " << form;
+    }
+  }
+}
+
 TEST(GraspPlan, TopViewShowsTheFootprintsAndTrajectoriesFromAbove) {
   const GraspPlan p =
       plan_grasp(default_hand_model(), 3, Approach::kTop, glue_stick(Approach::kTop));

@@ -120,7 +120,8 @@ TEST(TrialCli, AtThirtyMillimetresOnlyTheAdaptiveGraspHoldsTheStickUpright) {
 // The calibrated behaviour (docs/results.md), pinned at a few points of the calibration slice and
 // of the side grasp: the adaptive 2-finger grasp of the glue stick holds it to the paper's 45 mm
 // along the closing direction; the non-adaptive one holds it at 15 mm and not at 30 mm (the
-// paper: it fails from 15 mm); from the side only the adaptive grasp holds it at 40 mm.
+// paper: it fails from 15 mm); from the side both hold it at 10 mm either way (the paper: the
+// non-adaptive one to 15 mm) and only the adaptive one at 40 mm.
 TEST(TrialCli, CalibratedTwoFingerGraspsHoldWhereThePaperSays) {
   struct Point {
     const char* approach;
@@ -134,6 +135,7 @@ TEST(TrialCli, CalibratedTwoFingerGraspsHoldWhereThePaperSays) {
       {"top", "non-adaptive", "0,0", true},   {"top", "non-adaptive", "15,0", true},
       {"top", "non-adaptive", "30,0", false}, {"top", "non-adaptive", "45,0", false},
       {"side", "adaptive", "40,0", true},     {"side", "non-adaptive", "40,0", false},
+      {"side", "non-adaptive", "10,0", true}, {"side", "non-adaptive", "-10,0", true},
   };
   for (const Point& p : points) {
     const auto j = trial_json({"--object", "glue_stick", "--form", "2", "--approach", p.approach,

@@ -225,7 +225,7 @@ TEST(Trial, StopFlagEndsTheTrialAsAnError) {
 // A trial that ends once its outcome can no longer change (the object left alone, at rest, out of
 // the hand's reach) has the outcome and failure reason of the whole script, and the metrics that
 // decide them: adaptive 2-finger grasps of the glue stick that leave it standing (from the top at
-// (0, 35) mm, missed, and at (45, 20) mm, touched and left; from the side at -50 mm) end early;
+// (0, 35) mm, missed, and at (45, 20) mm, touched and left; from the side at +50 mm) end early;
 // one that holds it runs to the end.
 TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
   struct Case {
@@ -236,7 +236,7 @@ TEST(Trial, EndsOnceDecidedWithTheOutcomeOfTheWholeScript) {
   };
   const Case cases[] = {{Approach::kTop, 0.0, 0.035, 1U, true},
                         {Approach::kTop, 0.045, 0.020, 1U, true},
-                        {Approach::kSide, -0.050, 0.0, 1U, true},
+                        {Approach::kSide, 0.050, 0.0, 1U, true},
                         {Approach::kTop, 0.030, 0.0, 1U, false}};
   for (const Case& c : cases) {
     const TrialSpec spec = stick_spec(c.approach, Strategy::kAdaptive, c.x, c.y, c.seed);
