@@ -2,7 +2,8 @@
 # reproduce.sh GRASPCTL [OUT_DIR]
 # Regenerates the validation figures of docs/results.md from scratch with one graspctl binary:
 # the Fig. 5 slices along the closing direction (top-x.toml), the side-grasp slice (side-x.toml),
-# the twelve objects (the paper-objects preset) and the Fig. 5 grid at 10 mm (fig5-coarse.toml),
+# the twelve objects (the paper-objects preset), the Fig. 5 grid at 10 mm (fig5-coarse.toml) and
+# the Fig. 7 grid at 10 mm (fig7-coarse.toml),
 # all into OUT_DIR/results.db; then the summary (text and JSON), the per-offset successes of the
 # slices, and the maps. Prints the wall time of each campaign.
 set -euo pipefail
@@ -23,6 +24,7 @@ timed top-x "$g" campaign run "$here/top-x.toml" --db "$db"
 timed side-x "$g" campaign run "$here/side-x.toml" --db "$db"
 timed objects "$g" campaign run --preset paper-objects --db "$db"
 timed fig5-coarse "$g" campaign run "$here/fig5-coarse.toml" --db "$db"
+timed fig7-coarse "$g" campaign run "$here/fig7-coarse.toml" --db "$db"
 "$g" summary --db "$db" >"$out/summary.txt"
 "$g" summary --db "$db" --json >"$out/summary.json"
 # successes per offset along x (three seeds per cell), one line per setting
@@ -38,4 +40,6 @@ for form in 2 3 5; do
   "$g" export map --db "$db" --campaign validate-fig5-coarse --object "$object" --form "$form" \
     --approach top --out "$out/fig5-coarse-$form.png"
 done
+"$g" export map --db "$db" --campaign validate-fig7-coarse --object glue_stick --form 2 \
+  --approach side --out "$out/fig7-coarse-2.png"
 echo "results: $out"
