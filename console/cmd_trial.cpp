@@ -1,6 +1,7 @@
 // graspctl trial: one simulated grasp trial, its outcome and metrics (text or JSON).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <memory>
@@ -37,8 +38,29 @@ struct TrialArgs {
   std::string plot;
   std::string objects;
   std::string hand;
+  std::string disturbance = "none";
+  double disturbance_magnitude = 0.0;
+  double disturbance_duration = 0.0;
   bool json = false;
 };
+
+// the disturbance test the options ask for, checked
+DisturbanceParams disturbance_params(const TrialArgs& args) {
+  const auto kind = parse_disturbance_kind(args.disturbance);
+  if (!kind)
+    throw ConfigError(
+        fmt::format("--disturbance: expected none, pull6 or bump, found \"{}\"", args.disturbance));
+  DisturbanceParams d;
+  d.kind = *kind;
+  d.magnitude = args.disturbance_magnitude;
+  d.duration = args.disturbance_duration;
+  try {
+    d.validate();
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("--{}", e.what()));
+  }
+  return d;
+}
 
 bool parse_number(std::string_view text, double& out) {
   while (!text.empty() && text.front() == ' ')
@@ -87,6 +109,17 @@ nlohmann::json number_or_null(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+// the held force per pull direction, or null where the pull did not run
+nlohmann::json pull_json(const TrialMetrics& m) {
+  if (std::all_of(m.pull_held_force.begin(), m.pull_held_force.end(),
+                  [](double f) { return std::isnan(f); }))
+    return nullptr;
+  nlohmann::json out = nlohmann::json::object();
+  for (std::size_t k = 0; k < kPullDirections.size(); ++k)
+    out[std::string(kPullDirections[k])] = number_or_null(m.pull_held_force[k]);
+  return out;
+}
+
 nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
   const TrialMetrics& m = r.metrics;
   nlohmann::json fingers = nlohmann::json::object();
@@ -128,6 +161,9 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
             {"grasp_volume", number_or_null(m.grasp_volume)},
             {"grasp_contacts",
              m.grasp_contacts >= 0 ? nlohmann::json(m.grasp_contacts) : nlohmann::json(nullptr)},
+            {"pull_held_force_n", pull_json(m)},
+            {"bump_recovered", m.bump_recovered >= 0 ? nlohmann::json(m.bump_recovered == 1)
+                                                     : nlohmann::json(nullptr)},
             {"ended_when_decided", m.ended_when_decided}}}};
 }
 
@@ -156,6 +192,14 @@ void add_trial_options(CLI::App& cmd, TrialArgs& args) {
                  "Write the Fig. 3/4-style trace plot: distances, spring and damping forces (PNG)");
   cmd.add_option("--objects", args.objects, "Object catalogue file (default: the shipped one)");
   cmd.add_option("--hand", args.hand, "Hand model file (default: the shipped hand)");
+  cmd.add_option("--disturbance", args.disturbance,
+                 "After a successful hold: pull6 (pull the object along +-x, +-y, +-z in turn) or "
+                 "bump (a short push on its side); default none");
+  cmd.add_option(
+      "--disturbance-magnitude", args.disturbance_magnitude,
+      "pull6: the ramp's end force; bump: the push; in object weights (default 10 and 3)");
+  cmd.add_option("--disturbance-duration", args.disturbance_duration,
+                 "pull6: the ramp per direction; bump: the push [s] (default 1 and 0.02)");
   cmd.add_flag("--json", args.json, "Print the result as JSON");
 }
 
@@ -221,6 +265,15 @@ void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
     out << fmt::format("  grasp quality from {} contact points: epsilon {:.4f}, volume {:.3g}{}\n",
                        m.grasp_contacts, m.grasp_epsilon, m.grasp_volume,
                        m.grasp_epsilon > 0.0 ? "" : " (not force closure)");
+  if (!std::isnan(m.pull_held_force[0])) {
+    out << "  pulled: held";
+    for (std::size_t k = 0; k < kPullDirections.size(); ++k)
+      out << fmt::format(" {} {:.2f} N", kPullDirections[k], m.pull_held_force[k]);
+    out << "\n";
+  }
+  if (m.bump_recovered >= 0)
+    out << (m.bump_recovered == 1 ? "  bumped: the grasp recovered\n"
+                                  : "  bumped: the grasp did not recover\n");
   if (!args.trace.empty()) out << "  trace: " << args.trace << "\n";
   if (!args.snapshot.empty()) out << "  snapshot: " << args.snapshot << "\n";
   if (!args.plot.empty()) out << "  plot: " << args.plot << "\n";
@@ -244,6 +297,7 @@ void run_trial_command(CliContext& ctx, const TrialArgs& args) {
   options.objects = catalogue.get();
   options.trace_csv = args.trace;
   options.grasp_quality = true;
+  options.disturbance = disturbance_params(args);
   std::unique_ptr<TrialPictures> pictures;
   if (!args.snapshot.empty() || !args.plot.empty()) {
     pictures = std::make_unique<TrialPictures>(spec, args.snapshot, args.at, args.plot);

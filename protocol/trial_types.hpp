@@ -75,6 +75,12 @@ struct TrialMetrics {
   double grasp_epsilon = kNotSeen;
   double grasp_volume = kNotSeen;
   int grasp_contacts = -1;
+  //! the disturbance test after the hold (protocol/disturbance.hpp), on a success only: per pull
+  //! direction (kPullDirections) the largest force held before the object moved in the hand
+  //! [N] (the ramp's end force when it never moved); NaN where not run
+  std::array<double, 6> pull_held_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
+  //! whether the grasp recovered from the bump: 1 or 0; -1 where not run
+  int bump_recovered = -1;
   //! the trial ended before its script did, once its outcome could no longer change (the object
   //! left alone at rest out of the hand's reach); simulated_time is then the time it ran
   bool ended_when_decided = false;

@@ -538,6 +538,19 @@ void Scene::set_external_force(int f, const Eigen::Vector3d& force) noexcept {
   if (f >= 0 && f < kMaxFingers) external_force_[static_cast<std::size_t>(f)] = force;
 }
 
+void Scene::set_object_force(const Eigen::Vector3d& force,
+                             const Eigen::Vector3d& from_com) noexcept {
+  object_force_ = force;
+  object_force_from_ = from_com;
+}
+
+double Scene::object_mass() const noexcept {
+  if (impl_->object == nullptr) return 0.0;
+  dMass mass;
+  dBodyGetMass(impl_->object, &mass);
+  return mass.mass;
+}
+
 void Scene::move_palm_to(const Eigen::Isometry3d& target, int steps) noexcept {
   Impl& m = *impl_;
   steps = std::max(steps, 1);
@@ -800,6 +813,11 @@ PhysicsStatus Scene::step(const FingerMatrix& tau) noexcept {
     const Eigen::Vector3d tip = fingertip(f);
     dBodyAddForceAtPos(m.links[static_cast<std::size_t>(f)][2], push.x(), push.y(), push.z(),
                        tip.x(), tip.y(), tip.z());
+  }
+  if (m.object != nullptr && !object_force_.isZero()) {
+    const Eigen::Vector3d at = object_com() + object_force_from_;
+    dBodyAddForceAtPos(m.object, object_force_.x(), object_force_.y(), object_force_.z(), at.x(),
+                       at.y(), at.z());
   }
   collide();
   dWorldStep(m.world.get(), physics_.step);

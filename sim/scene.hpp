@@ -141,6 +141,13 @@ class Scene {
   //! changed (an operator pushing the finger, as in the paper's Fig. 3 and 4). The torque sensors
   //! feel it like a contact.
   void set_external_force(int f, const Eigen::Vector3d& force) noexcept;
+  //! An external force on the object, in the world frame [N], acting at a point given relative
+  //! to its centre of mass in the world frame [m], held until it is changed (a pull or a bump
+  //! after the hold, docs/quality.md). Zero: none.
+  void set_object_force(const Eigen::Vector3d& force,
+                        const Eigen::Vector3d& from_com = Eigen::Vector3d::Zero()) noexcept;
+  //! The object's mass [kg]; 0 without an object.
+  double object_mass() const noexcept;
   //! One physics step with these actuator torques held on the actuated joints [Nm].
   PhysicsStatus step(const FingerMatrix& tau) noexcept;
   //! True once a step blew up (NaN, a body too fast or too far, a joint torn apart).
@@ -224,6 +231,8 @@ class Scene {
   FingerMatrix q_initial_ = FingerMatrix::Zero();
   FingerMatrix contact_torque_ = FingerMatrix::Zero();
   std::array<FingerContact, kMaxFingers> finger_contacts_{};
+  Eigen::Vector3d object_force_ = Eigen::Vector3d::Zero();       //!< on the object [N]
+  Eigen::Vector3d object_force_from_ = Eigen::Vector3d::Zero();  //!< its point from the com [m]
   std::array<Eigen::Vector3d, kMaxFingers> external_force_{
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};

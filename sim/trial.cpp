@@ -14,6 +14,7 @@
 #include "protocol/metric_recorders.hpp"
 #include "protocol/trial_script.hpp"
 #include "quality/grasp_quality.hpp"
+#include "sim/disturbance.hpp"
 #include "sim/sim_backend.hpp"
 #include "sim/trial_outcome.hpp"
 #include "sim/trial_parameters.hpp"
@@ -164,8 +165,10 @@ ScriptTimes script_times(const TrialOptions& o) {
 // through them, the ground truth recorded as it runs, and the verdict at the end.
 class SimulatedTrial final : public ScriptedTrial {
  public:
-  SimulatedTrial(const TrialSpec& spec, const TrialOptions& given)
-      : in_(prepare(spec, given)),
+  //! pull: the direction of a pull6 test to run after the hold (kPullDirections), -1: none
+  SimulatedTrial(const TrialSpec& spec, const TrialOptions& given, int pull = -1)
+      : pull_(pull),
+        in_(prepare(spec, given)),
         o_(in_.options),
         plan_(in_.trial.plan),
         trace_file_(o_.trace_csv.empty() ? nullptr
@@ -197,6 +200,7 @@ class SimulatedTrial final : public ScriptedTrial {
     decided_ = script_.run(*this);
     m_.ended_when_decided = decided_;
     judge();
+    if (result_.outcome == Outcome::kSuccess) disturb();
     if (trace_ != nullptr) trace_file_->commit(trace_->text());
     result_.timing = cycle_.timing(wall_start);
     return result_;
@@ -394,6 +398,56 @@ class SimulatedTrial final : public ScriptedTrial {
     m_.grasp_contacts = static_cast<int>(contacts.size());
   }
 
+  // the disturbance test after a successful hold: this trial's pull, or the bump; the outcome
+  // and the other metrics are already set
+  void disturb() {
+    const DisturbanceParams& d = o_.disturbance;
+    const double weight = scene_.object_mass() * physics_.gravity;
+    if (d.kind == DisturbanceKind::kPull6 && pull_ >= 0) {
+      sim::PullTest test(pull_direction(pull_), d.weights() * weight, d.ramp_or_push(),
+                         d.move_threshold, com_in_palm());
+      run_disturbance([&](double since) { return test.force(since); },
+                      [&](double since) { return test.update(since, com_in_palm()); });
+      m_.pull_held_force[static_cast<std::size_t>(pull_)] = test.held_force();
+    } else if (d.kind == DisturbanceKind::kBump) {
+      const Eigen::Isometry3d before = scene_.palm_pose().inverse() * scene_.object_pose();
+      sim::BumpTest test(d.weights() * weight, d.ramp_or_push(), d.recover_time,
+                         in_.expected_radius);
+      const bool ran =
+          run_disturbance([&](double since) { return test.force(since); },
+                          [&](double since) { return test.over(since); }, test.point());
+      m_.bump_recovered = ran && sim::BumpTest::recovered(bump_state(before), o_.max_tilt) ? 1 : 0;
+    }
+  }
+
+  // cycles with the arm still and force(since) on the object until over(since) after a cycle;
+  // false when a cycle failed (a fault, a stop)
+  template <typename Force, typename Over>
+  bool run_disturbance(Force force, Over over, const Eigen::Vector3d& from_com = {0, 0, 0}) {
+    for (double since = 0.0;; since += dt_) {
+      scene_.set_object_force(force(since), from_com);
+      const bool ok = cycle();
+      scene_.set_object_force(Eigen::Vector3d::Zero());
+      if (!ok) return false;
+      after_cycle();
+      if (over(since)) return true;
+    }
+  }
+
+  Eigen::Vector3d com_in_palm() const { return scene_.palm_pose().inverse() * scene_.object_com(); }
+
+  sim::BumpState bump_state(const Eigen::Isometry3d& palm_T_object_before) const {
+    const sim::FinalState end = final_state(scene_.object_pose());
+    sim::BumpState s;
+    s.thumb_holds = end.thumb_holds;
+    s.fingers_holding = end.holding - (end.thumb_holds ? 1 : 0);
+    s.on_table = scene_.object_on_table();
+    s.tilt = sim::relative_tilt(palm_T_object_before,
+                                scene_.palm_pose().inverse() * scene_.object_pose());
+    s.speed = scene_.object_velocity().norm();
+    return s;
+  }
+
   sim::FinalState final_state(const Eigen::Isometry3d& obj) const {
     sim::FinalState end;
     end.touched = touched_;
@@ -409,6 +463,7 @@ class SimulatedTrial final : public ScriptedTrial {
     return end;
   }
 
+  int pull_;
   Prepared in_;
   const TrialOptions& o_;
   const GraspPlan& plan_;
@@ -455,8 +510,26 @@ class SimulatedTrial final : public ScriptedTrial {
 }  // namespace
 
 TrialResult run_trial(const TrialSpec& spec, const TrialOptions& given) {
+  given.disturbance.validate();
   const Clock::time_point wall_start = Clock::now();
-  return SimulatedTrial(spec, given).run(wall_start);
+  TrialResult result = SimulatedTrial(spec, given).run(wall_start);
+  if (given.disturbance.kind != DisturbanceKind::kPull6 || result.outcome != Outcome::kSuccess)
+    return result;
+  // each direction from the held state: the same trial again, deterministic to the last digit,
+  // then its pull; without the outputs of the trial itself
+  TrialOptions again = given;
+  again.trace_csv.clear();
+  again.observer = nullptr;
+  again.grasp_quality = false;
+  for (int k = 0; k < static_cast<int>(kPullDirections.size()); ++k) {
+    const TrialResult pulled = SimulatedTrial(spec, again, k).run(Clock::now());
+    const auto i = static_cast<std::size_t>(k);
+    result.metrics.pull_held_force[i] = pulled.metrics.pull_held_force[i];
+    result.timing.physics += pulled.timing.physics;
+    result.timing.controller += pulled.timing.controller;
+  }
+  result.timing.total = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  return result;
 }
 
 }  // namespace graspctl

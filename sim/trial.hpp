@@ -18,6 +18,7 @@
 #include "controller/closing_rest.hpp"
 #include "controller/contact_detector.hpp"
 #include "controller/hand_model.hpp"
+#include "protocol/disturbance.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
 #include "protocol/trial_types.hpp"
@@ -38,6 +39,9 @@ struct TrialOptions {
   bool end_when_decided = true;
   //! measure the grasp's quality at the end (TrialMetrics::grasp_epsilon; 10-70 ms a trial)
   bool grasp_quality = false;
+  //! the disturbance test after the hold, on a success (docs/quality.md); pull6 runs the trial
+  //! again for each direction, from the same held state
+  DisturbanceParams disturbance;
   HandLink hand_link;          //!< empty: the controller talks to the simulated hand directly
   sim::PhysicsParams physics;  //!< the world's parameters
 

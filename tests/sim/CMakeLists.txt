@@ -1,5 +1,5 @@
 graspctl_test(sim_tests
-  SOURCES scene_test.cpp trial_test.cpp trial_parameters_test.cpp
+  SOURCES scene_test.cpp trial_test.cpp trial_parameters_test.cpp disturbance_test.cpp
   DEPENDS graspctl::sim fmt::fmt Threads::Threads)
 graspctl_test(sim_cli_tests
   SOURCES trial_cli_test.cpp

@@ -42,6 +42,31 @@ TEST(TrialCli, ZeroOffsetTopGraspsSucceedWithBothStrategies) {
   }
 }
 
+// the disturbance test through the binary: pull6 reports a held force per direction, bump
+// whether the grasp recovered; without one both are null
+TEST(TrialCli, ADisturbedTrialReportsThePullsAndTheBump) {
+  const std::vector<std::string> base = {"--object", "glue_stick", "--form", "2", "--seed", "2"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.begin(), base.begin(), base.end());
+    return trial_json(extra);
+  };
+  const auto pulled = with({"--disturbance", "pull6"});
+  ASSERT_EQ(pulled["outcome"], "success") << pulled.dump();
+  const auto& held = pulled["metrics"]["pull_held_force_n"];
+  ASSERT_TRUE(held.is_object()) << pulled.dump();
+  for (const char* d : {"+x", "-x", "+y", "-y", "+z", "-z"}) {
+    ASSERT_TRUE(held.contains(d)) << held.dump();
+    EXPECT_GT(held[d].get<double>(), 0.0) << d;
+  }
+  EXPECT_TRUE(pulled["metrics"]["bump_recovered"].is_null());
+  const auto bumped = with({"--disturbance", "bump"});
+  EXPECT_EQ(bumped["metrics"]["bump_recovered"], true) << bumped.dump();
+  EXPECT_TRUE(bumped["metrics"]["pull_held_force_n"].is_null());
+  const auto hard = with({"--disturbance", "bump", "--disturbance-magnitude", "100",
+                          "--disturbance-duration", "0.05"});
+  EXPECT_EQ(hard["metrics"]["bump_recovered"], false) << hard.dump();
+}
+
 // from the side the stick hangs from the two fingertips' contact line, and the soft fingertips'
 // spinning and rolling friction keep it from swinging about that line during the lift
 TEST(TrialCli, ZeroOffsetSideGraspSucceedsWithBothStrategies) {
@@ -193,6 +218,9 @@ TEST(TrialCli, BadInputExitsTwoWithAClearMessage) {
       {{"--param", "closing_speed"}, "--param"},
       {{"--param", "no_such_parameter=1"}, "no_such_parameter"},
       {{"--objects", "/nonexistent/objects.toml"}, "objects.toml"},
+      {{"--disturbance", "push"}, "--disturbance"},
+      {{"--disturbance-magnitude", "1000"}, "magnitude"},
+      {{"--disturbance-duration", "-1"}, "duration"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args = {"trial"};

@@ -130,6 +130,43 @@ TEST(Trial, MeasuresTheGraspsQualityFromItsContactsWhenAsked) {
   EXPECT_EQ(missed.metrics.grasp_epsilon, 0.0);
 }
 
+// The disturbance test runs after a successful hold and leaves the outcome and every metric of
+// the lift as they were: pull6 holds the glue stick to some force in each of the six directions,
+// at most the ramp's end (10 weights); a light bump is recovered from, a hard one is not; a
+// failed grasp is not disturbed.
+TEST(Trial, DisturbsASuccessfulGraspAfterTheHoldWithoutChangingItsOutcome) {
+  const TrialSpec spec = stick_spec(Approach::kTop, Strategy::kAdaptive, 0.0, 0.0, 2);
+  const TrialResult plain = run_trial(spec);
+  ASSERT_EQ(plain.outcome, Outcome::kSuccess) << plain.failure_reason;
+  EXPECT_TRUE(std::isnan(plain.metrics.pull_held_force[0]));
+  EXPECT_EQ(plain.metrics.bump_recovered, -1);
+
+  TrialOptions pull;
+  pull.disturbance.kind = DisturbanceKind::kPull6;
+  const TrialResult pulled = run_trial(spec, pull);
+  EXPECT_TRUE(same_bits(pulled, plain));
+  const double peak = 10.0 * 0.040 * 9.81;
+  for (std::size_t k = 0; k < kPullDirections.size(); ++k) {
+    EXPECT_GT(pulled.metrics.pull_held_force[k], 0.0) << kPullDirections[k];
+    EXPECT_LE(pulled.metrics.pull_held_force[k], peak + 1e-9) << kPullDirections[k];
+  }
+
+  TrialOptions bump;
+  bump.disturbance.kind = DisturbanceKind::kBump;
+  const TrialResult light = run_trial(spec, bump);
+  EXPECT_TRUE(same_bits(light, plain));
+  EXPECT_EQ(light.metrics.bump_recovered, 1);
+  bump.disturbance.magnitude = 100.0;
+  bump.disturbance.duration = 0.05;
+  EXPECT_EQ(run_trial(spec, bump).metrics.bump_recovered, 0);
+
+  const TrialSpec tilted = stick_spec(Approach::kTop, Strategy::kNonAdaptive, 0.03, 0.0, 1);
+  const TrialResult failed = run_trial(tilted, pull);
+  ASSERT_EQ(failed.outcome, Outcome::kFailure);
+  EXPECT_TRUE(std::isnan(failed.metrics.pull_held_force[0]));
+  EXPECT_EQ(run_trial(tilted, bump).metrics.bump_recovered, -1);
+}
+
 // A trial's named parameters act on its own world: the non-adaptive 2-finger grasp 20 mm off
 // pushes the glue stick over the table before it closes, so the table's and the object's friction
 // change how far it travels, and the object's mass how high the lift takes it. The same values
