@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 #include <string>
 
@@ -117,21 +118,19 @@ TEST(Disturbance, ABumpPushesAcrossTheClosingDirectionThenWaits) {
   held.tilt = 0.1;
   held.speed = 0.001;
   EXPECT_TRUE(sim::BumpTest::recovered(held, 0.26));
-  sim::BumpState s = held;
-  s.thumb_holds = false;
-  EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
-  s = held;
-  s.fingers_holding = 0;
-  EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
-  s = held;
-  s.on_table = true;
-  EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
-  s = held;
-  s.tilt = 0.3;
-  EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
-  s = held;
-  s.speed = 0.1;
-  EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
+  // each of these alone means the grasp did not recover
+  const std::function<void(sim::BumpState&)> breaks[] = {
+      [](sim::BumpState& s) { s.thumb_holds = false; },
+      [](sim::BumpState& s) { s.fingers_holding = 0; },
+      [](sim::BumpState& s) { s.on_table = true; },
+      [](sim::BumpState& s) { s.tilt = 0.3; },
+      [](sim::BumpState& s) { s.speed = 0.1; },
+  };
+  for (const auto& broken : breaks) {
+    sim::BumpState s = held;
+    broken(s);
+    EXPECT_FALSE(sim::BumpTest::recovered(s, 0.26));
+  }
 }
 
 }  // namespace
