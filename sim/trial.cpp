@@ -406,17 +406,17 @@ class SimulatedTrial final : public ScriptedTrial {
     if (d.kind == DisturbanceKind::kPull6 && pull_ >= 0) {
       sim::PullTest test(pull_direction(pull_), d.weights() * weight, d.ramp_or_push(),
                          d.move_threshold, com_in_palm());
-      run_disturbance([&](double since) { return test.force(since); },
-                      [&](double since) { return test.update(since, com_in_palm()); });
-      m_.pull_held_force[static_cast<std::size_t>(pull_)] = test.held_force();
+      // a pull that a stop or a fault cut short has no result
+      if (run_disturbance([&](double since) { return test.force(since); },
+                          [&](double since) { return test.update(since, com_in_palm()); }))
+        m_.pull_held_force[static_cast<std::size_t>(pull_)] = test.held_force();
     } else if (d.kind == DisturbanceKind::kBump) {
       const Eigen::Isometry3d before = scene_.palm_pose().inverse() * scene_.object_pose();
       sim::BumpTest test(d.weights() * weight, d.ramp_or_push(), d.recover_time,
                          in_.expected_radius);
-      const bool ran =
-          run_disturbance([&](double since) { return test.force(since); },
-                          [&](double since) { return test.over(since); }, test.point());
-      m_.bump_recovered = ran && sim::BumpTest::recovered(bump_state(before), o_.max_tilt) ? 1 : 0;
+      if (run_disturbance([&](double since) { return test.force(since); },
+                          [&](double since) { return test.over(since); }, test.point()))
+        m_.bump_recovered = sim::BumpTest::recovered(bump_state(before), o_.max_tilt) ? 1 : 0;
     }
   }
 

@@ -62,8 +62,7 @@ TEST(TrialCli, ADisturbedTrialReportsThePullsAndTheBump) {
   const auto bumped = with({"--disturbance", "bump"});
   EXPECT_EQ(bumped["metrics"]["bump_recovered"], true) << bumped.dump();
   EXPECT_TRUE(bumped["metrics"]["pull_held_force_n"].is_null());
-  const auto hard = with({"--disturbance", "bump", "--disturbance-magnitude", "100",
-                          "--disturbance-duration", "0.05"});
+  const auto hard = with({"--disturbance", "bump", "--disturbance-magnitude", "30"});
   EXPECT_EQ(hard["metrics"]["bump_recovered"], false) << hard.dump();
 }
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -156,9 +157,22 @@ TEST(Trial, DisturbsASuccessfulGraspAfterTheHoldWithoutChangingItsOutcome) {
   const TrialResult light = run_trial(spec, bump);
   EXPECT_TRUE(same_bits(light, plain));
   EXPECT_EQ(light.metrics.bump_recovered, 1);
-  bump.disturbance.magnitude = 100.0;
-  bump.disturbance.duration = 0.05;
+  bump.disturbance.magnitude = 30.0;
   EXPECT_EQ(run_trial(spec, bump).metrics.bump_recovered, 0);
+
+  // a stop during the bump's wait keeps the lift's outcome and leaves the bump without a result
+  std::atomic<bool> stop{false};
+  TrialOptions stopped = bump;
+  stopped.disturbance = {};
+  stopped.disturbance.kind = DisturbanceKind::kBump;
+  stopped.stop = &stop;
+  stopped.observer = [&](const TrialCycle& c) {
+    if (c.time > plain.metrics.simulated_time + 0.1) stop = true;
+  };
+  const TrialResult cut = run_trial(spec, stopped);
+  EXPECT_TRUE(stop.load());
+  EXPECT_EQ(cut.outcome, Outcome::kSuccess);
+  EXPECT_EQ(cut.metrics.bump_recovered, -1);
 
   const TrialSpec tilted = stick_spec(Approach::kTop, Strategy::kNonAdaptive, 0.03, 0.0, 1);
   const TrialResult failed = run_trial(tilted, pull);
