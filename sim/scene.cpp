@@ -544,13 +544,6 @@ void Scene::set_object_force(const Eigen::Vector3d& force,
   object_force_from_ = from_com;
 }
 
-double Scene::object_mass() const noexcept {
-  if (impl_->object == nullptr) return 0.0;
-  dMass mass;
-  dBodyGetMass(impl_->object, &mass);
-  return mass.mass;
-}
-
 void Scene::move_palm_to(const Eigen::Isometry3d& target, int steps) noexcept {
   Impl& m = *impl_;
   steps = std::max(steps, 1);

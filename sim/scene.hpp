@@ -146,8 +146,6 @@ class Scene {
   //! after the hold, docs/quality.md). Zero: none.
   void set_object_force(const Eigen::Vector3d& force,
                         const Eigen::Vector3d& from_com = Eigen::Vector3d::Zero()) noexcept;
-  //! The object's mass [kg]; 0 without an object.
-  double object_mass() const noexcept;
   //! One physics step with these actuator torques held on the actuated joints [Nm].
   PhysicsStatus step(const FingerMatrix& tau) noexcept;
   //! True once a step blew up (NaN, a body too fast or too far, a joint torn apart).

@@ -402,7 +402,7 @@ class SimulatedTrial final : public ScriptedTrial {
   // and the other metrics are already set
   void disturb() {
     const DisturbanceParams& d = o_.disturbance;
-    const double weight = scene_.object_mass() * physics_.gravity;
+    const double weight = in_.object.mass * physics_.gravity;
     if (d.kind == DisturbanceKind::kPull6 && pull_ >= 0) {
       sim::PullTest test(pull_direction(pull_), d.weights() * weight, d.ramp_or_push(),
                          d.move_threshold, com_in_palm());
