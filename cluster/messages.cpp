@@ -20,6 +20,12 @@ struct FieldWriter {
     for (double x : v)
       w.f64(x);
   }
+  void pulls(const std::array<double, 6>& force, const std::array<int, 6>& moved, const char*) {
+    for (std::size_t k = 0; k < force.size(); ++k) {
+      w.f64(force[k]);
+      w.i32(moved[k]);
+    }
+  }
 };
 
 // reads them back in the same order
@@ -36,6 +42,12 @@ struct FieldReader {
                                      at, n, kMaxFingers));
     for (double& x : v)
       x = r.f64(name);
+  }
+  void pulls(std::array<double, 6>& force, std::array<int, 6>& moved, const char* name) {
+    for (std::size_t k = 0; k < force.size(); ++k) {
+      force[k] = r.f64(name);
+      moved[k] = r.i32(name);
+    }
   }
 };
 
@@ -56,6 +68,11 @@ void result_numbers(Metrics& m, Timing& t, Fields&& f) {
   f.f64(m.simulated_time, "simulated_time");
   f.i32(m.solver_messages, "solver_messages");
   f.flag(m.ended_when_decided, "ended_when_decided");
+  f.f64(m.grasp_epsilon, "grasp_epsilon");
+  f.f64(m.grasp_volume, "grasp_volume");
+  f.i32(m.grasp_contacts, "grasp_contacts");
+  f.pulls(m.pull_held_force, m.pull_moved, "pulls");
+  f.i32(m.bump_recovered, "bump_recovered");
   f.f64(t.physics, "timing.physics");
   f.f64(t.controller, "timing.controller");
   f.f64(t.total, "timing.total");
@@ -120,6 +137,11 @@ TrialSpec read_spec(WireReader& r) {
     std::string name = r.text("parameter name");
     s.params.emplace_back(std::move(name), r.f64("parameter value"));
   }
+  s.disturbance.kind = static_cast<DisturbanceKind>(enum_byte(r, "disturbance kind", 2));
+  s.disturbance.magnitude = r.f64("disturbance magnitude");
+  s.disturbance.duration = r.f64("disturbance duration");
+  s.disturbance.move_threshold = r.f64("disturbance move_threshold");
+  s.disturbance.recover_time = r.f64("disturbance recover_time");
   return s;
 }
 
@@ -130,6 +152,7 @@ TrialResult read_result(WireReader& r) {
   result_numbers(t.metrics, t.timing, FieldReader{r});
   t.judged_by = r.text("judged_by");
   t.note = r.text("note");
+  t.manual_disturbance = r.i32("manual_disturbance");
   return t;
 }
 
@@ -184,6 +207,11 @@ std::vector<std::byte> encode_trial(std::uint64_t sequence, const TrialSpec& spe
     w.text(name, "parameter name");
     w.f64(value);
   }
+  w.u8(static_cast<std::uint8_t>(spec.disturbance.kind));
+  w.f64(spec.disturbance.magnitude);
+  w.f64(spec.disturbance.duration);
+  w.f64(spec.disturbance.move_threshold);
+  w.f64(spec.disturbance.recover_time);
   return w.take();
 }
 
@@ -194,6 +222,7 @@ std::vector<std::byte> encode_result(std::uint64_t sequence, const TrialResult& 
   result_numbers(result.metrics, result.timing, FieldWriter{w});
   w.text(result.judged_by, "judged_by");
   w.text(result.note, "note");
+  w.i32(result.manual_disturbance);
   return w.take();
 }
 

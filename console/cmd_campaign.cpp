@@ -269,6 +269,14 @@ void show_command(CliContext& ctx, const std::string& db_option, const std::stri
       ctx.out << fmt::format("  sweep:       {} = {}\n", k, fmt::join(v, ", "));
     }
   }
+  if (plan.contains("disturbance")) {
+    // the stored values; 0 is the kind's default (docs/quality.md)
+    const DisturbanceParams d = campaign_disturbance(c);
+    ctx.out << fmt::format(
+        "  disturbance: {} after the hold, {:g} weights over {:g} s, moved beyond {:g} mm, "
+        "{:g} s to recover\n",
+        to_string(d.kind), d.weights(), d.ramp_or_push(), d.move_threshold * 1e3, d.recover_time);
+  }
   const double fraction =
       s.progress.planned > 0 ? 100.0 * s.progress.done / s.progress.planned : 100.0;
   ctx.out << fmt::format("  progress:    {} of {} trials done ({:.1f}%)\n", s.progress.done,

@@ -1,6 +1,7 @@
-// graspctl export map|panel: success-region maps of a campaign (Fig. 5 and Fig. 7) as PNG, drawn
-// from the trial database's cells and the grasp plan's geometry (console/tui/map_image.*, shared
-// with the console's map pane).
+// graspctl export map|panel|quality: success-region maps of a campaign (Fig. 5 and Fig. 7) as PNG,
+// drawn from the trial database's cells and the grasp plan's geometry (console/tui/map_image.*,
+// shared with the console's map pane), and a setting's grasp quality against the offset
+// (console/tui/quality_image.*).
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -18,6 +19,7 @@
 #include "console/option_checks.hpp"
 #include "console/param_filters.hpp"
 #include "console/tui/map_image.hpp"
+#include "console/tui/quality_image.hpp"
 #include "controller/errors.hpp"
 #include "render/success_map.hpp"
 #include "storage/database.hpp"
@@ -104,6 +106,25 @@ std::vector<GraspSetting> select_settings(const std::vector<GraspSetting>& all, 
   return out;
 }
 
+// the one setting the filters leave; more than one is an error that lists them
+GraspSetting single_setting(const TrialStore& store, const CampaignInfo& campaign,
+                            const MapOptions& o) {
+  const auto filters = swept_value_filters(o.params, store, campaign);
+  const auto settings = select_settings(store.settings(campaign.id), o, filters);
+  if (settings.size() > 1) {
+    std::vector<std::string> names;
+    names.reserve(settings.size());
+    for (const auto& s : settings)
+      names.push_back(setting_name(s));
+    throw ConfigError(
+        fmt::format("campaign '{}' has {} settings ({}): choose one with --object, --form and "
+                    "--approach{}",
+                    o.campaign, settings.size(), fmt::join(names, ", "),
+                    store.swept_values(campaign.id).empty() ? "" : ", and --param NAME=VALUE"));
+  }
+  return settings.front();
+}
+
 void add_map_options(CLI::App* cmd, MapOptions& o, bool filters) {
   cmd->add_option("--db", o.db, "The trial database (default: $GRASPCTL_DB, else graspctl.db)");
   cmd->add_option("--campaign", o.campaign, "The campaign (its latest revision)")
@@ -150,24 +171,29 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
     Database db = open_for_map(o);
     const TrialStore store(db);
     const CampaignInfo campaign = store.require_campaign(o.campaign);
-    const auto filters = swept_value_filters(o.params, store, campaign);
-    const auto settings = select_settings(store.settings(campaign.id), o, filters);
-    if (settings.size() > 1) {
-      std::vector<std::string> names;
-      names.reserve(settings.size());
-      for (const auto& s : settings)
-        names.push_back(setting_name(s));
-      throw ConfigError(
-          fmt::format("campaign '{}' has {} settings ({}): choose one with --object, --form and "
-                      "--approach{}",
-                      o.campaign, settings.size(), fmt::join(names, ", "),
-                      store.swept_values(campaign.id).empty() ? "" : ", and --param NAME=VALUE"));
-    }
-    const render::CoveredAreas a =
-        write_campaign_map(store, campaign, settings.front(), o.out, w, h);
+    const GraspSetting setting = single_setting(store, campaign, o);
+    const render::CoveredAreas a = write_campaign_map(store, campaign, setting, o.out, w, h);
     ctx.out << fmt::format("wrote {} ({}x{}): {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2\n",
-                           o.out, w, h, setting_name(settings.front()), a.adaptive * 1e6,
+                           o.out, w, h, setting_name(setting), a.adaptive * 1e6,
                            a.non_adaptive * 1e6);
+    ctx.status = kExitOk;
+  });
+
+  auto quality_opts = std::make_shared<MapOptions>();
+  auto* quality_cmd = export_cmd->add_subcommand(
+      "quality",
+      "A setting's grasp quality (Ferrari-Canny epsilon of the grasps held) against the offset");
+  add_map_options(quality_cmd, *quality_opts, true);
+  quality_cmd->callback([&ctx, quality_opts] {
+    const MapOptions& o = *quality_opts;
+    const auto [w, h] = o.size.empty() ? std::pair{1200, 800} : parse_size(o.size);
+    Database db = open_for_map(o);
+    const TrialStore store(db);
+    const CampaignInfo campaign = store.require_campaign(o.campaign);
+    const GraspSetting setting = single_setting(store, campaign, o);
+    const QualityPlotCounts n = write_quality_image(store, campaign, setting, o.out, w, h);
+    ctx.out << fmt::format("wrote {} ({}x{}): {}, grasps held: adaptive {}, non-adaptive {}\n",
+                           o.out, w, h, setting_name(setting), n.adaptive, n.non_adaptive);
     ctx.status = kExitOk;
   });
 

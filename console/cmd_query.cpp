@@ -79,14 +79,19 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
             return text != nullptr && *text != "{}";
           }))
         shown.insert(std::find(shown.begin(), shown.end(), "outcome"), "params");
-      // an operator's verdicts (real-hand trials) are shown with who gave them
-      const auto judged = std::find(result.columns.begin(), result.columns.end(), "judged_by");
-      const auto k = static_cast<std::size_t>(judged - result.columns.begin());
-      if (judged != result.columns.end() &&
-          std::any_of(result.rows.begin(), result.rows.end(), [&](const auto& row) {
-            return !std::holds_alternative<std::nullptr_t>(row[k]);
-          }))
-        shown.insert(shown.end(), {"judged_by", "note"});
+      // a column some row fills, shown with its companions: an operator's verdicts (real-hand
+      // trials) with who gave them, the grasp's quality, the disturbance test with its result
+      const auto filled = [&](const char* column) {
+        const auto at = std::find(result.columns.begin(), result.columns.end(), column);
+        const auto k = static_cast<std::size_t>(at - result.columns.begin());
+        return at != result.columns.end() &&
+               std::any_of(result.rows.begin(), result.rows.end(), [&](const auto& row) {
+                 return !std::holds_alternative<std::nullptr_t>(row[k]);
+               });
+      };
+      if (filled("judged_by")) shown.insert(shown.end(), {"judged_by", "note"});
+      if (filled("grasp_epsilon")) shown.emplace_back("grasp_epsilon");
+      if (filled("disturbance")) shown.insert(shown.end(), {"disturbance", "disturbance_passed"});
       ctx.out << to_table(result, shown);
     }
     ctx.status = kExitOk;

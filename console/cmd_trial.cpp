@@ -288,7 +288,8 @@ void run_trial_command(CliContext& ctx, const TrialArgs& args) {
        {CommandFile::Kind::kOutput, "--plot", args.plot}});
   const HandModel hand_file =
       args.hand.empty() ? default_hand_model() : HandModel::from_file(args.hand);
-  const TrialSpec spec = trial_spec(args, hand_file);
+  TrialSpec spec = trial_spec(args, hand_file);
+  spec.disturbance = disturbance_params(args);
   std::unique_ptr<ObjectCatalogue> catalogue;
   if (!args.objects.empty())
     catalogue = std::make_unique<ObjectCatalogue>(ObjectCatalogue::from_file(args.objects));
@@ -296,8 +297,6 @@ void run_trial_command(CliContext& ctx, const TrialArgs& args) {
   options.hand = &hand_file;
   options.objects = catalogue.get();
   options.trace_csv = args.trace;
-  options.grasp_quality = true;
-  options.disturbance = disturbance_params(args);
   std::unique_ptr<TrialPictures> pictures;
   if (!args.snapshot.empty() || !args.plot.empty()) {
     pictures = std::make_unique<TrialPictures>(spec, args.snapshot, args.at, args.plot);

@@ -129,7 +129,7 @@ class TerminalGuide final : public TrialGuide {
   }
 
  private:
-  enum class Awaiting : std::uint8_t { kNothing, kPlace, kOutcome, kReason, kNote };
+  enum class Awaiting : std::uint8_t { kNothing, kPlace, kOutcome, kDisturbance, kReason, kNote };
 
   // stdin is read with a timeout so that the thread ends with the guide
   void read() {
@@ -196,8 +196,8 @@ class TerminalGuide final : public TrialGuide {
           answer_stop();
         } else if (line == "s" || line == "success") {
           verdict_.outcome = Outcome::kSuccess;
-          awaiting_ = Awaiting::kNote;
-          err_ << "  note (Enter for none): " << std::flush;
+          awaiting_ = Awaiting::kDisturbance;
+          err_ << kDisturbancePrompt << std::flush;
         } else if (line == "f" || line == "failure" || line == "e" || line == "error") {
           verdict_.outcome = line[0] == 'f' ? Outcome::kFailure : Outcome::kError;
           awaiting_ = Awaiting::kReason;
@@ -205,6 +205,15 @@ class TerminalGuide final : public TrialGuide {
                << std::flush;
         } else {
           err_ << "  outcome s(uccess), f(ailure), e(rror), q to stop: " << std::flush;
+        }
+        return;
+      case Awaiting::kDisturbance:
+        if (line == "h" || line == "held" || line == "l" || line == "lost" || line.empty()) {
+          verdict_.manual_disturbance = line.empty() ? -1 : line[0] == 'h' ? 1 : 0;
+          awaiting_ = Awaiting::kNote;
+          err_ << "  note (Enter for none): " << std::flush;
+        } else {
+          err_ << kDisturbancePrompt << std::flush;
         }
         return;
       case Awaiting::kReason:
@@ -237,6 +246,9 @@ class TerminalGuide final : public TrialGuide {
         return;
     }
   }
+
+  static constexpr const char* kDisturbancePrompt =
+      "  a manual bump or pull of the held grasp: h(eld), l(ost), Enter if not tried: ";
 
   // stops at whatever prompt is shown (mutex_ held)
   void answer_stop() {

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "controller/errors.hpp"
+#include "protocol/trial_types.hpp"
 
 namespace graspctl {
 
@@ -54,6 +55,25 @@ void DisturbanceParams::validate() const {
   check("duration", duration, 0.0, 10.0, "s (0: the kind's default)");
   check("move_threshold", move_threshold, 1e-4, 0.05, "m");
   check("recover_time", recover_time, 0.05, 10.0, "s");
+}
+
+std::optional<bool> disturbance_passed(DisturbanceKind kind, const TrialMetrics& m) noexcept {
+  switch (kind) {
+    case DisturbanceKind::kNone:
+      return std::nullopt;
+    case DisturbanceKind::kPull6: {
+      bool any_moved = false;
+      for (int moved : m.pull_moved) {
+        if (moved < 0) return std::nullopt;
+        any_moved = any_moved || moved == 1;
+      }
+      return !any_moved;
+    }
+    case DisturbanceKind::kBump:
+      if (m.bump_recovered < 0) return std::nullopt;
+      return m.bump_recovered == 1;
+  }
+  return std::nullopt;
 }
 
 }  // namespace graspctl

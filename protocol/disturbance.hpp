@@ -11,6 +11,8 @@
 
 namespace graspctl {
 
+struct TrialMetrics;
+
 enum class DisturbanceKind {
   kNone,
   //! a force ramp on the object's centre of mass along +x, -x, +y, -y, +z, -z in turn, each from
@@ -54,5 +56,10 @@ struct DisturbanceParams {
   //! throws ConfigError naming the field for a value outside its range (docs/quality.md)
   void validate() const;
 };
+
+//! Whether a trial's grasp passed the disturbance test it ran: pull6, when the object moved in
+//! none of the six pulls; bump, when the grasp recovered. nullopt when the kind is none or the
+//! test has no result (the trial failed, or a stop cut the test short).
+std::optional<bool> disturbance_passed(DisturbanceKind kind, const TrialMetrics& m) noexcept;
 
 }  // namespace graspctl

@@ -15,6 +15,7 @@
 #include "controller/grasp_types.hpp"
 #include "controller/hand_backend.hpp"
 #include "controller/hand_state.hpp"
+#include "protocol/disturbance.hpp"
 
 namespace graspctl {
 
@@ -33,6 +34,9 @@ struct TrialSpec {
   std::uint64_t seed = 1;  //!< seeds placement jitter, friction spread, noise
   //! controller parameter overrides, by name (see ControllerParams), in SI units
   std::vector<std::pair<std::string, double>> params;
+  //! the disturbance test after the hold, on a success (docs/quality.md); a simulated trial's
+  //! only: a real hand refuses any kind but none
+  DisturbanceParams disturbance;
 };
 
 enum class Outcome : std::uint8_t { kSuccess = 0, kFailure = 1, kError = 2 };
@@ -79,6 +83,9 @@ struct TrialMetrics {
   //! direction (kPullDirections) the largest force held before the object moved in the hand
   //! [N] (the ramp's end force when it never moved); NaN where not run
   std::array<double, 6> pull_held_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
+  //! per pull direction: 1 when the object moved in the hand before the ramp ended, 0 when it
+  //! never did; -1 where not run
+  std::array<int, 6> pull_moved{-1, -1, -1, -1, -1, -1};
   //! whether the grasp recovered from the bump: 1 or 0; -1 where not run
   int bump_recovered = -1;
   //! the trial ended before its script did, once its outcome could no longer change (the object
@@ -108,6 +115,9 @@ struct TrialResult {
   //! who judged the outcome: empty when the physics did (a simulated trial), else the operator
   std::string judged_by;
   std::string note;  //!< the operator's note on a judged trial
+  //! the operator's judgement of a manual bump or pull after the hold of a real-hand trial: 1
+  //! the grasp held, 0 it did not; -1 not tried (and on every simulated trial)
+  int manual_disturbance = -1;
 };
 
 struct Diagnostics;

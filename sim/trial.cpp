@@ -88,14 +88,17 @@ struct Prepared {
   TrialPlan trial;
   TrialOptions options;
   ObjectModel object;
-  double expected_radius = 0.0;  // of the object the hand expects [m]
+  double expected_radius = 0.0;   // of the object the hand expects [m]
+  DisturbanceParams disturbance;  // the test after the hold
 };
 
 Prepared prepare(const TrialSpec& spec, const TrialOptions& given) {
   const HandModel& hand = given.hand != nullptr ? *given.hand : default_hand_model();
   const ObjectCatalogue& objects =
       given.objects != nullptr ? *given.objects : ObjectCatalogue::default_catalogue();
-  Prepared p{hand, plan_trial(spec, hand, objects, &apply_controller_overrides), given, {}};
+  Prepared p{hand,  plan_trial(spec, hand, objects, &apply_controller_overrides),
+             given, {},
+             0.0,   spec.disturbance};
   p.object = *p.trial.object;
   apply_trial_parameters(spec.params, {nullptr, &p.options.physics, &p.options, &p.object});
   p.expected_radius = expected_object(p.object).radius;
@@ -401,15 +404,17 @@ class SimulatedTrial final : public ScriptedTrial {
   // the disturbance test after a successful hold: this trial's pull, or the bump; the outcome
   // and the other metrics are already set
   void disturb() {
-    const DisturbanceParams& d = o_.disturbance;
+    const DisturbanceParams& d = in_.disturbance;
     const double weight = in_.object.mass * physics_.gravity;
     if (d.kind == DisturbanceKind::kPull6 && pull_ >= 0) {
       sim::PullTest test(pull_direction(pull_), d.weights() * weight, d.ramp_or_push(),
                          d.move_threshold, com_in_palm());
       // a pull that a stop or a fault cut short has no result
       if (run_disturbance([&](double since) { return test.force(since); },
-                          [&](double since) { return test.update(since, com_in_palm()); }))
+                          [&](double since) { return test.update(since, com_in_palm()); })) {
         m_.pull_held_force[static_cast<std::size_t>(pull_)] = test.held_force();
+        m_.pull_moved[static_cast<std::size_t>(pull_)] = test.moved() ? 1 : 0;
+      }
     } else if (d.kind == DisturbanceKind::kBump) {
       const Eigen::Isometry3d before = scene_.palm_pose().inverse() * scene_.object_pose();
       sim::BumpTest test(d.weights() * weight, d.ramp_or_push(), d.recover_time,
@@ -510,10 +515,10 @@ class SimulatedTrial final : public ScriptedTrial {
 }  // namespace
 
 TrialResult run_trial(const TrialSpec& spec, const TrialOptions& given) {
-  given.disturbance.validate();
+  spec.disturbance.validate();
   const Clock::time_point wall_start = Clock::now();
   TrialResult result = SimulatedTrial(spec, given).run(wall_start);
-  if (given.disturbance.kind != DisturbanceKind::kPull6 || result.outcome != Outcome::kSuccess)
+  if (spec.disturbance.kind != DisturbanceKind::kPull6 || result.outcome != Outcome::kSuccess)
     return result;
   // each direction from the held state: the same trial again, deterministic to the last digit,
   // then its pull; without the outputs of the trial itself
@@ -525,6 +530,7 @@ TrialResult run_trial(const TrialSpec& spec, const TrialOptions& given) {
     const TrialResult pulled = SimulatedTrial(spec, again, k).run(Clock::now());
     const auto i = static_cast<std::size_t>(k);
     result.metrics.pull_held_force[i] = pulled.metrics.pull_held_force[i];
+    result.metrics.pull_moved[i] = pulled.metrics.pull_moved[i];
     result.timing.physics += pulled.timing.physics;
     result.timing.controller += pulled.timing.controller;
   }

@@ -37,11 +37,9 @@ struct TrialOptions {
   //! end the trial once its outcome can no longer change (the object left alone at rest out of
   //! the hand's reach) instead of running the script to its end; the outcome is the same
   bool end_when_decided = true;
-  //! measure the grasp's quality at the end (TrialMetrics::grasp_epsilon; 10-70 ms a trial)
-  bool grasp_quality = false;
-  //! the disturbance test after the hold, on a success (docs/quality.md); pull6 runs the trial
-  //! again for each direction, from the same held state
-  DisturbanceParams disturbance;
+  //! measure the grasp's quality at the end (TrialMetrics::grasp_epsilon; 3-18 ms a trial,
+  //! docs/quality.md)
+  bool grasp_quality = true;
   HandLink hand_link;          //!< empty: the controller talks to the simulated hand directly
   sim::PhysicsParams physics;  //!< the world's parameters
 

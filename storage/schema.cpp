@@ -191,6 +191,53 @@ CREATE INDEX claims_by_runner ON claims (runner_id);
 CREATE INDEX trials_by_run_order ON trials (campaign_id, form DESC, position);
 )sql";
 
+// version 6: a result keeps the grasp's quality (the Ferrari-Canny epsilon, the wrench space's
+// volume and the contact points they came from) and the disturbance test after the hold: its kind
+// (the campaign's pull6 or bump, or an operator's manual bump or pull on a real hand), whether
+// the grasp passed it, and per pull direction the largest force held; NULL where not measured or
+// not run (every row of versions 1 to 5). The view shows them after judged_by, and is written out
+// in full again, for the reason version 2 gives
+constexpr std::string_view kVersion6 = R"sql(
+ALTER TABLE results ADD COLUMN grasp_epsilon REAL;
+ALTER TABLE results ADD COLUMN grasp_volume REAL;
+ALTER TABLE results ADD COLUMN grasp_contacts INTEGER;
+ALTER TABLE results ADD COLUMN disturbance TEXT
+  CHECK (disturbance IS NULL OR disturbance IN ('pull6', 'bump', 'manual'));
+ALTER TABLE results ADD COLUMN disturbance_passed INTEGER
+  CHECK (disturbance_passed IS NULL OR disturbance_passed IN (0, 1));
+ALTER TABLE results ADD COLUMN pull_plus_x_n REAL;
+ALTER TABLE results ADD COLUMN pull_minus_x_n REAL;
+ALTER TABLE results ADD COLUMN pull_plus_y_n REAL;
+ALTER TABLE results ADD COLUMN pull_minus_y_n REAL;
+ALTER TABLE results ADD COLUMN pull_plus_z_n REAL;
+ALTER TABLE results ADD COLUMN pull_minus_z_n REAL;
+
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+SELECT c.name AS campaign, c.revision AS revision, c.label AS label, c.operator AS operator,
+       c.backend AS backend, t.id AS trial_id, t.position AS position, t.object AS object,
+       t.form AS form, t.approach AS approach, t.strategy AS strategy,
+       t.offset_x_mm AS offset_x_mm, t.offset_y_mm AS offset_y_mm, t.repetition AS repetition,
+       t.seed AS seed, t.params AS params, r.outcome AS outcome,
+       r.failure_reason AS failure_reason, r.finished_at AS finished_at,
+       r.wall_time_s AS wall_time_s, r.approach_displacement_mm AS approach_displacement_mm,
+       r.approach_tilt_deg AS approach_tilt_deg, r.first_contact_finger AS first_contact_finger,
+       r.first_contact_time_s AS first_contact_time_s, r.contact_times_s AS contact_times_s,
+       r.grasp_forces_n AS grasp_forces_n, r.lift_height_mm AS lift_height_mm,
+       r.hold_slip_mm AS hold_slip_mm, r.grasp_tilt_deg AS grasp_tilt_deg,
+       r.final_tilt_deg AS final_tilt_deg, r.simulated_time_s AS simulated_time_s,
+       r.solver_messages AS solver_messages, r.note AS note, r.judged_by AS judged_by,
+       r.grasp_epsilon AS grasp_epsilon, r.grasp_volume AS grasp_volume,
+       r.grasp_contacts AS grasp_contacts, r.disturbance AS disturbance,
+       r.disturbance_passed AS disturbance_passed, r.pull_plus_x_n AS pull_plus_x_n,
+       r.pull_minus_x_n AS pull_minus_x_n, r.pull_plus_y_n AS pull_plus_y_n,
+       r.pull_minus_y_n AS pull_minus_y_n, r.pull_plus_z_n AS pull_plus_z_n,
+       r.pull_minus_z_n AS pull_minus_z_n
+FROM results r
+JOIN trials t ON t.id = r.trial_id
+JOIN campaigns c ON c.id = t.campaign_id;
+)sql";
+
 }  // namespace
 
 std::string_view migration(int to) {
@@ -205,6 +252,8 @@ std::string_view migration(int to) {
       return kVersion4;
     case 5:
       return kVersion5;
+    case 6:
+      return kVersion6;
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }
@@ -218,11 +267,15 @@ ColumnType trial_results_column_type(std::string_view column) {
                                                    "repetition",
                                                    "seed",
                                                    "first_contact_finger",
-                                                   "solver_messages"};
+                                                   "solver_messages",
+                                                   "grasp_contacts",
+                                                   "disturbance_passed"};
   static constexpr std::string_view kReals[] = {
-      "offset_x_mm",       "offset_y_mm",          "wall_time_s",     "approach_displacement_mm",
-      "approach_tilt_deg", "first_contact_time_s", "lift_height_mm",  "hold_slip_mm",
-      "grasp_tilt_deg",    "final_tilt_deg",       "simulated_time_s"};
+      "offset_x_mm",       "offset_y_mm",          "wall_time_s",      "approach_displacement_mm",
+      "approach_tilt_deg", "first_contact_time_s", "lift_height_mm",   "hold_slip_mm",
+      "grasp_tilt_deg",    "final_tilt_deg",       "simulated_time_s", "grasp_epsilon",
+      "grasp_volume",      "pull_plus_x_n",        "pull_minus_x_n",   "pull_plus_y_n",
+      "pull_minus_y_n",    "pull_plus_z_n",        "pull_minus_z_n"};
   if (std::ranges::find(kIntegers, column) != std::end(kIntegers)) return ColumnType::kInteger;
   if (std::ranges::find(kReals, column) != std::end(kReals)) return ColumnType::kReal;
   return ColumnType::kText;
@@ -232,6 +285,7 @@ std::vector<std::string_view> trial_results_column_values(std::string_view colum
   if (column == "outcome") return {"success", "failure", "error"};
   if (column == "strategy") return {"adaptive", "non_adaptive"};
   if (column == "approach") return {"top", "side"};
+  if (column == "disturbance") return {"pull6", "bump", "manual"};
   return {};
 }
 

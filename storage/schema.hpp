@@ -46,6 +46,17 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "solver_messages",
     "note",
     "judged_by",
+    "grasp_epsilon",
+    "grasp_volume",
+    "grasp_contacts",
+    "disturbance",
+    "disturbance_passed",
+    "pull_plus_x_n",
+    "pull_minus_x_n",
+    "pull_plus_y_n",
+    "pull_minus_y_n",
+    "pull_plus_z_n",
+    "pull_minus_z_n",
 };
 
 //! What a column of trial_results holds.

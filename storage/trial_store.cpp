@@ -67,9 +67,11 @@ constexpr std::string_view kResultColumns =
     "outcome, failure_reason, wall_time_s, approach_displacement_mm, approach_tilt_deg, "
     "first_contact_finger, first_contact_time_s, contact_times_s, grasp_forces_n, lift_height_mm, "
     "hold_slip_mm, grasp_tilt_deg, final_tilt_deg, simulated_time_s, solver_messages, note, "
-    "judged_by, finished_at";
+    "judged_by, grasp_epsilon, grasp_volume, grasp_contacts, disturbance, disturbance_passed, "
+    "pull_plus_x_n, pull_minus_x_n, pull_plus_y_n, pull_minus_y_n, pull_plus_z_n, "
+    "pull_minus_z_n, finished_at";
 // the place of finished_at in kResultColumns (read_result reads the ones before it)
-constexpr int kFinishedAtColumn = 17;
+constexpr int kFinishedAtColumn = 28;
 static_assert(std::ranges::count(kResultColumns.substr(0, kResultColumns.find("finished_at")),
                                  ',') == kFinishedAtColumn);
 
@@ -92,6 +94,13 @@ StoredResult read_result(const Statement& s, int first) {
   r.solver_messages = static_cast<int>(s.column_int(first + 14));
   r.note = s.column_text(first + 15);
   r.judged_by = s.column_text(first + 16);
+  r.grasp_epsilon = s.column_double(first + 17);
+  r.grasp_volume = s.column_double(first + 18);
+  if (auto n = s.column_optional_int(first + 19)) r.grasp_contacts = static_cast<int>(*n);
+  r.disturbance = s.column_text(first + 20);
+  if (auto passed = s.column_optional_int(first + 21)) r.disturbance_passed = *passed != 0;
+  for (std::size_t k = 0; k < r.pull_held_n.size(); ++k)
+    r.pull_held_n[k] = s.column_double(first + 22 + static_cast<int>(k));
   return r;
 }
 
@@ -314,8 +323,11 @@ bool TrialStore::insert_result(std::int64_t trial_id, const StoredResult& r) {
       "INSERT INTO results (trial_id, outcome, failure_reason, wall_time_s, "
       "approach_displacement_mm, approach_tilt_deg, first_contact_finger, first_contact_time_s, "
       "contact_times_s, grasp_forces_n, lift_height_mm, hold_slip_mm, grasp_tilt_deg, "
-      "final_tilt_deg, simulated_time_s, solver_messages, note, judged_by) VALUES (?1, ?2, ?3, ?4, "
-      "?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18)");
+      "final_tilt_deg, simulated_time_s, solver_messages, note, judged_by, grasp_epsilon, "
+      "grasp_volume, grasp_contacts, disturbance, disturbance_passed, pull_plus_x_n, "
+      "pull_minus_x_n, pull_plus_y_n, pull_minus_y_n, pull_plus_z_n, pull_minus_z_n) VALUES (?1, "
+      "?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, ?16, ?17, ?18, ?19, ?20, "
+      "?21, ?22, ?23, ?24, ?25, ?26, ?27, ?28, ?29)");
   s.bind(1, trial_id).bind(2, r.outcome);
   s.bind_text_or_null(3, r.failure_reason);
   s.bind(4, r.wall_time_s).bind(5, r.approach_displacement_mm).bind(6, r.approach_tilt_deg);
@@ -326,6 +338,12 @@ bool TrialStore::insert_result(std::int64_t trial_id, const StoredResult& r) {
   s.bind(14, r.final_tilt_deg).bind(15, r.simulated_time_s).bind(16, r.solver_messages);
   s.bind_text_or_null(17, r.note);
   s.bind_text_or_null(18, r.judged_by);
+  s.bind(19, r.grasp_epsilon).bind(20, r.grasp_volume).bind(21, r.grasp_contacts);
+  s.bind_text_or_null(22, r.disturbance);
+  s.bind(23,
+         r.disturbance_passed ? std::optional<int>(*r.disturbance_passed ? 1 : 0) : std::nullopt);
+  for (std::size_t k = 0; k < r.pull_held_n.size(); ++k)
+    s.bind(24 + static_cast<int>(k), r.pull_held_n[k]);
   s.run();
   return true;
 }
@@ -363,6 +381,34 @@ std::vector<GraspSetting> TrialStore::settings(std::int64_t campaign_id) const {
   while (s.step())
     out.push_back(
         {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2), s.column_text(3)});
+  return out;
+}
+
+std::vector<QualityRecord> TrialStore::quality_records(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(
+      "SELECT t.object, t.form, t.approach, t.params, t.strategy, t.offset_x_mm, t.offset_y_mm, "
+      "t.repetition, r.outcome = 'success', r.grasp_epsilon, r.disturbance, r.disturbance_passed, "
+      "r.pull_plus_x_n, r.pull_minus_x_n, r.pull_plus_y_n, r.pull_minus_y_n, r.pull_plus_z_n, "
+      "r.pull_minus_z_n FROM trials t JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = "
+      "?1 AND r.outcome != 'error' ORDER BY t.position");
+  s.bind(1, campaign_id);
+  std::vector<QualityRecord> out;
+  while (s.step()) {
+    QualityRecord q;
+    q.setting = {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
+                 s.column_text(3)};
+    q.strategy = s.column_text(4);
+    q.offset_x_mm = s.column_double(5);
+    q.offset_y_mm = s.column_double(6);
+    q.repetition = static_cast<int>(s.column_int(7));
+    q.success = s.column_int(8) != 0;
+    q.grasp_epsilon = s.column_double(9);
+    q.disturbance = s.column_text(10);
+    if (auto passed = s.column_optional_int(11)) q.disturbance_passed = *passed != 0;
+    for (std::size_t k = 0; k < q.pull_held_n.size(); ++k)
+      q.pull_held_n[k] = s.column_double(12 + static_cast<int>(k));
+    out.push_back(std::move(q));
+  }
   return out;
 }
 

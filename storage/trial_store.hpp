@@ -5,7 +5,9 @@
 //! units (mm, degrees, s, N), as docs/database.md lists them; storage knows nothing of the
 //! simulation, the trials layer converts.
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -70,6 +72,20 @@ struct StoredResult {
   std::string note;  //!< the operator's note (real-hand trials), empty otherwise
   //! who judged the outcome: the operator of a real-hand trial; empty when the physics did
   std::string judged_by;
+  //! the grasp's quality at the end of the hold (docs/quality.md): the Ferrari-Canny epsilon
+  //! and the wrench space's volume [-], NaN (NULL) where not measured (a real hand, an error),
+  //! and the contact points they came from
+  double grasp_epsilon = std::numeric_limits<double>::quiet_NaN();
+  double grasp_volume = std::numeric_limits<double>::quiet_NaN();
+  std::optional<int> grasp_contacts;
+  //! the disturbance test after the hold: "pull6", "bump", "manual" (an operator's bump or pull
+  //! on a real hand) or empty (none asked; NULL)
+  std::string disturbance;
+  //! whether the grasp passed it; nullopt where the test has no result (a failed grasp)
+  std::optional<bool> disturbance_passed;
+  //! pull6: per direction +x, -x, +y, -y, +z, -z the largest force held [N]; NaN where not run
+  std::array<double, 6> pull_held_n{kNoPull, kNoPull, kNoPull, kNoPull, kNoPull, kNoPull};
+  static constexpr double kNoPull = std::numeric_limits<double>::quiet_NaN();
 };
 
 //! Counts of one strategy in one campaign, or in one cell.
@@ -100,6 +116,20 @@ struct GraspSetting {
   std::string approach;
   std::string params = "{}";  //!< the swept values as canonical JSON; "{}": nothing swept
   friend bool operator==(const GraspSetting&, const GraspSetting&) = default;
+};
+
+//! What a finished trial (not an error) says of its grasp's quality and its disturbance test.
+struct QualityRecord {
+  GraspSetting setting;
+  std::string strategy;
+  double offset_x_mm = 0.0;
+  double offset_y_mm = 0.0;
+  int repetition = 0;
+  bool success = false;
+  double grasp_epsilon = std::numeric_limits<double>::quiet_NaN();  //!< NaN: not measured
+  std::string disturbance;                 //!< "pull6", "bump", "manual" or empty
+  std::optional<bool> disturbance_passed;  //!< nullopt: no result
+  std::array<double, 6> pull_held_n{};     //!< NaN where not run
 };
 
 //! One cell of a success map: a setting at one offset, with the tallies of both strategies.
@@ -178,6 +208,9 @@ class TrialStore {
   //! random one gives one cell per placement, with step_mm 0).
   std::vector<MapCell> success_map(std::int64_t campaign_id,
                                    const std::optional<GraspSetting>& only = {}) const;
+  //! The quality and disturbance records of a campaign's finished trials that are not errors,
+  //! in plan order (a real-hand trial's quality is NaN).
+  std::vector<QualityRecord> quality_records(std::int64_t campaign_id) const;
   //! Every swept parameter of a campaign with the values its trials take, by name, each value
   //! once, in plan order; empty when the campaign sweeps nothing.
   std::vector<std::pair<std::string, std::vector<double>>> swept_values(

@@ -395,6 +395,40 @@ void read_controller(const Reader& r, std::string_view source, Campaign& c) {
   std::sort(c.controller.begin(), c.controller.end());
 }
 
+// [disturbance]: the test after the hold (docs/quality.md), a simulated campaign's only; each
+// value is checked where it stands, so that an error names its line
+void read_disturbance(const Reader& r, Campaign& c) {
+  if (!r.has("disturbance")) return;
+  Reader dr = r.sub("disturbance");
+  if (is_real_hand(c.backend))
+    r.fail("disturbance",
+           fmt::format("backend '{}' is a hand: the disturbance test is the simulation's (it "
+                       "pushes the simulated object); on a hand the operator judges a manual bump "
+                       "or pull in the verdict form",
+                       c.backend));
+  dr.only({"kind", "magnitude", "duration_s", "move_threshold_mm", "recover_time_s"});
+  const std::string kind = dr.string("kind");
+  const auto parsed = parse_disturbance_kind(kind);
+  if (!parsed || *parsed == DisturbanceKind::kNone)
+    dr.fail("kind", fmt::format("expected \"pull6\" or \"bump\", found \"{}\"", kind));
+  DisturbanceParams d;
+  d.kind = *parsed;
+  const auto take = [&](std::string_view key, double scale, double& field) {
+    if (!dr.has(key)) return;
+    field = dr.number(key) * scale;
+    try {
+      d.validate();
+    } catch (const ConfigError& e) {
+      dr.fail(key, e.what());
+    }
+  };
+  take("magnitude", 1.0, d.magnitude);
+  take("duration_s", 1.0, d.duration);
+  take("move_threshold_mm", 1e-3, d.move_threshold);
+  take("recover_time_s", 1.0, d.recover_time);
+  c.disturbance = d;
+}
+
 // the parameter a [sweep] entry names, refused when it cannot be swept in this campaign
 const TrialParameter& swept_parameter(const Reader& r, const Reader& sr, std::string_view source,
                                       const SweepEntry& e, const Campaign& c) {
@@ -519,7 +553,7 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   Reader r(source, root, "");
   r.only({"name", "label", "description", "operator", "backend", "seed", "repetitions",
           "strategies", "objects", "forms", "approaches", "grasps", "grid", "random", "controller",
-          "sweep"});
+          "sweep", "disturbance"});
   Campaign c;
   read_identity(r, c);
   read_strategies(r, c);
@@ -527,6 +561,7 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   read_placement(r, c);
   read_controller(r, source, c);
   read_sweep(r, source, c);
+  read_disturbance(r, c);
   check_size(r, c);
   return c;
 }
@@ -586,6 +621,13 @@ std::string Campaign::plan_json() const {
   // did (a stored plan that changed its text would need a new revision)
   for (const auto& [k, values] : sweep)
     j["sweep"][k] = values;
+  // the same: only when the campaign asks for the test
+  if (disturbance.kind != DisturbanceKind::kNone)
+    j["disturbance"] = {{"kind", to_string(disturbance.kind)},
+                        {"magnitude", disturbance.magnitude},
+                        {"duration_s", disturbance.duration},
+                        {"move_threshold_mm", disturbance.move_threshold * 1e3},
+                        {"recover_time_s", disturbance.recover_time}};
   return j.dump();
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "controller/grasp_types.hpp"
+#include "protocol/disturbance.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl {
@@ -64,6 +65,9 @@ struct Campaign {
   //! swept parameters by qualified name ("physics.table_friction"), sorted by name, each with
   //! its values (SI units) in the file's order
   std::vector<std::pair<std::string, std::vector<double>>> sweep;
+  //! the disturbance test after the hold of every successful trial ([disturbance]); kind none
+  //! when the file has no such table
+  DisturbanceParams disturbance;
 
   //! Loads a campaign file; throws ConfigError naming the file, line and column.
   static Campaign from_file(const std::filesystem::path& path);

@@ -235,6 +235,8 @@ class HandTrial final : public ScriptedTrial {
     if (!error.empty()) return;
     // the operator's verdict, which may itself be an error
     result_.note = verdict_.note;
+    if (result_.outcome == Outcome::kSuccess)
+      result_.manual_disturbance = verdict_.manual_disturbance;
     result_.judged_by = verdict_.operator_name.empty() ? "operator" : verdict_.operator_name;
   }
 
@@ -269,6 +271,11 @@ class HandTrial final : public ScriptedTrial {
 
 TrialResult run_hand_trial(const TrialSpec& spec, HandBackend& backend, TrialGuide& guide,
                            const HandTrialOptions& options) {
+  if (spec.disturbance.kind != DisturbanceKind::kNone)
+    throw ConfigError(fmt::format(
+        "a hand cannot run the {} disturbance test: it is the simulation's (it pushes the "
+        "simulated object); the operator judges a manual bump or pull in the verdict form",
+        to_string(spec.disturbance.kind)));
   const Clock::time_point wall_start = Clock::now();
   return HandTrial(spec, backend, guide, options).run(wall_start);
 }

@@ -24,6 +24,9 @@ struct Verdict {
   std::string reason;  //!< a failure reason (TrialResult's words), empty on success
   std::string note;
   std::string operator_name;
+  //! the operator's judgement of a manual bump or pull of the held grasp (a success only): 1 it
+  //! held, 0 it did not, -1 not tried
+  int manual_disturbance = -1;
 };
 
 //! Answer to a poll of the guide.

@@ -71,8 +71,29 @@ std::vector<std::pair<std::string, double>> controller_overrides(const CampaignI
   return out;
 }
 
+DisturbanceParams campaign_disturbance(const CampaignInfo& campaign) {
+  DisturbanceParams d;
+  const nlohmann::json plan = nlohmann::json::parse(campaign.plan, nullptr, false);
+  const auto it = plan.is_object() ? plan.find("disturbance") : plan.end();
+  if (!plan.is_object() || it == plan.end()) return d;
+  try {
+    const auto kind = parse_disturbance_kind(it->at("kind").get<std::string>());
+    if (!kind) throw std::invalid_argument("unknown kind");
+    d.kind = *kind;
+    d.magnitude = it->at("magnitude").get<double>();
+    d.duration = it->at("duration_s").get<double>();
+    d.move_threshold = it->at("move_threshold_mm").get<double>() / kMm;
+    d.recover_time = it->at("recover_time_s").get<double>();
+  } catch (const std::exception& e) {
+    throw StorageError(fmt::format("campaign '{}': the stored plan's disturbance is not valid: {}",
+                                   campaign.name, e.what()));
+  }
+  return d;
+}
+
 TrialSpec to_trial_spec(const PlannedTrial& trial,
-                        const std::vector<std::pair<std::string, double>>& params) {
+                        const std::vector<std::pair<std::string, double>>& params,
+                        const DisturbanceParams& disturbance) {
   TrialSpec spec;
   spec.object = trial.object;
   spec.form = trial.form;
@@ -85,6 +106,7 @@ TrialSpec to_trial_spec(const PlannedTrial& trial,
   spec.params = params;
   for (auto& swept : decode_params(trial.params))
     spec.params.push_back(std::move(swept));
+  spec.disturbance = disturbance;
   return spec;
 }
 
@@ -108,6 +130,18 @@ StoredResult to_stored_result(const TrialResult& result, double wall_time_s) {
   r.solver_messages = m.solver_messages;
   r.note = result.note;
   r.judged_by = result.judged_by;
+  r.grasp_epsilon = m.grasp_epsilon;
+  r.grasp_volume = m.grasp_volume;
+  if (m.grasp_contacts >= 0) r.grasp_contacts = m.grasp_contacts;
+  const DisturbanceKind kind = result.spec.disturbance.kind;
+  if (kind != DisturbanceKind::kNone) {
+    r.disturbance = std::string(to_string(kind));
+    r.disturbance_passed = disturbance_passed(kind, m);
+  } else if (result.manual_disturbance >= 0) {
+    r.disturbance = "manual";
+    r.disturbance_passed = result.manual_disturbance == 1;
+  }
+  r.pull_held_n = m.pull_held_force;
   return r;
 }
 
@@ -122,6 +156,7 @@ class CampaignRun {
       : db_(Database::open(db_path, Database::Mode::kReadWrite)),
         at_start_(TrialStore(db_).progress(campaign_id)),
         params_(controller_overrides(at_start_.campaign)),
+        disturbance_(campaign_disturbance(at_start_.campaign)),
         one_hand_(is_real_hand(at_start_.campaign.backend)),
         claims_(db_, campaign_id, one_hand_),
         run_trial_(run_trial),
@@ -147,6 +182,7 @@ class CampaignRun {
   Database db_;
   CampaignProgress at_start_;
   std::vector<std::pair<std::string, double>> params_;
+  DisturbanceParams disturbance_;
   bool one_hand_;
   RunnerClaims claims_;
   const TrialFunction& run_trial_;
@@ -246,7 +282,7 @@ void CampaignRun::worker() {
     TrialResult result;
     const auto t0 = Clock::now();
     try {
-      result = run_trial_(to_trial_spec(*planned, params_));
+      result = run_trial_(to_trial_spec(*planned, params_, disturbance_));
     } catch (...) {
       std::lock_guard lock(mutex_);
       --progress_.in_progress;

@@ -83,11 +83,15 @@ PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, b
 
 //! The controller parameter overrides of a stored campaign (from its plan), by name, SI units.
 std::vector<std::pair<std::string, double>> controller_overrides(const CampaignInfo& campaign);
+//! The disturbance test of a stored campaign (from its plan; kind none when it has none); throws
+//! StorageError for a plan whose disturbance is not what Campaign::plan_json writes.
+DisturbanceParams campaign_disturbance(const CampaignInfo& campaign);
 //! The trial inputs of a planned trial (millimetres to metres), with the campaign's controller
-//! overrides and then the trial's swept values (PlannedTrial::params); throws StorageError for
-//! swept values that are not a JSON object of numbers.
+//! overrides and then the trial's swept values (PlannedTrial::params), and the campaign's
+//! disturbance test; throws StorageError for swept values that are not a JSON object of numbers.
 TrialSpec to_trial_spec(const PlannedTrial& trial,
-                        const std::vector<std::pair<std::string, double>>& params);
+                        const std::vector<std::pair<std::string, double>>& params,
+                        const DisturbanceParams& disturbance = {});
 //! A trial's result in the database's units (metres to millimetres, radians to degrees).
 StoredResult to_stored_result(const TrialResult& result, double wall_time_s);
 

@@ -82,6 +82,17 @@ nlohmann::json tolerated_json(const ToleratedOffsets& t) {
           {"minus_y_mm", opt(t.minus_y)}};
 }
 
+// the quality's fields of a summary's CSV row, after a comma; empty fields where not measured
+std::string quality_csv(const StrategyQuality* q) {
+  if (q == nullptr) return ",,,,,,,";
+  const auto real = [](double v) { return std::isfinite(v) ? fmt::format("{:.6g}", v) : ""; };
+  const bool tested = !q->disturbance.empty();
+  return fmt::format(",{},{},{},{},{},{},{}", real(q->epsilon.median), real(q->epsilon.q1),
+                     real(q->epsilon.q3), q->epsilon.n, q->disturbance,
+                     tested ? std::to_string(q->passed) : "",
+                     tested ? std::to_string(q->tested) : "");
+}
+
 nlohmann::json tally_json(const StrategyTally& t, const Interval& ci) {
   const double rate = success_rate(t);
   return {{"successes", t.successes},
@@ -243,9 +254,11 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
     if (ValueSummary* v = value_of(p.setting.params)) add(v->paired, p);
   const bool grid = campaign.placement == "grid";
   const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
+  const std::vector<QualityRecord> quality = store.quality_records(campaign.id);
   for (const GraspSetting& g : store.settings(campaign.id)) {
     SettingSummary ss;
     ss.setting = g;
+    if (SettingQuality q = setting_quality(quality, g); q.measured()) ss.quality = std::move(q);
     for (const auto& p : pairs) {
       if (!(p.setting == g)) continue;
       add(ss.paired, p);
@@ -311,6 +324,7 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
       };
       line("adaptive", ss.adaptive_tolerated);
       line("non-adaptive", ss.non_adaptive_tolerated);
+      if (ss.quality) out += quality_text(*ss.quality, name);
     }
     const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
     if (both && swept) {
@@ -373,6 +387,7 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
       if (ss.adaptive_tolerated) e["tolerated_adaptive"] = tolerated_json(*ss.adaptive_tolerated);
       if (ss.non_adaptive_tolerated)
         e["tolerated_non_adaptive"] = tolerated_json(*ss.non_adaptive_tolerated);
+      if (ss.quality) e["quality"] = quality_json(*ss.quality);
       j["settings"].push_back(e);
     }
     j["adaptive"] = tally_json(s.adaptive, s.adaptive_ci);
@@ -400,17 +415,20 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
   std::string out =
       "campaign,revision,object,form,approach,strategy,successes,attempts,errors,planned,rate,"
       "ci95_lower,ci95_upper,area_mm2,tolerated_plus_x_mm,tolerated_minus_x_mm,"
-      "tolerated_plus_y_mm,tolerated_minus_y_mm,params\n";
+      "tolerated_plus_y_mm,tolerated_minus_y_mm,params,epsilon_median,epsilon_q1,epsilon_q3,"
+      "epsilon_n,disturbance,disturbance_passed,disturbance_tested\n";
   auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:g}", *v) : ""; };
   for (const CampaignSummary& s : summaries) {
     for (const SummaryRow& r : s.rows) {
       const bool adaptive = r.tally.strategy == "adaptive";
       std::optional<double> area;
       std::optional<ToleratedOffsets> tol;
+      const StrategyQuality* quality = nullptr;
       for (const SettingSummary& ss : s.settings) {
         if (!(ss.setting == r.setting)) continue;
         if (ss.area) area = adaptive ? ss.area->adaptive_mm2 : ss.area->non_adaptive_mm2;
         tol = adaptive ? ss.adaptive_tolerated : ss.non_adaptive_tolerated;
+        if (ss.quality) quality = adaptive ? &ss.quality->adaptive : &ss.quality->non_adaptive;
       }
       const double rate = success_rate(r.tally);
       out += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{:.6f},{:.6f},{},{},{},{},{},{}\n",
@@ -421,6 +439,8 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
                          r.ci.lower, r.ci.upper, num(area), tol ? num(tol->plus_x) : "",
                          tol ? num(tol->minus_x) : "", tol ? num(tol->plus_y) : "",
                          tol ? num(tol->minus_y) : "", csv_field(r.setting.params));
+      out.pop_back();  // the line goes on with the quality
+      out += quality_csv(quality) + "\n";
     }
   }
   return out;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "storage/trial_store.hpp"
+#include "trials/quality_summary.hpp"
 
 namespace graspctl {
 
@@ -80,6 +81,9 @@ struct SettingSummary {
   PairedCounts paired;
   std::optional<AreaComparison> area;  //!< grid campaigns with both strategies
   std::optional<ToleratedOffsets> adaptive_tolerated, non_adaptive_tolerated;  //!< grids only
+  //! the grasps' quality and the disturbance test (docs/quality.md); nullopt where nothing was
+  //! measured (a real hand without a manual bump or pull)
+  std::optional<SettingQuality> quality;
 };
 
 //! What a summary says of one combination of swept values, over every grasp of the campaign.

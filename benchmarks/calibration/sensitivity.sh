@@ -11,6 +11,9 @@
 #   side2-x      the 2-finger side grasp of the glue stick along x, -45 to 45 mm
 #   top2-y       the 2-finger top grasp of the glue stick across the closing direction, y from -30
 #                to 30 mm at x = 0
+#   objects      the paper-objects preset (twelve objects, 20 placements each, the preset's own
+#                seed), without object.friction and object.mass: those are each object's own
+#                catalogue values, and one value for all twelve would be another study
 # Only the first was calibrated on; the others are validation targets, studied to show what the
 # parameters inside their ranges can and cannot change there (nothing was tuned on them).
 # Writes OUT_DIR/sensitivity-TARGET.txt: per value and strategy, the successes of 3 per cell and
@@ -27,7 +30,9 @@ case "$target" in
   top5-x) seed=22 object=spray_bottle form=5 approach=top x=45 y=0 axis=x ;;
   side2-x) seed=23 object=glue_stick form=2 approach=side x=45 y=0 axis=x ;;
   top2-y) seed=24 object=glue_stick form=2 approach=top x=0 y=30 axis=y ;;
-  *) echo "TARGET: expected calibration, top5-x, side2-x or top2-y, found '$target'" >&2; exit 1 ;;
+  objects) axis=none ;;
+  *) echo "TARGET: expected calibration, top5-x, side2-x, top2-y or objects, found '$target'" >&2
+     exit 1 ;;
 esac
 mkdir -p "$out"
 db="$out/sensitivity-$target.db"
@@ -53,6 +58,17 @@ studied=(
 )
 
 campaign() {  # campaign NAME [SWEEP_LINE]
+  if [ "$target" = objects ]; then
+    sed -e "s/^name = .*/name = \"$1\"/" \
+      -e "s/^label = .*/label = \"sensitivity study (objects): $1\"/" \
+      "$(dirname "$0")/../../data/presets/paper-objects.toml"
+  else
+    grid_campaign "$1"
+  fi
+  if [ $# -ge 2 ]; then printf '\n[sweep]\n%s\n' "$2"; fi
+}
+
+grid_campaign() {  # grid_campaign NAME
   cat <<EOF
 name = "$1"
 label = "sensitivity study ($target): $1"
@@ -71,7 +87,6 @@ x_mm = [-$x, $x]
 y_mm = [-$y, $y]
 step_mm = 5
 EOF
-  if [ $# -ge 2 ]; then printf '\n[sweep]\n%s\n' "$2"; fi
 }
 
 run() {  # run NAME [SWEEP_LINE]
@@ -84,8 +99,22 @@ run() {  # run NAME [SWEEP_LINE]
 run "$prefix-defaults"
 for entry in "${studied[@]}"; do
   read -r name low high <<<"$entry"
+  if [ "$target" = objects ] && [[ "$name" == object.* ]]; then continue; fi
   run "$prefix-${name//./-}" "\"$name\" = [$low, $high]"
 done
+
+if [ "$target" = objects ]; then
+  # successes of 240 per campaign, swept value and strategy
+  sqlite3 -separator ' ' "$db" "
+    SELECT campaign, replace(params, ' ', ''), strategy, sum(outcome = 'success'), count(*)
+    FROM trial_results WHERE campaign LIKE '$prefix-%'
+    GROUP BY 1, 2, 3 ORDER BY 1, 2, 3" |
+    awk '{ printf "%-40s %-44s %-13s %d of %d\n", $1, $2, $3, $4, $5 }' \
+      >"$out/sensitivity-$target.txt"
+  cat "$out/sensitivity-$target.txt"
+  echo "results: $out"
+  exit 0
+fi
 
 # successes of 3 per cell along the axis, per campaign, swept value and strategy; then the
 # limit held: the largest L (5 mm steps) with at least 2 of 3 at every |x| <= L (-1: not at 0)

@@ -64,6 +64,10 @@ struct Table {
 //! A success map to write as PNG: one object, form and approach of a campaign (and one
 //! combination of swept values).
 struct MapImageRequest {
+  //! the success map (graspctl export map) or the grasp quality against the offset (graspctl
+  //! export quality)
+  enum class Picture : std::uint8_t { kMap, kQuality };
+  Picture picture = Picture::kMap;
   std::string campaign;
   std::string object;
   int form = 0;

@@ -327,8 +327,8 @@ bool MapPane::handle(const Key& key) {
     default:
       break;
   }
-  if (key.is(U'p')) {
-    export_png();
+  if (key.is(U'p') || key.is(U'e')) {
+    export_png(key.is(U'e') ? MapImageRequest::Picture::kQuality : MapImageRequest::Picture::kMap);
     return true;
   }
   if (key.kind == K::kEnter && m != nullptr) {
@@ -354,7 +354,7 @@ bool MapPane::handle(const Key& key) {
   return false;
 }
 
-void MapPane::export_png() {
+void MapPane::export_png(MapImageRequest::Picture picture) {
   const auto data = app_.db().maps.get();
   if (app_.campaign().empty() || !data->loaded || data->campaign != app_.campaign() ||
       data->maps.empty()) {
@@ -363,29 +363,44 @@ void MapPane::export_png() {
   }
   const SuccessMap& m = data->maps[static_cast<std::size_t>(
       std::clamp(map_, 0, static_cast<int>(data->maps.size()) - 1))];
-  MapImageRequest request{app_.campaign(), m.object, m.form, m.approach, {}};
+  const bool quality = picture == MapImageRequest::Picture::kQuality;
+  MapImageRequest request;
+  request.picture = picture;
+  request.campaign = app_.campaign();
+  request.object = m.object;
+  request.form = m.form;
+  request.approach = m.approach;
   request.params = m.params;
+  if (quality) {
+    request.width = 1200;
+    request.height = 800;
+  }
   // named after the campaign, the setting and the swept values
-  const std::string name =
-      export_file_name(request.campaign,
-                       fmt::format("{}-{}f-{}{}", m.object, m.form, m.approach,
-                                   m.params_label.empty() ? "" : " " + m.params_label),
-                       ".png");
-  app_.prompt(fmt::format("Write the map {}/{}/{}{} as PNG to: ", m.object, m.form, m.approach,
-                          m.params_label.empty() ? "" : " (" + m.params_label + ")"),
-              (app_.config().export_dir / name).string(),
-              [this, request](const std::string& path) mutable {
-                check_export_path(path, ".png", "PNG file");
-                request.path = path;
-                app_.write_or_ask(path, [this, request, path] {
-                  app_.db().write_map(request);
-                  app_.message("Writing " + path + "...");
-                });
-              });
+  const std::string name = export_file_name(
+      request.campaign,
+      fmt::format("{}-{}f-{}{}{}", m.object, m.form, m.approach,
+                  m.params_label.empty() ? "" : " " + m.params_label, quality ? "-quality" : ""),
+      ".png");
+  app_.prompt(
+      fmt::format("Write the {} {}/{}/{}{} as PNG to: ", quality ? "grasp quality of" : "map",
+                  m.object, m.form, m.approach,
+                  m.params_label.empty() ? "" : " (" + m.params_label + ")"),
+      (app_.config().export_dir / name).string(), [this, request](const std::string& path) mutable {
+        check_export_path(path, ".png", "PNG file");
+        request.path = path;
+        app_.write_or_ask(path, [this, request, path] {
+          app_.db().write_map(request);
+          app_.message("Writing " + path + "...");
+        });
+      });
 }
 
 std::vector<KeyHint> MapPane::hints() const {
-  return {{"arrows", "Cell"}, {"PgUp/PgDn", "Map"}, {"Enter", "Trials"}, {"p", "PNG"}};
+  return {{"arrows", "Cell"},
+          {"PgUp/PgDn", "Map"},
+          {"Enter", "Trials"},
+          {"p", "PNG"},
+          {"e", "Quality PNG"}};
 }
 
 std::vector<KeyHint> MapPane::help() const {
@@ -393,7 +408,10 @@ std::vector<KeyHint> MapPane::help() const {
           {"Home, End", "first, last column"},
           {"PgUp, PgDn", "previous, next map (object, form, approach)"},
           {"Enter", "the trials of the cell under the cursor, in the query pane"},
-          {"p", "write the map shown as PNG (the picture of graspctl export map)"}};
+          {"p", "write the map shown as PNG (the picture of graspctl export map)"},
+          {"e",
+           "write the grasp quality of the map's setting against the offset as PNG (the "
+           "picture of graspctl export quality)"}};
 }
 
 }  // namespace graspctl::tui

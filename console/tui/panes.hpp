@@ -78,7 +78,7 @@ class MapPane final : public Pane {
   std::vector<KeyHint> help() const override;
   //! Asks where to write the map shown as PNG (the picture of `graspctl export map`), then has the
   //! database worker write it; the status line says where it went.
-  void export_png();
+  void export_png(MapImageRequest::Picture picture = MapImageRequest::Picture::kMap);
 
  private:
   int map_ = 0;               // which of the campaign's maps

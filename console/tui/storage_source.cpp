@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "console/tui/map_image.hpp"
+#include "console/tui/quality_image.hpp"
 #include "storage/output_guard.hpp"
 #include "storage/trial_store.hpp"
 
@@ -113,6 +114,15 @@ std::string StorageSource::write_map(const MapImageRequest& request) {
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(request.campaign);
   const GraspSetting setting{request.object, request.form, request.approach, request.params};
+  if (request.picture == MapImageRequest::Picture::kQuality) {
+    const QualityPlotCounts n =
+        write_quality_image(store, info, setting, request.path, request.width, request.height);
+    return fmt::format(
+        "Wrote {} ({}x{}): the grasp quality of {}, held: adaptive {}, "
+        "non-adaptive {}.",
+        request.path.string(), request.width, request.height, setting_name(setting), n.adaptive,
+        n.non_adaptive);
+  }
   const render::CoveredAreas a =
       write_campaign_map(store, info, setting, request.path, request.width, request.height);
   return fmt::format("Wrote {} ({}x{}): {} of {}, adaptive {:.0f} mm^2, non-adaptive {:.0f} mm^2.",

@@ -8,9 +8,9 @@
 namespace graspctl::tui {
 
 std::vector<std::size_t> triage_order(const std::vector<std::string>& columns) {
-  static constexpr std::array<std::string_view, 8> kFirst{
-      "object",      "form",        "approach", "strategy",
-      "offset_x_mm", "offset_y_mm", "outcome",  "failure_reason"};
+  static constexpr std::array<std::string_view, 9> kFirst{
+      "object",      "form",    "approach",       "strategy",     "offset_x_mm",
+      "offset_y_mm", "outcome", "failure_reason", "grasp_epsilon"};
   std::vector<std::size_t> out;
   for (std::string_view name : kFirst) {
     const auto it = std::find(columns.begin(), columns.end(), name);

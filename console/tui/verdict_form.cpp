@@ -18,6 +18,14 @@ constexpr Style kBoxField{ColorPair::kSelected, true};
 constexpr Style kStop{ColorPair::kAlert, true};
 
 constexpr Outcome kOutcomes[] = {Outcome::kSuccess, Outcome::kFailure, Outcome::kError};
+constexpr int kFields = 4;
+// the manual bump or pull's choices, in the order Left/Right walks them
+constexpr int kDisturbances[] = {-1, 1, 0};
+constexpr const char* kDisturbanceWords[] = {"not tried", "held", "lost"};
+
+int disturbance_place(int judgement) {
+  return judgement < 0 ? 0 : judgement == 1 ? 1 : 2;
+}
 
 std::string describe(const TrialSpec& s) {
   return fmt::format("{} form {} {} {} ({:+.0f}, {:+.0f}) mm seed {}", s.object, s.form,
@@ -102,12 +110,14 @@ void VerdictForm::check() const {
 bool VerdictForm::handle(const Key& key) {
   using K = Key::Kind;
   const int field = static_cast<int>(field_);
-  // the reason is skipped on a success: there is none
+  // the reason is skipped on a success (there is none), the bump or pull on anything else
+  // (there was no grasp to test)
   const auto move = [&](int step) {
     int f = field;
     do {
-      f = (f + step + 3) % 3;
-    } while (f == static_cast<int>(Field::kReason) && outcome_ == Outcome::kSuccess);
+      f = (f + step + kFields) % kFields;
+    } while ((f == static_cast<int>(Field::kReason) && outcome_ == Outcome::kSuccess) ||
+             (f == static_cast<int>(Field::kDisturbance) && outcome_ != Outcome::kSuccess));
     field_ = static_cast<Field>(f);
   };
   switch (key.kind) {
@@ -141,7 +151,17 @@ bool VerdictForm::handle(const Key& key) {
           reason_.clear();
           reason_index_ = -1;
         }
+        if (*outcome_ != Outcome::kSuccess) disturbance_ = -1;
       }
+      return false;
+    }
+    case Field::kDisturbance: {
+      const int at = disturbance_place(disturbance_);
+      if (key.kind == K::kLeft) disturbance_ = kDisturbances[(at + 2) % 3];
+      if (key.kind == K::kRight) disturbance_ = kDisturbances[(at + 1) % 3];
+      if (key.is(U'n')) disturbance_ = -1;
+      if (key.is(U'h')) disturbance_ = 1;
+      if (key.is(U'l')) disturbance_ = 0;
       return false;
     }
     case Field::kReason:
@@ -171,6 +191,7 @@ Verdict VerdictForm::verdict(const std::string& operator_name) const {
   if (v.outcome != Outcome::kSuccess) v.reason = narrow(reason_);
   v.note = narrow(note_);
   v.operator_name = operator_name;
+  if (v.outcome == Outcome::kSuccess) v.manual_disturbance = disturbance_;
   return v;
 }
 
@@ -182,6 +203,14 @@ void VerdictForm::draw(Canvas& c, const std::string& operator_name) const {
   }
   const bool no_reason = outcome_ == Outcome::kSuccess;
   const std::string reason = no_reason ? "(none on a success)" : narrow(reason_);
+  std::string bump = "(a success only)";
+  if (outcome_ == Outcome::kSuccess) {
+    bump.clear();
+    for (int i = 0; i < 3; ++i)
+      bump +=
+          fmt::format("{}{} {}", i == 0 ? "" : "  ",
+                      disturbance_place(disturbance_) == i ? "(•)" : "( )", kDisturbanceWords[i]);
+  }
   struct Line {
     std::string text;
     Style style;
@@ -190,7 +219,8 @@ void VerdictForm::draw(Canvas& c, const std::string& operator_name) const {
   const auto field_line = [&](Field f, const std::string& label, const std::string& value,
                               const std::string& hint) {
     const bool here = field_ == f;
-    const std::string shown = value + (here && f != Field::kOutcome && !no_reason ? "_" : "");
+    const bool typed = f == Field::kReason ? !no_reason : f == Field::kNote;
+    const std::string shown = value + (here && typed ? "_" : "");
     return Line{fmt::format("{} {:<9} {:<40} {}", here ? ">" : " ", label, shown, hint),
                 here ? kBoxField : kBox, true};
   };
@@ -202,6 +232,7 @@ void VerdictForm::draw(Canvas& c, const std::string& operator_name) const {
       {"", kBox, false},
       field_line(Field::kOutcome, "Outcome", choices, "s/f/e or Left/Right"),
       field_line(Field::kReason, "Reason", reason, "Left/Right pick, or type"),
+      field_line(Field::kDisturbance, "Bump/pull", bump, "h/l/n or Left/Right"),
       field_line(Field::kNote, "Note", narrow(note_), "type"),
       {fmt::format("  {:<9} {}", "Operator", operator_name), kBox, false},
       {"", kBox, false},

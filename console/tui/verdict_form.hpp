@@ -1,6 +1,7 @@
 #pragma once
 //! The form in which the operator judges a real-hand trial: the outcome (success, failure,
-//! error), a reason (picked from the words TrialResult uses, or typed) and a note. It is drawn as a
+//! error), a reason (picked from the words TrialResult uses, or typed), on a success the judgement
+//! of a manual bump or pull of the held grasp (not tried, held, lost), and a note. It is drawn as a
 //! dialog over the pane; the console gives it every key but the emergency stop.
 
 #include <cstdint>
@@ -21,7 +22,7 @@ const std::vector<std::string>& reason_words(Outcome outcome);
 
 class VerdictForm {
  public:
-  enum class Field : std::uint8_t { kOutcome = 0, kReason = 1, kNote = 2 };
+  enum class Field : std::uint8_t { kOutcome = 0, kReason = 1, kDisturbance = 2, kNote = 3 };
 
   VerdictForm() = default;
   //! A form for the judge request number about the trial spec, with the hand's measurements.
@@ -52,6 +53,7 @@ class VerdictForm {
   std::wstring reason_;
   std::wstring note_;
   int reason_index_ = -1;  // the word of reason_words() shown, -1 when typed
+  int disturbance_ = -1;   // the manual bump or pull: 1 held, 0 lost, -1 not tried
 };
 
 }  // namespace graspctl::tui

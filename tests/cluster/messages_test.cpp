@@ -31,6 +31,11 @@ TrialSpec example_spec() {
   s.offset_y = 0.0075;
   s.seed = 0x7FFF'FFFF'FFFF'FFFFULL;
   s.params = {{"grasp_stiffness", 110.0}, {"controller.closing_speed", 0.05}};
+  s.disturbance.kind = DisturbanceKind::kBump;
+  s.disturbance.magnitude = 4.5;
+  s.disturbance.duration = 0.03;
+  s.disturbance.move_threshold = 0.004;
+  s.disturbance.recover_time = 0.75;
   return s;
 }
 
@@ -52,9 +57,16 @@ TrialResult example_result() {
   r.metrics.simulated_time = 4.5;
   r.metrics.solver_messages = 17;
   r.metrics.ended_when_decided = true;
+  r.metrics.grasp_epsilon = 0.0421;
+  r.metrics.grasp_volume = 3.5e-7;
+  r.metrics.grasp_contacts = 4;
+  r.metrics.pull_held_force = {3.9, 1.25, kNotSeen, 0.0, 3.9, 2.0};
+  r.metrics.pull_moved = {0, 1, -1, 1, 0, 1};
+  r.metrics.bump_recovered = 1;
   r.timing = {0.21, 0.01, 0.25};
   r.judged_by = "ana";
   r.note = "it turned in the hand";
+  r.manual_disturbance = 0;
   return r;
 }
 
@@ -71,11 +83,25 @@ void expect_same_spec(const TrialSpec& a, const TrialSpec& b) {
     EXPECT_EQ(a.params[i].first, b.params[i].first);
     EXPECT_TRUE(same_double(a.params[i].second, b.params[i].second)) << a.params[i].first;
   }
+  EXPECT_EQ(a.disturbance.kind, b.disturbance.kind);
+  EXPECT_TRUE(same_double(a.disturbance.magnitude, b.disturbance.magnitude));
+  EXPECT_TRUE(same_double(a.disturbance.duration, b.disturbance.duration));
+  EXPECT_TRUE(same_double(a.disturbance.move_threshold, b.disturbance.move_threshold));
+  EXPECT_TRUE(same_double(a.disturbance.recover_time, b.disturbance.recover_time));
 }
 
-// what same_result leaves out: the timing, the verdict and the note
+// what same_result leaves out: the quality, the disturbance, the timing, the verdict and the note
 void expect_same_rest(const TrialResult& a, const TrialResult& b) {
   EXPECT_EQ(a.metrics.ended_when_decided, b.metrics.ended_when_decided);
+  EXPECT_TRUE(same_double(a.metrics.grasp_epsilon, b.metrics.grasp_epsilon));
+  EXPECT_TRUE(same_double(a.metrics.grasp_volume, b.metrics.grasp_volume));
+  EXPECT_EQ(a.metrics.grasp_contacts, b.metrics.grasp_contacts);
+  for (std::size_t k = 0; k < a.metrics.pull_held_force.size(); ++k) {
+    EXPECT_TRUE(same_double(a.metrics.pull_held_force[k], b.metrics.pull_held_force[k])) << k;
+    EXPECT_EQ(a.metrics.pull_moved[k], b.metrics.pull_moved[k]) << k;
+  }
+  EXPECT_EQ(a.metrics.bump_recovered, b.metrics.bump_recovered);
+  EXPECT_EQ(a.manual_disturbance, b.manual_disturbance);
   EXPECT_TRUE(same_double(a.timing.physics, b.timing.physics));
   EXPECT_TRUE(same_double(a.timing.controller, b.timing.controller));
   EXPECT_TRUE(same_double(a.timing.total, b.timing.total));
@@ -126,9 +152,11 @@ TEST(ClusterMessages, TheHeaderAndATrialBodyAreLaidOutAsDocumented) {
   s.offset_y = -2.0;
   s.seed = 0x0102030405060708ULL;
   s.params = {{"k", 0.5}};
+  s.disturbance.kind = DisturbanceKind::kPull6;
   const std::vector<std::byte> b = encode_trial(0x1122334455667788ULL, s);
   const auto at = [&](std::size_t i) { return std::to_integer<unsigned>(b.at(i)); };
-  ASSERT_EQ(b.size(), kHeaderBytes + (4 + 2) + 4 + 1 + 1 + 8 + 8 + 8 + 4 + (4 + 1) + 8);
+  ASSERT_EQ(b.size(),
+            kHeaderBytes + (4 + 2) + 4 + 1 + 1 + 8 + 8 + 8 + 4 + (4 + 1) + 8 + 1 + 8 + 8 + 8 + 8);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 4), "GCTM");
   EXPECT_EQ(at(4) | (at(5) << 8), kMessageLayout);
   EXPECT_EQ(at(6), 3U);  // kind: trial
@@ -146,6 +174,7 @@ TEST(ClusterMessages, TheHeaderAndATrialBodyAreLaidOutAsDocumented) {
   EXPECT_EQ(std::bit_cast<double>(x), 1.0);  // offset_x as IEEE-754 bits
   EXPECT_EQ(at(44), 0x08U);                  // seed, little-endian
   EXPECT_EQ(at(52), 1U);                     // one parameter
+  EXPECT_EQ(at(69), 1U);                     // disturbance kind: pull6, after the parameter
 }
 
 // seeded random specs and results, the count raised by GRASPCTL_PROPERTY_SCALE
@@ -170,6 +199,10 @@ TEST(ClusterMessages, RandomSpecsAndResultsSurviveTheTrip) {
     s.seed = rng();
     for (std::size_t n = rng() % 6; n > 0; --n)
       s.params.emplace_back(text(30), bits());
+    s.disturbance.kind = static_cast<DisturbanceKind>(rng() % 3);
+    for (double* d : {&s.disturbance.magnitude, &s.disturbance.duration,
+                      &s.disturbance.move_threshold, &s.disturbance.recover_time})
+      *d = bits();
     const std::uint64_t seq = rng();
     const Message ms = decode(encode_trial(seq, s));
     ASSERT_EQ(ms.sequence, seq);
@@ -190,6 +223,15 @@ TEST(ClusterMessages, RandomSpecsAndResultsSurviveTheTrip) {
     m.first_contact_finger = static_cast<int>(rng());
     m.solver_messages = static_cast<int>(rng());
     m.ended_when_decided = rng() % 2 == 1;
+    m.grasp_epsilon = bits();
+    m.grasp_volume = bits();
+    m.grasp_contacts = static_cast<int>(rng());
+    for (std::size_t k = 0; k < m.pull_held_force.size(); ++k) {
+      m.pull_held_force[k] = bits();
+      m.pull_moved[k] = static_cast<int>(rng());
+    }
+    m.bump_recovered = static_cast<int>(rng());
+    r.manual_disturbance = static_cast<int>(rng());
     r.judged_by = text(64);
     r.note = text(200);
     const Message mr = decode(encode_result(seq, r));
@@ -230,7 +272,7 @@ TEST(ClusterMessages, ForeignOrMalformedMessagesAreRefusedNamingTheField) {
     return b;
   };
   expect_refused(with(trial, 0, 'X'), "not a graspctl cluster message");
-  expect_refused(with(trial, 4, kMessageLayout + 1), "layout version 2");
+  expect_refused(with(trial, 4, kMessageLayout + 1), "layout version 3");
   expect_refused(with(trial, 6, 0), "unknown kind 0");
   expect_refused(with(trial, 6, 9), "unknown kind 9");
   expect_refused(with(trial, 7, 1), "reserved byte");
@@ -242,6 +284,8 @@ TEST(ClusterMessages, ForeignOrMalformedMessagesAreRefusedNamingTheField) {
   std::vector<std::byte> longer = trial;
   longer.push_back(std::byte{0});
   expect_refused(longer, "1 byte left after its last field");
+  // the disturbance kind: the byte after the last parameter, 33 bytes from the end
+  expect_refused(with(trial, trial.size() - 33, 3), "field disturbance kind");
 
   const std::vector<std::byte> result = encode_result(2, example_result());
   expect_refused(with(result, kHeaderBytes, 3), "field outcome");

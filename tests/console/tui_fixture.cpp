@@ -41,6 +41,9 @@ StoredResult result(bool success) {
   r.contact_times_s = "[]";
   r.grasp_forces_n = "[]";
   r.simulated_time_s = 3.0;
+  // a grasp held has some quality; a lost one has nothing left to measure
+  r.grasp_epsilon = success ? 0.025 : 0.0;
+  r.grasp_contacts = success ? 2 : 0;
   return r;
 }
 

@@ -174,28 +174,53 @@ TEST(VerdictForm, AsksForAnOutcomeAndAReasonUnlessItIsASuccess) {
   EXPECT_EQ(v.reason, "fell_over");
   EXPECT_EQ(v.note, "touched the rim, fell");
   EXPECT_EQ(v.operator_name, "ana");
-  // a success has no reason: the field is skipped and the verdict has none
+  EXPECT_EQ(v.manual_disturbance, -1);  // a failure has no grasp to bump or pull
+  // a success has no reason: the field is skipped and the verdict has none; the operator judges
+  // a manual bump or pull of the held grasp instead
   f.handle(Key::of(Key::Kind::kUp));
   f.handle(Key::of(Key::Kind::kUp));
   ASSERT_EQ(f.field(), VerdictForm::Field::kOutcome);
   f.handle(Key::character(U's'));
   f.handle(Key::of(Key::Kind::kDown));
+  ASSERT_EQ(f.field(), VerdictForm::Field::kDisturbance);
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, -1);  // not tried until the operator says so
+  f.handle(Key::character(U'h'));
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, 1);
+  f.handle(Key::of(Key::Kind::kRight));
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, 0);
+  f.handle(Key::of(Key::Kind::kRight));
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, -1);
+  f.handle(Key::character(U'l'));
+  f.handle(Key::of(Key::Kind::kDown));
   EXPECT_EQ(f.field(), VerdictForm::Field::kNote);
   ASSERT_TRUE(f.handle(Key::of(Key::Kind::kEnter)));
   EXPECT_EQ(f.verdict("ana").reason, "");
   EXPECT_EQ(f.verdict("ana").note, "touched the rim, fell");
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, 0);
+  // back to a failure, the judgement goes: there was no grasp to test
+  f.handle(Key::of(Key::Kind::kUp));
+  f.handle(Key::of(Key::Kind::kUp));
+  ASSERT_EQ(f.field(), VerdictForm::Field::kOutcome);
+  f.handle(Key::character(U'f'));
+  f.handle(Key::of(Key::Kind::kDown));
+  ASSERT_EQ(f.field(), VerdictForm::Field::kReason);
+  f.handle(Key::of(Key::Kind::kRight));
+  EXPECT_EQ(f.verdict("ana").manual_disturbance, -1);
+  f.handle(Key::of(Key::Kind::kDown));
+  EXPECT_EQ(f.field(), VerdictForm::Field::kNote);  // the bump or pull's field is skipped
 }
 
 TEST(VerdictForm, RandomKeysNeverLeaveAnInvalidVerdict) {
   // whatever the keys, a verdict that the form hands out has an outcome and, unless it is a
-  // success, a one-word reason
+  // success, a one-word reason and no judgement of a bump or pull
   std::mt19937 rng(20261213);
   const std::vector<Key> keys{
       Key::of(Key::Kind::kUp),        Key::of(Key::Kind::kDown),  Key::of(Key::Kind::kLeft),
       Key::of(Key::Kind::kRight),     Key::of(Key::Kind::kTab),   Key::of(Key::Kind::kBackTab),
       Key::of(Key::Kind::kBackspace), Key::of(Key::Kind::kEnter), Key::character(U's'),
       Key::character(U'f'),           Key::character(U'e'),       Key::character(U' '),
-      Key::character(U'x'),           Key::character(U'_'),       Key::character(U'é')};
+      Key::character(U'x'),           Key::character(U'_'),       Key::character(U'é'),
+      Key::character(U'h'),           Key::character(U'l'),       Key::character(U'n')};
   int successes = 0;
   int others = 0;
   for (int round = 0; round < 200; ++round) {
@@ -214,6 +239,7 @@ TEST(VerdictForm, RandomKeysNeverLeaveAnInvalidVerdict) {
         EXPECT_TRUE(v.reason.empty());
       } else {
         ++others;
+        EXPECT_EQ(v.manual_disturbance, -1);
         ASSERT_FALSE(v.reason.empty());
         EXPECT_EQ(v.reason.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_"),
                   std::string::npos)

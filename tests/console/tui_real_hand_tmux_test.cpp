@@ -159,7 +159,7 @@ TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
   ASSERT_TRUE(t.wait_for_all({"PLACE THE OBJECT", "x +30 mm, y +0 mm"}, {}, 30s)) << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_text("Judge the trial", 30s)) << t.screen();
-  t.keys({"s", "Down"});
+  t.keys({"s", "Down", "Down"});
   t.type("half typed");
   t.keys({"F12"});
   ASSERT_TRUE(t.wait_for_text("EMERGENCY STOP (F12)")) << t.screen();
@@ -227,6 +227,19 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
                     "fig5-mini", "--out", (dir / "cli.png").string()});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(read_file(dir / "cli.png") == bytes) << "the console's PNG differs from export map's";
+  // e: the grasp quality of the same setting, the picture of export quality
+  t.keys({"e"});
+  const auto quality = dir / "fig5-mini-glue_stick-2f-top-quality.png";
+  ASSERT_TRUE(t.wait_for_all({"Write the grasp quality of glue_s", quality.filename().string()}))
+      << t.screen();
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_all({"Wrote ", "quality.png (1200x800)"}, {}, 30s)) << t.screen();
+  const ProcessResult q =
+      run_graspctl({"export", "quality", "--db", (dir / "trials.db").string(), "--campaign",
+                    "fig5-mini", "--out", (dir / "cli-quality.png").string()});
+  ASSERT_EQ(q.status, 0) << q.err;
+  EXPECT_TRUE(read_file(dir / "cli-quality.png") == read_file(quality))
+      << "the console's quality PNG differs from export quality's";
   // a file that cannot be written is an error on the status line, and the console goes on
   t.keys({"p"});
   ASSERT_TRUE(t.wait_for_text("as PNG to:")) << t.screen();

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "storage/schema.hpp"
 #include "tests/reliability/child.hpp"
 #include "tests/support/process.hpp"
 
@@ -121,17 +122,29 @@ TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
   RecordProperty("resume_seconds", fmt::format("{:.1f}", resume.seconds));
 }
 
-// the reference file as a graspctl of schema version 4 left it (version 5 only added tables)
-void make_version4(const std::filesystem::path& db) {
-  sql_exec(db,
-           "DROP INDEX trials_by_run_order; DROP TABLE claims; DROP TABLE runners; PRAGMA "
-           "user_version = 4;");
+// the columns that schema version 6 added to results
+constexpr const char* kVersion6Columns[] = {
+    "grasp_epsilon",      "grasp_volume",  "grasp_contacts", "disturbance",
+    "disturbance_passed", "pull_plus_x_n", "pull_minus_x_n", "pull_plus_y_n",
+    "pull_minus_y_n",     "pull_plus_z_n", "pull_minus_z_n"};
+
+// the reference file as a graspctl of schema version 5 left it: version 6 only added columns to
+// results (none of the reference's old trials would have them) and showed them in the view,
+// whose version 5 text is the one version 4 created
+void make_version5(const std::filesystem::path& db) {
+  std::string sql = "DROP VIEW trial_results;";
+  for (const char* column : kVersion6Columns)
+    sql += fmt::format(" ALTER TABLE results DROP COLUMN {};", column);
+  const std::string_view v4 = schema::migration(4);
+  sql += std::string(v4.substr(v4.find("CREATE VIEW")));
+  sql += " PRAGMA user_version = 5;";
+  sql_exec(db, sql);
 }
 
 TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
   const std::filesystem::path db = here_ / "old.db";
   std::filesystem::copy_file(reference(), db);
-  ASSERT_NO_FATAL_FAILURE(make_version4(db));
+  ASSERT_NO_FATAL_FAILURE(make_version5(db));
   // how long a run that only migrates (every trial is done) takes
   double migrating_run_s = 0.0;
   {
@@ -139,7 +152,7 @@ TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
     std::filesystem::copy_file(db, probe);
     const Timed t = run_with_deadline(run_args(probe.string()));
     ASSERT_EQ(t.status, 0) << t.err;
-    EXPECT_EQ(count_of(probe, "PRAGMA user_version"), 5);
+    EXPECT_EQ(count_of(probe, "PRAGMA user_version"), 6);
     migrating_run_s = t.seconds;
   }
   std::mt19937 rng(5);
@@ -154,20 +167,23 @@ TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
     ASSERT_TRUE(run.wait(std::chrono::seconds(30)).has_value());
     ASSERT_EQ(integrity(db), "ok") << "after kill " << kill;
     const long long version = count_of(db, "PRAGMA user_version");
-    const long long tables =
-        count_of(db, "SELECT count(*) FROM sqlite_schema WHERE name IN ('runners', 'claims')");
-    ASSERT_TRUE((version == 4 && tables == 0) || (version == 5 && tables == 2))
-        << "version " << version << " with " << tables << " of its tables, kill " << kill;
-    if (version == 5) {
+    const long long columns = count_of(
+        db,
+        "SELECT count(*) FROM pragma_table_info('results') WHERE name LIKE 'pull_%' OR name "
+        "LIKE 'grasp_%' OR name LIKE 'disturbance%'");
+    // results has grasp_forces_n and grasp_tilt_deg from before
+    ASSERT_TRUE((version == 5 && columns == 2) || (version == 6 && columns == 13))
+        << "version " << version << " with " << columns << " such columns, kill " << kill;
+    if (version == 6) {
       ++migrated_before;
       // migrated: make it old again, so that the next kill meets a migration too
-      ASSERT_NO_FATAL_FAILURE(make_version4(db));
+      ASSERT_NO_FATAL_FAILURE(make_version5(db));
     }
     EXPECT_EQ(result_rows(db), reference_rows_) << "after kill " << kill;
   }
   const Timed resume = run_with_deadline(run_args(db.string()));
   ASSERT_EQ(resume.status, 0) << resume.err;
-  EXPECT_EQ(count_of(db, "PRAGMA user_version"), 5);
+  EXPECT_EQ(count_of(db, "PRAGMA user_version"), 6);
   EXPECT_EQ(result_rows(db), reference_rows_);
   RecordProperty("migrating_run_seconds", fmt::format("{:.2f}", migrating_run_s));
   RecordProperty("kills_after_the_migration", migrated_before);

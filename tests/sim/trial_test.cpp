@@ -101,17 +101,18 @@ TEST(Trial, SoftFingertipsHoldTheObjectsPoseInTheHand) {
 // The grasp's quality comes from the fingers' contacts at the end: a held 2-finger grasp of soft
 // fingertips is force closure (their skin resists the twist about the line between them; with
 // point fingertips the same grasp is not), a trial that misses the object has no contact and
-// epsilon 0, and without asking nothing is measured and nothing else changes.
-TEST(Trial, MeasuresTheGraspsQualityFromItsContactsWhenAsked) {
+// epsilon 0, and switched off nothing is measured and nothing else changes.
+TEST(Trial, MeasuresTheGraspsQualityFromItsContacts) {
   const TrialSpec spec = stick_spec(Approach::kTop, Strategy::kAdaptive, 0.0, 0.0, 2);
-  TrialOptions asked;
-  asked.grasp_quality = true;
+  const TrialOptions asked;
   const TrialResult held = run_trial(spec, asked);
   ASSERT_EQ(held.outcome, Outcome::kSuccess) << held.failure_reason;
   EXPECT_GE(held.metrics.grasp_contacts, 2);
   EXPECT_GT(held.metrics.grasp_epsilon, 0.0);
   EXPECT_GT(held.metrics.grasp_volume, 0.0);
-  const TrialResult plain = run_trial(spec);
+  TrialOptions off;
+  off.grasp_quality = false;
+  const TrialResult plain = run_trial(spec, off);
   EXPECT_TRUE(same_bits(held, plain));
   EXPECT_TRUE(std::isnan(plain.metrics.grasp_epsilon));
   EXPECT_EQ(plain.metrics.grasp_contacts, -1);
@@ -142,43 +143,53 @@ TEST(Trial, DisturbsASuccessfulGraspAfterTheHoldWithoutChangingItsOutcome) {
   EXPECT_TRUE(std::isnan(plain.metrics.pull_held_force[0]));
   EXPECT_EQ(plain.metrics.bump_recovered, -1);
 
-  TrialOptions pull;
+  TrialSpec pull = spec;
   pull.disturbance.kind = DisturbanceKind::kPull6;
-  const TrialResult pulled = run_trial(spec, pull);
+  const TrialResult pulled = run_trial(pull);
   EXPECT_TRUE(same_bits(pulled, plain));
   const double peak = 10.0 * 0.040 * 9.81;
   for (std::size_t k = 0; k < kPullDirections.size(); ++k) {
     EXPECT_GT(pulled.metrics.pull_held_force[k], 0.0) << kPullDirections[k];
     EXPECT_LE(pulled.metrics.pull_held_force[k], peak + 1e-9) << kPullDirections[k];
+    EXPECT_EQ(pulled.metrics.pull_moved[k], pulled.metrics.pull_held_force[k] < peak ? 1 : 0)
+        << kPullDirections[k];
   }
+  EXPECT_EQ(disturbance_passed(DisturbanceKind::kPull6, pulled.metrics),
+            std::none_of(pulled.metrics.pull_moved.begin(), pulled.metrics.pull_moved.end(),
+                         [](int moved) { return moved == 1; }));
+  EXPECT_FALSE(disturbance_passed(DisturbanceKind::kPull6, plain.metrics).has_value());
 
-  TrialOptions bump;
+  TrialSpec bump = spec;
   bump.disturbance.kind = DisturbanceKind::kBump;
-  const TrialResult light = run_trial(spec, bump);
+  const TrialResult light = run_trial(bump);
   EXPECT_TRUE(same_bits(light, plain));
   EXPECT_EQ(light.metrics.bump_recovered, 1);
-  bump.disturbance.magnitude = 30.0;
-  EXPECT_EQ(run_trial(spec, bump).metrics.bump_recovered, 0);
+  EXPECT_EQ(disturbance_passed(DisturbanceKind::kBump, light.metrics), true);
+  TrialSpec hard = bump;
+  hard.disturbance.magnitude = 30.0;
+  const TrialResult knocked = run_trial(hard);
+  EXPECT_EQ(knocked.metrics.bump_recovered, 0);
+  EXPECT_EQ(disturbance_passed(DisturbanceKind::kBump, knocked.metrics), false);
 
   // a stop during the bump's wait keeps the lift's outcome and leaves the bump without a result
   std::atomic<bool> stop{false};
-  TrialOptions stopped = bump;
-  stopped.disturbance = {};
-  stopped.disturbance.kind = DisturbanceKind::kBump;
+  TrialOptions stopped;
   stopped.stop = &stop;
   stopped.observer = [&](const TrialCycle& c) {
     if (c.time > plain.metrics.simulated_time + 0.1) stop = true;
   };
-  const TrialResult cut = run_trial(spec, stopped);
+  const TrialResult cut = run_trial(bump, stopped);
   EXPECT_TRUE(stop.load());
   EXPECT_EQ(cut.outcome, Outcome::kSuccess);
   EXPECT_EQ(cut.metrics.bump_recovered, -1);
 
-  const TrialSpec tilted = stick_spec(Approach::kTop, Strategy::kNonAdaptive, 0.03, 0.0, 1);
-  const TrialResult failed = run_trial(tilted, pull);
+  TrialSpec tilted = stick_spec(Approach::kTop, Strategy::kNonAdaptive, 0.03, 0.0, 1);
+  tilted.disturbance = pull.disturbance;
+  const TrialResult failed = run_trial(tilted);
   ASSERT_EQ(failed.outcome, Outcome::kFailure);
   EXPECT_TRUE(std::isnan(failed.metrics.pull_held_force[0]));
-  EXPECT_EQ(run_trial(tilted, bump).metrics.bump_recovered, -1);
+  tilted.disturbance = bump.disturbance;
+  EXPECT_EQ(run_trial(tilted).metrics.bump_recovered, -1);
 }
 
 // A trial's named parameters act on its own world: the non-adaptive 2-finger grasp 20 mm off

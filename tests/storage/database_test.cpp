@@ -166,10 +166,12 @@ TEST(Database, Version1FileMigratesAndKeepsItsRows) {
   TrialStore store(db);
   const QueryResult q = store.query("old", {});
   EXPECT_EQ(q.columns, trial_results_columns());
-  EXPECT_EQ(q.columns.back(), "judged_by");
+  const auto judged = static_cast<std::size_t>(
+      std::find(q.columns.begin(), q.columns.end(), "judged_by") - q.columns.begin());
+  ASSERT_LT(judged, q.columns.size());
   ASSERT_EQ(q.rows.size(), 2u);
-  EXPECT_EQ(q.rows[0].back(), SqlValue(nullptr));
-  EXPECT_EQ(q.rows[1].back(), SqlValue(std::string("bea")));
+  EXPECT_EQ(q.rows[0][judged], SqlValue(nullptr));
+  EXPECT_EQ(q.rows[1][judged], SqlValue(std::string("bea")));
   EXPECT_EQ(q.rows[0][3], SqlValue(std::string("ana")));  // the campaign's operator
   const auto kept = store.trials_of_cell(1, {"glue_stick", 2, "top"}, 5.0, 0.0);
   EXPECT_EQ(kept[1].result->judged_by, "bea");
@@ -254,6 +256,15 @@ QueryResult without_null_column(QueryResult q, const std::string& column) {
   return without_column(std::move(q), column, SqlValue(nullptr));
 }
 
+// the same for the columns that version 6 added to results and the view
+QueryResult without_version6_columns(QueryResult q) {
+  for (const char* column : {"grasp_epsilon", "grasp_volume", "grasp_contacts", "disturbance",
+                             "disturbance_passed", "pull_plus_x_n", "pull_minus_x_n",
+                             "pull_plus_y_n", "pull_minus_y_n", "pull_plus_z_n", "pull_minus_z_n"})
+    q = without_null_column(std::move(q), column);
+  return q;
+}
+
 // what a trial of a campaign without a sweep keeps in trials.params (version 4 on)
 const SqlValue kNothingSwept = std::string("{}");
 
@@ -283,12 +294,13 @@ TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
   EXPECT_EQ(trials.columns, before[1].columns);
   EXPECT_EQ(trials.rows, before[1].rows);
   const QueryResult results = raw_rows(path, kTables[2]);
-  const QueryResult after_results = without_null_column(results, "grasp_tilt_deg");
+  const QueryResult after_results =
+      without_version6_columns(without_null_column(results, "grasp_tilt_deg"));
   EXPECT_EQ(after_results.columns, before[2].columns);
   EXPECT_EQ(after_results.rows, before[2].rows);
   const QueryResult view = raw_rows(path, kTables[3]);
-  const QueryResult after_view =
-      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept);
+  const QueryResult after_view = without_version6_columns(
+      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept));
   EXPECT_EQ(after_view.columns, before[3].columns);
   EXPECT_EQ(after_view.rows, before[3].rows);
   // the view's columns are the documented ones, the tilt when grasped beside the final tilt
@@ -379,9 +391,84 @@ TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
   ASSERT_NE(seed, view.columns.end());
   EXPECT_EQ(*(seed + 1), "params");
   ASSERT_EQ(view.rows.size(), 2u);
-  QueryResult first = without_column(view, "params", kNothingSwept);
+  QueryResult first = without_version6_columns(without_column(view, "params", kNothingSwept));
   first.rows.resize(1);
   EXPECT_EQ(first.rows, view_before.rows);
+}
+
+// a database file as a graspctl of schema version 5 wrote it: a campaign of two trials, one
+// finished
+void write_version5_file(const std::filesystem::path& path) {
+  std::string sql;
+  for (int v = 1; v <= 5; ++v)
+    sql += std::string(schema::migration(v));
+  sql += fmt::format(R"sql(
+PRAGMA application_id = {};
+PRAGMA user_version = 5;
+INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
+  VALUES (1, 'five', 1, 'ana', 'sim', 'grid', 10.0, '{{}}');
+INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 10.0, 0.0, 0, 3, '{{}}');
+INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 10.0, 0.0, 0, 3,
+                           '{{}}');
+INSERT INTO results (trial_id, outcome, finished_at, lift_height_mm, grasp_tilt_deg)
+  VALUES (1, 'success', '2026-03-04T05:06:07.890Z', 99.0, 1.5);
+)sql",
+                     kApplicationId);
+  test::write_raw_database(path, sql);
+}
+
+// Version 6 adds the grasp's quality and the disturbance test: NULL on every old row, shown in
+// the view after judged_by, and a new result keeps every one of them, NULL where not measured.
+TEST(Database, Version5FileGetsTheQualityColumnsAndKeepsItsRows) {
+  TempDir dir;
+  const auto path = dir / "v5.db";
+  write_version5_file(path);
+  const QueryResult view_before = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
+  ASSERT_EQ(view_before.rows.size(), 1u);
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
+    StoredResult r = test::finished_result("success");
+    r.grasp_epsilon = 0.0125;
+    r.grasp_volume = 2.5e-6;
+    r.grasp_contacts = 3;
+    r.disturbance = "pull6";
+    r.disturbance_passed = false;
+    r.pull_held_n = {3.5, 1.25, 3.5, 3.5, 3.5, StoredResult::kNoPull};
+    EXPECT_TRUE(TrialStore(db).store_result(2, r));
+    // a value outside what the column holds is refused by the database itself
+    EXPECT_THROW(db.exec("UPDATE results SET disturbance = 'shake' WHERE trial_id = 1"),
+                 StorageError);
+    EXPECT_THROW(db.exec("UPDATE results SET disturbance_passed = 2 WHERE trial_id = 1"),
+                 StorageError);
+  }
+  const QueryResult view = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
+  EXPECT_EQ(view.columns, trial_results_columns());
+  const auto judged = std::find(view.columns.begin(), view.columns.end(), "judged_by");
+  ASSERT_NE(judged, view.columns.end());
+  EXPECT_EQ(*(judged + 1), "grasp_epsilon");
+  QueryResult old = view;
+  old.rows.resize(1);
+  old = without_version6_columns(old);
+  EXPECT_EQ(old.columns, view_before.columns);
+  EXPECT_EQ(old.rows, view_before.rows);
+
+  Database ro = Database::open(path, Database::Mode::kReadOnly);
+  const auto cell = TrialStore(ro).trials_of_cell(1, {"glue_stick", 2, "top"}, 10.0, 0.0);
+  ASSERT_EQ(cell.size(), 2u);
+  ASSERT_TRUE(cell[0].result && cell[1].result);
+  EXPECT_TRUE(std::isnan(cell[0].result->grasp_epsilon));
+  EXPECT_FALSE(cell[0].result->grasp_contacts.has_value());
+  EXPECT_TRUE(cell[0].result->disturbance.empty());
+  EXPECT_FALSE(cell[0].result->disturbance_passed.has_value());
+  const StoredResult& r = *cell[1].result;
+  EXPECT_DOUBLE_EQ(r.grasp_epsilon, 0.0125);
+  EXPECT_DOUBLE_EQ(r.grasp_volume, 2.5e-6);
+  EXPECT_EQ(r.grasp_contacts, 3);
+  EXPECT_EQ(r.disturbance, "pull6");
+  EXPECT_EQ(r.disturbance_passed, false);
+  EXPECT_DOUBLE_EQ(r.pull_held_n[1], 1.25);
+  EXPECT_TRUE(std::isnan(r.pull_held_n[5]));
 }
 
 TEST(Database, ReadOnlyConnectionCannotWrite) {

@@ -218,7 +218,7 @@ TEST(Migration, Version4FileGetsRunnersAndClaimsAndKeepsItsRows) {
   ASSERT_NO_FATAL_FAILURE(write_version4_file(path));
   EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
   Database db = Database::open(path, Database::Mode::kReadWrite);
-  EXPECT_EQ(db.schema_version(), 5);
+  EXPECT_EQ(db.schema_version(), kSchemaVersion);
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM sqlite_schema WHERE name IN ('runners', "
                           "'claims', 'trials_by_run_order')"),
             3);

@@ -1,10 +1,11 @@
 graspctl_test(trials_tests
-  SOURCES campaign_test.cpp runner_test.cpp statistics_test.cpp sweep_test.cpp
+  SOURCES campaign_test.cpp quality_summary_test.cpp runner_test.cpp statistics_test.cpp
+    sweep_test.cpp
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   # 36 grasp plans, seconds each under the sanitizers (Release pass only)
   LONG Campaign.EveryPaperObjectGraspCanBePlanned)
 graspctl_test(trials_cli_tests
-  SOURCES campaign_cli_test.cpp sweep_cli_test.cpp
+  SOURCES campaign_cli_test.cpp quality_cli_test.cpp sweep_cli_test.cpp
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   SQLite::SQLite3
   LABELS integration

@@ -125,6 +125,10 @@ TEST(Campaign, GridAxisIncludesBothEnds) {
   EXPECT_DOUBLE_EQ(a[6], 0.3);
 }
 
+std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+  return text.replace(text.find(from), from.size(), to);
+}
+
 TEST(Campaign, PlanJsonIsCanonical) {
   const Campaign a = Campaign::from_toml(kFull, "a.toml");
   std::string reordered = kFull;
@@ -136,6 +140,31 @@ TEST(Campaign, PlanJsonIsCanonical) {
   std::string changed = kFull;
   changed.replace(changed.find("step_mm = 5"), 11, "step_mm = 2.5");
   EXPECT_NE(a.plan_json(), Campaign::from_toml(changed, "c.toml").plan_json());
+}
+
+// [disturbance]: read into SI units, kept in the plan only when there is one; the plan of a
+// campaign without it is the same text as before the table existed
+TEST(Campaign, DisturbanceTableIsReadAndPlanned) {
+  const std::string sim = replace_first(kFull, "can:can0", "sim");
+  const Campaign plain = Campaign::from_toml(sim, "c.toml");
+  EXPECT_EQ(plain.disturbance.kind, DisturbanceKind::kNone);
+  EXPECT_EQ(plain.plan_json().find("disturbance"), std::string::npos);
+  const Campaign pulled = Campaign::from_toml(
+      sim + "\n[disturbance]\nkind = \"pull6\"\nmagnitude = 4\nmove_threshold_mm = 3\n", "c.toml");
+  EXPECT_EQ(pulled.disturbance.kind, DisturbanceKind::kPull6);
+  EXPECT_DOUBLE_EQ(pulled.disturbance.magnitude, 4.0);
+  EXPECT_DOUBLE_EQ(pulled.disturbance.move_threshold, 0.003);
+  EXPECT_EQ(pulled.disturbance.duration, 0.0);  // the kind's default
+  EXPECT_DOUBLE_EQ(pulled.disturbance.recover_time, DisturbanceParams{}.recover_time);
+  EXPECT_NE(pulled.plan_json(), plain.plan_json());
+  EXPECT_NE(pulled.plan_json().find(R"("disturbance":{"duration_s":0.0,"kind":"pull6")"),
+            std::string::npos)
+      << pulled.plan_json();
+  const Campaign bumped = Campaign::from_toml(
+      sim + "\n[disturbance]\nkind = \"bump\"\nduration_s = 0.05\nrecover_time_s = 1\n", "c.toml");
+  EXPECT_EQ(bumped.disturbance.kind, DisturbanceKind::kBump);
+  EXPECT_DOUBLE_EQ(bumped.disturbance.duration, 0.05);
+  EXPECT_DOUBLE_EQ(bumped.disturbance.recover_time, 1.0);
 }
 
 struct BadCase {
@@ -201,6 +230,17 @@ TEST(Campaign, MistakesAreRefusedWithFileLineAndColumn) {
            "[[grasps]]\nobject = \"glue_stick\"\nobjects = [\"mug\"]\nforms = [2]\n"
            "approaches = [\"top\"]\n",
        "grasps[0].objects: give either object = \"ID\" or objects = [...], not both"},
+      {"disturbance on a hand", kFull + std::string("[disturbance]\nkind = \"bump\"\n"),
+       "c.toml:21:1: disturbance: backend 'can:can0' is a hand"},
+      {"disturbance kind", replace(kFull, "can:can0", "sim") + "[disturbance]\nkind = \"none\"\n",
+       "c.toml:22:8: disturbance.kind: expected \"pull6\" or \"bump\", found \"none\""},
+      {"disturbance magnitude",
+       replace(kFull, "can:can0", "sim") + "[disturbance]\nkind = \"pull6\"\nmagnitude = -1\n",
+       "c.toml:23:13: disturbance.magnitude: disturbance magnitude: expected 0.1 to 100"},
+      {"disturbance threshold",
+       replace(kFull, "can:can0", "sim") +
+           "[disturbance]\nkind = \"pull6\"\nmove_threshold_mm = 80\n",
+       "disturbance.move_threshold_mm: disturbance move_threshold: expected 0.0001 to 0.05 m"},
       {"too many trials",
        replace(replace(kFull, "repetitions = 3", "repetitions = 1000"), "step_mm = 5",
                "step_mm = 0.1"),

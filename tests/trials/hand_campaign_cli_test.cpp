@@ -28,6 +28,7 @@ constexpr const char* kPlace = "Enter to run the trial";
 constexpr const char* kOutcome = "outcome s(uccess)";
 constexpr const char* kReason = "reason (";
 constexpr const char* kNote = "note (Enter for none)";
+constexpr const char* kManual = "a manual bump or pull";
 
 const std::string kPlan = rehearsal_campaign();
 
@@ -50,14 +51,14 @@ struct Files {
 TEST(HandCampaignCli, TheOperatorsAnswersAreStoredWithTheOperatorsName) {
   Files f;
   // trial 1 a failure with its reason and note (and a stray Enter while the fingers close, which
-  // answers nothing), trial 2 a success with the whole verdict typed at once
+  // answers nothing), trial 2 a success with the whole verdict typed at once: a manual pull held
   const auto r = run_graspctl_with_operator(f.run_args({"--operator", "bea"}),
                                             {{kPlace, "\n\n"},
                                              {kOutcome, "f\n"},
                                              {kReason, "slid_out\n"},
                                              {kNote, "it turned in the hand\n"},
                                              {kPlace, "\n"},
-                                             {kOutcome, "s\n\n"}});
+                                             {kOutcome, "s\nh\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("(ignored: typed while no question was asked)"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("all 2 trials done, adaptive 1/2"), std::string::npos) << r.out;
@@ -74,6 +75,16 @@ TEST(HandCampaignCli, TheOperatorsAnswersAreStoredWithTheOperatorsName) {
             1);
   EXPECT_EQ(f.count("SELECT count(*) FROM trial_results WHERE first_contact_finger IS NOT NULL "
                     "AND lift_height_mm IS NULL"),
+            2);
+  // the operator's manual pull is the success's disturbance; a hand measures no grasp quality
+  EXPECT_EQ(f.count("SELECT count(*) FROM trial_results WHERE offset_x_mm = 10 AND disturbance = "
+                    "'manual' AND disturbance_passed = 1 AND pull_plus_x_n IS NULL"),
+            1);
+  EXPECT_EQ(f.count("SELECT count(*) FROM trial_results WHERE offset_x_mm = 0 AND disturbance IS "
+                    "NULL AND disturbance_passed IS NULL"),
+            1);
+  EXPECT_EQ(f.count("SELECT count(*) FROM trial_results WHERE grasp_epsilon IS NULL AND "
+                    "grasp_volume IS NULL AND grasp_contacts IS NULL"),
             2);
 
   // summary and query show who judged
@@ -94,11 +105,16 @@ TEST(HandCampaignCli, WithoutAnOperatorOptionTheCampaignsOperatorJudges) {
   const auto r =
       run_graspctl_with_operator(f.run_args(), {{kPlace, "\n"},
                                                 {kOutcome, "s\n"},
+                                                {kManual, "x\nl\n"},
                                                 {kNote, "\n"},
                                                 {kPlace, "\n"},
                                                 {kOutcome, "e\nslipped off the table\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE judged_by = 'ana'"), 2);
+  // an answer that is none of h, l and Enter is asked again; l: the grasp did not hold
+  EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE disturbance = 'manual' AND "
+                    "disturbance_passed = 0"),
+            1);
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE outcome = 'error' AND failure_reason = "
                     "'slipped off the table'"),
             1);
@@ -118,7 +134,7 @@ TEST(HandCampaignCli, AStopStoresNothingAndTheSameCommandResumes) {
   EXPECT_EQ(f.count("SELECT count(*) FROM results"), 0);
   // resumed: both trials run now
   r = run_graspctl_with_operator(
-      f.run_args(), {{kPlace, "\n"}, {kOutcome, "s\n\n"}, {kPlace, "\n"}, {kOutcome, "s\n\n"}});
+      f.run_args(), {{kPlace, "\n"}, {kOutcome, "s\n\n\n"}, {kPlace, "\n"}, {kOutcome, "s\n\n\n"}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("0 of 2 trials done, resuming"), std::string::npos) << r.err;
   EXPECT_EQ(f.count("SELECT count(*) FROM results WHERE outcome = 'success'"), 2);
