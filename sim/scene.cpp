@@ -151,6 +151,8 @@ struct Scene::Impl {
   // per-step contacts on finger links, preallocated
   std::vector<dJointFeedback> feedback;
   std::vector<FingerContactRecord> records;
+  // the palm's contacts with the object in the last step (for the grasp's quality)
+  std::vector<ObjectContact> palm_records;
 
   // scripted palm motion
   Eigen::Vector3d palm_velocity = Eigen::Vector3d::Zero();
@@ -606,12 +608,18 @@ int& load_of(StepLoad& load, const GeomTag& a, const GeomTag& b) {
   return load.finger_other;
 }
 
+bool is_palm_on_object(const GeomTag& a, const GeomTag& b) {
+  return (a.owner == Owner::kPalm && b.owner == Owner::kObject) ||
+         (a.owner == Owner::kObject && b.owner == Owner::kPalm);
+}
+
 }  // namespace
 
 void Scene::collide() noexcept {
   Impl& m = *impl_;
   dJointGroupEmpty(m.contacts.get());
   m.records.clear();
+  m.palm_records.clear();
   CollideContext ctx{&m, hand_, &physics_, {}};
   for (int f = 0; f < hand_->finger_count(); ++f)
     ctx.load.fingers += mounted(f) ? 1 : 0;
@@ -702,6 +710,16 @@ void Scene::collide() noexcept {
         dJointSetFeedback(j, r.feedback);
         im.records.push_back(r);
       }
+      if (is_palm_on_object(*ta, *tb) && im.palm_records.size() < kMaxFingerContacts) {
+        ObjectContact pc;
+        pc.point = to_eigen(ct.geom.pos);
+        // ODE's normal points into geom 1 (from b towards a): into the object when it is a
+        const Eigen::Vector3d n_ba = to_eigen(ct.geom.normal);
+        pc.normal = (ta->owner == Owner::kObject ? n_ba : Eigen::Vector3d(-n_ba)).normalized();
+        pc.friction = mu;
+        pc.torsion = 2.0 / 3.0 * mu * c.physics->finger_patch_radius;
+        im.palm_records.push_back(pc);
+      }
     }
   };
   dSpaceCollide(m.space.get(), &ctx, near);
@@ -774,6 +792,8 @@ std::vector<ObjectContact> Scene::object_contacts() const {
     c.torsion = 2.0 / 3.0 * r.mu * physics_.finger_patch_radius;
     out.push_back(c);
   }
+  // the palm's, finger -1: the palm is as much a part of the grasp as a finger
+  out.insert(out.end(), impl_->palm_records.begin(), impl_->palm_records.end());
   return out;
 }
 

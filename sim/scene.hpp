@@ -66,7 +66,7 @@ struct FingerContact {
 
 //! One point where a finger touched the object in the last step, as a grasp's quality reads it.
 struct ObjectContact {
-  int finger = -1;
+  int finger = -1;                                    //!< the finger's model index; -1: the palm
   Eigen::Vector3d point = Eigen::Vector3d::Zero();    //!< in the world [m]
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  //!< unit, into the object
   double friction = 0.0;                              //!< the contact's Coulomb coefficient [-]
@@ -175,7 +175,7 @@ class Scene {
   const std::array<FingerContact, kMaxFingers>& finger_contacts() const noexcept {
     return finger_contacts_;
   }
-  //! Every point where a finger touched the object in the last step.
+  //! Every point where a finger or the palm touched the object in the last step.
   std::vector<ObjectContact> object_contacts() const;
   //! The object's bounding radius about its centre of mass [m] (0 without object).
   double object_bound() const noexcept { return object_bound_; }

@@ -169,6 +169,37 @@ TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
   EXPECT_LT(pressed.height_above_object(), 0.0);
 }
 
+// the palm lowered onto the stick's top touches it: its contacts are among the object's contacts
+// (finger -1), their normals pointing down into the stick, as a grasp's quality reads them
+TEST(Scene, ThePalmsContactsWithTheObjectAreAmongItsContacts) {
+  const ObjectModel& stick = ObjectCatalogue::default_catalogue().get("glue_stick");
+  SceneSetup setup;
+  setup.hand = &default_hand_model();
+  setup.world_T_palm = palm_down(0.3);
+  setup.q_initial = posture(0.0, 0.3, 0.3);
+  setup.fingers = {0, 1};
+  setup.object = &stick;
+  Scene scene(setup);
+  scene.move_palm_to(palm_down(0.0), 2000);
+  FingerMatrix q, dq;
+  for (int i = 0; i < 2000 && scene.step_load().palm_object == 0; ++i) {
+    scene.joint_state(q, dq);
+    ASSERT_EQ(scene.step(pd(q, dq, setup.q_initial)), PhysicsStatus::kOk);
+  }
+  ASSERT_GT(scene.step_load().palm_object, 0);
+  int palm = 0;
+  for (const ObjectContact& c : scene.object_contacts()) {
+    if (c.finger != -1) continue;
+    ++palm;
+    EXPECT_GT(-c.normal.z(), 0.9) << c.normal.transpose();
+    EXPECT_NEAR(c.normal.norm(), 1.0, 1e-9);
+    EXPECT_GT(c.friction, 0.0);
+    EXPECT_GT(c.torsion, 0.0);
+    EXPECT_GT(c.point.z(), 0.5 * stick.height) << "on the stick's top";
+  }
+  EXPECT_EQ(palm, scene.step_load().palm_object);
+}
+
 TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
   SceneSetup setup;
   setup.hand = &default_hand_model();
