@@ -13,7 +13,8 @@
 #                to 30 mm at x = 0
 #   objects      the paper-objects preset (twelve objects, 20 placements each, the preset's own
 #                seed), without object.friction and object.mass: those are each object's own
-#                catalogue values, and one value for all twelve would be another study
+#                catalogue values, and one value for all twelve would be another study (12480
+#                trials: 3603 s on 2 cores that other work shared)
 # Only the first was calibrated on; the others are validation targets, studied to show what the
 # parameters inside their ranges can and cannot change there (nothing was tuned on them).
 # Writes OUT_DIR/sensitivity-TARGET.txt: per value and strategy, the successes of 3 per cell and
