@@ -8,4 +8,4 @@ graspctl_test(sim_cli_tests
   # the physics' answers at the paper's offsets, several whole trials each (Release pass only;
   # the other tests here run the same command under the sanitizers)
   LONG TrialCli.ZeroOffsetTop* TrialCli.AdaptiveAbsorbs* TrialCli.AtThirty*
-    TrialCli.CalibratedTwoFinger*)
+    TrialCli.CalibratedTwoFinger* TrialCli.PaperObjectsHold*)

@@ -169,6 +169,32 @@ TEST(TrialCli, CalibratedTwoFingerGraspsHoldWhereThePaperSays) {
   }
 }
 
+// Two trials of the paper-objects preset (its placements and seeds, as its campaign stored them),
+// where only the adaptive grasp holds the object: the apple in the 5-finger top grasp and the
+// banana in the 2-finger side grasp; the non-adaptive grasps end tilted (docs/results.md).
+TEST(TrialCli, PaperObjectsHoldWhereOnlyTheAdaptiveGraspDoes) {
+  struct Point {
+    const char* object;
+    const char* form;
+    const char* approach;
+    const char* offset;
+    const char* seed;
+  };
+  for (const Point& p : {Point{"apple", "5", "top", "6.98,-2.05", "5131470081753793500"},
+                         Point{"banana", "2", "side", "5.24,5.87", "9124195718993708254"}}) {
+    for (const char* strategy : {"adaptive", "non-adaptive"}) {
+      const auto j = trial_json({"--object", p.object, "--form", p.form, "--approach", p.approach,
+                                 "--strategy", strategy, "--offset", p.offset, "--seed", p.seed});
+      const bool adaptive = std::string(strategy) == "adaptive";
+      EXPECT_EQ(j["outcome"], adaptive ? "success" : "failure")
+          << p.object << " " << strategy << ": " << j.dump();
+      if (!adaptive) {
+        EXPECT_EQ(j["failure_reason"], "tilted") << p.object;
+      }
+    }
+  }
+}
+
 TEST(TrialCli, SameTrialTwiceGivesIdenticalJson) {
   const std::vector<std::string> args = {"trial",  "--json", "--object",   "glue_stick",
                                          "--form", "3",      "--offset",   "10,-5",
