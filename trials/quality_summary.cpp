@@ -44,6 +44,14 @@ void compare(QualityComparison& c, const QualityRecord& a, const QualityRecord& 
     if (a.grasp_epsilon > n.grasp_epsilon) ++c.adaptive_higher;
     if (n.grasp_epsilon > a.grasp_epsilon) ++c.non_adaptive_higher;
   }
+  for (std::size_t k = 0; k < a.pull_held_n.size(); ++k) {
+    const double fa = a.pull_held_n[k];
+    const double fn = n.pull_held_n[k];
+    if (!std::isfinite(fa) || !std::isfinite(fn)) continue;
+    ++c.pull_pairs[k];
+    c.pull_adaptive_higher[k] += fa > fn ? 1 : 0;
+    c.pull_non_adaptive_higher[k] += fn > fa ? 1 : 0;
+  }
   if (a.disturbance_passed && n.disturbance_passed) {
     ++c.tested;
     const bool pa = *a.disturbance_passed;
@@ -119,6 +127,11 @@ double QualityComparison::mcnemar_p() const {
   return mcnemar_exact_p(adaptive_only, non_adaptive_only);
 }
 
+double QualityComparison::pull_sign_p(std::size_t direction) const {
+  return mcnemar_exact_p(pull_adaptive_higher.at(direction),
+                         pull_non_adaptive_higher.at(direction));
+}
+
 bool SettingQuality::measured() const noexcept {
   for (const StrategyQuality* s : {&adaptive, &non_adaptive})
     if (s->epsilon.n > 0 || !s->disturbance.empty()) return true;
@@ -184,11 +197,25 @@ std::string quality_text(const SettingQuality& q, const std::string& name) {
     out +=
         fmt::format("    held force, median [N], {}: {}\n", who, held.substr(0, held.size() - 1));
   }
+  std::string paired;
+  for (std::size_t k = 0; k < q.paired.pull_pairs.size(); ++k)
+    paired += fmt::format("{}{} {}/{} of {} (p = {:.3g})", k == 0 ? "" : ", ", kDirections[k],
+                          q.paired.pull_adaptive_higher[k], q.paired.pull_non_adaptive_higher[k],
+                          q.paired.pull_pairs[k], q.paired.pull_sign_p(k));
+  out += "    held force, paired, both held: adaptive higher / lower, exact sign test: " + paired +
+         "\n";
   return out;
 }
 
 nlohmann::json quality_json(const SettingQuality& q) {
   const QualityComparison& c = q.paired;
+  nlohmann::json pulls = nlohmann::json::object();
+  for (std::size_t k = 0; k < c.pull_pairs.size(); ++k)
+    if (c.pull_pairs[k] > 0)
+      pulls[kDirections[k]] = {{"pairs", c.pull_pairs[k]},
+                               {"adaptive_higher", c.pull_adaptive_higher[k]},
+                               {"non_adaptive_higher", c.pull_non_adaptive_higher[k]},
+                               {"sign_p", c.pull_sign_p(k)}};
   return {{"adaptive", strategy_json(q.adaptive)},
           {"non_adaptive", strategy_json(q.non_adaptive)},
           {"paired",
@@ -200,7 +227,8 @@ nlohmann::json quality_json(const SettingQuality& q) {
             {"both_passed", c.both_passed},
             {"adaptive_only_passed", c.adaptive_only},
             {"non_adaptive_only_passed", c.non_adaptive_only},
-            {"disturbance_mcnemar_p", c.mcnemar_p()}}}};
+            {"disturbance_mcnemar_p", c.mcnemar_p()},
+            {"pull_held_n", pulls}}}};
 }
 
 }  // namespace graspctl

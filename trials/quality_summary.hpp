@@ -48,6 +48,13 @@ struct QualityComparison {
   int non_adaptive_only = 0;
   //! the exact McNemar test of the discordant pairs
   double mcnemar_p() const;
+  //! pull6, per direction (+x, -x, ...): the pairs that both held and were both pulled that way,
+  //! and in how many the adaptive grasp held the greater force, or the non-adaptive one
+  std::array<int, 6> pull_pairs{};
+  std::array<int, 6> pull_adaptive_higher{};
+  std::array<int, 6> pull_non_adaptive_higher{};
+  //! the exact sign test of one direction's held forces
+  double pull_sign_p(std::size_t direction) const;
 };
 
 //! The quality of one setting, both strategies.

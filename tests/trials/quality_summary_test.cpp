@@ -105,5 +105,40 @@ TEST(SettingQuality, SummarisesTheGraspsHeldAndComparesThePairsThatBothHeld) {
   EXPECT_FALSE(setting_quality(records, {"glue_stick", 3, "top", "{}"}).measured());
 }
 
+// pull6: the held forces compared direction by direction on the pairs that both held and were
+// both pulled that way (a pull that a stop cut short has no force and no pair)
+TEST(SettingQuality, ComparesThePullsDirectionByDirection) {
+  std::vector<QualityRecord> records;
+  const double nan = std::nan("");
+  const std::array<std::array<double, 6>, 3> adaptive{{{3.0, 3.0, 2.0, 2.0, 1.0, 1.0},
+                                                       {3.0, nan, 2.0, 2.0, 1.0, 1.0},
+                                                       {1.0, 3.0, 2.0, 2.0, 1.0, 1.0}}};
+  const std::array<std::array<double, 6>, 3> non_adaptive{{{2.0, 2.0, 2.0, 1.0, 1.0, 1.0},
+                                                           {2.0, 2.0, 2.0, 1.0, 1.0, 1.0},
+                                                           {2.0, 2.0, 2.0, 1.0, 1.0, 1.0}}};
+  for (std::size_t i = 0; i < 3; ++i) {
+    for (const bool a : {true, false}) {
+      QualityRecord r =
+          record(a ? "adaptive" : "non_adaptive", 10.0 * static_cast<double>(i), true, 0.02, false);
+      r.disturbance = "pull6";
+      r.pull_held_n = a ? adaptive[i] : non_adaptive[i];
+      records.push_back(r);
+    }
+  }
+  const SettingQuality q = setting_quality(records, {"glue_stick", 2, "top", "{}"});
+  EXPECT_EQ(q.paired.pull_pairs, (std::array<int, 6>{3, 2, 3, 3, 3, 3}));
+  EXPECT_EQ(q.paired.pull_adaptive_higher, (std::array<int, 6>{2, 2, 0, 3, 0, 0}));
+  EXPECT_EQ(q.paired.pull_non_adaptive_higher, (std::array<int, 6>{1, 0, 0, 0, 0, 0}));
+  EXPECT_DOUBLE_EQ(q.paired.pull_sign_p(0), 1.0);
+  EXPECT_DOUBLE_EQ(q.paired.pull_sign_p(3), 0.25);  // 3 of 3: 2 / 2^3
+  EXPECT_DOUBLE_EQ(q.adaptive.pull_held_n[0].median, 3.0);
+  EXPECT_EQ(q.adaptive.pull_held_n[1].n, 2);
+  const std::string text = quality_text(q, "s");
+  EXPECT_NE(text.find("exact sign test: +x 2/1 of 3 (p = 1), -x 2/0 of 2 (p = 0.5)"),
+            std::string::npos)
+      << text;
+  EXPECT_EQ(quality_json(q)["paired"]["pull_held_n"]["-y"]["adaptive_higher"], 3);
+}
+
 }  // namespace
 }  // namespace graspctl
