@@ -7,12 +7,11 @@
 #include <map>
 #include <tuple>
 
+#include "protocol/disturbance.hpp"
 #include "trials/statistics.hpp"
 
 namespace graspctl {
 namespace {
-
-constexpr const char* kDirections[] = {"+x", "-x", "+y", "-y", "+z", "-z"};
 
 // one strategy's records of the setting, summarised
 StrategyQuality strategy_quality(const std::vector<const QualityRecord*>& records) {
@@ -95,7 +94,7 @@ nlohmann::json strategy_json(const StrategyQuality& s) {
   j["disturbance"] = {{"kind", s.disturbance}, {"tested", s.tested}, {"passed", s.passed}};
   if (s.disturbance == "pull6")
     for (std::size_t k = 0; k < s.pull_held_n.size(); ++k)
-      j["disturbance"]["pull_held_n"][kDirections[k]] = quartiles_json(s.pull_held_n[k]);
+      j["disturbance"]["pull_held_n"][kPullDirections[k]] = quartiles_json(s.pull_held_n[k]);
   return j;
 }
 
@@ -163,21 +162,49 @@ SettingQuality setting_quality(const std::vector<QualityRecord>& records,
   return q;
 }
 
+namespace {
+
+// the epsilon's line and its paired comparison's
+std::string epsilon_lines(const SettingQuality& q, const std::string& name) {
+  if (q.adaptive.epsilon.n + q.non_adaptive.epsilon.n == 0) return "";
+  std::string out = fmt::format(
+      "  quality {} (epsilon of the grasps held, median (quartiles)): adaptive {}, "
+      "non-adaptive {}\n",
+      name, quartiles_text(q.adaptive.epsilon, "{:.4f}"),
+      quartiles_text(q.non_adaptive.epsilon, "{:.4f}"));
+  const QualityComparison& c = q.paired;
+  return out + fmt::format(
+                   "    paired, both held: adaptive higher in {}, non-adaptive in {} of {} pairs, "
+                   "exact sign test p = {:.4g}\n",
+                   c.adaptive_higher, c.non_adaptive_higher, c.pairs, c.sign_p());
+}
+
+// pull6's held forces: the medians per strategy, then the pairs direction by direction
+std::string pull_lines(const SettingQuality& q) {
+  std::string out;
+  for (const auto& [who, s] :
+       {std::pair{"adaptive", &q.adaptive}, std::pair{"non-adaptive", &q.non_adaptive}}) {
+    std::string held;
+    for (std::size_t k = 0; k < s->pull_held_n.size(); ++k)
+      held += fmt::format("{} {} ", kPullDirections[k], number(s->pull_held_n[k].median, "{:.2f}"));
+    out +=
+        fmt::format("    held force, median [N], {}: {}\n", who, held.substr(0, held.size() - 1));
+  }
+  std::string paired;
+  for (std::size_t k = 0; k < q.paired.pull_pairs.size(); ++k)
+    paired += fmt::format("{}{} {}/{} of {} (p = {:.3g})", k == 0 ? "" : ", ", kPullDirections[k],
+                          q.paired.pull_adaptive_higher[k], q.paired.pull_non_adaptive_higher[k],
+                          q.paired.pull_pairs[k], q.paired.pull_sign_p(k));
+  return out +
+         "    held force, paired, both held: adaptive higher / lower, exact sign test: " + paired +
+         "\n";
+}
+
+}  // namespace
+
 std::string quality_text(const SettingQuality& q, const std::string& name) {
   if (!q.measured()) return "";
-  std::string out;
-  if (q.adaptive.epsilon.n + q.non_adaptive.epsilon.n > 0) {
-    out += fmt::format(
-        "  quality {} (epsilon of the grasps held, median (quartiles)): adaptive {}, "
-        "non-adaptive {}\n",
-        name, quartiles_text(q.adaptive.epsilon, "{:.4f}"),
-        quartiles_text(q.non_adaptive.epsilon, "{:.4f}"));
-    const QualityComparison& c = q.paired;
-    out += fmt::format(
-        "    paired, both held: adaptive higher in {}, non-adaptive in {} of {} pairs, exact sign "
-        "test p = {:.4g}\n",
-        c.adaptive_higher, c.non_adaptive_higher, c.pairs, c.sign_p());
-  }
+  std::string out = epsilon_lines(q, name);
   const std::string& kind =
       q.adaptive.disturbance.empty() ? q.non_adaptive.disturbance : q.adaptive.disturbance;
   if (kind.empty()) return out;
@@ -188,23 +215,7 @@ std::string quality_text(const SettingQuality& q, const std::string& name) {
       "non-adaptive, exact McNemar p = {:.4g}\n",
       q.paired.both_passed, q.paired.tested, q.paired.adaptive_only, q.paired.non_adaptive_only,
       q.paired.mcnemar_p());
-  if (kind != "pull6") return out;
-  for (const auto& [who, s] :
-       {std::pair{"adaptive", &q.adaptive}, std::pair{"non-adaptive", &q.non_adaptive}}) {
-    std::string held;
-    for (std::size_t k = 0; k < s->pull_held_n.size(); ++k)
-      held += fmt::format("{} {} ", kDirections[k], number(s->pull_held_n[k].median, "{:.2f}"));
-    out +=
-        fmt::format("    held force, median [N], {}: {}\n", who, held.substr(0, held.size() - 1));
-  }
-  std::string paired;
-  for (std::size_t k = 0; k < q.paired.pull_pairs.size(); ++k)
-    paired += fmt::format("{}{} {}/{} of {} (p = {:.3g})", k == 0 ? "" : ", ", kDirections[k],
-                          q.paired.pull_adaptive_higher[k], q.paired.pull_non_adaptive_higher[k],
-                          q.paired.pull_pairs[k], q.paired.pull_sign_p(k));
-  out += "    held force, paired, both held: adaptive higher / lower, exact sign test: " + paired +
-         "\n";
-  return out;
+  return kind == "pull6" ? out + pull_lines(q) : out;
 }
 
 nlohmann::json quality_json(const SettingQuality& q) {
@@ -212,10 +223,10 @@ nlohmann::json quality_json(const SettingQuality& q) {
   nlohmann::json pulls = nlohmann::json::object();
   for (std::size_t k = 0; k < c.pull_pairs.size(); ++k)
     if (c.pull_pairs[k] > 0)
-      pulls[kDirections[k]] = {{"pairs", c.pull_pairs[k]},
-                               {"adaptive_higher", c.pull_adaptive_higher[k]},
-                               {"non_adaptive_higher", c.pull_non_adaptive_higher[k]},
-                               {"sign_p", c.pull_sign_p(k)}};
+      pulls[kPullDirections[k]] = {{"pairs", c.pull_pairs[k]},
+                                   {"adaptive_higher", c.pull_adaptive_higher[k]},
+                                   {"non_adaptive_higher", c.pull_non_adaptive_higher[k]},
+                                   {"sign_p", c.pull_sign_p(k)}};
   return {{"adaptive", strategy_json(q.adaptive)},
           {"non_adaptive", strategy_json(q.non_adaptive)},
           {"paired",
