@@ -171,6 +171,14 @@ double draw_legend(Canvas& canvas, Eigen::Vector2d top_left, double width,
   return height;
 }
 
+Rect draw_title_band(Canvas& canvas, const std::string& title, double width, double height,
+                     int px) {
+  const Rect band{0, 0, width, height};
+  canvas.fill_rect(band, palette::kTitleBand);
+  canvas.text(band.centre(), title, px, palette::kText, HAlign::kCentre, VAlign::kMiddle, true);
+  return band;
+}
+
 void draw_line_plot(Canvas& canvas, const Rect& area, const LinePlot& plot, int px) {
   double x0 = std::numeric_limits<double>::infinity();
   double x1 = -x0;

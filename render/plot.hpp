@@ -64,6 +64,10 @@ struct LegendEntry {
   Kind kind = Kind::kSwatch;
 };
 
+//! Fills the picture's title band, width x height pixels at the top, and centres the title in it
+//! in bold at px pixels; returns the band.
+Rect draw_title_band(Canvas& canvas, const std::string& title, double width, double height, int px);
+
 //! Height the entries take when laid out in rows that fit into width [pixels], font size px.
 double legend_height(const Font& font, double width, const std::vector<LegendEntry>& entries,
                      int px);

@@ -76,10 +76,8 @@ Image render_quality_plot(const QualityPlot& plot, int width, int height) {
   Canvas canvas(*target, regular, bold);
   canvas.clear(palette::kWhite);
   const int px = std::clamp(static_cast<int>(std::lround(std::min(width, height) / 45.0)), 9, 40);
-  const Rect band{0, 0, double(width), px * 2.6};
-  canvas.fill_rect(band, palette::kTitleBand);
-  canvas.text(band.centre(), plot.title, static_cast<int>(px * 1.1), palette::kText,
-              HAlign::kCentre, VAlign::kMiddle, true);
+  const Rect band =
+      draw_title_band(canvas, plot.title, width, px * 2.6, static_cast<int>(px * 1.1));
   std::vector<LegendEntry> legend;
   for (std::size_t k = 0; k < plot.series.size(); ++k) {
     const Color c = palette::kSeries[k % std::size(palette::kSeries)];

@@ -335,10 +335,7 @@ Image render_map_panel(std::span<const SuccessMap> maps, const std::string& titl
   const double column = static_cast<double>(width) / static_cast<double>(maps.size());
   // text sized for one column, but never smaller than the whole picture's tenth of that
   const int px = font_px(column, height);
-  const Rect band{0, 0, double(width), px * 2.8};
-  canvas.fill_rect(band, palette::kTitleBand);
-  canvas.text(band.centre(), title, static_cast<int>(px * 1.4), palette::kText, HAlign::kCentre,
-              VAlign::kMiddle, true);
+  const Rect band = draw_title_band(canvas, title, width, px * 2.8, static_cast<int>(px * 1.4));
   const auto entries = legend_entries();
   const double legend_h = legend_height(regular, width - 2.0 * px, entries, px);
   const double legend_y = height - legend_h - px * 0.6;

@@ -110,10 +110,8 @@ Image render_trace_plot(const TraceData& trace, int width, int height) {
   const int px = std::clamp(static_cast<int>(std::lround(std::min(width, height) / 55.0)), 9, 40);
 
   // title band
-  const Rect band{0, 0, double(width), px * 2.6};
-  canvas.fill_rect(band, palette::kTitleBand);
-  canvas.text(band.centre(), trace.title, static_cast<int>(px * 1.2), palette::kText,
-              HAlign::kCentre, VAlign::kMiddle, true);
+  const Rect band =
+      draw_title_band(canvas, trace.title, width, px * 2.6, static_cast<int>(px * 1.2));
 
   // (a) distances with their rest lengths dashed, (b) spring forces, (c) damping forces
   LinePlot distances{"(a) inter-finger distances", "time [s]", "distance [mm]", {}};

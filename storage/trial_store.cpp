@@ -104,6 +104,12 @@ StoredResult read_result(const Statement& s, int first) {
   return r;
 }
 
+// a setting from the columns object, form and approach (0, 1, 2) and params (its own column)
+GraspSetting read_setting(const Statement& s, int params_column) {
+  return {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
+          s.column_text(params_column)};
+}
+
 void count(StrategyTally& t, std::string_view outcome, int n) {
   if (outcome == "success")
     t.successes += n;
@@ -379,8 +385,7 @@ std::vector<GraspSetting> TrialStore::settings(std::int64_t campaign_id) const {
   s.bind(1, campaign_id);
   std::vector<GraspSetting> out;
   while (s.step())
-    out.push_back(
-        {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2), s.column_text(3)});
+    out.push_back(read_setting(s, 3));
   return out;
 }
 
@@ -395,8 +400,7 @@ std::vector<QualityRecord> TrialStore::quality_records(std::int64_t campaign_id)
   std::vector<QualityRecord> out;
   while (s.step()) {
     QualityRecord q;
-    q.setting = {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
-                 s.column_text(3)};
+    q.setting = read_setting(s, 3);
     q.strategy = s.column_text(4);
     q.offset_x_mm = s.column_double(5);
     q.offset_y_mm = s.column_double(6);
@@ -432,8 +436,7 @@ std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
   std::map<std::tuple<std::string, int, std::string, std::string, double, double>, std::size_t>
       index;
   while (s.step()) {
-    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
-                   s.column_text(8)};
+    GraspSetting g = read_setting(s, 8);
     const double x = s.column_double(3);
     const double y = s.column_double(4);
     auto key = std::make_tuple(g.object, g.form, g.approach, g.params, x, y);
@@ -465,8 +468,7 @@ std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
   s.bind(1, campaign_id);
   std::vector<std::pair<GraspSetting, StrategyTally>> out;
   while (s.step()) {
-    GraspSetting g{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
-                   s.column_text(6)};
+    GraspSetting g = read_setting(s, 6);
     const std::string strategy = s.column_text(3);
     auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) {
       return e.first == g && e.second.strategy == strategy;
@@ -516,10 +518,7 @@ std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const 
   s.bind(1, campaign_id);
   std::vector<Pair> out;
   while (s.step())
-    out.push_back(
-        {{s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2), s.column_text(5)},
-         s.column_int(3) != 0,
-         s.column_int(4) != 0});
+    out.push_back({read_setting(s, 5), s.column_int(3) != 0, s.column_int(4) != 0});
   return out;
 }
 
