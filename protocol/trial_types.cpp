@@ -11,6 +11,16 @@ std::string contact_time_text(double time_from_closing, int decimals) {
                      time_from_closing < 0.0 ? "before" : "after");
 }
 
+const char* to_string(Engine engine) noexcept {
+  return engine == Engine::kMujoco ? "mujoco" : "ode";
+}
+
+std::optional<Engine> parse_engine(std::string_view name) noexcept {
+  if (name == "ode") return Engine::kOde;
+  if (name == "mujoco") return Engine::kMujoco;
+  return std::nullopt;
+}
+
 const char* to_string(Outcome outcome) noexcept {
   switch (outcome) {
     case Outcome::kSuccess:

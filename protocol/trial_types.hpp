@@ -8,7 +8,9 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -22,6 +24,15 @@ namespace graspctl {
 namespace sim {
 class Scene;
 }  // namespace sim
+
+//! The physics engine a simulated trial runs on (docs/simulation.md); a real hand's trial has
+//! none.
+enum class Engine : std::uint8_t { kOde = 0, kMujoco = 1 };
+
+//! "ode" or "mujoco".
+const char* to_string(Engine engine) noexcept;
+//! The engine of that name; nullopt for any other text.
+std::optional<Engine> parse_engine(std::string_view name) noexcept;
 
 //! The inputs of one trial.
 struct TrialSpec {
@@ -37,6 +48,8 @@ struct TrialSpec {
   //! the disturbance test after the hold, on a success (docs/quality.md); a simulated trial's
   //! only: a real hand refuses any kind but none
   DisturbanceParams disturbance;
+  //! the physics engine of a simulated trial; a real hand's trial ignores it
+  Engine engine = Engine::kOde;
 };
 
 enum class Outcome : std::uint8_t { kSuccess = 0, kFailure = 1, kError = 2 };
@@ -71,7 +84,7 @@ struct TrialMetrics {
   //! object's rotation relative to the palm from the start of the lift to the end of the hold
   double lift_rotation = 0.0;
   double simulated_time = 0.0;  //!< [s]
-  int solver_messages = 0;      //!< ODE messages (LCP warnings) during the trial
+  int solver_messages = 0;      //!< the engine's messages (LCP or other warnings) in the trial
   //! the grasp's quality from the fingers' contacts with the object at the end of the trial
   //! (docs/quality.md): the Ferrari-Canny epsilon [-], the wrench space's volume [-] and the
   //! contact points it was built from; NaN and -1 where not measured (a real hand, an error, a

@@ -84,7 +84,7 @@ struct Rig {
     setup.hand = &hand;
     setup.world_T_palm = palm_high();
     setup.q_initial = plan.open_posture();
-    scene = std::make_unique<Scene>(setup);
+    scene = make_scene(setup);
     backend = std::make_unique<SimBackend>(*scene, params.cycle_period,
                                            SensorParams{kTorqueSensorNoise, 1});
     controller = std::make_unique<GraspController>(hand, plan, strategy, params);

@@ -33,7 +33,7 @@ HeldHand::HeldHand(const HeldHandSetup& s) : plan_(plan_for(s)) {
   setup.object = s.object;
   setup.world_T_object =
       Eigen::Translation3d(s.offset_x, s.offset_y, 0) * Eigen::Isometry3d::Identity();
-  scene_ = std::make_unique<Scene>(setup, s.physics);
+  scene_ = make_scene(setup, s.physics, s.engine);
   backend_ =
       std::make_unique<SimBackend>(*scene_, s.cycle_period, SensorParams{s.torque_noise, s.seed});
 }

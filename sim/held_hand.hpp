@@ -31,6 +31,7 @@ struct HeldHandSetup {
   double torque_noise = kTorqueSensorNoise;  //!< torque sensor noise [Nm]
   std::uint64_t seed = 1;                    //!< seeds the sensor noise
   PhysicsParams physics;                     //!< the world's parameters
+  Engine engine = Engine::kOde;              //!< the engine the world runs on
 };
 
 //! The scene and its simulated hand. Set-up throws ConfigError (no object, a form the hand does

@@ -1,15 +1,16 @@
 #pragma once
-//! The simulated world of one trial: a table, one object and the hand, in an ODE world stepped
-//! with dWorldStep. The hand is built from the HandModel: each link is a capsule, the distal link
-//! carries the fingertip sphere rigidly, abduction and base flexion form a universal joint (two
-//! hinges about perpendicular axes through one point), medial and distal flexion are hinges, all
-//! with the model's limits. The distal joint follows the medial one through the tendon, modelled
-//! as the gear pair it is equivalent to (distal = coupling * medial, one equality row solved with
-//! the other constraints), so the medial actuator carries what loads the distal link. The palm is
-//! a kinematic body that follows the scripted arm pose exactly.
+//! The simulated world of one trial: a table, one object and the hand, on one physics engine.
+//! The hand is built from the HandModel: each link is a capsule, the distal link carries the
+//! fingertip sphere rigidly, abduction and base flexion turn about perpendicular axes through one
+//! point, medial and distal flexion are hinges, all with the model's limits. The distal joint
+//! follows the medial one through the tendon (distal = coupling * medial, an equality solved with
+//! the other constraints), so the medial actuator carries what loads the distal link. The palm
+//! follows the scripted arm pose.
 //!
-//! The scene is the simulation's ground truth (contacts, the object's pose); SimBackend shows the
-//! controller only what a real hand reports.
+//! Scene is what every engine offers (ODE in sim/ode_scene.hpp, the default; MuJoCo in
+//! sim/mujoco_scene.hpp where the build found it); make_scene() builds one. The scene is the
+//! simulation's ground truth (contacts, the object's pose); SimBackend shows the controller only
+//! what a real hand reports. docs/simulation.md maps each model element onto each engine.
 
 #include <Eigen/Geometry>
 #include <array>
@@ -20,9 +21,17 @@
 
 #include "controller/hand_model.hpp"
 #include "controller/hand_state.hpp"
+#include "protocol/trial_types.hpp"
 #include "sim/object_catalogue.hpp"
 
 namespace graspctl::sim {
+
+using graspctl::Engine;
+
+//! Whether this build can run the engine (MuJoCo is an optional dependency).
+bool engine_available(Engine engine) noexcept;
+//! Throws ConfigError naming the engine and what the build lacks when it cannot run it.
+void require_engine(Engine engine);
 
 //! Physical parameters of the simulation that are not part of the hand or the object.
 struct PhysicsParams {
@@ -118,15 +127,16 @@ struct SceneSnapshot {
 //! Result of one physics step (real-time: a code, never an exception).
 enum class PhysicsStatus : std::uint8_t { kOk = 0, kBlowUp = 1 };
 
-//! The ODE world of one trial. Not copyable; one per thread at a time (it is not shared).
+//! The world of one trial on one engine. Not copyable; one per thread at a time (it is not
+//! shared). What does not depend on the engine (the set-up's checks, the sensors' lever arms, the
+//! hand's reach) is computed here from the engine's link poses.
 class Scene {
  public:
-  //! Builds the world; throws ConfigError if the setup is incomplete or out of the joint limits.
-  explicit Scene(const SceneSetup& setup, const PhysicsParams& physics = {});
-  ~Scene();
+  virtual ~Scene();
   Scene(const Scene&) = delete;
   Scene& operator=(const Scene&) = delete;
 
+  virtual Engine engine() const noexcept = 0;
   const HandModel& hand() const noexcept { return *hand_; }
   const PhysicsParams& physics() const noexcept { return physics_; }
   //! Whether finger f is mounted on the palm.
@@ -136,7 +146,7 @@ class Scene {
 
   //! Sets the palm pose to reach, moving at constant velocity over the next step() calls until
   //! it is reached after steps more steps (at least 1).
-  void move_palm_to(const Eigen::Isometry3d& world_T_palm, int steps) noexcept;
+  virtual void move_palm_to(const Eigen::Isometry3d& world_T_palm, int steps) noexcept = 0;
   //! An external force on finger f's fingertip centre, in the world frame [N], held until it is
   //! changed (an operator pushing the finger, as in the paper's Fig. 3 and 4). The torque sensors
   //! feel it like a contact.
@@ -147,28 +157,31 @@ class Scene {
   void set_object_force(const Eigen::Vector3d& force,
                         const Eigen::Vector3d& from_com = Eigen::Vector3d::Zero()) noexcept;
   //! One physics step with these actuator torques held on the actuated joints [Nm].
-  PhysicsStatus step(const FingerMatrix& tau) noexcept;
+  virtual PhysicsStatus step(const FingerMatrix& tau) noexcept = 0;
   //! True once a step blew up (NaN, a body too fast or too far, a joint torn apart).
   bool blown_up() const noexcept { return blown_up_; }
 
   //! Actuated joint positions [rad] and velocities [rad/s]; unmounted fingers read q_initial, 0.
-  void joint_state(FingerMatrix& q, FingerMatrix& dq) const noexcept;
+  virtual void joint_state(FingerMatrix& q, FingerMatrix& dq) const noexcept = 0;
   //! Torque that the contacts of the last step exerted on each actuated joint [Nm]: the contact
   //! forces on the finger's links mapped through the joint axes (the distal joint's share goes
   //! to the medial joint through the coupling ratio).
   const FingerMatrix& contact_torque() const noexcept { return contact_torque_; }
   //! Distal-joint coupling error (distal - coupling * medial) of finger f [rad].
-  double coupling_error(int f) const noexcept;
+  virtual double coupling_error(int f) const noexcept = 0;
 
-  Eigen::Isometry3d palm_pose() const noexcept;
+  virtual Eigen::Isometry3d palm_pose() const noexcept = 0;
+  //! Pose of link l (0 proximal, 1 medial, 2 distal) of a mounted finger f: its centre of mass,
+  //! z along the link (the link frame of finger_frames() moved by com * length along z).
+  virtual Eigen::Isometry3d link_pose(int f, int l) const noexcept = 0;
   //! Pose of the object's base frame (centre of its footprint) [m]; identity if there is none.
-  Eigen::Isometry3d object_pose() const noexcept;
+  virtual Eigen::Isometry3d object_pose() const noexcept = 0;
   //! Object's centre of mass in the world [m].
-  Eigen::Vector3d object_com() const noexcept;
+  virtual Eigen::Vector3d object_com() const noexcept = 0;
   //! Object's linear and angular velocity [m/s], [rad/s].
-  Eigen::Vector3d object_velocity() const noexcept;
-  Eigen::Vector3d object_angular_velocity() const noexcept;
-  bool has_object() const noexcept;
+  virtual Eigen::Vector3d object_velocity() const noexcept = 0;
+  virtual Eigen::Vector3d object_angular_velocity() const noexcept = 0;
+  bool has_object() const noexcept { return has_object_; }
   //! Whether the object touches the table in the last step.
   bool object_on_table() const noexcept { return object_on_table_; }
   //! Ground truth contacts of each finger with the object in the last step.
@@ -176,7 +189,7 @@ class Scene {
     return finger_contacts_;
   }
   //! Every point where a finger or the palm touched the object in the last step.
-  std::vector<ObjectContact> object_contacts() const;
+  virtual std::vector<ObjectContact> object_contacts() const = 0;
   //! The object's bounding radius about its centre of mass [m] (0 without object).
   double object_bound() const noexcept { return object_bound_; }
   //! Fingertip centre of finger f in the world [m].
@@ -190,37 +203,42 @@ class Scene {
   double hand_clearance(const Eigen::Vector3d& palm_path) const noexcept;
   //! How far the lowest point of the hand (any finger link, fingertip or palm corner) is above the
   //! highest point the object can have (the top of its bounding sphere) [m]; +inf without object.
-  double height_above_object() const noexcept;
+  virtual double height_above_object() const noexcept = 0;
   //! Every shape with its pose and colour (allocates: not for the control cycle).
-  SceneSnapshot snapshot() const;
+  virtual SceneSnapshot snapshot() const = 0;
+
+  //! Readies the engine for stepping on the calling thread (ODE keeps per-thread data; a linked
+  //! hand steps on its emulator's thread); false if it could not.
+  virtual bool ready_this_thread() noexcept { return true; }
+  //! The engine's messages (ODE's LCP warnings, MuJoCo's warnings) raised by this scene's steps
+  //! so far [-].
+  int solver_messages() const noexcept { return solver_messages_; }
 
   //! Number of contact joints created in the last step.
   int contact_count() const noexcept { return load_.contacts(); }
   //! The contacts and rows of the last step's constraint system.
   const StepLoad& step_load() const noexcept { return load_; }
 
-  struct Impl;
+ protected:
+  //! Checks the set-up and the physics (ConfigError names what is wrong) and keeps what every
+  //! engine needs of them.
+  Scene(const SceneSetup& setup, const PhysicsParams& physics);
 
- private:
-  void build_hand(const SceneSetup& setup);
-  void build_palm(const Eigen::Isometry3d& world_T_palm);
-  void build_finger(int f, const Eigen::Isometry3d& world_T_palm);
-  void build_link(int f, int l, const Eigen::Isometry3d& frame);
-  void build_finger_joints(int f, const std::array<Eigen::Isometry3d, 4>& frames);
-  void build_object(const SceneSetup& setup);
-  void place_fingers(const FingerMatrix& q);
-  void drive_palm() noexcept;
-  void collide() noexcept;
-  void measure_contacts() noexcept;
-  void couple_distal_joint(int f);
-  //! a force at a point and a couple (both in the world) on a finger link, into its joints' loads
+  //! A force at a point and a couple (both in the world) on link l of finger f, added to its
+  //! joints' loads in contact_torque_.
   void add_load(int finger, int link, const Eigen::Vector3d& position, const Eigen::Vector3d& force,
                 const Eigen::Vector3d& couple) noexcept;
-  bool check_sane() const noexcept;
+  //! Adds an operator's push on each fingertip (set_external_force) to contact_torque_.
+  void add_external_pushes() noexcept;
+  //! The force set_external_force() holds on finger f [N].
+  const Eigen::Vector3d& external_force(int f) const noexcept {
+    return external_force_[static_cast<std::size_t>(f)];
+  }
+  //! The fingers the set-up mounts, by model index, ascending.
+  const std::vector<int>& mounted_fingers() const noexcept { return mounted_list_; }
 
   const HandModel* hand_;
   PhysicsParams physics_;
-  std::unique_ptr<Impl> impl_;
   double time_ = 0.0;
   bool blown_up_ = false;
   bool object_on_table_ = false;
@@ -231,10 +249,21 @@ class Scene {
   std::array<FingerContact, kMaxFingers> finger_contacts_{};
   Eigen::Vector3d object_force_ = Eigen::Vector3d::Zero();       //!< on the object [N]
   Eigen::Vector3d object_force_from_ = Eigen::Vector3d::Zero();  //!< its point from the com [m]
+  int solver_messages_ = 0;
+
+ private:
+  bool has_object_ = false;
+  std::array<bool, kMaxFingers> mounted_{};
+  std::vector<int> mounted_list_;
   std::array<Eigen::Vector3d, kMaxFingers> external_force_{
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(),
       Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()};
 };
+
+//! Builds the scene on that engine; throws ConfigError if the set-up is incomplete, out of the
+//! joint limits, or the engine is not in this build.
+std::unique_ptr<Scene> make_scene(const SceneSetup& setup, const PhysicsParams& physics = {},
+                                  Engine engine = Engine::kOde);
 
 //! Pose of each link frame of finger f (proximal, medial, distal, fingertip centre) in the world
 //! for actuated joint positions q (3) [rad], with the distal joint at coupling * medial. A link
@@ -242,5 +271,14 @@ class Scene {
 std::array<Eigen::Isometry3d, 4> finger_frames(const HandModel& hand, int f,
                                                const Eigen::Isometry3d& world_T_palm,
                                                const Eigen::Vector3d& q);
+
+//! The palm's box body (behind the palm frame's xy plane) in the world.
+Eigen::Isometry3d palm_body_pose(const PalmModel& palm, const Eigen::Isometry3d& world_T_palm);
+//! The volume of an object part [m^3]: an object's mass is spread over its parts by volume.
+double part_volume(const ObjectPart& part) noexcept;
+//! The radius of the sphere about a part's centre that holds the part [m].
+double part_bounding_radius(const ObjectPart& part) noexcept;
+//! The table top as drawn: a thin slab under z = 0.
+ShapeSnapshot table_shape();
 
 }  // namespace graspctl::sim

@@ -5,10 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <exception>
 
 #include "controller/errors.hpp"
-#include "sim/ode_support.hpp"
 
 namespace graspctl::sim {
 
@@ -56,19 +54,16 @@ BackendStatus SimBackend::write(const TorqueCommand& command) noexcept {
 BackendStatus SimBackend::wait_next_cycle() noexcept {
   if (stopped_) return BackendStatus::kStopped;
   if (scene_.blown_up()) return BackendStatus::kFault;
-  // ODE keeps per-thread data, and a linked hand steps the world on its emulator's thread
-  try {
-    ensure_ode_thread();
-  } catch (const std::exception&) {
-    set_fault(FaultCode::kNumerical, "the simulation could not set up ODE on this thread");
+  // an engine may keep per-thread data, and a linked hand steps the world on its emulator's
+  // thread
+  if (!scene_.ready_this_thread()) {
+    set_fault(FaultCode::kNumerical, "the simulation could not set up its engine on this thread");
     return BackendStatus::kFault;
   }
   contact_sum_.setZero();
-  // ODE's message handler counts per thread: the messages of these steps are this thread's
-  // messages since now, whichever thread this is
-  const int messages_before = ode_messages_on_this_thread();
+  const int messages_before = scene_.solver_messages();
   const auto count_messages = [&] {
-    solver_messages_.fetch_add(ode_messages_on_this_thread() - messages_before,
+    solver_messages_.fetch_add(scene_.solver_messages() - messages_before,
                                std::memory_order_relaxed);
   };
   for (int i = 0; i < steps_; ++i) {

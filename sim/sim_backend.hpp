@@ -47,7 +47,7 @@ class SimBackend final : public HandBackend {
   int clamped_commands() const noexcept { return clamped_; }
   //! Stops the backend: later calls return kStopped.
   void stop() noexcept { stopped_ = true; }
-  //! ODE messages (LCP warnings) raised by this backend's physics steps so far [-]. Counted on
+  //! The engine's messages (LCP warnings) raised by this backend's physics steps so far [-], on
   //! whichever thread steps (a hand emulator's, through a CAN link); readable from any thread.
   int solver_messages() const noexcept { return solver_messages_.load(std::memory_order_relaxed); }
 

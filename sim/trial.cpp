@@ -180,7 +180,9 @@ class SimulatedTrial final : public ScriptedTrial {
         world_T_pregrasp_(plan_.object_T_palm),
         world_T_start_(start_pose(spec, world_T_pregrasp_, o_.approach_distance)),
         physics_(scene_physics(in_, var_)),
-        scene_(scene_setup(spec, in_, var_, world_T_start_), physics_),
+        owned_scene_(
+            sim::make_scene(scene_setup(spec, in_, var_, world_T_start_), physics_, spec.engine)),
+        scene_(*owned_scene_),
         simulated_(scene_, in_.trial.params.cycle_period,
                    sim::SensorParams{o_.torque_noise, var_.noise_seed}),
         link_(o_.hand_link ? o_.hand_link(simulated_) : nullptr),
@@ -477,7 +479,8 @@ class SimulatedTrial final : public ScriptedTrial {
   Eigen::Isometry3d world_T_pregrasp_;
   Eigen::Isometry3d world_T_start_;
   sim::PhysicsParams physics_;
-  sim::Scene scene_;
+  std::unique_ptr<sim::Scene> owned_scene_;
+  sim::Scene& scene_;
   sim::SimBackend simulated_;
   std::unique_ptr<HandBackend> link_;
   HandBackend& backend_;

@@ -13,7 +13,7 @@
 #include "controller/hand_model.hpp"
 #include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
-#include "sim/scene.hpp"
+#include "sim/ode_scene.hpp"
 #include "sim/trial.hpp"
 
 namespace {
@@ -125,7 +125,7 @@ void BM_BareHandStep(benchmark::State& state) {
   setup.q_initial = plan.open_posture();
   for (int k = 0; k < plan.form_size; ++k)
     setup.fingers.push_back(plan.form[static_cast<std::size_t>(k)]);
-  graspctl::sim::Scene scene(setup, graspctl::sim::PhysicsParams{});
+  graspctl::sim::OdeScene scene(setup, graspctl::sim::PhysicsParams{});
   graspctl::FingerMatrix q, dq, tau;
   double rows = 0;
   for (auto _ : state) {

@@ -13,7 +13,7 @@
 #include "protocol/data_files.hpp"
 #include "sim/object_catalogue.hpp"
 #include "sim/ode_support.hpp"
-#include "sim/scene.hpp"
+#include "sim/ode_scene.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl::sim {
@@ -58,7 +58,7 @@ TEST(Scene, HandIsBuiltWhereItsModelSays) {
     setup.hand = &default_hand_model();
     setup.world_T_palm = palm_down(0.3 + 0.1 * trial / 40.0, 0.01 * trial);
     setup.q_initial = q;
-    const Scene scene(setup);
+    const OdeScene scene(setup);
     FingerMatrix q_read, dq_read;
     scene.joint_state(q_read, dq_read);
     EXPECT_LT((q_read - q).cwiseAbs().maxCoeff(), 1e-9) << trial;
@@ -78,7 +78,7 @@ TEST(Scene, PalmFollowsTheScriptedPathExactly) {
   setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
-  Scene scene(setup);
+  OdeScene scene(setup);
   Eigen::Isometry3d target = palm_down(0.25, 0.02);
   target.rotate(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
   scene.move_palm_to(target, 200);
@@ -113,7 +113,7 @@ TEST(Scene, EveryCatalogueObjectStandsStillOnTheTable) {
     setup.world_T_palm = palm_down(0.6);
     setup.q_initial = posture(0.0, 0.3, 0.3);
     setup.object = &o;
-    Scene scene(setup);
+    OdeScene scene(setup);
     FingerMatrix q, dq;
     for (int i = 0; i < 1000; ++i) {
       scene.joint_state(q, dq);
@@ -137,7 +137,7 @@ TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.fingers = {0, 1, 2};
   setup.object = &stick;
-  Scene scene(setup);
+  OdeScene scene(setup);
   FingerMatrix q, dq;
   for (int i = 0; i < 50; ++i) {
     scene.joint_state(q, dq);
@@ -159,7 +159,7 @@ TEST(Scene, StepLoadCountsTheRowsAndClearanceTheHandsReach) {
   SceneSetup low = setup;
   low.world_T_palm = palm_down(0.08);
   low.q_initial = posture(0.0, 0.0, 0.0);
-  Scene pressed(low);
+  OdeScene pressed(low);
   for (int i = 0; i < 200 && pressed.step_load().finger_other == 0; ++i) {
     pressed.joint_state(q, dq);
     ASSERT_EQ(pressed.step(pd(q, dq, low.q_initial)), PhysicsStatus::kOk);
@@ -179,7 +179,7 @@ TEST(Scene, ThePalmsContactsWithTheObjectAreAmongItsContacts) {
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.fingers = {0, 1};
   setup.object = &stick;
-  Scene scene(setup);
+  OdeScene scene(setup);
   scene.move_palm_to(palm_down(0.0), 2000);
   FingerMatrix q, dq;
   for (int i = 0; i < 2000 && scene.step_load().palm_object == 0; ++i) {
@@ -208,7 +208,7 @@ TEST(Scene, JointsRespectTheirLimitsAndTheTendonTheCoupling) {
   setup.fingers = {index};
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
-  Scene scene(setup);
+  OdeScene scene(setup);
   FingerMatrix q, dq;
   // full torque beyond every upper limit
   FingerMatrix tau = FingerMatrix::Zero();
@@ -276,7 +276,7 @@ struct PressFixture {
 
 TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
   PressFixture fx;
-  Scene scene(fx.setup);
+  OdeScene scene(fx.setup);
   SimBackend backend(scene, 0.001, SensorParams{kTorqueSensorNoise, 7});
   const int index = fx.index;
   HandState s;
@@ -334,7 +334,7 @@ TEST(SimBackend, TorqueSensorsReadCommandPlusContactLoadPlusNoise) {
 std::pair<FingerMatrix, Eigen::Matrix4d> run_press(std::uint64_t seed) {
   PressFixture fx;
   fx.block.mass = 0.05;  // light enough to be pushed around
-  Scene scene(fx.setup);
+  OdeScene scene(fx.setup);
   SimBackend backend(scene, 0.001, SensorParams{kTorqueSensorNoise, seed});
   HandState s;
   TorqueCommand cmd;
@@ -374,7 +374,7 @@ TEST(SimBackend, BlowUpIsAFaultNotACrash) {
   setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
-  Scene scene(setup);
+  OdeScene scene(setup);
   FingerMatrix tau = FingerMatrix::Zero();
   tau(1, 0) = std::nan("");
   EXPECT_EQ(scene.step(tau), PhysicsStatus::kBlowUp);
@@ -383,7 +383,7 @@ TEST(SimBackend, BlowUpIsAFaultNotACrash) {
   // through the backend: a body that runs away
   PhysicsParams strict;
   strict.max_speed = 1e-3;  // a finger falling under gravity exceeds this within a few steps
-  Scene scene2(setup, strict);
+  OdeScene scene2(setup, strict);
   SimBackend backend(scene2);
   TorqueCommand cmd;
   cmd.finger_count = default_hand_model().finger_count();
@@ -404,7 +404,7 @@ TEST(SimBackend, CountsTheOdeMessagesOfItsOwnStepsOnWhicheverThreadSteps) {
   setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
-  Scene scene(setup);  // ODE is ready on this thread from here on
+  OdeScene scene(setup);  // ODE is ready on this thread from here on
   SimBackend backend(scene);
   // a message on the thread that built the backend is not one of its steps'
   const int here_before = ode_messages_on_this_thread();
@@ -439,7 +439,7 @@ TEST(SimBackend, CommandsAreClampedAndStopStops) {
   setup.hand = &default_hand_model();
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
-  Scene scene(setup);
+  OdeScene scene(setup);
   SimBackend backend(scene);
   EXPECT_EQ(backend.steps_per_cycle(), 2);
   EXPECT_DOUBLE_EQ(backend.cycle_period(), 0.001);
@@ -461,18 +461,18 @@ TEST(SimBackend, CommandsAreClampedAndStopStops) {
 
 TEST(Scene, MisuseIsRefused) {
   SceneSetup setup;
-  EXPECT_THROW(Scene{setup}, ConfigError);  // no hand
+  EXPECT_THROW(OdeScene{setup}, ConfigError);  // no hand
   setup.hand = &default_hand_model();
   setup.q_initial = posture(0.0, 2.0, 0.3);  // beyond the base flexion limit
-  EXPECT_THROW(Scene{setup}, ConfigError);
+  EXPECT_THROW(OdeScene{setup}, ConfigError);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.fingers = {7};
-  EXPECT_THROW(Scene{setup}, ConfigError);
+  EXPECT_THROW(OdeScene{setup}, ConfigError);
   setup.fingers = {};
   PhysicsParams p;
   p.step = 0.01;
-  EXPECT_THROW(Scene(setup, p), ConfigError);
-  Scene scene(setup);
+  EXPECT_THROW(OdeScene(setup, p), ConfigError);
+  OdeScene scene(setup);
   EXPECT_THROW(SimBackend(scene, 0.00075), ConfigError);
   EXPECT_THROW(SimBackend(scene, 0.001, SensorParams{-1.0, 1}), ConfigError);
 }
@@ -483,7 +483,7 @@ TEST(Scene, SnapshotHasEveryShape) {
   setup.world_T_palm = palm_down(0.3);
   setup.q_initial = posture(0.0, 0.3, 0.3);
   setup.object = &ObjectCatalogue::default_catalogue().get("mug");
-  Scene scene(setup);
+  OdeScene scene(setup);
   const SceneSnapshot snap = scene.snapshot();
   // table, palm, 5 x (3 capsules + 1 tip sphere), mug body and handle
   EXPECT_EQ(snap.shapes.size(), 1U + 1U + 20U + 2U);
