@@ -142,6 +142,7 @@ TrialSpec read_spec(WireReader& r) {
   s.disturbance.duration = r.f64("disturbance duration");
   s.disturbance.move_threshold = r.f64("disturbance move_threshold");
   s.disturbance.recover_time = r.f64("disturbance recover_time");
+  s.engine = static_cast<Engine>(enum_byte(r, "engine", 1));
   return s;
 }
 
@@ -212,6 +213,7 @@ std::vector<std::byte> encode_trial(std::uint64_t sequence, const TrialSpec& spe
   w.f64(spec.disturbance.duration);
   w.f64(spec.disturbance.move_threshold);
   w.f64(spec.disturbance.recover_time);
+  w.u8(static_cast<std::uint8_t>(spec.engine));
   return w.take();
 }
 

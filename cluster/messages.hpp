@@ -18,7 +18,7 @@
 namespace graspctl::cluster {
 
 //! The layout version every message carries; a rank of another layout is refused.
-inline constexpr std::uint16_t kMessageLayout = 2;
+inline constexpr std::uint16_t kMessageLayout = 3;
 //! Size of the header in front of every body [bytes].
 inline constexpr std::size_t kHeaderBytes = 16;
 //! Most parameters one trial may carry (far more than graspctl has).

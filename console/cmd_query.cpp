@@ -89,6 +89,15 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
                  return !std::holds_alternative<std::nullptr_t>(row[k]);
                });
       };
+      // the engine beside the strategy, once a trial ran on another engine than ODE
+      const auto engine = std::find(result.columns.begin(), result.columns.end(), "engine");
+      const auto e = static_cast<std::size_t>(engine - result.columns.begin());
+      if (engine != result.columns.end() &&
+          std::any_of(result.rows.begin(), result.rows.end(), [&](const auto& row) {
+            const auto* text = std::get_if<std::string>(&row[e]);
+            return text != nullptr && *text != "ode";
+          }))
+        shown.insert(std::find(shown.begin(), shown.end(), "offset_x_mm"), "engine");
       if (filled("judged_by")) shown.insert(shown.end(), {"judged_by", "note"});
       if (filled("grasp_epsilon")) shown.emplace_back("grasp_epsilon");
       if (filled("disturbance")) shown.insert(shown.end(), {"disturbance", "disturbance_passed"});

@@ -18,6 +18,7 @@
 #include "controller/grasp_types.hpp"
 #include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
+#include "sim/scene.hpp"
 #include "sim/trial.hpp"
 #include "storage/output_guard.hpp"
 
@@ -29,6 +30,7 @@ struct TrialArgs {
   int form = 2;
   std::string approach = "top";
   std::string strategy = "adaptive";
+  std::string engine = "ode";
   std::string offset = "0,0";
   std::uint64_t seed = 1;
   std::vector<std::string> params;
@@ -136,6 +138,7 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
           {"form", r.spec.form},
           {"approach", to_string(r.spec.approach)},
           {"strategy", to_string(r.spec.strategy)},
+          {"engine", to_string(r.spec.engine)},
           {"offset_x_mm", r.spec.offset_x * 1e3},
           {"offset_y_mm", r.spec.offset_y * 1e3},
           {"seed", r.spec.seed},
@@ -172,6 +175,8 @@ void add_trial_options(CLI::App& cmd, TrialArgs& args) {
   cmd.add_option("--form", args.form, "Finger form: 2, 3 or 5 (default 2)");
   cmd.add_option("--approach", args.approach, "top or side (default top)");
   cmd.add_option("--strategy", args.strategy, "adaptive or non-adaptive (default adaptive)");
+  cmd.add_option("--engine", args.engine,
+                 "Physics engine: ode or mujoco (default ode; docs/simulation.md)");
   cmd.add_option("--offset", args.offset,
                  "Object's offset from its expected position, x,y in mm (default 0,0; "
                  "write --offset=-20,0 for negative values)");
@@ -215,6 +220,14 @@ TrialSpec trial_spec(const TrialArgs& args, const HandModel& hand) {
         fmt::format("--strategy: expected adaptive or non-adaptive, found \"{}\"", args.strategy));
   if (args.form != 2 && args.form != 3 && args.form != 5)
     throw ConfigError(fmt::format("--form: expected 2, 3 or 5, found {}", args.form));
+  const auto engine = parse_engine(args.engine);
+  if (!engine)
+    throw ConfigError(fmt::format("--engine: expected ode or mujoco, found \"{}\"", args.engine));
+  try {
+    sim::require_engine(*engine);
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("--engine: {}", e.what()));
+  }
   if (const double reach = max_offset(hand); !(std::abs(ox) <= reach && std::abs(oy) <= reach))
     throw ConfigError(fmt::format(
         "--offset {}: ({:.1f}, {:.1f}) mm is outside the hand's reach (at most {:.0f} mm along "
@@ -227,6 +240,7 @@ TrialSpec trial_spec(const TrialArgs& args, const HandModel& hand) {
   spec.form = args.form;
   spec.approach = *approach;
   spec.strategy = *strategy;
+  spec.engine = *engine;
   spec.offset_x = ox;
   spec.offset_y = oy;
   spec.seed = args.seed;
@@ -239,10 +253,12 @@ TrialSpec trial_spec(const TrialArgs& args, const HandModel& hand) {
 void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
                  const HandModel& hand, const TrialArgs& args) {
   const TrialMetrics& m = r.metrics;
-  out << fmt::format("{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}: {}{}\n",
-                     spec.object, spec.form, to_string(spec.approach), to_string(spec.strategy),
-                     spec.offset_x * 1e3, spec.offset_y * 1e3, spec.seed, to_string(r.outcome),
-                     r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
+  out << fmt::format(
+      "{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}{}: {}{}\n", spec.object,
+      spec.form, to_string(spec.approach), to_string(spec.strategy), spec.offset_x * 1e3,
+      spec.offset_y * 1e3, spec.seed,
+      spec.engine == Engine::kOde ? "" : fmt::format(", on {}", to_string(spec.engine)),
+      to_string(r.outcome), r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
   out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
                      m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
   if (m.first_contact_finger >= 0)

@@ -36,7 +36,7 @@ class StorageError : public Error {
 };
 
 //! The schema version this build writes (PRAGMA user_version).
-inline constexpr int kSchemaVersion = 6;
+inline constexpr int kSchemaVersion = 7;
 //! PRAGMA application_id of a graspctl database ("GRSP").
 inline constexpr std::int32_t kApplicationId = 0x47525350;
 //! How long a connection waits for another one's lock before it gives up [ms].

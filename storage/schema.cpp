@@ -238,6 +238,43 @@ JOIN trials t ON t.id = r.trial_id
 JOIN campaigns c ON c.id = t.campaign_id;
 )sql";
 
+// version 7: a planned trial records the physics engine that runs it ('ode' or 'mujoco'), NULL
+// for a trial of a real hand (backend 'can:IFACE'), which has none. Every trial of versions 1 to
+// 6 that did not run on a real hand ran on ODE, the only engine there was (the emulator's
+// simulated hand too), and gets 'ode'. The view shows the engine after the strategy, and is
+// written out in full again, for the reason version 2 gives
+constexpr std::string_view kVersion7 = R"sql(
+ALTER TABLE trials ADD COLUMN engine TEXT
+  CHECK (engine IS NULL OR engine IN ('ode', 'mujoco'));
+UPDATE trials SET engine = 'ode'
+  WHERE campaign_id IN (SELECT id FROM campaigns WHERE backend NOT LIKE 'can:%');
+
+DROP VIEW trial_results;
+CREATE VIEW trial_results AS
+SELECT c.name AS campaign, c.revision AS revision, c.label AS label, c.operator AS operator,
+       c.backend AS backend, t.id AS trial_id, t.position AS position, t.object AS object,
+       t.form AS form, t.approach AS approach, t.strategy AS strategy, t.engine AS engine,
+       t.offset_x_mm AS offset_x_mm, t.offset_y_mm AS offset_y_mm, t.repetition AS repetition,
+       t.seed AS seed, t.params AS params, r.outcome AS outcome,
+       r.failure_reason AS failure_reason, r.finished_at AS finished_at,
+       r.wall_time_s AS wall_time_s, r.approach_displacement_mm AS approach_displacement_mm,
+       r.approach_tilt_deg AS approach_tilt_deg, r.first_contact_finger AS first_contact_finger,
+       r.first_contact_time_s AS first_contact_time_s, r.contact_times_s AS contact_times_s,
+       r.grasp_forces_n AS grasp_forces_n, r.lift_height_mm AS lift_height_mm,
+       r.hold_slip_mm AS hold_slip_mm, r.grasp_tilt_deg AS grasp_tilt_deg,
+       r.final_tilt_deg AS final_tilt_deg, r.simulated_time_s AS simulated_time_s,
+       r.solver_messages AS solver_messages, r.note AS note, r.judged_by AS judged_by,
+       r.grasp_epsilon AS grasp_epsilon, r.grasp_volume AS grasp_volume,
+       r.grasp_contacts AS grasp_contacts, r.disturbance AS disturbance,
+       r.disturbance_passed AS disturbance_passed, r.pull_plus_x_n AS pull_plus_x_n,
+       r.pull_minus_x_n AS pull_minus_x_n, r.pull_plus_y_n AS pull_plus_y_n,
+       r.pull_minus_y_n AS pull_minus_y_n, r.pull_plus_z_n AS pull_plus_z_n,
+       r.pull_minus_z_n AS pull_minus_z_n
+FROM results r
+JOIN trials t ON t.id = r.trial_id
+JOIN campaigns c ON c.id = t.campaign_id;
+)sql";
+
 }  // namespace
 
 std::string_view migration(int to) {
@@ -254,6 +291,8 @@ std::string_view migration(int to) {
       return kVersion5;
     case 6:
       return kVersion6;
+    case 7:
+      return kVersion7;
     default:
       throw StorageError(fmt::format("no migration to schema version {} exists", to));
   }
@@ -285,6 +324,7 @@ std::vector<std::string_view> trial_results_column_values(std::string_view colum
   if (column == "outcome") return {"success", "failure", "error"};
   if (column == "strategy") return {"adaptive", "non_adaptive"};
   if (column == "approach") return {"top", "side"};
+  if (column == "engine") return {"ode", "mujoco"};
   if (column == "disturbance") return {"pull6", "bump", "manual"};
   return {};
 }

@@ -23,6 +23,7 @@ inline constexpr std::string_view kTrialResultsColumns[] = {
     "form",
     "approach",
     "strategy",
+    "engine",
     "offset_x_mm",
     "offset_y_mm",
     "repetition",

@@ -43,8 +43,8 @@ CampaignInfo read_campaign(const Statement& s, int first = 0) {
 // a join of the two tables names both lists unqualified
 constexpr std::string_view kTrialColumns =
     "id, position, object, form, approach, strategy, offset_x_mm, offset_y_mm, repetition, seed, "
-    "params";
-constexpr int kTrialColumnCount = 11;
+    "params, engine";
+constexpr int kTrialColumnCount = 12;
 static_assert(std::ranges::count(kTrialColumns, ',') + 1 == kTrialColumnCount);
 
 PlannedTrial read_trial(const Statement& s, int first = 0) {
@@ -60,6 +60,7 @@ PlannedTrial read_trial(const Statement& s, int first = 0) {
   t.repetition = static_cast<int>(s.column_int(first + 8));
   t.seed = s.column_int(first + 9);
   t.params = s.column_text(first + 10);
+  t.engine = s.column_text(first + 11);  // NULL (a real hand): empty
   return t;
 }
 
@@ -104,10 +105,12 @@ StoredResult read_result(const Statement& s, int first) {
   return r;
 }
 
-// a setting from the columns object, form and approach (0, 1, 2) and params (its own column)
-GraspSetting read_setting(const Statement& s, int params_column) {
+// a setting from the columns object, form and approach (0, 1, 2), params and the engine (their
+// own columns; the engine read as coalesce(engine, ''), so that a real hand's trials, NULL, are
+// one setting that equals GraspSetting::engine "")
+GraspSetting read_setting(const Statement& s, int params_column, int engine_column) {
   return {s.column_text(0), static_cast<int>(s.column_int(1)), s.column_text(2),
-          s.column_text(params_column)};
+          s.column_text(params_column), s.column_text(engine_column)};
 }
 
 void count(StrategyTally& t, std::string_view outcome, int n) {
@@ -165,6 +168,18 @@ SqlValue filter_value(const ColumnFilter& f) {
   return text;
 }
 
+// a trial's engine as its campaign's backend allows: none on a real hand, else one of the two
+// (the column's CHECK refuses other names, but in SQLite's words and without the trial)
+void check_engine(const Database& db, const CampaignInfo& info, const PlannedTrial& t) {
+  const bool real_hand = info.backend.starts_with("can:");
+  if (real_hand ? t.engine.empty() : t.engine == "ode" || t.engine == "mujoco") return;
+  throw StorageError(fmt::format(
+      "database {}: campaign '{}' (backend {}): the trial at position {} has engine '{}'; {}",
+      db.path(), info.name, info.backend, t.position, t.engine,
+      real_hand ? "a real hand's trials have none (an empty engine)"
+                : "a simulated trial's is 'ode' or 'mujoco'"));
+}
+
 // the storage's own guard of a free text, behind the one at the edge that names the file or field
 void check_text(const Database& db, const std::string& what, const TextLimit& limit,
                 std::string_view text) {
@@ -172,6 +187,34 @@ void check_text(const Database& db, const std::string& what, const TextLimit& li
   if (!problem.empty())
     throw StorageError(
         fmt::format("database {}: {}: {}: {}", db.path(), what, limit.field, problem));
+}
+
+// the finished ODE trials a of a campaign (?1), each joined with its finished MuJoCo twin b: every
+// planned column but the id, the position and the engine equal. The offsets are compared exactly:
+// both trials come from the same point of the same plan
+constexpr std::string_view kEnginePairsJoin =
+    "FROM trials a JOIN results ra ON ra.trial_id = a.id JOIN trials b ON b.campaign_id = "
+    "a.campaign_id AND b.engine = 'mujoco' AND b.object = a.object AND b.form = a.form AND "
+    "b.approach = a.approach AND b.params = a.params AND b.strategy = a.strategy AND "
+    "b.offset_x_mm = a.offset_x_mm AND b.offset_y_mm = a.offset_y_mm AND b.repetition = "
+    "a.repetition AND b.seed = a.seed JOIN results rb ON rb.trial_id = b.id WHERE a.campaign_id "
+    "= ?1 AND a.engine = 'ode'";
+
+EnginePair read_engine_pair(const Statement& s) {
+  EnginePair p;
+  p.setting = read_setting(s, 3, 4);
+  p.strategy = s.column_text(5);
+  p.offset_x_mm = s.column_double(6);
+  p.offset_y_mm = s.column_double(7);
+  p.repetition = static_cast<int>(s.column_int(8));
+  p.seed = s.column_int(9);
+  p.ode_trial_id = s.column_int(10);
+  p.mujoco_trial_id = s.column_int(11);
+  p.ode_success = s.column_text(12) == "success";
+  p.mujoco_success = s.column_text(13) == "success";
+  p.ode_reason = s.column_text(14);
+  p.mujoco_reason = s.column_text(15);
+  return p;
 }
 
 }  // namespace
@@ -212,6 +255,8 @@ CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
   check_text(db_, "campaign " + info.name, kLabelLimit, info.label);
   check_text(db_, "campaign " + info.name, kDescriptionLimit, info.description);
   check_text(db_, "campaign " + info.name, kOperatorLimit, info.operator_name);
+  for (const PlannedTrial& p : trials)
+    check_engine(db_, info, p);
   Transaction tx(db_);
   if (find_campaign(info.name, info.revision))
     throw StorageError(fmt::format("database {}: campaign '{}' revision {} exists already",
@@ -226,12 +271,12 @@ CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
   const std::int64_t id = db_.scalar_int("SELECT last_insert_rowid()").value_or(0);
   Statement t = db_.prepare(
       "INSERT INTO trials (campaign_id, position, object, form, approach, strategy, offset_x_mm, "
-      "offset_y_mm, repetition, seed, params) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, "
-      "?11)");
+      "offset_y_mm, repetition, seed, params, engine) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+      "?10, ?11, ?12)");
   for (const PlannedTrial& p : trials) {
     t.bind(1, id).bind(2, p.position).bind(3, p.object).bind(4, p.form).bind(5, p.approach);
     t.bind(6, p.strategy).bind(7, p.offset_x_mm).bind(8, p.offset_y_mm).bind(9, p.repetition);
-    t.bind(10, p.seed).bind(11, p.params);
+    t.bind(10, p.seed).bind(11, p.params).bind_text_or_null(12, p.engine);
     t.run();
   }
   tx.commit();
@@ -360,11 +405,12 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
   Statement s = db_.prepare(fmt::format(
       "SELECT {}, r.trial_id IS NOT NULL, {} FROM trials t LEFT JOIN results r ON r.trial_id = "
       "t.id WHERE t.campaign_id = ?1 AND t.object = ?2 AND t.form = ?3 AND t.approach = ?4 AND "
-      "t.params = ?8 AND abs(t.offset_x_mm - ?5) < ?7 AND abs(t.offset_y_mm - ?6) < ?7 ORDER BY "
-      "t.position",
+      "t.params = ?8 AND coalesce(t.engine, '') = ?9 AND abs(t.offset_x_mm - ?5) < ?7 AND "
+      "abs(t.offset_y_mm - ?6) < ?7 ORDER BY t.position",
       kTrialColumns, kResultColumns));
   s.bind(1, campaign_id).bind(2, setting.object).bind(3, setting.form).bind(4, setting.approach);
   s.bind(5, offset_x_mm).bind(6, offset_y_mm).bind(7, kOffsetTolMm).bind(8, setting.params);
+  s.bind(9, setting.engine);
   std::vector<TrialRecord> out;
   while (s.step()) {
     TrialRecord rec;
@@ -380,12 +426,13 @@ std::vector<TrialRecord> TrialStore::trials_of_cell(std::int64_t campaign_id,
 
 std::vector<GraspSetting> TrialStore::settings(std::int64_t campaign_id) const {
   Statement s = db_.prepare(
-      "SELECT object, form, approach, params FROM trials WHERE campaign_id = ?1 GROUP BY object, "
-      "form, approach, params ORDER BY min(position)");
+      "SELECT object, form, approach, params, coalesce(engine, '') FROM trials WHERE campaign_id "
+      "= ?1 GROUP BY object, form, approach, params, coalesce(engine, '') ORDER BY "
+      "min(position)");
   s.bind(1, campaign_id);
   std::vector<GraspSetting> out;
   while (s.step())
-    out.push_back(read_setting(s, 3));
+    out.push_back(read_setting(s, 3, 4));
   return out;
 }
 
@@ -394,13 +441,13 @@ std::vector<QualityRecord> TrialStore::quality_records(std::int64_t campaign_id)
       "SELECT t.object, t.form, t.approach, t.params, t.strategy, t.offset_x_mm, t.offset_y_mm, "
       "t.repetition, r.outcome = 'success', r.grasp_epsilon, r.disturbance, r.disturbance_passed, "
       "r.pull_plus_x_n, r.pull_minus_x_n, r.pull_plus_y_n, r.pull_minus_y_n, r.pull_plus_z_n, "
-      "r.pull_minus_z_n FROM trials t JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = "
-      "?1 AND r.outcome != 'error' ORDER BY t.position");
+      "r.pull_minus_z_n, coalesce(t.engine, '') FROM trials t JOIN results r ON r.trial_id = "
+      "t.id WHERE t.campaign_id = ?1 AND r.outcome != 'error' ORDER BY t.position");
   s.bind(1, campaign_id);
   std::vector<QualityRecord> out;
   while (s.step()) {
     QualityRecord q;
-    q.setting = read_setting(s, 3);
+    q.setting = read_setting(s, 3, 18);
     q.strategy = s.column_text(4);
     q.offset_x_mm = s.column_double(5);
     q.offset_y_mm = s.column_double(6);
@@ -422,24 +469,28 @@ std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
   const double step = p.campaign.grid_step_mm.value_or(0.0);
   Statement s = db_.prepare(
       "SELECT t.object, t.form, t.approach, t.offset_x_mm, t.offset_y_mm, t.strategy, r.outcome, "
-      "count(*), t.params FROM trials t LEFT JOIN results r ON r.trial_id = t.id WHERE "
-      "t.campaign_id = ?1 AND (?2 IS NULL OR (t.object = ?2 AND t.form = ?3 AND t.approach = ?4 "
-      "AND t.params = ?5)) GROUP BY t.object, t.form, t.approach, t.params, t.offset_x_mm, "
+      "count(*), t.params, coalesce(t.engine, '') FROM trials t LEFT JOIN results r ON "
+      "r.trial_id = t.id WHERE t.campaign_id = ?1 AND (?2 IS NULL OR (t.object = ?2 AND t.form = "
+      "?3 AND t.approach = ?4 AND t.params = ?5 AND coalesce(t.engine, '') = ?6)) GROUP BY "
+      "t.object, t.form, t.approach, t.params, coalesce(t.engine, ''), t.offset_x_mm, "
       "t.offset_y_mm, t.strategy, r.outcome ORDER BY min(t.position)");
   s.bind(1, campaign_id);
-  if (only)
+  if (only) {
     s.bind(2, only->object).bind(3, only->form).bind(4, only->approach).bind(5, only->params);
-  else
+    s.bind(6, only->engine);
+  } else {
     s.bind(2, nullptr);
+  }
   // cells keyed by setting and offset, kept in plan order
   std::vector<MapCell> out;
-  std::map<std::tuple<std::string, int, std::string, std::string, double, double>, std::size_t>
+  std::map<std::tuple<std::string, int, std::string, std::string, std::string, double, double>,
+           std::size_t>
       index;
   while (s.step()) {
-    GraspSetting g = read_setting(s, 8);
+    GraspSetting g = read_setting(s, 8, 9);
     const double x = s.column_double(3);
     const double y = s.column_double(4);
-    auto key = std::make_tuple(g.object, g.form, g.approach, g.params, x, y);
+    auto key = std::make_tuple(g.object, g.form, g.approach, g.params, g.engine, x, y);
     auto it = index.find(key);
     if (it == index.end()) {
       MapCell cell;
@@ -462,13 +513,14 @@ std::vector<MapCell> TrialStore::success_map(std::int64_t campaign_id,
 std::vector<std::pair<GraspSetting, StrategyTally>> TrialStore::tallies(
     std::int64_t campaign_id) const {
   Statement s = db_.prepare(
-      "SELECT t.object, t.form, t.approach, t.strategy, r.outcome, count(*), t.params FROM trials "
-      "t LEFT JOIN results r ON r.trial_id = t.id WHERE t.campaign_id = ?1 GROUP BY t.object, "
-      "t.form, t.approach, t.params, t.strategy, r.outcome ORDER BY min(t.position), t.strategy");
+      "SELECT t.object, t.form, t.approach, t.strategy, r.outcome, count(*), t.params, "
+      "coalesce(t.engine, '') FROM trials t LEFT JOIN results r ON r.trial_id = t.id WHERE "
+      "t.campaign_id = ?1 GROUP BY t.object, t.form, t.approach, t.params, coalesce(t.engine, "
+      "''), t.strategy, r.outcome ORDER BY min(t.position), t.strategy");
   s.bind(1, campaign_id);
   std::vector<std::pair<GraspSetting, StrategyTally>> out;
   while (s.step()) {
-    GraspSetting g = read_setting(s, 6);
+    GraspSetting g = read_setting(s, 6, 7);
     const std::string strategy = s.column_text(3);
     auto it = std::find_if(out.begin(), out.end(), [&](const auto& e) {
       return e.first == g && e.second.strategy == strategy;
@@ -507,9 +559,10 @@ std::vector<std::pair<std::string, int>> TrialStore::judges(std::int64_t campaig
 std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const {
   Statement s = db_.prepare(
       "SELECT a.object, a.form, a.approach, ra.outcome = 'success', rb.outcome = 'success', "
-      "a.params FROM trials a JOIN results ra ON ra.trial_id = a.id "
+      "a.params, coalesce(a.engine, '') FROM trials a JOIN results ra ON ra.trial_id = a.id "
       "JOIN trials b ON b.campaign_id = a.campaign_id AND b.object = a.object AND b.form = a.form "
-      "AND b.approach = a.approach AND b.params = a.params AND b.offset_x_mm = a.offset_x_mm AND "
+      "AND b.approach = a.approach AND b.params = a.params AND coalesce(b.engine, '') = "
+      "coalesce(a.engine, '') AND b.offset_x_mm = a.offset_x_mm AND "
       "b.offset_y_mm = a.offset_y_mm AND b.repetition = a.repetition AND b.strategy = "
       "'non_adaptive' "
       "JOIN results rb ON rb.trial_id = b.id "
@@ -518,8 +571,30 @@ std::vector<TrialStore::Pair> TrialStore::pairs(std::int64_t campaign_id) const 
   s.bind(1, campaign_id);
   std::vector<Pair> out;
   while (s.step())
-    out.push_back({read_setting(s, 5), s.column_int(3) != 0, s.column_int(4) != 0});
+    out.push_back({read_setting(s, 5, 6), s.column_int(3) != 0, s.column_int(4) != 0});
   return out;
+}
+
+std::vector<EnginePair> TrialStore::engine_pairs(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(fmt::format(
+      "SELECT a.object, a.form, a.approach, a.params, a.engine, a.strategy, a.offset_x_mm, "
+      "a.offset_y_mm, a.repetition, a.seed, a.id, b.id, ra.outcome, rb.outcome, "
+      "ra.failure_reason, rb.failure_reason {} AND ra.outcome != 'error' AND rb.outcome != "
+      "'error' ORDER BY a.position, b.position",
+      kEnginePairsJoin));
+  s.bind(1, campaign_id);
+  std::vector<EnginePair> out;
+  while (s.step())
+    out.push_back(read_engine_pair(s));
+  return out;
+}
+
+int TrialStore::engine_pair_errors(std::int64_t campaign_id) const {
+  Statement s = db_.prepare(fmt::format(
+      "SELECT count(*) {} AND (ra.outcome = 'error' OR rb.outcome = 'error')", kEnginePairsJoin));
+  s.bind(1, campaign_id);
+  s.step();
+  return static_cast<int>(s.column_int(0));
 }
 
 std::vector<std::pair<std::string, std::vector<double>>> TrialStore::swept_values(

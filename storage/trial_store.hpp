@@ -48,6 +48,9 @@ struct PlannedTrial {
   //! the values of the parameters its campaign sweeps, as canonical JSON (encode_params); "{}"
   //! when the campaign sweeps nothing
   std::string params = "{}";
+  //! the physics engine of a simulated trial, "ode" or "mujoco"; empty (stored as NULL) for a
+  //! trial of a real hand's campaign (backend "can:IFACE"), which has none
+  std::string engine = "ode";
 };
 
 //! The result of one finished trial (a row of results). NaN numbers are stored as NULL.
@@ -108,14 +111,33 @@ struct CampaignProgress {
   std::vector<StrategyTally> strategies;  //!< in the order adaptive, non_adaptive
 };
 
-//! One setting of a campaign: an object, a form and an approach, and the values of the swept
-//! parameters (a campaign's [sweep] makes one setting per combination of values).
+//! One setting of a campaign: an object, a form and an approach, the values of the swept
+//! parameters (a campaign's [sweep] makes one setting per combination of values) and the physics
+//! engine (a campaign that runs both makes one setting per engine).
 struct GraspSetting {
   std::string object;
   int form = 2;
   std::string approach;
-  std::string params = "{}";  //!< the swept values as canonical JSON; "{}": nothing swept
+  std::string params = "{}";   //!< the swept values as canonical JSON; "{}": nothing swept
+  std::string engine = "ode";  //!< "ode" or "mujoco"; empty for a real hand's trials
   friend bool operator==(const GraspSetting&, const GraspSetting&) = default;
+};
+
+//! Two finished trials of one campaign that differ only in their engine: the same setting but
+//! for the engine, strategy, offset, repetition and seed, one run by ODE, the other by MuJoCo.
+struct EnginePair {
+  GraspSetting setting;  //!< with engine "ode"
+  std::string strategy;
+  double offset_x_mm = 0.0;
+  double offset_y_mm = 0.0;
+  int repetition = 0;
+  std::int64_t seed = 0;
+  std::int64_t ode_trial_id = 0;
+  std::int64_t mujoco_trial_id = 0;
+  bool ode_success = false;
+  bool mujoco_success = false;
+  std::string ode_reason;  //!< the failure_reason; empty on success
+  std::string mujoco_reason;
 };
 
 //! What a finished trial (not an error) says of its grasp's quality and its disturbance test.
@@ -180,7 +202,9 @@ class TrialStore {
   //! Like find_campaign, but throws StorageError naming the campaigns that do exist.
   CampaignInfo require_campaign(std::string_view name, std::optional<int> revision = {}) const;
   //! Stores a new campaign revision and its planned trials in one transaction; returns it with
-  //! its id and creation time. Throws StorageError if that name and revision exist already.
+  //! its id and creation time. Throws StorageError if that name and revision exist already, or
+  //! if a trial's engine does not fit the backend (a real hand's trials have none, every other
+  //! trial "ode" or "mujoco"), storing nothing.
   CampaignInfo create_campaign(const CampaignInfo& info, const std::vector<PlannedTrial>& trials);
   //! Every campaign revision with its progress, by name and revision.
   std::vector<CampaignProgress> list_campaigns() const;
@@ -218,13 +242,20 @@ class TrialStore {
   //! Per setting and strategy, the tallies.
   std::vector<std::pair<GraspSetting, StrategyTally>> tallies(std::int64_t campaign_id) const;
   //! The paired outcomes: for every finished pair of trials that differ only in strategy (same
-  //! setting, offset and repetition), both outcomes. setting filters by setting if given.
+  //! setting, engine included, offset and repetition), both outcomes.
   struct Pair {
     GraspSetting setting;
     bool adaptive_success = false;
     bool non_adaptive_success = false;
   };
   std::vector<Pair> pairs(std::int64_t campaign_id) const;
+  //! The engine cross-check: every pair of finished trials that differ only in the engine (one
+  //! "ode", one "mujoco"; equal in every other planned column but the position), in the plan
+  //! order of the ODE trial. A pair with an error on either side is left out, and counted by
+  //! engine_pair_errors.
+  std::vector<EnginePair> engine_pairs(std::int64_t campaign_id) const;
+  //! The finished pairs of engine_pairs' kind that it leaves out: an error on either side.
+  int engine_pair_errors(std::int64_t campaign_id) const;
   //! Who judged the campaign's finished trials (real-hand trials), with how many each, by name;
   //! empty when the physics judged them all.
   std::vector<std::pair<std::string, int>> judges(std::int64_t campaign_id) const;

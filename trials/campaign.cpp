@@ -17,6 +17,7 @@
 #include "controller/toml_names.hpp"
 #include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
+#include "sim/scene.hpp"
 #include "sim/trial.hpp"
 #include "sim/trial_parameters.hpp"
 #include "storage/text_limits.hpp"
@@ -316,6 +317,43 @@ void read_strategies(const Reader& r, Campaign& c) {
   std::sort(c.strategies.begin(), c.strategies.end());
 }
 
+// the engine name at node n, checked: known and in this build
+Engine engine_at(const Reader& r, const toml::node& n, std::string_view key) {
+  const auto v = n.value_exact<std::string>();
+  const auto e = v ? parse_engine(*v) : std::nullopt;
+  if (!e) r.fail_at(n.source(), key, "expected \"ode\" or \"mujoco\"");
+  try {
+    sim::require_engine(*e);
+  } catch (const ConfigError& err) {
+    r.fail_at(n.source(), key, err.what());
+  }
+  return *e;
+}
+
+// engine = "NAME" or engines = ["ode", "mujoco"]: the simulation's physics engines, each trial
+// run on every one of them (docs/simulation.md); ODE when neither is given
+void read_engines(const Reader& r, Campaign& c) {
+  if (r.has("engine") && r.has("engines"))
+    r.fail("engines", "give either engine or engines, not both");
+  const char* key = r.has("engine") ? "engine" : "engines";
+  if (!r.has(key)) return;
+  if (is_real_hand(c.backend))
+    r.fail(key, fmt::format("backend '{}' is a hand: the physics engine is the simulation's",
+                            c.backend));
+  c.engines.clear();
+  if (r.has("engine")) {
+    c.engines.push_back(engine_at(r, *r.node("engine"), "engine"));
+    return;
+  }
+  for (const toml::node& n : r.array("engines")) {
+    const Engine e = engine_at(r, n, "engines");
+    if (std::find(c.engines.begin(), c.engines.end(), e) != c.engines.end())
+      r.fail_at(n.source(), "engines", fmt::format("\"{}\" is listed twice", to_string(e)));
+    c.engines.push_back(e);
+  }
+  std::sort(c.engines.begin(), c.engines.end());
+}
+
 // grasps: either the cross product of objects, forms and approaches, or [[grasps]] tables
 void read_grasp_list(const Reader& r, std::string_view source, Campaign& c) {
   const bool flat = r.has("objects") || r.has("forms") || r.has("approaches");
@@ -551,12 +589,13 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
     throw ConfigError(fmt::format("campaign {}: {}", where(source, e.source()), e.description()));
   }
   Reader r(source, root, "");
-  r.only({"name", "label", "description", "operator", "backend", "seed", "repetitions",
-          "strategies", "objects", "forms", "approaches", "grasps", "grid", "random", "controller",
-          "sweep", "disturbance"});
+  r.only({"name", "label", "description", "operator", "backend", "engine", "engines", "seed",
+          "repetitions", "strategies", "objects", "forms", "approaches", "grasps", "grid", "random",
+          "controller", "sweep", "disturbance"});
   Campaign c;
   read_identity(r, c);
   read_strategies(r, c);
+  read_engines(r, c);
   read_grasp_list(r, source, c);
   read_placement(r, c);
   read_controller(r, source, c);
@@ -603,6 +642,10 @@ std::string Campaign::plan_json() const {
   j["repetitions"] = repetitions;
   for (Strategy s : strategies)
     j["strategies"].push_back(to_string(s));
+  // only when not ODE alone, so that the plans written before there was a choice read as they did
+  if (engines != std::vector<Engine>{Engine::kOde})
+    for (Engine e : engines)
+      j["engines"].push_back(to_string(e));
   for (const CampaignGrasp& g : grasps)
     j["grasps"].push_back(
         {{"object", g.object}, {"form", g.form}, {"approach", to_string(g.approach)}});
@@ -656,6 +699,7 @@ std::size_t Campaign::trial_count() const {
   std::size_t n = times(grasps.size(), static_cast<std::size_t>(repetitions));
   n = times(n, cells);
   n = times(n, strategies.size());
+  n = times(n, engines.size());
   return times(n, sweep_combinations_count());
 }
 
@@ -721,22 +765,25 @@ std::vector<PlannedTrial> Campaign::expand() const {
       const std::string params = encode_params(combination);
       for (int rep = 0; rep < repetitions; ++rep)
         for (std::size_t cell = 0; cell < offsets.size(); ++cell)
-          for (Strategy s : strategies) {
-            PlannedTrial t;
-            t.position = position++;
-            t.object = g.object;
-            t.form = g.form;
-            t.approach = to_string(g.approach);
-            t.strategy = to_string(s);
-            t.offset_x_mm = offsets[cell].first;
-            t.offset_y_mm = offsets[cell].second;
-            t.repetition = rep;
-            // not of the swept values: every value meets the same conditions
-            t.seed = static_cast<std::int64_t>(
-                trial_seed(seed, g, static_cast<std::int64_t>(cell), rep));
-            t.params = params;
-            out.push_back(std::move(t));
-          }
+          for (Engine e : engines)
+            for (Strategy s : strategies) {
+              PlannedTrial t;
+              t.position = position++;
+              // a hand's trial has no engine; the emulator's hand is simulated on ODE
+              t.engine = backend.starts_with("can:") ? "" : to_string(e);
+              t.object = g.object;
+              t.form = g.form;
+              t.approach = to_string(g.approach);
+              t.strategy = to_string(s);
+              t.offset_x_mm = offsets[cell].first;
+              t.offset_y_mm = offsets[cell].second;
+              t.repetition = rep;
+              // not of the swept values: every value meets the same conditions
+              t.seed = static_cast<std::int64_t>(
+                  trial_seed(seed, g, static_cast<std::int64_t>(cell), rep));
+              t.params = params;
+              out.push_back(std::move(t));
+            }
     }
   }
   return out;

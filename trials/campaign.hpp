@@ -15,6 +15,7 @@
 
 #include "controller/grasp_types.hpp"
 #include "protocol/disturbance.hpp"
+#include "protocol/trial_types.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl {
@@ -57,6 +58,9 @@ struct Campaign {
   std::string backend = "sim";  //!< "sim", "emulator" or "can:IFACE"
   std::vector<CampaignGrasp> grasps;
   std::vector<Strategy> strategies{Strategy::kAdaptive, Strategy::kNonAdaptive};
+  //! the simulation's physics engines, sorted; every trial runs on each (the trials that differ
+  //! only in the engine share their seed); ODE alone unless the file says
+  std::vector<Engine> engines{Engine::kOde};
   std::variant<GridPlacement, RandomPlacement> placement;
   int repetitions = 1;
   std::uint64_t seed = 1;  //!< base seed, 0 .. 2^63-1
@@ -91,8 +95,8 @@ struct Campaign {
   //! is swept.
   std::vector<std::vector<std::pair<std::string, double>>> sweep_combinations() const;
   //! Every trial of the plan, in order: per grasp, combination of swept values, repetition,
-  //! offset, then strategy (so the two trials of a pair are neighbours). Paired trials share their
-  //! seed, and so do the trials that differ only in the swept values.
+  //! offset, engine, then strategy (so the two trials of a pair are neighbours). Paired trials
+  //! share their seed, and so do the trials that differ only in the swept values.
   std::vector<PlannedTrial> expand() const;
   //! Number of trials expand() gives, without expanding (at most SIZE_MAX: a product too large
   //! to count is SIZE_MAX).

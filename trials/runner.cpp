@@ -99,6 +99,7 @@ TrialSpec to_trial_spec(const PlannedTrial& trial,
   spec.form = trial.form;
   spec.approach = parse_approach(trial.approach).value_or(Approach::kTop);
   spec.strategy = parse_strategy(trial.strategy).value_or(Strategy::kAdaptive);
+  spec.engine = parse_engine(trial.engine).value_or(Engine::kOde);
   spec.offset_x = trial.offset_x_mm / kMm;
   spec.offset_y = trial.offset_y_mm / kMm;
   spec.seed = static_cast<std::uint64_t>(trial.seed);

@@ -1,6 +1,7 @@
-// One whole 5-finger trial (the spray bottle, top grasp): wall time per trial, the real-time
-// factor (simulated seconds per wall-clock second), and the physics and the controller timed
-// separately. Also one physics step of the 5-finger hand with its object.
+// One whole 5-finger trial (the spray bottle, top grasp) on each engine the build has: wall time
+// per trial, the real-time factor (simulated seconds per wall-clock second), and the physics and
+// the controller timed separately. Arguments: strategy (0 adaptive, 1 non-adaptive), engine (0
+// ode, 1 mujoco).
 #include <benchmark/benchmark.h>
 
 #include "sim/scene.hpp"
@@ -15,6 +16,11 @@ void BM_FiveFingerTrial(benchmark::State& state) {
   spec.strategy =
       state.range(0) == 0 ? graspctl::Strategy::kAdaptive : graspctl::Strategy::kNonAdaptive;
   spec.offset_x = 0.01;
+  spec.engine = static_cast<graspctl::Engine>(state.range(1));
+  if (!graspctl::sim::engine_available(spec.engine)) {
+    state.SkipWithError("the engine is not in this build");
+    return;
+  }
   double simulated = 0.0, physics = 0.0, controller = 0.0, total = 0.0;
   for (auto _ : state) {
     const graspctl::TrialResult r = graspctl::run_trial(spec);
@@ -30,6 +36,9 @@ void BM_FiveFingerTrial(benchmark::State& state) {
   state.counters["controller_s"] = controller / n;
   state.counters["rtf"] = simulated / total;
 }
-BENCHMARK(BM_FiveFingerTrial)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_FiveFingerTrial)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
 
 }  // namespace

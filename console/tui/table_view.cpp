@@ -8,9 +8,10 @@
 namespace graspctl::tui {
 
 std::vector<std::size_t> triage_order(const std::vector<std::string>& columns) {
-  static constexpr std::array<std::string_view, 9> kFirst{
-      "object",      "form",    "approach",       "strategy",     "offset_x_mm",
-      "offset_y_mm", "outcome", "failure_reason", "grasp_epsilon"};
+  // the engine after the key columns: most campaigns run on ODE alone
+  static constexpr std::array<std::string_view, 10> kFirst{
+      "object",      "form",    "approach",       "strategy",      "offset_x_mm",
+      "offset_y_mm", "outcome", "failure_reason", "grasp_epsilon", "engine"};
   std::vector<std::size_t> out;
   for (std::string_view name : kFirst) {
     const auto it = std::find(columns.begin(), columns.end(), name);

@@ -36,6 +36,7 @@ TrialSpec example_spec() {
   s.disturbance.duration = 0.03;
   s.disturbance.move_threshold = 0.004;
   s.disturbance.recover_time = 0.75;
+  s.engine = Engine::kMujoco;
   return s;
 }
 
@@ -88,6 +89,7 @@ void expect_same_spec(const TrialSpec& a, const TrialSpec& b) {
   EXPECT_TRUE(same_double(a.disturbance.duration, b.disturbance.duration));
   EXPECT_TRUE(same_double(a.disturbance.move_threshold, b.disturbance.move_threshold));
   EXPECT_TRUE(same_double(a.disturbance.recover_time, b.disturbance.recover_time));
+  EXPECT_EQ(a.engine, b.engine);
 }
 
 // what same_result leaves out: the quality, the disturbance, the timing, the verdict and the note
@@ -153,10 +155,11 @@ TEST(ClusterMessages, TheHeaderAndATrialBodyAreLaidOutAsDocumented) {
   s.seed = 0x0102030405060708ULL;
   s.params = {{"k", 0.5}};
   s.disturbance.kind = DisturbanceKind::kPull6;
+  s.engine = Engine::kMujoco;
   const std::vector<std::byte> b = encode_trial(0x1122334455667788ULL, s);
   const auto at = [&](std::size_t i) { return std::to_integer<unsigned>(b.at(i)); };
-  ASSERT_EQ(b.size(),
-            kHeaderBytes + (4 + 2) + 4 + 1 + 1 + 8 + 8 + 8 + 4 + (4 + 1) + 8 + 1 + 8 + 8 + 8 + 8);
+  ASSERT_EQ(b.size(), kHeaderBytes + (4 + 2) + 4 + 1 + 1 + 8 + 8 + 8 + 4 + (4 + 1) + 8 + 1 + 8 + 8 +
+                          8 + 8 + 1);
   EXPECT_EQ(std::string(reinterpret_cast<const char*>(b.data()), 4), "GCTM");
   EXPECT_EQ(at(4) | (at(5) << 8), kMessageLayout);
   EXPECT_EQ(at(6), 3U);  // kind: trial
@@ -175,6 +178,7 @@ TEST(ClusterMessages, TheHeaderAndATrialBodyAreLaidOutAsDocumented) {
   EXPECT_EQ(at(44), 0x08U);                  // seed, little-endian
   EXPECT_EQ(at(52), 1U);                     // one parameter
   EXPECT_EQ(at(69), 1U);                     // disturbance kind: pull6, after the parameter
+  EXPECT_EQ(at(102), 1U);                    // engine: mujoco, the last byte
 }
 
 // seeded random specs and results, the count raised by GRASPCTL_PROPERTY_SCALE
@@ -203,6 +207,7 @@ TEST(ClusterMessages, RandomSpecsAndResultsSurviveTheTrip) {
     for (double* d : {&s.disturbance.magnitude, &s.disturbance.duration,
                       &s.disturbance.move_threshold, &s.disturbance.recover_time})
       *d = bits();
+    s.engine = static_cast<Engine>(rng() % 2);
     const std::uint64_t seq = rng();
     const Message ms = decode(encode_trial(seq, s));
     ASSERT_EQ(ms.sequence, seq);
@@ -272,7 +277,7 @@ TEST(ClusterMessages, ForeignOrMalformedMessagesAreRefusedNamingTheField) {
     return b;
   };
   expect_refused(with(trial, 0, 'X'), "not a graspctl cluster message");
-  expect_refused(with(trial, 4, kMessageLayout + 1), "layout version 3");
+  expect_refused(with(trial, 4, kMessageLayout + 1), "layout version 4");
   expect_refused(with(trial, 6, 0), "unknown kind 0");
   expect_refused(with(trial, 6, 9), "unknown kind 9");
   expect_refused(with(trial, 7, 1), "reserved byte");
@@ -284,8 +289,10 @@ TEST(ClusterMessages, ForeignOrMalformedMessagesAreRefusedNamingTheField) {
   std::vector<std::byte> longer = trial;
   longer.push_back(std::byte{0});
   expect_refused(longer, "1 byte left after its last field");
-  // the disturbance kind: the byte after the last parameter, 33 bytes from the end
-  expect_refused(with(trial, trial.size() - 33, 3), "field disturbance kind");
+  // the disturbance kind: the byte after the last parameter, 34 bytes from the end
+  expect_refused(with(trial, trial.size() - 34, 3), "field disturbance kind");
+  // the engine: the last byte
+  expect_refused(with(trial, trial.size() - 1, 2), "field engine");
 
   const std::vector<std::byte> result = encode_result(2, example_result());
   expect_refused(with(result, kHeaderBytes, 3), "field outcome");

@@ -122,29 +122,21 @@ TEST_F(Crash, TwentyKillsDuringACampaignLoseAndDuplicateNothing) {
   RecordProperty("resume_seconds", fmt::format("{:.1f}", resume.seconds));
 }
 
-// the columns that schema version 6 added to results
-constexpr const char* kVersion6Columns[] = {
-    "grasp_epsilon",      "grasp_volume",  "grasp_contacts", "disturbance",
-    "disturbance_passed", "pull_plus_x_n", "pull_minus_x_n", "pull_plus_y_n",
-    "pull_minus_y_n",     "pull_plus_z_n", "pull_minus_z_n"};
-
-// the reference file as a graspctl of schema version 5 left it: version 6 only added columns to
-// results (none of the reference's old trials would have them) and showed them in the view,
-// whose version 5 text is the one version 4 created
-void make_version5(const std::filesystem::path& db) {
-  std::string sql = "DROP VIEW trial_results;";
-  for (const char* column : kVersion6Columns)
-    sql += fmt::format(" ALTER TABLE results DROP COLUMN {};", column);
-  const std::string_view v4 = schema::migration(4);
-  sql += std::string(v4.substr(v4.find("CREATE VIEW")));
-  sql += " PRAGMA user_version = 5;";
+// the reference file as a graspctl of schema version 6 left it: version 7 only added the engine
+// to trials (a version 6 file has none; its simulated trials get 'ode') and showed it in the
+// view, whose version 6 text is the one version 6 created
+void make_version6(const std::filesystem::path& db) {
+  std::string sql = "DROP VIEW trial_results; ALTER TABLE trials DROP COLUMN engine;";
+  const std::string_view v6 = schema::migration(6);
+  sql += std::string(v6.substr(v6.find("CREATE VIEW")));
+  sql += " PRAGMA user_version = 6;";
   sql_exec(db, sql);
 }
 
 TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
   const std::filesystem::path db = here_ / "old.db";
   std::filesystem::copy_file(reference(), db);
-  ASSERT_NO_FATAL_FAILURE(make_version5(db));
+  ASSERT_NO_FATAL_FAILURE(make_version6(db));
   // how long a run that only migrates (every trial is done) takes
   double migrating_run_s = 0.0;
   {
@@ -152,7 +144,7 @@ TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
     std::filesystem::copy_file(db, probe);
     const Timed t = run_with_deadline(run_args(probe.string()));
     ASSERT_EQ(t.status, 0) << t.err;
-    EXPECT_EQ(count_of(probe, "PRAGMA user_version"), 6);
+    EXPECT_EQ(count_of(probe, "PRAGMA user_version"), 7);
     migrating_run_s = t.seconds;
   }
   std::mt19937 rng(5);
@@ -167,23 +159,23 @@ TEST_F(Crash, TwentyKillsDuringTheSchemaMigrationLeaveOneVersionOrTheOther) {
     ASSERT_TRUE(run.wait(std::chrono::seconds(30)).has_value());
     ASSERT_EQ(integrity(db), "ok") << "after kill " << kill;
     const long long version = count_of(db, "PRAGMA user_version");
-    const long long columns = count_of(
-        db,
-        "SELECT count(*) FROM pragma_table_info('results') WHERE name LIKE 'pull_%' OR name "
-        "LIKE 'grasp_%' OR name LIKE 'disturbance%'");
-    // results has grasp_forces_n and grasp_tilt_deg from before
-    ASSERT_TRUE((version == 5 && columns == 2) || (version == 6 && columns == 13))
-        << "version " << version << " with " << columns << " such columns, kill " << kill;
-    if (version == 6) {
+    const long long columns =
+        count_of(db, "SELECT count(*) FROM pragma_table_info('trials') WHERE name = 'engine'");
+    ASSERT_TRUE((version == 6 && columns == 0) || (version == 7 && columns == 1))
+        << "version " << version << " with " << columns << " engine columns, kill " << kill;
+    if (version == 7) {
+      // the migration and its update of every trial are one: none is left without its engine
+      ASSERT_EQ(count_of(db, "SELECT count(*) FROM trials WHERE engine IS NOT 'ode'"), 0)
+          << "kill " << kill;
       ++migrated_before;
       // migrated: make it old again, so that the next kill meets a migration too
-      ASSERT_NO_FATAL_FAILURE(make_version5(db));
+      ASSERT_NO_FATAL_FAILURE(make_version6(db));
     }
     EXPECT_EQ(result_rows(db), reference_rows_) << "after kill " << kill;
   }
   const Timed resume = run_with_deadline(run_args(db.string()));
   ASSERT_EQ(resume.status, 0) << resume.err;
-  EXPECT_EQ(count_of(db, "PRAGMA user_version"), 6);
+  EXPECT_EQ(count_of(db, "PRAGMA user_version"), 7);
   EXPECT_EQ(result_rows(db), reference_rows_);
   RecordProperty("migrating_run_seconds", fmt::format("{:.2f}", migrating_run_s));
   RecordProperty("kills_after_the_migration", migrated_before);

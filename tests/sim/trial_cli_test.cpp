@@ -240,6 +240,7 @@ TEST(TrialCli, BadInputExitsTwoWithAClearMessage) {
       {{"--offset", "100,0"}, "reach"},
       {{"--approach", "below"}, "--approach"},
       {{"--strategy", "random"}, "--strategy"},
+      {{"--engine", "bullet"}, "--engine: expected ode or mujoco"},
       {{"--param", "closing_speed"}, "--param"},
       {{"--param", "no_such_parameter=1"}, "no_such_parameter"},
       {{"--objects", "/nonexistent/objects.toml"}, "objects.toml"},

@@ -267,6 +267,13 @@ QueryResult without_version6_columns(QueryResult q) {
 
 // what a trial of a campaign without a sweep keeps in trials.params (version 4 on)
 const SqlValue kNothingSwept = std::string("{}");
+// what a simulated trial of versions 1 to 6 keeps in trials.engine (version 7 on): it ran on ODE
+const SqlValue kOde = std::string("ode");
+
+// the same for the engine, which version 7 added to trials and the view: every old row ran on ODE
+QueryResult without_engine(QueryResult q) {
+  return without_column(std::move(q), "engine", kOde);
+}
 
 TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
   TempDir dir;
@@ -287,10 +294,12 @@ TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
     Database db = Database::open(path, Database::Mode::kReadWrite);
     EXPECT_EQ(db.schema_version(), kSchemaVersion);
   }
-  // campaigns are as they were; trials have their swept values, none; results and the view have
-  // the new columns, NULL (or nothing swept) on every old row, and everything else as it was
+  // campaigns are as they were; trials have their swept values, none, and their engine, ODE;
+  // results and the view have the new columns, NULL (or nothing swept, or ODE) on every old row,
+  // and everything else as it was
   EXPECT_EQ(raw_rows(path, kTables[0]).rows, before[0].rows);
-  const QueryResult trials = without_column(raw_rows(path, kTables[1]), "params", kNothingSwept);
+  const QueryResult trials =
+      without_engine(without_column(raw_rows(path, kTables[1]), "params", kNothingSwept));
   EXPECT_EQ(trials.columns, before[1].columns);
   EXPECT_EQ(trials.rows, before[1].rows);
   const QueryResult results = raw_rows(path, kTables[2]);
@@ -299,8 +308,8 @@ TEST(Database, Version2FileMigratesAndKeepsEveryRow) {
   EXPECT_EQ(after_results.columns, before[2].columns);
   EXPECT_EQ(after_results.rows, before[2].rows);
   const QueryResult view = raw_rows(path, kTables[3]);
-  const QueryResult after_view = without_version6_columns(
-      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept));
+  const QueryResult after_view = without_engine(without_version6_columns(
+      without_column(without_null_column(view, "grasp_tilt_deg"), "params", kNothingSwept)));
   EXPECT_EQ(after_view.columns, before[3].columns);
   EXPECT_EQ(after_view.rows, before[3].rows);
   // the view's columns are the documented ones, the tilt when grasped beside the final tilt
@@ -381,8 +390,8 @@ TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
     EXPECT_EQ(store.pairs(1).size(), 1u);
   }
   // every old row is as it was, with nothing swept in the new column, just after the seed
-  const QueryResult trials =
-      without_column(raw_rows(path, "SELECT * FROM trials ORDER BY id"), "params", kNothingSwept);
+  const QueryResult trials = without_engine(
+      without_column(raw_rows(path, "SELECT * FROM trials ORDER BY id"), "params", kNothingSwept));
   EXPECT_EQ(trials.columns, trials_before.columns);
   EXPECT_EQ(trials.rows, trials_before.rows);
   const QueryResult view = raw_rows(path, "SELECT * FROM trial_results ORDER BY trial_id");
@@ -391,7 +400,8 @@ TEST(Database, Version3FileMigratesAndItsTrialsSweepNothing) {
   ASSERT_NE(seed, view.columns.end());
   EXPECT_EQ(*(seed + 1), "params");
   ASSERT_EQ(view.rows.size(), 2u);
-  QueryResult first = without_version6_columns(without_column(view, "params", kNothingSwept));
+  QueryResult first =
+      without_engine(without_version6_columns(without_column(view, "params", kNothingSwept)));
   first.rows.resize(1);
   EXPECT_EQ(first.rows, view_before.rows);
 }
@@ -449,7 +459,7 @@ TEST(Database, Version5FileGetsTheQualityColumnsAndKeepsItsRows) {
   EXPECT_EQ(*(judged + 1), "grasp_epsilon");
   QueryResult old = view;
   old.rows.resize(1);
-  old = without_version6_columns(old);
+  old = without_engine(without_version6_columns(old));
   EXPECT_EQ(old.columns, view_before.columns);
   EXPECT_EQ(old.rows, view_before.rows);
 
@@ -469,6 +479,129 @@ TEST(Database, Version5FileGetsTheQualityColumnsAndKeepsItsRows) {
   EXPECT_EQ(r.disturbance_passed, false);
   EXPECT_DOUBLE_EQ(r.pull_held_n[1], 1.25);
   EXPECT_TRUE(std::isnan(r.pull_held_n[5]));
+}
+
+// a database file as a graspctl of schema version 6 wrote it: a simulated campaign (two trials,
+// one finished with its quality), an emulator's (one trial, finished) and a real hand's (two
+// trials, one judged)
+void write_version6_file(const std::filesystem::path& path) {
+  std::string sql;
+  for (int v = 1; v <= 6; ++v)
+    sql += std::string(schema::migration(v));
+  sql += fmt::format(R"sql(
+PRAGMA application_id = {};
+PRAGMA user_version = 6;
+INSERT INTO campaigns (id, name, revision, operator, backend, placement, grid_step_mm, plan)
+  VALUES (1, 'six', 1, 'ana', 'sim', 'grid', 10.0, '{{}}'),
+         (2, 'bench', 1, 'ana', 'emulator', 'grid', 10.0, '{{}}'),
+         (3, 'hand', 1, 'ana', 'can:can0', 'grid', 10.0, '{{}}');
+INSERT INTO trials VALUES (1, 1, 0, 'glue_stick', 2, 'top', 'adaptive', 10.0, 0.0, 0, 3, '{{}}');
+INSERT INTO trials VALUES (2, 1, 1, 'glue_stick', 2, 'top', 'non_adaptive', 10.0, 0.0, 0, 3,
+                           '{{}}');
+INSERT INTO trials VALUES (3, 2, 0, 'glue_stick', 2, 'top', 'adaptive', 0.0, 0.0, 0, 4, '{{}}');
+INSERT INTO trials VALUES (4, 3, 0, 'glue_stick', 2, 'top', 'adaptive', 0.0, 0.0, 0, 5, '{{}}');
+INSERT INTO trials VALUES (5, 3, 1, 'glue_stick', 2, 'top', 'non_adaptive', 0.0, 0.0, 0, 5,
+                           '{{}}');
+INSERT INTO results (trial_id, outcome, finished_at, lift_height_mm, grasp_epsilon,
+                     grasp_contacts, disturbance, disturbance_passed)
+  VALUES (1, 'success', '2026-04-05T06:07:08.901Z', 99.0, 0.02, 3, 'pull6', 1);
+INSERT INTO results (trial_id, outcome, failure_reason, finished_at)
+  VALUES (3, 'failure', 'missed', '2026-04-05T06:08:00.000Z');
+INSERT INTO results (trial_id, outcome, finished_at, note, judged_by, disturbance)
+  VALUES (4, 'success', '2026-04-05T06:09:00.000Z', 'held', 'bea', 'manual');
+)sql",
+                     kApplicationId);
+  test::write_raw_database(path, sql);
+}
+
+// a query's rows without one of its columns, which must be there, and that column's values
+std::pair<QueryResult, std::vector<SqlValue>> split_column(QueryResult q,
+                                                           const std::string& column) {
+  std::vector<SqlValue> values;
+  const auto it = std::find(q.columns.begin(), q.columns.end(), column);
+  EXPECT_NE(it, q.columns.end()) << column;
+  if (it == q.columns.end()) return {q, values};
+  const auto k = it - q.columns.begin();
+  q.columns.erase(it);
+  for (std::vector<SqlValue>& row : q.rows) {
+    values.push_back(row[static_cast<std::size_t>(k)]);
+    row.erase(row.begin() + k);
+  }
+  return {q, values};
+}
+
+// Version 7 adds the trial's engine: 'ode' on every old trial that did not run on a real hand
+// (the emulator's too), NULL on a real hand's, shown in the view after the strategy; every other
+// value of every row is as it was, and the column takes no other engine.
+TEST(Database, Version6FileGetsTheEngineOdeButARealHandNone) {
+  TempDir dir;
+  const auto path = dir / "v6.db";
+  write_version6_file(path);
+  constexpr const char* kTables[] = {
+      "SELECT * FROM campaigns ORDER BY id", "SELECT * FROM trials ORDER BY id",
+      "SELECT * FROM results ORDER BY trial_id", "SELECT * FROM trial_results ORDER BY trial_id"};
+  std::vector<QueryResult> before;
+  for (const char* sql : kTables)
+    before.push_back(raw_rows(path, sql));
+  ASSERT_EQ(before[1].rows.size(), 5u);
+  ASSERT_EQ(before[3].rows.size(), 3u);
+  // a reader asks for a writer first and leaves the file at version 6
+  EXPECT_THROW(Database::open(path, Database::Mode::kReadOnly), StorageError);
+  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 6);
+  {
+    Database db = Database::open(path, Database::Mode::kReadWrite);
+    EXPECT_EQ(db.schema_version(), kSchemaVersion);
+  }
+  EXPECT_EQ(std::get<std::int64_t>(raw_rows(path, "PRAGMA user_version").rows.at(0).at(0)), 7);
+  const SqlValue none = nullptr;
+  EXPECT_EQ(raw_rows(path, kTables[0]).rows, before[0].rows);
+  EXPECT_EQ(raw_rows(path, kTables[2]).rows, before[2].rows);
+  const auto [trials, trial_engines] = split_column(raw_rows(path, kTables[1]), "engine");
+  EXPECT_EQ(trials.columns, before[1].columns);
+  EXPECT_EQ(trials.rows, before[1].rows);
+  EXPECT_EQ(trial_engines, (std::vector<SqlValue>{kOde, kOde, kOde, none, none}));
+  const QueryResult view = raw_rows(path, kTables[3]);
+  EXPECT_EQ(view.columns, trial_results_columns());
+  const auto strategy = std::find(view.columns.begin(), view.columns.end(), "strategy");
+  ASSERT_NE(strategy, view.columns.end());
+  EXPECT_EQ(*(strategy + 1), "engine");
+  const auto [old_view, view_engines] = split_column(view, "engine");
+  EXPECT_EQ(old_view.columns, before[3].columns);
+  EXPECT_EQ(old_view.rows, before[3].rows);
+  EXPECT_EQ(view_engines, (std::vector<SqlValue>{kOde, kOde, none}));
+
+  Database db = Database::open(path, Database::Mode::kReadWrite);
+  // the column holds an engine's name or nothing, whoever writes it
+  for (const char* bad : {"UPDATE trials SET engine = 'bullet' WHERE id = 1",
+                          "UPDATE trials SET engine = 'ODE' WHERE id = 1",
+                          "UPDATE trials SET engine = '' WHERE id = 4",
+                          "INSERT INTO trials (campaign_id, position, object, form, approach, "
+                          "strategy, offset_x_mm, offset_y_mm, repetition, seed, engine) VALUES "
+                          "(1, 9, 'glue_stick', 2, 'top', 'adaptive', 0, 0, 0, 1, 'physx')"})
+    EXPECT_THROW(db.exec(bad), StorageError) << bad;
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials WHERE engine = 'ode'"), 3);
+  // the real hand's trials are one setting without an engine, and read and pair as before
+  TrialStore store(db);
+  const GraspSetting hand{"glue_stick", 2, "top", "{}", ""};
+  EXPECT_EQ(store.settings(3), std::vector<GraspSetting>{hand});
+  EXPECT_EQ(store.settings(1), (std::vector<GraspSetting>{{"glue_stick", 2, "top", "{}", "ode"}}));
+  EXPECT_EQ(store.planned_trial(4).engine, "");
+  EXPECT_EQ(store.planned_trial(3).engine, "ode");
+  EXPECT_EQ(store.trials_of_cell(3, hand, 0.0, 0.0).size(), 2u);
+  EXPECT_TRUE(store.trials_of_cell(3, {"glue_stick", 2, "top"}, 0.0, 0.0).empty());
+  StoredResult judged = test::finished_result("failure", "slipped");
+  judged.judged_by = "bea";
+  EXPECT_TRUE(store.store_result(5, judged));
+  ASSERT_EQ(store.pairs(3).size(), 1u);
+  EXPECT_EQ(store.pairs(3)[0].setting, hand);
+  const auto tallies = store.tallies(3);
+  ASSERT_EQ(tallies.size(), 2u);
+  EXPECT_EQ(tallies[0].first, hand);
+  EXPECT_EQ(tallies[1].second.failures, 1);
+  ASSERT_EQ(store.success_map(3, hand).size(), 1u);
+  EXPECT_EQ(store.quality_records(3).at(0).setting, hand);
+  EXPECT_EQ(store.query(std::nullopt, {{"engine", "ode"}}).rows.size(), 2u);
+  EXPECT_TRUE(store.query(std::nullopt, {{"engine", "mujoco"}}).rows.empty());
 }
 
 TEST(Database, ReadOnlyConnectionCannotWrite) {

@@ -1,5 +1,5 @@
-// The trial store: campaigns and their revisions, swept settings, results stored once, the read
-// API, and readers working while a writer writes.
+// The trial store: campaigns and their revisions, swept settings, the engines and their pairs,
+// results stored once, the read API, and readers working while a writer writes.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -9,6 +9,8 @@
 #include <optional>
 #include <random>
 #include <thread>
+#include <tuple>
+#include <utility>
 
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
@@ -352,6 +354,344 @@ TEST(TrialStore, ReadersWorkWhileAWriterWrites) {
   }
   writer.join();
   EXPECT_EQ(reader.progress(id).done, 400);
+}
+
+// test::small_plan() once per engine, ODE's first, the positions following on
+std::vector<PlannedTrial> two_engine_plan() {
+  std::vector<PlannedTrial> out;
+  for (const char* engine : {"ode", "mujoco"}) {
+    for (PlannedTrial t : test::small_plan()) {
+      t.position = static_cast<int>(out.size());
+      t.engine = engine;
+      out.push_back(t);
+    }
+  }
+  return out;
+}
+
+CampaignInfo with_backend(CampaignInfo c, std::string backend) {
+  c.backend = std::move(backend);
+  return c;
+}
+
+std::vector<PlannedTrial> with_engine(std::vector<PlannedTrial> plan, const std::string& engine) {
+  for (PlannedTrial& t : plan)
+    t.engine = engine;
+  return plan;
+}
+
+TEST(TrialStore, TheEngineIsStoredAndARealHandHasNone) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo sim =
+      store.create_campaign(test::grid_campaign_info("sim"), two_engine_plan());
+  const auto trials = store.planned_trials(sim.id, false);
+  ASSERT_EQ(trials.size(), 24u);
+  for (const PlannedTrial& t : trials)
+    EXPECT_EQ(t.engine, t.position < 12 ? "ode" : "mujoco") << t.position;
+  EXPECT_EQ(store.planned_trial(trials[12].id).engine, "mujoco");
+  ASSERT_TRUE(store.store_result(trials[0].id, test::finished_result("success")));
+  ASSERT_TRUE(store.store_result(trials[12].id, test::finished_result("success")));
+  const QueryResult rows = store.query("sim", {{"engine", "mujoco"}});
+  ASSERT_EQ(rows.rows.size(), 1u);
+  const auto k = static_cast<std::size_t>(
+      std::find(rows.columns.begin(), rows.columns.end(), "engine") - rows.columns.begin());
+  ASSERT_LT(k, rows.columns.size());
+  EXPECT_EQ(rows.columns.at(k - 1), "strategy");
+  EXPECT_EQ(rows.rows[0][k], SqlValue(std::string("mujoco")));
+  EXPECT_THROW(store.query("sim", {{"engine", "bullet"}}), StorageError);
+
+  // a real hand's trials have no engine: NULL in the table, empty when read
+  const CampaignInfo hand =
+      store.create_campaign(with_backend(test::grid_campaign_info("hand"), "can:can0"),
+                            with_engine(test::small_plan(), ""));
+  EXPECT_EQ(db.scalar_int(fmt::format(
+                "SELECT count(*) FROM trials WHERE campaign_id = {} AND engine IS NULL", hand.id)),
+            12);
+  for (const PlannedTrial& t : store.planned_trials(hand.id, false))
+    EXPECT_EQ(t.engine, "");
+  // the emulator's simulated hand runs on an engine
+  EXPECT_NO_THROW(store.create_campaign(with_backend(test::grid_campaign_info("emu"), "emulator"),
+                                        with_engine(test::small_plan(), "mujoco")));
+
+  // an engine that does not fit the backend is refused, and nothing of that campaign is stored
+  const std::pair<CampaignInfo, std::vector<PlannedTrial>> bad[] = {
+      {with_backend(test::grid_campaign_info("b1"), "can:can0"), test::small_plan()},
+      {test::grid_campaign_info("b2"), with_engine(test::small_plan(), "")},
+      {test::grid_campaign_info("b3"), with_engine(test::small_plan(), "bullet")},
+      {with_backend(test::grid_campaign_info("b4"), "emulator"),
+       with_engine(test::small_plan(), "")},
+  };
+  for (const auto& [info, plan] : bad) {
+    try {
+      store.create_campaign(info, plan);
+      ADD_FAILURE() << info.name << " was stored";
+    } catch (const StorageError& e) {
+      EXPECT_NE(std::string(e.what()).find("engine"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(info.name), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(store.find_campaign(info.name)) << info.name;
+  }
+  EXPECT_EQ(db.scalar_int("SELECT count(*) FROM trials"), 24 + 12 + 12);
+}
+
+TEST(TrialStore, EnginesAreSettingsOfTheirOwn) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), two_engine_plan());
+  // on ODE everything succeeds; on MuJoCo the non-adaptive trials fail
+  for (const PlannedTrial& t : store.planned_trials(c.id, true)) {
+    const bool fails = t.engine == "mujoco" && t.strategy == "non_adaptive";
+    store.store_result(t.id, test::finished_result(fails ? "failure" : "success", "slid_out"));
+  }
+  const GraspSetting ode{"glue_stick", 2, "top", "{}", "ode"};
+  const GraspSetting mujoco{"glue_stick", 2, "top", "{}", "mujoco"};
+  EXPECT_EQ(store.settings(c.id), (std::vector<GraspSetting>{ode, mujoco}));
+
+  const auto tallies = store.tallies(c.id);
+  ASSERT_EQ(tallies.size(), 4u);
+  EXPECT_EQ(tallies[0].first, ode);
+  EXPECT_EQ(tallies[1].first, ode);
+  EXPECT_EQ(tallies[1].second.strategy, "non_adaptive");
+  EXPECT_EQ(tallies[1].second.successes, 6);
+  EXPECT_EQ(tallies[3].first, mujoco);
+  EXPECT_EQ(tallies[3].second.strategy, "non_adaptive");
+  EXPECT_EQ(tallies[3].second.planned, 6);
+  EXPECT_EQ(tallies[3].second.failures, 6);
+
+  // strategy pairs only within one engine: 3 offsets x 2 repetitions on each
+  const auto pairs = store.pairs(c.id);
+  ASSERT_EQ(pairs.size(), 12u);
+  for (const auto& p : pairs)
+    EXPECT_EQ(p.non_adaptive_success, p.setting == ode);
+
+  const auto map = store.success_map(c.id, mujoco);
+  ASSERT_EQ(map.size(), 3u);
+  for (const MapCell& cell : map) {
+    EXPECT_EQ(cell.setting, mujoco);
+    EXPECT_EQ(cell.adaptive.planned, 2);
+    EXPECT_EQ(cell.adaptive.successes, 2);
+    EXPECT_EQ(cell.non_adaptive.failures, 2);
+  }
+  EXPECT_EQ(store.success_map(c.id).size(), 6u);
+  EXPECT_TRUE(store.success_map(c.id, GraspSetting{"glue_stick", 2, "top", "{}", ""}).empty());
+  const auto cell = store.trials_of_cell(c.id, mujoco, 0.0, 0.0);
+  ASSERT_EQ(cell.size(), 4u);
+  for (const TrialRecord& r : cell)
+    EXPECT_EQ(r.trial.engine, "mujoco");
+
+  const auto quality = store.quality_records(c.id);
+  ASSERT_EQ(quality.size(), 24u);
+  EXPECT_EQ(quality[0].setting, ode);
+  EXPECT_EQ(quality[23].setting, mujoco);
+
+  // every trial has its twin on the other engine
+  const auto twins = store.engine_pairs(c.id);
+  ASSERT_EQ(twins.size(), 12u);
+  const auto plan = store.planned_trials(c.id, false);
+  for (std::size_t i = 0; i < twins.size(); ++i) {
+    const EnginePair& p = twins[i];
+    EXPECT_EQ(p.ode_trial_id, plan[i].id);
+    EXPECT_EQ(p.mujoco_trial_id, plan[i + 12].id);
+    EXPECT_EQ(p.setting, ode);
+    EXPECT_EQ(p.strategy, plan[i].strategy);
+    EXPECT_EQ(p.offset_x_mm, plan[i].offset_x_mm);
+    EXPECT_EQ(p.repetition, plan[i].repetition);
+    EXPECT_EQ(p.seed, plan[i].seed);
+    EXPECT_TRUE(p.ode_success);
+    EXPECT_TRUE(p.ode_reason.empty());
+    EXPECT_EQ(p.mujoco_success, p.strategy == "adaptive");
+    EXPECT_EQ(p.mujoco_reason, p.strategy == "adaptive" ? "" : "slid_out");
+  }
+  EXPECT_EQ(store.engine_pair_errors(c.id), 0);
+}
+
+TEST(TrialStore, EnginePairsLeaveOutAndCountErrors) {
+  Database db = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store(db);
+  const CampaignInfo c = store.create_campaign(test::grid_campaign_info("a"), two_engine_plan());
+  const auto plan = store.planned_trials(c.id, false);
+  // twins (0, 12): an error on ODE; (1, 13) on MuJoCo; (2, 14) on both; (3, 15) MuJoCo unfinished
+  for (const PlannedTrial& t : plan) {
+    const int twin = t.position % 12;
+    const bool ode = t.engine == "ode";
+    if (twin == 3 && !ode) continue;
+    const bool error = (twin == 0 && ode) || (twin == 1 && !ode) || twin == 2;
+    store.store_result(t.id, test::finished_result(error ? "error" : "success", "blow_up"));
+  }
+  const auto twins = store.engine_pairs(c.id);
+  ASSERT_EQ(twins.size(), 8u);
+  EXPECT_EQ(twins[0].ode_trial_id, plan[4].id);
+  EXPECT_EQ(store.engine_pair_errors(c.id), 3);
+  // with the last result in, the unfinished twin pairs too
+  store.store_result(plan[15].id, test::finished_result("failure", "missed"));
+  const auto more = store.engine_pairs(c.id);
+  ASSERT_EQ(more.size(), 9u);
+  EXPECT_EQ(more[0].mujoco_trial_id, plan[15].id);
+  EXPECT_FALSE(more[0].mujoco_success);
+  EXPECT_EQ(more[0].mujoco_reason, "missed");
+  EXPECT_EQ(store.engine_pair_errors(c.id), 3);
+  // a campaign that runs one engine only has no pairs
+  const CampaignInfo one =
+      store.create_campaign(test::grid_campaign_info("one"), test::small_plan());
+  for (const PlannedTrial& t : store.planned_trials(one.id, true))
+    store.store_result(t.id, test::finished_result("error"));
+  EXPECT_TRUE(store.engine_pairs(one.id).empty());
+  EXPECT_EQ(store.engine_pair_errors(one.id), 0);
+}
+
+// an engine pair's every field, comparable and printable
+auto fields(const EnginePair& p) {
+  return std::make_tuple(p.setting.object, p.setting.form, p.setting.approach, p.setting.params,
+                         p.setting.engine, p.strategy, p.offset_x_mm, p.offset_y_mm, p.repetition,
+                         p.seed, p.ode_trial_id, p.mujoco_trial_id, p.ode_success, p.mujoco_success,
+                         p.ode_reason, p.mujoco_reason);
+}
+
+// every planned column but the id, the position and the engine
+auto twin_key(const PlannedTrial& t) {
+  return std::make_tuple(t.object, t.form, t.approach, t.params, t.strategy, t.offset_x_mm,
+                         t.offset_y_mm, t.repetition, t.seed);
+}
+
+// a random trial: a copy of one of a few bases, now and then with one column changed (a near
+// twin that must not pair), on a random engine
+PlannedTrial random_trial(std::mt19937& rng, const std::vector<PlannedTrial>& bases) {
+  auto pick = [&rng](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  PlannedTrial t = bases[static_cast<std::size_t>(pick(static_cast<int>(bases.size())))];
+  if (pick(3) == 0) {
+    switch (pick(9)) {
+      case 0:
+        t.object = t.object == "mug" ? "glue_stick" : "mug";
+        break;
+      case 1:
+        t.form = t.form == 2 ? 3 : 2;
+        break;
+      case 2:
+        t.approach = t.approach == "top" ? "side" : "top";
+        break;
+      case 3:
+        t.params = t.params == "{}" ? encode_params({{"object.mass", 0.25}}) : "{}";
+        break;
+      case 4:
+        t.strategy = t.strategy == "adaptive" ? "non_adaptive" : "adaptive";
+        break;
+      case 5:
+        t.offset_x_mm += 2.5;
+        break;
+      case 6:
+        t.offset_y_mm -= 2.5;
+        break;
+      case 7:
+        t.repetition += 1;
+        break;
+      default:
+        t.seed += 1;
+        break;
+    }
+  }
+  t.engine = pick(2) == 0 ? "ode" : "mujoco";
+  return t;
+}
+
+PlannedTrial random_base(std::mt19937& rng) {
+  auto pick = [&rng](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+  PlannedTrial t;
+  t.object = pick(2) == 0 ? "glue_stick" : "mug";
+  t.form = pick(2) == 0 ? 2 : 5;
+  t.approach = pick(2) == 0 ? "top" : "side";
+  t.strategy = pick(2) == 0 ? "adaptive" : "non_adaptive";
+  t.params = pick(2) == 0 ? "{}" : encode_params({{"object.friction", 0.5}});
+  t.offset_x_mm = 5.0 * (pick(3) - 1);
+  t.offset_y_mm = 5.0 * (pick(3) - 1);
+  t.repetition = pick(2);
+  t.seed = 100 + pick(3);
+  return t;
+}
+
+// property: over random plans, engine_pairs() is exactly the finished ODE x MuJoCo trials equal in
+// every other planned column, in plan order, and engine_pair_errors() the ones of them with an
+// error; another campaign's twins never pair
+TEST(TrialStore, RandomPlansPairExactlyTheTrialsThatDifferOnlyInTheEngine) {
+  std::mt19937 rng(20270107);
+  int total_pairs = 0;
+  int total_errors = 0;
+  for (int round = 0; round < 300; ++round) {
+    auto pick = [&rng](int n) { return static_cast<int>(rng() % static_cast<unsigned>(n)); };
+    std::vector<PlannedTrial> bases(static_cast<std::size_t>(1 + pick(6)));
+    for (PlannedTrial& b : bases)
+      b = random_base(rng);
+    std::vector<PlannedTrial> plan(static_cast<std::size_t>(pick(41)));
+    for (std::size_t i = 0; i < plan.size(); ++i) {
+      plan[i] = random_trial(rng, bases);
+      plan[i].position = static_cast<int>(i);
+    }
+    Database db = Database::open(":memory:", Database::Mode::kCreate);
+    TrialStore store(db);
+    const CampaignInfo c = store.create_campaign(test::grid_campaign_info("p"), plan);
+    // the same trials on the other engine, in a campaign of their own, every one finished
+    const CampaignInfo other = store.create_campaign(test::grid_campaign_info("q"), [&] {
+      std::vector<PlannedTrial> flipped = plan;
+      for (PlannedTrial& t : flipped)
+        t.engine = t.engine == "ode" ? "mujoco" : "ode";
+      return flipped;
+    }());
+    for (const PlannedTrial& t : store.planned_trials(other.id, true))
+      store.store_result(t.id, test::finished_result("success"));
+    // outcomes: unfinished, success, failure (one of two reasons) or error
+    const std::vector<PlannedTrial> stored = store.planned_trials(c.id, false);
+    std::vector<std::optional<StoredResult>> results(stored.size());
+    for (std::size_t i = 0; i < stored.size(); ++i) {
+      const int kind = pick(5);
+      if (kind == 0) continue;
+      results[i] = kind <= 2 ? test::finished_result("success")
+                   : kind == 3
+                       ? test::finished_result("failure", pick(2) == 0 ? "missed" : "tipped")
+                       : test::finished_result("error", "blow_up");
+      ASSERT_TRUE(store.store_result(stored[i].id, *results[i]));
+    }
+    // the pairs by their definition, every ODE trial against every MuJoCo trial
+    std::vector<decltype(fields(EnginePair{}))> expected;
+    int errors = 0;
+    for (std::size_t i = 0; i < stored.size(); ++i) {
+      for (std::size_t j = 0; j < stored.size(); ++j) {
+        const PlannedTrial& a = stored[i];
+        const PlannedTrial& b = stored[j];
+        if (a.engine != "ode" || b.engine != "mujoco" || twin_key(a) != twin_key(b)) continue;
+        if (!results[i] || !results[j]) continue;
+        if (results[i]->outcome == "error" || results[j]->outcome == "error") {
+          ++errors;
+          continue;
+        }
+        EnginePair p;
+        p.setting = {a.object, a.form, a.approach, a.params, "ode"};
+        p.strategy = a.strategy;
+        p.offset_x_mm = a.offset_x_mm;
+        p.offset_y_mm = a.offset_y_mm;
+        p.repetition = a.repetition;
+        p.seed = a.seed;
+        p.ode_trial_id = a.id;
+        p.mujoco_trial_id = b.id;
+        p.ode_success = results[i]->outcome == "success";
+        p.mujoco_success = results[j]->outcome == "success";
+        p.ode_reason = results[i]->failure_reason;
+        p.mujoco_reason = results[j]->failure_reason;
+        expected.push_back(fields(p));
+      }
+    }
+    std::vector<decltype(fields(EnginePair{}))> got;
+    for (const EnginePair& p : store.engine_pairs(c.id))
+      got.push_back(fields(p));
+    EXPECT_EQ(got, expected) << "round " << round;
+    EXPECT_EQ(store.engine_pair_errors(c.id), errors) << "round " << round;
+    total_pairs += static_cast<int>(expected.size());
+    total_errors += errors;
+  }
+  // the rounds met many pairs and many errors, not only empty plans
+  EXPECT_GT(total_pairs, 500);
+  EXPECT_GT(total_errors, 200);
+  RecordProperty("engine_pairs", total_pairs);
+  RecordProperty("engine_pair_errors", total_errors);
 }
 
 }  // namespace

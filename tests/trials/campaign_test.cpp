@@ -11,6 +11,7 @@
 #include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
 #include "protocol/trial_plan.hpp"
+#include "sim/scene.hpp"
 #include "tests/trials/campaign_error.hpp"
 #include "trials/campaign.hpp"
 
@@ -165,6 +166,82 @@ TEST(Campaign, DisturbanceTableIsReadAndPlanned) {
   EXPECT_EQ(bumped.disturbance.kind, DisturbanceKind::kBump);
   EXPECT_DOUBLE_EQ(bumped.disturbance.duration, 0.05);
   EXPECT_DOUBLE_EQ(bumped.disturbance.recover_time, 1.0);
+}
+
+TEST(Campaign, EnginesAreReadAndEachTrialRunsOnEvery) {
+  const std::string sim = replace_first(kFull, "can:can0", "sim");
+  const Campaign plain = Campaign::from_toml(sim, "c.toml");
+  EXPECT_EQ(plain.engines, std::vector<Engine>{Engine::kOde});
+  // a plan of ODE alone reads as plans did before there was a choice
+  EXPECT_EQ(plain.plan_json().find("engines"), std::string::npos);
+  for (const auto& t : plain.expand())
+    EXPECT_EQ(t.engine, "ode");
+  // (as a file that lists both engines gives it where the build has MuJoCo: the next test)
+  Campaign both = plain;
+  both.engines = {Engine::kOde, Engine::kMujoco};
+  ASSERT_EQ(both.engines, (std::vector<Engine>{Engine::kOde, Engine::kMujoco}));
+  EXPECT_NE(both.plan_json().find(R"("engines":["ode","mujoco"])"), std::string::npos);
+  const auto one = plain.expand();
+  const auto two = both.expand();
+  ASSERT_EQ(two.size(), 2 * one.size());
+  EXPECT_EQ(both.trial_count(), two.size());
+  // per offset: ode's pair, then mujoco's, with one seed; ODE's trials as the plain plan's
+  for (std::size_t i = 0; i < one.size(); i += 2) {
+    const std::size_t j = 2 * i;
+    EXPECT_EQ(two[j].engine, "ode");
+    EXPECT_EQ(two[j + 2].engine, "mujoco");
+    EXPECT_EQ(two[j + 3].engine, "mujoco");
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_EQ(two[j + k].seed, one[i].seed);
+      EXPECT_EQ(two[j + k].offset_x_mm, one[i].offset_x_mm);
+      EXPECT_EQ(two[j + k].position, static_cast<int>(j + k));
+    }
+    EXPECT_EQ(two[j + 2].strategy, one[i].strategy);
+  }
+  const Campaign single =
+      Campaign::from_toml(replace_first(sim, "seed = 42", "seed = 42\nengine = \"ode\""), "c.toml");
+  EXPECT_EQ(single.engines, std::vector<Engine>{Engine::kOde});
+  EXPECT_EQ(single.plan_json(), plain.plan_json());
+  // the emulator's hand is simulated on ODE; a hand's trials have no engine
+  EXPECT_EQ(Campaign::from_toml(replace_first(kFull, "can:can0", "emulator"), "c.toml")
+                .expand()
+                .front()
+                .engine,
+            "ode");
+  EXPECT_EQ(Campaign::from_toml(kFull, "c.toml").expand().front().engine, "");
+}
+
+TEST(Campaign, EngineMistakesAreRefusedWithFileLineAndColumn) {
+  const std::string sim = replace_first(kFull, "can:can0", "sim");
+  const auto with = [&](const std::string& line) {
+    return test::campaign_error(replace_first(sim, "seed = 42", "seed = 42\n" + line));
+  };
+  EXPECT_NE(
+      with(R"(engine = "bullet")").find("c.toml:7:10: engine: expected \"ode\" or \"mujoco\""),
+      std::string::npos)
+      << with(R"(engine = "bullet")");
+  EXPECT_NE(
+      with(R"(engines = ["ode", "ode"])").find("c.toml:7:19: engines: \"ode\" is listed twice"),
+      std::string::npos)
+      << with(R"(engines = ["ode", "ode"])");
+  EXPECT_NE(with("engines = [1]").find("c.toml:7:12: engines: expected"), std::string::npos);
+  EXPECT_NE(with("engine = \"ode\"\nengines = [\"ode\"]").find("not both"), std::string::npos);
+  const std::string hand =
+      test::campaign_error(replace_first(kFull, "seed = 42", "seed = 42\nengine = \"ode\""));
+  EXPECT_NE(hand.find("c.toml:7:10: engine: backend 'can:can0' is a hand"), std::string::npos)
+      << hand;
+  // MuJoCo is an optional part of the build: refused, naming what is missing, where it is absent
+  const std::string mujoco = with(R"(engine = "mujoco")");
+  if (sim::engine_available(Engine::kMujoco)) {
+    EXPECT_EQ(mujoco, "(no error)");
+    const Campaign parsed = Campaign::from_toml(
+        replace_first(sim, "seed = 42", "seed = 42\nengines = [\"mujoco\", \"ode\"]"), "c.toml");
+    EXPECT_EQ(parsed.engines, (std::vector<Engine>{Engine::kOde, Engine::kMujoco}));
+  } else {
+    EXPECT_NE(mujoco.find("c.toml:7:10: engine: simulation: engine 'mujoco' is not in this build"),
+              std::string::npos)
+        << mujoco;
+  }
 }
 
 struct BadCase {
