@@ -29,15 +29,6 @@ int font_px(double width, double height) {
   return std::clamp(static_cast<int>(std::lround(std::min(width, height) / 48.0)), 9, 48);
 }
 
-std::vector<LegendEntry> legend_entries() {
-  return {{"both strategies succeed", kGreen, LegendEntry::Kind::kSwatch},
-          {"only adaptive succeeds", kRed, LegendEntry::Kind::kSwatch},
-          {"only non-adaptive succeeds", kBlue, LegendEntry::Kind::kSwatch},
-          {"expected object", kOutline, LegendEntry::Kind::kOutline},
-          {"fingertip footprints", kFootprint, LegendEntry::Kind::kSwatch},
-          {"planned trajectories", kOutline, LegendEntry::Kind::kArrow}};
-}
-
 // the data range shown [mm]: every cell, the object, the footprints and the trajectories
 struct Extent {
   double x0 = std::numeric_limits<double>::infinity();
@@ -110,13 +101,13 @@ std::string format_area(double m2) {
   return fmt::format("{:.0f} mm\u00b2", m2 * kMm * kMm);
 }
 
-std::string areas_text(const CoveredAreas& a) {
+std::string areas_text(const CoveredAreas& a, const SeriesNames& names) {
   std::string ratio = "ratio n/a";
   if (std::isfinite(a.ratio())) {
     ratio = fmt::format("ratio {:.0f}% ({:+.0f}%)", a.ratio() * 100, (a.ratio() - 1) * 100);
   }
-  return fmt::format("covered (\u2265 50%): adaptive {}, non-adaptive {}, {}",
-                     format_area(a.adaptive), format_area(a.non_adaptive), ratio);
+  return fmt::format("covered (\u2265 50%): {} {}, {} {}, {}", names.first, format_area(a.adaptive),
+                     names.second, format_area(a.non_adaptive), ratio);
 }
 
 // a stadium: a rectangle with semicircular ends, along angle
@@ -184,6 +175,16 @@ void draw_map_body(Canvas& canvas, const MapLayout& layout, const SuccessMap& ma
 }
 
 }  // namespace
+
+std::vector<LegendEntry> map_legend(const SuccessMap& map) {
+  const SeriesNames& n = map.series;
+  return {{n.both + " succeed", kGreen, LegendEntry::Kind::kSwatch},
+          {"only " + n.first + " succeeds", kRed, LegendEntry::Kind::kSwatch},
+          {"only " + n.second + " succeeds", kBlue, LegendEntry::Kind::kSwatch},
+          {"expected object", kOutline, LegendEntry::Kind::kOutline},
+          {"fingertip footprints", kFootprint, LegendEntry::Kind::kSwatch},
+          {"planned trajectories", kOutline, LegendEntry::Kind::kArrow}};
+}
 
 CellClass classify(const MapCell& cell) noexcept {
   const bool a = cell.adaptive_successes > 0;
@@ -287,7 +288,7 @@ void validate(const SuccessMap& map) {
 void draw_success_map(Canvas& canvas, const Rect& rect, const SuccessMap& map, int px,
                       bool with_legend) {
   validate(map);
-  const auto entries = legend_entries();
+  const auto entries = map_legend(map);
   const double legend_h =
       with_legend ? legend_height(canvas.regular_font(), rect.w - 2 * px, entries, px) : 0.0;
   const MapLayout layout = layout_map(map, rect, px, legend_h);
@@ -295,7 +296,7 @@ void draw_success_map(Canvas& canvas, const Rect& rect, const SuccessMap& map, i
   canvas.text(layout.title.centre(), map.title, static_cast<int>(px * 1.2), palette::kText,
               HAlign::kCentre, VAlign::kMiddle, true);
   draw_map_body(canvas, layout, map, px);
-  canvas.text(layout.areas_anchor, areas_text(covered_areas(map)), px, palette::kText,
+  canvas.text(layout.areas_anchor, areas_text(covered_areas(map), map.series), px, palette::kText,
               HAlign::kCentre, VAlign::kTop);
   if (with_legend)
     draw_legend(canvas, {layout.legend.x, layout.legend.y}, layout.legend.w, entries, px);
@@ -305,7 +306,7 @@ Eigen::Vector2d map_pixel(const SuccessMap& map, int width, int height, Eigen::V
   validate(map);
   const int px = font_px(width, height);
   const Font font(Font::default_file());
-  const double legend_h = legend_height(font, width - 2.0 * px, legend_entries(), px);
+  const double legend_h = legend_height(font, width - 2.0 * px, map_legend(map), px);
   const MapLayout layout = layout_map(map, {0, 0, double(width), double(height)}, px, legend_h);
   return layout.axes.to_pixel(offset.x() * kMm, offset.y() * kMm);
 }
@@ -325,8 +326,17 @@ Image render_success_map(const SuccessMap& map, int width, int height) {
 Image render_map_panel(std::span<const SuccessMap> maps, const std::string& title, int width,
                        int height) {
   if (maps.empty()) throw RenderError("map panel: no maps to show");
-  for (const SuccessMap& m : maps)
+  for (const SuccessMap& m : maps) {
     validate(m);
+    // one legend says what every map's colours mean
+    if (!(m.series == maps.front().series)) {
+      throw RenderError(fmt::format(
+          "map panel '{}': map '{}' compares {} and {}, map '{}' compares {} and {}: one "
+          "legend cannot say both",
+          title, maps.front().title, maps.front().series.first, maps.front().series.second, m.title,
+          m.series.first, m.series.second));
+    }
+  }
   const Font regular(Font::default_file());
   const Font bold(Font::default_file(true));
   auto target = make_render_target(width, height);
@@ -336,7 +346,7 @@ Image render_map_panel(std::span<const SuccessMap> maps, const std::string& titl
   // text sized for one column, but never smaller than the whole picture's tenth of that
   const int px = font_px(column, height);
   const Rect band = draw_title_band(canvas, title, width, px * 2.8, static_cast<int>(px * 1.4));
-  const auto entries = legend_entries();
+  const auto entries = map_legend(maps.front());
   const double legend_h = legend_height(regular, width - 2.0 * px, entries, px);
   const double legend_y = height - legend_h - px * 0.6;
   for (std::size_t i = 0; i < maps.size(); ++i) {

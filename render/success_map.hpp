@@ -18,6 +18,7 @@
 #include "controller/grasp_plan.hpp"
 #include "render/canvas.hpp"
 #include "render/image.hpp"
+#include "render/plot.hpp"
 
 namespace graspctl::render {
 
@@ -55,6 +56,16 @@ struct Footprint {
   double angle = 0.0;                                   //!< from the table's x axis [rad]
 };
 
+//! What the two series of a map are called in its legend and its areas line. The defaults are the
+//! paper's two strategies; the engines' cross-check (graspctl export engines) compares one
+//! strategy's trials on the two physics engines instead.
+struct SeriesNames {
+  std::string first = "adaptive";        //!< the red series (MapCell's adaptive_*)
+  std::string second = "non-adaptive";   //!< the blue series (MapCell's non_adaptive_*)
+  std::string both = "both strategies";  //!< the green cells' "... succeed"
+  friend bool operator==(const SeriesNames&, const SeriesNames&) = default;
+};
+
 //! What one map shows. Offsets and geometry are in the table plane, origin at the object's
 //! expected position, x and y as in the database's offset_x_mm and offset_y_mm [m].
 struct SuccessMap {
@@ -66,6 +77,7 @@ struct SuccessMap {
   //! Each fingertip's planned trajectory projected on the table, from its initial position to
   //! its planned grasp point [m] (points x 2); drawn with an arrow head at the end.
   std::vector<std::vector<Eigen::Vector2d>> trajectories;
+  SeriesNames series;  //!< the names of what the cells' two tallies count
 };
 
 //! Takes the expected object's outline, the fingertips' initial footprints and their planned
@@ -88,6 +100,11 @@ CoveredAreas covered_areas(const SuccessMap& map) noexcept;
 //! attempts, finite offsets. Throws RenderError naming the map and the field.
 void validate(const SuccessMap& map);
 
+//! The legend of a map: "both strategies succeed", "only adaptive succeeds", "only non-adaptive
+//! succeeds" (with the map's series names), the expected object, the footprints, the
+//! trajectories.
+std::vector<LegendEntry> map_legend(const SuccessMap& map);
+
 //! Draws one map (title, plot, areas line and, if with_legend, its legend) into rect, with font
 //! size px [pixels].
 void draw_success_map(Canvas& canvas, const Rect& rect, const SuccessMap& map, int px,
@@ -99,7 +116,8 @@ Eigen::Vector2d map_pixel(const SuccessMap& map, int width, int height, Eigen::V
 
 //! Renders one map alone as an image of width x height pixels.
 Image render_success_map(const SuccessMap& map, int width, int height);
-//! Renders the maps side by side under one title, with one legend below them.
+//! Renders the maps side by side under one title, with one legend below them; the maps must name
+//! their series alike (RenderError otherwise).
 Image render_map_panel(std::span<const SuccessMap> maps, const std::string& title, int width,
                        int height);
 

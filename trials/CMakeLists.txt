@@ -5,7 +5,7 @@ graspctl_library(hand_trial
   DEPENDS graspctl::controller graspctl::protocol graspctl::drivers
   PRIVATE_DEPENDS fmt::fmt Threads::Threads)
 graspctl_library(trials
-  SOURCES backend.cpp campaign.cpp campaign_start.cpp runner.cpp quality_summary.cpp statistics.cpp
+  SOURCES backend.cpp campaign.cpp campaign_start.cpp engine_agreement.cpp runner.cpp quality_summary.cpp statistics.cpp
   DEPENDS graspctl::controller graspctl::protocol graspctl::hand_trial graspctl::sim
     graspctl::storage nlohmann_json::nlohmann_json
   PRIVATE_DEPENDS fmt::fmt PkgConfig::TOMLPLUSPLUS Threads::Threads)

@@ -53,18 +53,10 @@ std::optional<double> walk(const std::vector<MapCell>& cells, bool adaptive, boo
   return reached;
 }
 
-std::string percent(double rate) {
-  return std::isfinite(rate) ? fmt::format("{:.1f}%", rate * 100.0) : "-";
-}
-
-std::string p_text(double p) {
-  return p < 1e-4 ? fmt::format("{:.2e}", p) : fmt::format("{:.4f}", p);
-}
-
 std::string tally_text(std::string_view name, const StrategyTally& t, const Interval& ci) {
   if (t.attempts() == 0) return fmt::format("{} 0/0", name);
   return fmt::format("{} {}/{} ({}, 95% CI {:.1f}-{:.1f}%)", name, t.successes, t.attempts(),
-                     percent(success_rate(t)), ci.lower * 100.0, ci.upper * 100.0);
+                     percent_text(success_rate(t)), ci.lower * 100.0, ci.upper * 100.0);
 }
 
 std::string mm_or_none(const std::optional<double>& v) {
@@ -130,7 +122,7 @@ std::string sentence(const StrategyTally& adaptive, const Interval& adaptive_ci,
       "{} versus {}, exact McNemar p = {} ({} pairs, {} only adaptive, {} only "
       "non-adaptive)",
       tally_text("adaptive", adaptive, adaptive_ci),
-      tally_text("non-adaptive", non_adaptive, non_adaptive_ci), p_text(paired.p_value()),
+      tally_text("non-adaptive", non_adaptive, non_adaptive_ci), p_value_text(paired.p_value()),
       paired.pairs(), paired.adaptive_only, paired.non_adaptive_only);
 }
 
@@ -143,11 +135,16 @@ nlohmann::json paired_json(const PairedCounts& p) {
           {"mcnemar_p", p.p_value()}};
 }
 
-// a setting for people: "glue_stick, 2 fingers, top" and its swept values, if any
-std::string setting_text(const GraspSetting& g) {
-  const std::string swept = params_label(g.params);
-  return fmt::format("{}, {} fingers, {}{}", g.object, g.form, g.approach,
-                     swept.empty() ? "" : ", " + swept);
+// an engine as the summary's JSON says it: null for a real hand's trials, which have none
+nlohmann::json engine_json(const std::string& engine) {
+  return engine.empty() ? nlohmann::json(nullptr) : nlohmann::json(engine);
+}
+
+// whether the settings' engines need saying: any that is not ODE (nor a real hand's none)
+bool names_engines(const CampaignSummary& s) {
+  return std::any_of(s.rows.begin(), s.rows.end(), [](const SummaryRow& r) {
+    return !r.setting.engine.empty() && r.setting.engine != "ode";
+  });
 }
 
 std::string csv_field(const std::string& s) {
@@ -158,7 +155,55 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
+// the engine cross-check's fields that end every CSV row; empty on a strategy's row
+std::string engine_counts_csv(const EngineCounts* c) {
+  if (c == nullptr) return ",,,,,,,";
+  const auto real = [](double v) { return std::isfinite(v) ? fmt::format("{:.6f}", v) : ""; };
+  return fmt::format("{},{},{},{},{},{},{},{:.6g}", c->pairs(), c->both, c->ode_only,
+                     c->mujoco_only, c->neither, real(agreement_rate(*c)), real(cohen_kappa(*c)),
+                     engine_mcnemar_p(*c));
+}
+
+// one "engines" row of the CSV: the setting (none: the whole campaign) and the strategy (empty:
+// pooled) in their columns, the pairs left out for an error in errors (the whole campaign's row
+// only), the columns of a strategy's row left empty, then the cross-check's
+std::string engines_csv_row(const CampaignInfo& campaign, const GraspSetting* g,
+                            std::string_view strategy, const EngineCounts& c,
+                            std::optional<int> error_pairs) {
+  const std::string setting =
+      g ? fmt::format("{},{},{}", csv_field(g->object), g->form, g->approach) : ",,";
+  return fmt::format("{},{},{},{},,,{},,,,,,,,,,{},,,,,,,,,engines,{}\n", csv_field(campaign.name),
+                     campaign.revision, setting, strategy,
+                     error_pairs ? std::to_string(*error_pairs) : "", g ? csv_field(g->params) : "",
+                     engine_counts_csv(&c));
+}
+
+std::string engines_csv(const CampaignInfo& campaign, const EngineAgreement& a) {
+  std::string out = engines_csv_row(campaign, nullptr, "", a.overall, a.error_pairs);
+  for (const SettingAgreement& s : a.settings) {
+    out += engines_csv_row(campaign, &s.setting, "", s.pooled, std::nullopt);
+    for (const auto& [strategy, c] : s.strategies)
+      out += engines_csv_row(campaign, &s.setting, strategy, c, std::nullopt);
+  }
+  return out;
+}
+
 }  // namespace
+
+std::string setting_text(const GraspSetting& g) {
+  const std::string swept = params_label(g.params);
+  const bool other_engine = !g.engine.empty() && g.engine != "ode";
+  return fmt::format("{}, {} fingers, {}{}{}", g.object, g.form, g.approach,
+                     swept.empty() ? "" : ", " + swept, other_engine ? " on " + g.engine : "");
+}
+
+std::string percent_text(double rate) {
+  return std::isfinite(rate) ? fmt::format("{:.1f}%", rate * 100.0) : "-";
+}
+
+std::string p_value_text(double p) {
+  return p < 1e-4 ? fmt::format("{:.2e}", p) : fmt::format("{:.4f}", p);
+}
 
 Interval wilson_interval(int successes, int attempts, double z) {
   if (successes < 0 || attempts < 0 || successes > attempts)
@@ -220,26 +265,34 @@ ToleratedOffsets tolerated_offsets(const std::vector<MapCell>& cells, bool adapt
 CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign) {
   CampaignSummary s;
   s.progress = store.progress(campaign.id);
-  // a campaign with a [sweep] is summarised per combination of swept values too
+  // a campaign with a [sweep] is summarised per combination of swept values too, and one of
+  // several engines per engine: the overall tallies count the first engine's trials only
   const auto swept = store.swept_values(campaign.id);
-  auto value_of = [&](const std::string& params) -> ValueSummary* {
-    if (swept.empty()) return nullptr;
-    auto it = std::find_if(s.values.begin(), s.values.end(),
-                           [&](const ValueSummary& v) { return v.params == params; });
+  const std::vector<GraspSetting> settings = store.settings(campaign.id);
+  for (const GraspSetting& g : settings)
+    if (g.engine != settings.front().engine) s.engine = settings.front().engine;
+  const bool per_engine = !s.engine.empty();
+  auto value_of = [&](const GraspSetting& g) -> ValueSummary* {
+    if (swept.empty() && !per_engine) return nullptr;
+    const std::string engine = per_engine ? g.engine : "";
+    auto it = std::find_if(s.values.begin(), s.values.end(), [&](const ValueSummary& v) {
+      return v.params == g.params && v.engine == engine;
+    });
     if (it == s.values.end()) {
       ValueSummary v;
-      v.params = params;
+      v.params = g.params;
+      v.engine = engine;
       s.values.push_back(std::move(v));
       it = s.values.end() - 1;
     }
     return &*it;
   };
+  const auto overall = [&](const GraspSetting& g) { return !per_engine || g.engine == s.engine; };
   for (const auto& [setting, tally] : store.tallies(campaign.id)) {
     s.rows.push_back({setting, tally, wilson_interval(tally.successes, tally.attempts())});
     const bool adaptive = tally.strategy == "adaptive";
-    add(adaptive ? s.adaptive : s.non_adaptive, tally);
-    if (ValueSummary* v = value_of(setting.params))
-      add(adaptive ? v->adaptive : v->non_adaptive, tally);
+    if (overall(setting)) add(adaptive ? s.adaptive : s.non_adaptive, tally);
+    if (ValueSummary* v = value_of(setting)) add(adaptive ? v->adaptive : v->non_adaptive, tally);
   }
   for (ValueSummary& v : s.values) {
     v.adaptive_ci = wilson_interval(v.adaptive.successes, v.adaptive.attempts());
@@ -251,18 +304,18 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
 
   const auto pairs = store.pairs(campaign.id);
   for (const auto& p : pairs)
-    if (ValueSummary* v = value_of(p.setting.params)) add(v->paired, p);
+    if (ValueSummary* v = value_of(p.setting)) add(v->paired, p);
   const bool grid = campaign.placement == "grid";
   const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
   const std::vector<QualityRecord> quality = store.quality_records(campaign.id);
-  for (const GraspSetting& g : store.settings(campaign.id)) {
+  for (const GraspSetting& g : settings) {
     SettingSummary ss;
     ss.setting = g;
     if (SettingQuality q = setting_quality(quality, g); q.measured()) ss.quality = std::move(q);
     for (const auto& p : pairs) {
       if (!(p.setting == g)) continue;
       add(ss.paired, p);
-      add(s.paired, p);
+      if (overall(g)) add(s.paired, p);
     }
     if (grid) {
       const auto cells = store.success_map(campaign.id, g);
@@ -273,7 +326,17 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
     }
     s.settings.push_back(std::move(ss));
   }
+  const std::vector<EnginePair> engine_pairs = store.engine_pairs(campaign.id);
+  const int engine_errors = store.engine_pair_errors(campaign.id);
+  if (!engine_pairs.empty() || engine_errors > 0)
+    s.engines = engine_agreement(engine_pairs, engine_errors);
   return s;
+}
+
+std::string value_label(const ValueSummary& v) {
+  const std::string swept = params_label(v.params);
+  if (v.engine.empty()) return swept;
+  return swept.empty() ? "on " + v.engine : swept + " on " + v.engine;
 }
 
 std::string paired_sentence(const CampaignSummary& s) {
@@ -291,11 +354,18 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
     out += fmt::format("campaign {} (revision {}{}): {} of {} trials done, backend {}\n", c.name,
                        c.revision, c.label.empty() ? "" : ", " + c.label, s.progress.done,
                        s.progress.planned, c.backend);
-    // a campaign with a sweep says each row's swept values in a last column
-    const bool swept = !s.values.empty();
+    // a campaign with a sweep says each row's swept values in a last column, one on another
+    // engine than ODE each row's engine before them
+    const bool swept = std::any_of(s.values.begin(), s.values.end(),
+                                   [](const ValueSummary& v) { return v.params != "{}"; });
+    const bool engines = names_engines(s);
+    auto last_columns = [&](std::string_view engine, std::string_view values) {
+      if (!engines) return swept ? fmt::format("  {}", values) : std::string();
+      return swept ? fmt::format("  {:<6}  {}", engine, values) : fmt::format("  {}", engine);
+    };
     out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}{}\n", "object",
                        "form", "appr.", "strategy", "successes", "rate", "95% CI", "errors",
-                       swept ? "  swept values" : "");
+                       last_columns("engine", "swept values"));
     for (const SummaryRow& r : s.rows) {
       const std::string ci =
           r.tally.attempts() > 0
@@ -304,8 +374,8 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
       out += fmt::format("  {:<14} {:>4} {:<5} {:<13} {:>9} {:>7}  {:<15} {:>6}{}\n",
                          r.setting.object, r.setting.form, r.setting.approach, r.tally.strategy,
                          fmt::format("{}/{}", r.tally.successes, r.tally.attempts()),
-                         percent(success_rate(r.tally)), ci, r.tally.errors,
-                         swept ? "  " + params_label(r.setting.params) : "");
+                         percent_text(success_rate(r.tally)), ci, r.tally.errors,
+                         last_columns(r.setting.engine, params_label(r.setting.params)));
     }
     for (const SettingSummary& ss : s.settings) {
       const std::string name = setting_text(ss.setting);
@@ -326,13 +396,18 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
       line("non-adaptive", ss.non_adaptive_tolerated);
       if (ss.quality) out += quality_text(*ss.quality, name);
     }
+    if (s.engines) out += engine_agreement_text(*s.engines, kListedDisagreements);
     const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
-    if (both && swept) {
-      out += "  per swept value, over every grasp:\n";
+    if (both && !s.values.empty()) {
+      out += fmt::format("  per {}, over every grasp:\n", !swept ? "engine"
+                                                          : s.engine.empty()
+                                                              ? "swept value"
+                                                              : "engine and swept value");
       for (const ValueSummary& v : s.values)
-        out += fmt::format("    {}: {}\n", params_label(v.params), paired_sentence(v));
+        out += fmt::format("    {}: {}\n", value_label(v), paired_sentence(v));
     }
-    if (both) out += "  " + paired_sentence(s) + "\n";
+    if (both)
+      out += "  " + (s.engine.empty() ? "" : "on " + s.engine + ": ") + paired_sentence(s) + "\n";
     if (!s.judges.empty()) {
       std::string who;
       for (const auto& [name, n] : s.judges)
@@ -366,6 +441,7 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
       row["form"] = r.setting.form;
       row["approach"] = r.setting.approach;
       row["params"] = nlohmann::json::parse(r.setting.params);
+      row["engine"] = engine_json(r.setting.engine);
       row["strategy"] = r.tally.strategy;
       j["rows"].push_back(row);
     }
@@ -375,6 +451,7 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
                           {"form", ss.setting.form},
                           {"approach", ss.setting.approach},
                           {"params", nlohmann::json::parse(ss.setting.params)},
+                          {"engine", engine_json(ss.setting.engine)},
                           {"pairs", ss.paired.pairs()},
                           {"adaptive_only", ss.paired.adaptive_only},
                           {"non_adaptive_only", ss.paired.non_adaptive_only},
@@ -393,19 +470,24 @@ std::string summary_json(const std::vector<CampaignSummary>& summaries) {
     j["adaptive"] = tally_json(s.adaptive, s.adaptive_ci);
     j["non_adaptive"] = tally_json(s.non_adaptive, s.non_adaptive_ci);
     j["paired"] = paired_json(s.paired);
+    // the engine the overall tallies count, on a campaign of several; null on one
+    j["overall_engine"] = s.engine.empty() ? nlohmann::json(nullptr) : nlohmann::json(s.engine);
     const bool both = s.adaptive.planned > 0 && s.non_adaptive.planned > 0;
     if (both) j["comparison"] = paired_sentence(s);
     // per combination of swept values, over every grasp (empty without a sweep)
     j["sweep"] = nlohmann::json::array();
     for (const ValueSummary& v : s.values) {
-      nlohmann::json e = {{"params", nlohmann::json::parse(v.params)},
-                          {"label", params_label(v.params)},
-                          {"adaptive", tally_json(v.adaptive, v.adaptive_ci)},
-                          {"non_adaptive", tally_json(v.non_adaptive, v.non_adaptive_ci)},
-                          {"paired", paired_json(v.paired)}};
+      nlohmann::json e = {
+          {"params", nlohmann::json::parse(v.params)},
+          {"label", value_label(v)},
+          {"engine", v.engine.empty() ? nlohmann::json(nullptr) : nlohmann::json(v.engine)},
+          {"adaptive", tally_json(v.adaptive, v.adaptive_ci)},
+          {"non_adaptive", tally_json(v.non_adaptive, v.non_adaptive_ci)},
+          {"paired", paired_json(v.paired)}};
       if (both) e["comparison"] = paired_sentence(v);
       j["sweep"].push_back(e);
     }
+    j["engines"] = s.engines ? engine_agreement_json(*s.engines) : nlohmann::json(nullptr);
     all.push_back(j);
   }
   return all.dump(2) + "\n";
@@ -416,7 +498,8 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
       "campaign,revision,object,form,approach,strategy,successes,attempts,errors,planned,rate,"
       "ci95_lower,ci95_upper,area_mm2,tolerated_plus_x_mm,tolerated_minus_x_mm,"
       "tolerated_plus_y_mm,tolerated_minus_y_mm,params,epsilon_median,epsilon_q1,epsilon_q3,"
-      "epsilon_n,disturbance,disturbance_passed,disturbance_tested\n";
+      "epsilon_n,disturbance,disturbance_passed,disturbance_tested,engine,kind,engine_pairs,"
+      "both_succeed,only_ode,only_mujoco,both_fail,agreement,kappa,engines_mcnemar_p\n";
   auto num = [](const std::optional<double>& v) { return v ? fmt::format("{:g}", *v) : ""; };
   for (const CampaignSummary& s : summaries) {
     for (const SummaryRow& r : s.rows) {
@@ -439,9 +522,11 @@ std::string summary_csv(const std::vector<CampaignSummary>& summaries) {
                          r.ci.lower, r.ci.upper, num(area), tol ? num(tol->plus_x) : "",
                          tol ? num(tol->minus_x) : "", tol ? num(tol->plus_y) : "",
                          tol ? num(tol->minus_y) : "", csv_field(r.setting.params));
-      out.pop_back();  // the line goes on with the quality
-      out += quality_csv(quality) + "\n";
+      out.pop_back();  // the line goes on with the quality and the engine
+      out += fmt::format("{},{},setting,{}\n", quality_csv(quality), r.setting.engine,
+                         engine_counts_csv(nullptr));
     }
+    if (s.engines) out += engines_csv(s.progress.campaign, *s.engines);
   }
   return out;
 }

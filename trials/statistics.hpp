@@ -2,14 +2,16 @@
 //! The statistics of the summaries: success rates with their 95% Wilson score intervals, the exact
 //! McNemar test on paired trials, the success area each strategy covers on a grid, and the
 //! largest offsets it tolerates along each axis; and the summary of a whole campaign built from
-//! them, per setting (object, form, approach and the swept parameters' values) and, for a
-//! campaign with a [sweep], per combination of swept values over all its grasps.
+//! them, per setting (object, form, approach, the swept parameters' values and the engine) and,
+//! for a campaign with a [sweep], per combination of swept values over all its grasps; and, for a
+//! campaign that runs both physics engines, their cross-check (trials/engine_agreement.hpp).
 
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "storage/trial_store.hpp"
+#include "trials/engine_agreement.hpp"
 #include "trials/quality_summary.hpp"
 
 namespace graspctl {
@@ -89,6 +91,9 @@ struct SettingSummary {
 //! What a summary says of one combination of swept values, over every grasp of the campaign.
 struct ValueSummary {
   std::string params;  //!< the swept values as canonical JSON (GraspSetting::params)
+  //! the engine of these trials when the campaign ran on several (GraspSetting::engine); empty
+  //! when it ran on one
+  std::string engine;
   StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};
   Interval adaptive_ci, non_adaptive_ci;
   PairedCounts paired;  //!< the pairs of this combination's trials
@@ -99,22 +104,44 @@ struct CampaignSummary {
   CampaignProgress progress;
   std::vector<SummaryRow> rows;
   std::vector<SettingSummary> settings;
-  StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};  //!< over all settings
+  //! over all settings; on a campaign of several engines over the first engine's settings only
+  //! (engine names it), so that no seed is counted twice
+  StrategyTally adaptive{"adaptive"}, non_adaptive{"non_adaptive"};
   Interval adaptive_ci, non_adaptive_ci;
-  PairedCounts paired;  //!< over all settings
-  //! per combination of swept values, in plan order; empty when the campaign sweeps nothing
+  PairedCounts paired;  //!< over the same settings
+  //! the engine the overall tallies count when the campaign ran on several; empty on one
+  std::string engine;
+  //! per combination of swept values (and engine, on a campaign of several), in plan order;
+  //! empty when the campaign sweeps nothing and ran on one engine
   std::vector<ValueSummary> values;
   //! who judged the trials of a real-hand campaign, with how many each (empty: the physics)
   std::vector<std::pair<std::string, int>> judges;
+  //! the cross-check of the engines; nullopt unless the campaign has pairs of trials that differ
+  //! only in the engine (finished, or left out for an error)
+  std::optional<EngineAgreement> engines;
 };
+
+//! How many of the engines' disagreeing pairs summary_text lists (the JSON lists them all).
+inline constexpr int kListedDisagreements = 20;
 
 CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign);
 
 //! "adaptive 231/240 (96.3%, 95% CI 93.0-98.0%) versus non-adaptive 188/240 (78.3%, 95% CI
 //! ...), exact McNemar p = ..." for a summary with both strategies.
 std::string paired_sentence(const CampaignSummary& s);
+//! What a value summary is of: its swept values ("controller.closing_speed=0.05"), on a campaign
+//! of several engines with its engine ("... on mujoco", or "on mujoco" alone).
+std::string value_label(const ValueSummary& v);
 //! The same sentence for one combination of swept values.
 std::string paired_sentence(const ValueSummary& v);
+//! A setting for people: "glue_stick, 2 fingers, top", then its swept values if any
+//! (", controller.closing_speed=0.05"), then " on mujoco" if its engine is not ODE (a real
+//! hand's, with none, says nothing either).
+std::string setting_text(const GraspSetting& g);
+//! A rate as "93.3%"; "-" for NaN.
+std::string percent_text(double rate);
+//! A p-value as "0.7266", or "1.23e-05" below 1e-4.
+std::string p_value_text(double p);
 //! The whole summary as plain text for a terminal.
 std::string summary_text(const std::vector<CampaignSummary>& summaries);
 //! As JSON (one object per campaign).

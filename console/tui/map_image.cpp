@@ -22,10 +22,14 @@ std::string pretty_object(std::string id) {
 
 }  // namespace
 
+std::string engine_suffix(const GraspSetting& s) {
+  return s.engine.empty() || s.engine == "ode" ? "" : " on " + s.engine;
+}
+
 std::string setting_name(const GraspSetting& s) {
   const std::string swept = params_label(s.params);
-  return fmt::format("{}/{}/{}{}", s.object, s.form, s.approach,
-                     swept.empty() ? "" : fmt::format(" ({})", swept));
+  return fmt::format("{}/{}/{}{}{}", s.object, s.form, s.approach,
+                     swept.empty() ? "" : fmt::format(" ({})", swept), engine_suffix(s));
 }
 
 render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo& campaign,
@@ -33,8 +37,9 @@ render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo
   const std::vector<MapCell> cells = store.success_map(campaign.id, setting);
   render::SuccessMap map;
   const std::string swept = params_label(setting.params);
-  map.title = fmt::format("{}, {} fingers, {}{}", pretty_object(setting.object), setting.form,
-                          setting.approach, swept.empty() ? "" : ", " + swept);
+  map.title =
+      fmt::format("{}, {} fingers, {}{}{}", pretty_object(setting.object), setting.form,
+                  setting.approach, swept.empty() ? "" : ", " + swept, engine_suffix(setting));
   int attempts = 0;
   for (const MapCell& c : cells) {
     render::MapCell m;

@@ -12,11 +12,14 @@
 
 namespace graspctl {
 
-//! "object/form/approach", as messages name a setting, and its swept values if it has any:
-//! "glue_stick/2/top (controller.closing_speed=0.05)".
+//! "object/form/approach", as messages name a setting, its swept values if it has any and its
+//! engine if it is not ODE: "glue_stick/2/top (controller.closing_speed=0.05) on mujoco".
 std::string setting_name(const GraspSetting& setting);
+//! " on ENGINE" for a setting not on ODE (nor a real hand's, which has none); empty otherwise.
+std::string engine_suffix(const GraspSetting& setting);
 
-//! One map of a campaign, titled "object, N fingers, approach" (and the swept values). Throws
+//! One map of a campaign, titled "object, N fingers, approach" (and the swept values and the
+//! engine). Throws
 //! ConfigError when the setting has no finished trial yet, when the campaign places objects at
 //! random (a map needs a grid), or when the database names an unknown approach or object.
 render::SuccessMap build_success_map(const TrialStore& store, const CampaignInfo& campaign,

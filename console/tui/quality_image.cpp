@@ -90,9 +90,9 @@ render::QualityPlot build_quality_plot(const TrialStore& store, const CampaignIn
   const Placement where = placement_of(records, campaign.placement == "random");
   render::QualityPlot plot;
   const std::string swept = params_label(setting.params);
-  plot.title =
-      fmt::format("Grasp quality: {}, {} fingers, {}{} (campaign {})", setting.object, setting.form,
-                  setting.approach, swept.empty() ? "" : ", " + swept, campaign.name);
+  plot.title = fmt::format("Grasp quality: {}, {} fingers, {}{}{} (campaign {})", setting.object,
+                           setting.form, setting.approach, swept.empty() ? "" : ", " + swept,
+                           engine_suffix(setting), campaign.name);
   plot.x_label = where.random
                      ? "distance from the expected position [mm]"
                      : fmt::format("offset along {} [mm], {} = {:g} mm", where.along_x ? "x" : "y",

@@ -1,6 +1,7 @@
-// graspctl export map|panel through the real binary, on database files with known cell outcomes:
-// the colour and opacity at known cell centres, byte-identical files for the same data, and bad
-// input refused with exit status 2 and no file left behind.
+// graspctl export map|panel|engines through the real binary, on database files with known cell
+// outcomes: the colour and opacity at known cell centres, byte-identical files for the same data,
+// and bad input refused with exit status 2 and no file left behind. The engines' campaign is
+// written here trial by trial, so it needs no MuJoCo in the build.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -209,6 +210,145 @@ TEST(ExportMap, BadInputExitsTwoAndLeavesNoFile) {
     const std::string name = entry.path().filename().string();
     EXPECT_TRUE(name.rfind("t.db", 0) == 0) << name;
   }
+}
+
+// MuJoCo's outcome of a trial of the engines' campaign: ODE's (succeeds), but for the adaptive
+// strategy at (5, -5), where it fails, and at (10, -10), where it succeeds
+bool mujoco_succeeds(const std::string& strategy, double x, double y, int rep) {
+  if (strategy == "adaptive" && x == 5 && y == -5) return false;
+  if (strategy == "adaptive" && x == 10 && y == -10) return true;
+  return succeeds(strategy, x, y, rep);
+}
+
+// the glue stick's 2-finger grasp from the top on ODE and, with the same seeds, on MuJoCo; every
+// trial finished with its known outcome
+void make_engines_campaign(const fs::path& db_path, const std::string& name,
+                           const std::string& placement = "grid") {
+  Database db = Database::open(db_path, Database::Mode::kCreate);
+  TrialStore store(db);
+  CampaignInfo info = test::grid_campaign_info(name, kStep);
+  info.placement = placement;
+  if (placement != "grid") info.grid_step_mm.reset();
+  test::TrialGrid grid;
+  grid.x_mm = grid.y_mm = test::offsets_mm(10.0, kStep);
+  grid.repetitions = 2;
+  std::vector<PlannedTrial> plan = test::grid_trials(grid);
+  const std::size_t n = plan.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    PlannedTrial t = plan[i];
+    t.engine = "mujoco";
+    t.position = static_cast<int>(n + i);
+    plan.push_back(t);
+  }
+  const CampaignInfo stored = store.create_campaign(info, plan);
+  for (const PlannedTrial& t : store.planned_trials(stored.id, true)) {
+    const bool ok = t.engine == "ode"
+                        ? succeeds(t.strategy, t.offset_x_mm, t.offset_y_mm, t.repetition)
+                        : mujoco_succeeds(t.strategy, t.offset_x_mm, t.offset_y_mm, t.repetition);
+    store.store_result(t.id, test::finished_result(ok ? "success" : "failure"));
+  }
+}
+
+// the map export engines draws of the adaptive pairs, to find where each cell lands
+render::SuccessMap expected_engines_map() {
+  render::SuccessMap map = expected_map("glue_stick", 2);
+  map.series = {"ODE", "MuJoCo", "both engines"};
+  for (render::MapCell& c : map.cells) {
+    const double x = c.offset.x() * 1e3, y = c.offset.y() * 1e3;
+    c.adaptive_successes = c.non_adaptive_successes = 0;
+    for (int rep = 0; rep < 2; ++rep) {
+      c.adaptive_successes += succeeds("adaptive", x, y, rep);
+      c.non_adaptive_successes += mujoco_succeeds("adaptive", x, y, rep);
+    }
+  }
+  return map;
+}
+
+TEST(ExportEngines, CellsSayWhichEngineSucceeded) {
+  TempDir dir;
+  make_engines_campaign(dir / "t.db", "twin");
+  const std::string db = (dir / "t.db").string();
+  const auto r = run_graspctl({"export", "engines", "--db", db, "--campaign", "twin", "--strategy",
+                               "adaptive", "--out", (dir / "e.png").string(), "--size", "900x900"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // 25 cells, 2 repetitions: 4 pairs disagree, 2 each way
+  EXPECT_NE(r.out.find("glue_stick/2/top adaptive, ode vs mujoco on 50 pairs: agree 46 (92.0%)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("only ode 2, only mujoco 2"), std::string::npos) << r.out;
+  const render::Image image = render::read_png(dir / "e.png");
+  const render::SuccessMap map = expected_engines_map();
+  expect_cell(image, map, -5, 5, CellClass::kBoth, 1.0f);
+  expect_cell(image, map, 10, 10, CellClass::kBoth, 0.5f);
+  expect_cell(image, map, 5, -5, CellClass::kAdaptiveOnly, 1.0f);       // only ODE: red
+  expect_cell(image, map, 10, -10, CellClass::kNonAdaptiveOnly, 1.0f);  // only MuJoCo: blue
+  for (const Eigen::Vector2d& white :
+       {Eigen::Vector2d(-0.010, -0.010), Eigen::Vector2d(0.010, 0.005)}) {
+    const Eigen::Vector2d p = render::map_pixel(map, 900, 900, white);
+    EXPECT_EQ(image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y())),
+              (render::Rgba8{255, 255, 255, 255}));
+  }
+  // the same database, the same bytes
+  const auto again =
+      run_graspctl({"export", "engines", "--db", db, "--campaign", "twin", "--strategy", "adaptive",
+                    "--out", (dir / "f.png").string(), "--size", "900x900"});
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(test::read_file(dir / "e.png"), test::read_file(dir / "f.png"));
+  // the non-adaptive pairs agree everywhere
+  const auto na = run_graspctl({"export", "engines", "--db", db, "--campaign", "twin", "--strategy",
+                                "non-adaptive", "--out", (dir / "n.png").string()});
+  ASSERT_EQ(na.status, 0) << na.err;
+  EXPECT_NE(na.out.find("non_adaptive, ode vs mujoco on 50 pairs: agree 50 (100.0%)"),
+            std::string::npos)
+      << na.out;
+}
+
+TEST(ExportEngines, MapsOfATwoEngineCampaignChooseTheEngine) {
+  TempDir dir;
+  make_engines_campaign(dir / "t.db", "twin");
+  const std::string db = (dir / "t.db").string();
+  const auto both = run_graspctl(
+      {"export", "map", "--db", db, "--campaign", "twin", "--out", (dir / "m.png").string()});
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("glue_stick/2/top on mujoco"), std::string::npos) << both.err;
+  EXPECT_NE(both.err.find("--engine ode|mujoco"), std::string::npos) << both.err;
+  const auto mujoco = run_graspctl({"export", "map", "--db", db, "--campaign", "twin", "--engine",
+                                    "mujoco", "--out", (dir / "m.png").string()});
+  ASSERT_EQ(mujoco.status, 0) << mujoco.err;
+  EXPECT_NE(mujoco.out.find("glue_stick/2/top on mujoco"), std::string::npos) << mujoco.out;
+  const auto panel = run_graspctl(
+      {"export", "panel", "--db", db, "--campaign", "twin", "--out", (dir / "p.png").string()});
+  ASSERT_EQ(panel.status, 0) << panel.err;
+  EXPECT_NE(panel.out.find("1 maps"), std::string::npos) << panel.out;
+}
+
+TEST(ExportEngines, BadInputExitsTwoAndLeavesNoFile) {
+  TempDir dir;
+  make_engines_campaign(dir / "t.db", "twin");
+  make_engines_campaign(dir / "t.db", "scattered", "random");
+  make_campaign(dir / "t.db", "known", {{"glue_stick", 2}});
+  const std::string db = (dir / "t.db").string();
+  const std::string out = (dir / "x.png").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string says;
+  };
+  const std::vector<Case> cases = {
+      {{"--campaign", "twin", "--out", out}, "choose one with --strategy"},
+      {{"--campaign", "twin", "--strategy", "sideways", "--out", out}, "--strategy sideways"},
+      {{"--campaign", "twin", "--object", "mug", "--strategy", "adaptive", "--out", out}, "mug"},
+      {{"--campaign", "known", "--strategy", "adaptive", "--out", out}, "one engine"},
+      {{"--campaign", "scattered", "--strategy", "adaptive", "--out", out}, "at random"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args = {"export", "engines", "--db", db};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const auto r = run_graspctl(args);
+    EXPECT_EQ(r.status, 2) << c.says << ": " << r.err;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("internal"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(out));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 // Success maps from known cell data: the colour and opacity at known cell centres, text in the
-// title band, the covered areas, byte-identical PNGs for the same data, refusal of bad data.
+// title band, the covered areas, byte-identical PNGs for the same data, refusal of bad data; and
+// the maps of the engines' cross-check, whose two series are one strategy on ODE and on MuJoCo.
 #include "render/success_map.hpp"
 
 #include <gtest/gtest.h>
@@ -244,6 +245,69 @@ TEST(SuccessMap, PanelShowsEveryMapSideBySide) {
   EXPECT_GT(count(500, 1000, green), 1000);
   EXPECT_EQ(count(1000, 1500, green), 0);
   EXPECT_GT(count(1000, 1500, red), 5000);
+}
+
+std::vector<std::string> labels(const std::vector<LegendEntry>& entries) {
+  std::vector<std::string> out;
+  for (const LegendEntry& e : entries)
+    out.push_back(e.label);
+  return out;
+}
+
+TEST(SuccessMap, SeriesNamesLabelTheLegend) {
+  const std::vector<std::string> strategies{"both strategies succeed",    "only adaptive succeeds",
+                                            "only non-adaptive succeeds", "expected object",
+                                            "fingertip footprints",       "planned trajectories"};
+  EXPECT_EQ(labels(map_legend(paper_like_map())), strategies);
+  SuccessMap engines = paper_like_map();
+  engines.series = {"ODE", "MuJoCo", "both engines"};
+  const auto entries = map_legend(engines);
+  const std::vector<std::string> expected{"both engines succeed", "only ODE succeeds",
+                                          "only MuJoCo succeeds", "expected object",
+                                          "fingertip footprints", "planned trajectories"};
+  EXPECT_EQ(labels(entries), expected);
+  // the swatches keep the cells' colours: green, red for the first series, blue for the second
+  const auto same = [](Color a, Color b) { return a.r == b.r && a.g == b.g && a.b == b.b; };
+  EXPECT_TRUE(same(entries[0].color, cell_color(CellClass::kBoth)));
+  EXPECT_TRUE(same(entries[1].color, cell_color(CellClass::kAdaptiveOnly)));
+  EXPECT_TRUE(same(entries[2].color, cell_color(CellClass::kNonAdaptiveOnly)));
+  // the names change the picture (the legend and the areas line), nothing else of the data
+  EXPECT_NE(encode_png(render_success_map(engines, 512, 512)),
+            encode_png(render_success_map(paper_like_map(), 512, 512)));
+}
+
+TEST(SuccessMap, EnginesCellsAtTheirPixels) {
+  // first series: ODE's trials of one strategy, second: MuJoCo's, per offset
+  SuccessMap map = paper_like_map();
+  map.title = "demo: glue stick, 2 fingers, top, adaptive: ODE vs MuJoCo";
+  map.series = {"ODE", "MuJoCo", "both engines"};
+  cell_at(map, 6, 6).adaptive_successes = 7;   // only ODE, 70%
+  cell_at(map, 2, -9).adaptive_successes = 0;  // only MuJoCo, 40%
+  cell_at(map, 2, -9).non_adaptive_successes = 4;
+  cell_at(map, -2, 2).non_adaptive_successes = 3;  // both, min(100%, 30%)
+  cell_at(map, -8, -8).adaptive_successes = 0;     // neither: white
+  const Image image = render_success_map(map, 900, 800);
+  expect_cell(image, map, -2, -2, CellClass::kBoth, 1.0f);
+  expect_cell(image, map, 7, 6, CellClass::kAdaptiveOnly, 1.0f);
+  expect_cell(image, map, 6, 6, CellClass::kAdaptiveOnly, 0.7f);
+  expect_cell(image, map, 2, -9, CellClass::kNonAdaptiveOnly, 0.4f);
+  expect_cell(image, map, -2, 2, CellClass::kBoth, 0.3f);
+  const Eigen::Vector2d p = map_pixel(map, 900, 800, {-8 * kStep, -8 * kStep});
+  EXPECT_EQ(image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y())),
+            (Rgba8{255, 255, 255, 255}));
+}
+
+TEST(SuccessMap, PanelRefusesMapsThatNameTheirSeriesApart) {
+  std::vector<SuccessMap> maps = {paper_like_map(), paper_like_map()};
+  maps[1].series = {"ODE", "MuJoCo", "both engines"};
+  try {
+    render_map_panel(maps, "mixed", 1000, 600);
+    FAIL() << "no error";
+  } catch (const RenderError& e) {
+    EXPECT_NE(std::string(e.what()).find("compares ODE and MuJoCo"), std::string::npos) << e.what();
+  }
+  maps[0].series = maps[1].series;
+  EXPECT_NO_THROW(render_map_panel(maps, "engines", 1000, 600));
 }
 
 }  // namespace

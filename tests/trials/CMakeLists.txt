@@ -4,6 +4,10 @@ graspctl_test(trials_tests
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   # 36 grasp plans, seconds each under the sanitizers (Release pass only)
   LONG Campaign.EveryPaperObjectGraspCanBePlanned)
+# the engines' cross-check from known pairs (no database, no simulation)
+graspctl_test(engine_agreement_tests
+  SOURCES engine_agreement_test.cpp
+  DEPENDS graspctl::trials nlohmann_json::nlohmann_json)
 graspctl_test(trials_cli_tests
   SOURCES campaign_cli_test.cpp quality_cli_test.cpp sweep_cli_test.cpp
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json

@@ -88,7 +88,7 @@ TEST(QualityCli, ACampaignStoresTheQualityAndTheBumpAndItsSummaryShowsThem) {
 
   const ProcessResult csv = run_graspctl({"summary", "--db", db, "--csv"});
   EXPECT_NE(csv.out.find(",epsilon_median,epsilon_q1,epsilon_q3,epsilon_n,disturbance,"
-                         "disturbance_passed,disturbance_tested\n"),
+                         "disturbance_passed,disturbance_tested,engine,"),
             std::string::npos)
       << csv.out;
   EXPECT_NE(csv.out.find(",2,bump,"), std::string::npos) << csv.out;

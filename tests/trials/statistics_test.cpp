@@ -193,6 +193,173 @@ TEST_F(KnownGrid, TextJsonAndCsvAgree) {
   const std::string csv = summary_csv(all);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 3);
   EXPECT_NE(csv.find("known,1,glue_stick,2,top,non_adaptive,5,30,0,30,"), std::string::npos) << csv;
+  // one engine: nothing of a cross-check, and the settings' text as it always was
+  EXPECT_FALSE(all[0].engines);
+  EXPECT_EQ(text.find("engine"), std::string::npos) << text;
+  EXPECT_NE(text.find("  tolerated glue_stick, 2 fingers, top adaptive [mm]: "), std::string::npos)
+      << text;
+  EXPECT_TRUE(j[0]["engines"].is_null());
+  EXPECT_EQ(j[0]["rows"][0]["engine"], "ode");
+  EXPECT_NE(csv.find(",ode,setting,,,,,,,,\n"), std::string::npos) << csv;
+}
+
+// A campaign run on both engines, built here from an ODE plan and its copy on MuJoCo with the same
+// seeds, x in {0, 5, 10} mm, two repetitions, outcomes the test chooses:
+//   ODE succeeds except at x = 10 (and the adaptive trial at x = 10, repetition 1, is an error);
+//   MuJoCo's adaptive grasp as ODE's, but fails at x = 5 in repetition 1; its non-adaptive one
+//   succeeds at x = 0 and at x = 10 in repetition 0 only.
+// Adaptive: a = 3, b = 1, c = 0, d = 1; non-adaptive: a = 2, b = 2, c = 1, d = 1; over both:
+// a = 5, b = 3, c = 1, d = 2, n = 11: po = 7/11, pe = (8 * 6 + 3 * 5) / 121 = 63/121,
+// kappa = (77 - 63) / (121 - 63) = 14/58; McNemar of 3 and 1: 2 (1 + 4) / 16 = 0.625.
+class TwoEngines : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::CampaignFile file;
+    file.name = "twin";
+    file.repetitions = 2;
+    file.x_mm = {0.0, 10.0};
+    file.step_mm = 5.0;
+    const Campaign c = Campaign::from_toml(file.toml(), "twin.toml");
+    std::vector<PlannedTrial> trials = c.expand();
+    const std::size_t n = trials.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      PlannedTrial t = trials[i];
+      t.engine = "mujoco";
+      t.position = static_cast<int>(n + i);
+      trials.push_back(t);
+    }
+    info_ = store_.create_campaign(c.info(1), trials);
+    for (const PlannedTrial& t : store_.planned_trials(info_.id, true)) {
+      const bool adaptive = t.strategy == "adaptive";
+      const double x = t.offset_x_mm;
+      const bool ok = t.engine == "ode" ? x != 10
+                                        : (adaptive ? x != 10 && !(x == 5 && t.repetition == 1)
+                                                    : x == 0 || (x == 10 && t.repetition == 0));
+      StoredResult r;
+      r.outcome = ok ? "success" : "failure";
+      if (!ok) r.failure_reason = t.engine == "ode" ? "slipped" : "no_contact";
+      if (t.engine == "ode" && adaptive && x == 10 && t.repetition == 1) {
+        r.outcome = "error";
+        r.failure_reason = "blow_up";
+      }
+      store_.store_result(t.id, r);
+    }
+  }
+  Database db_ = Database::open(":memory:", Database::Mode::kCreate);
+  TrialStore store_{db_};
+  CampaignInfo info_;
+};
+
+TEST_F(TwoEngines, SummaryCrossChecksTheEngines) {
+  const CampaignSummary s = summarize(store_, info_);
+  ASSERT_TRUE(s.engines);
+  const EngineAgreement& e = *s.engines;
+  EXPECT_EQ(e.error_pairs, 1);
+  EXPECT_EQ(e.overall.pairs(), 11);
+  EXPECT_EQ(e.overall.both, 5);
+  EXPECT_EQ(e.overall.ode_only, 3);
+  EXPECT_EQ(e.overall.mujoco_only, 1);
+  EXPECT_EQ(e.overall.neither, 2);
+  EXPECT_NEAR(cohen_kappa(e.overall), 14.0 / 58.0, 1e-15);
+  EXPECT_DOUBLE_EQ(engine_mcnemar_p(e.overall), 0.625);
+  ASSERT_EQ(e.settings.size(), 1u);
+  ASSERT_EQ(e.settings[0].strategies.size(), 2u);
+  EXPECT_EQ(e.settings[0].strategies[0].first, "adaptive");
+  EXPECT_NEAR(cohen_kappa(e.settings[0].strategies[0].second), 6.0 / 11.0, 1e-15);
+  EXPECT_EQ(cohen_kappa(e.settings[0].strategies[1].second), 0.0);
+  ASSERT_EQ(e.disagreements.size(), 4u);
+  // plan order: repetition 0 at x = 5 and 10 (non-adaptive), then repetition 1 at x = 5
+  EXPECT_EQ(e.disagreements[0].offset_x_mm, 5.0);
+  EXPECT_EQ(e.disagreements[1].offset_x_mm, 10.0);
+  EXPECT_TRUE(e.disagreements[1].mujoco_success);
+  EXPECT_EQ(e.disagreements[1].ode_reason, "slipped");
+  EXPECT_EQ(e.disagreements[2].strategy, "adaptive");
+  // each engine's trials are settings of their own
+  EXPECT_EQ(s.settings.size(), 2u);
+  EXPECT_EQ(s.rows.size(), 4u);
+  // the strategies compared per engine, the overall on the first engine alone: no seed twice
+  EXPECT_EQ(s.engine, "ode");
+  EXPECT_EQ(s.adaptive.planned, 6);
+  EXPECT_EQ(s.adaptive.successes, 4);
+  EXPECT_EQ(s.paired.pairs(), 5);  // the error pair left out
+  ASSERT_EQ(s.values.size(), 2u);
+  EXPECT_EQ(s.values[0].engine, "ode");
+  EXPECT_EQ(s.values[1].engine, "mujoco");
+  EXPECT_EQ(s.values[1].adaptive.planned, 6);
+  EXPECT_EQ(s.values[1].adaptive.successes, 3);
+  EXPECT_EQ(value_label(s.values[1]), "on mujoco");
+  const std::string text = summary_text({s});
+  EXPECT_NE(text.find("  per engine, over every grasp:\n    on ode: adaptive 4/5"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n  on ode: adaptive 4/5"), std::string::npos) << text;
+}
+
+TEST_F(TwoEngines, TextJsonAndCsvSayTheCrossCheck) {
+  const std::vector<CampaignSummary> all{summarize(store_, info_)};
+  const std::string text = summary_text(all);
+  EXPECT_NE(text.find("  engines: ode vs mujoco on 11 pairs: agree 7 (63.6%), kappa 0.24, only "
+                      "ode 3, only mujoco 1, exact McNemar p = 0.6250\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  engines glue_stick, 2 fingers, top: 11 pairs: agree 7 (63.6%)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  engines glue_stick, 2 fingers, top adaptive: 5 pairs: agree 4 (80.0%), "
+                      "kappa 0.55, only ode 1, only mujoco 0, exact McNemar p = 1.0000\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  engines glue_stick, 2 fingers, top non-adaptive: 6 pairs: agree 3 "
+                      "(50.0%), kappa 0.00, only ode 2, only mujoco 1"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  engines: 1 pair left out, an error on either side\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  engines disagree on 4 pairs:\n    glue_stick, 2 fingers, top, "
+                      "non-adaptive, offset (5, 0) mm, repetition 0, seed "),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find(": ode failure: slipped (trial "), std::string::npos) << text;
+  EXPECT_NE(text.find("mujoco failure: no_contact (trial "), std::string::npos) << text;
+  // the settings of each engine are told apart: the table's engine column and " on mujoco"
+  EXPECT_NE(text.find("errors  engine\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("  tolerated glue_stick, 2 fingers, top adaptive [mm]: "), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  tolerated glue_stick, 2 fingers, top on mujoco adaptive [mm]: "),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  area glue_stick, 2 fingers, top on mujoco: "), std::string::npos) << text;
+
+  const auto j = nlohmann::json::parse(summary_json(all))[0];
+  ASSERT_TRUE(j["engines"].is_object());
+  EXPECT_EQ(j["engines"]["pairs"], 11);
+  EXPECT_EQ(j["engines"]["ode_only"], 3);
+  EXPECT_EQ(j["engines"]["error_pairs"], 1);
+  EXPECT_NEAR(j["engines"]["kappa"].get<double>(), 14.0 / 58.0, 1e-15);
+  EXPECT_DOUBLE_EQ(j["engines"]["mcnemar_p"].get<double>(), 0.625);
+  EXPECT_EQ(j["engines"]["disagreements"].size(), 4u);
+  EXPECT_EQ(j["engines"]["settings"][0]["strategies"][1]["strategy"], "non_adaptive");
+  int mujoco_rows = 0;
+  for (const auto& row : j["rows"])
+    mujoco_rows += row["engine"] == "mujoco";
+  EXPECT_EQ(mujoco_rows, 2);
+  EXPECT_EQ(j["settings"][1]["engine"], "mujoco");
+
+  const std::string csv = summary_csv(all);
+  // the header, 4 rows of the settings' strategies, then the cross-check's: the whole campaign,
+  // the setting, its 2 strategies; every row with the header's number of fields
+  std::vector<std::string> lines;
+  for (std::size_t at = 0, end; (end = csv.find('\n', at)) != std::string::npos; at = end + 1)
+    lines.push_back(csv.substr(at, end - at));
+  ASSERT_EQ(lines.size(), 9u) << csv;
+  for (const std::string& line : lines)
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 35) << line;
+  EXPECT_EQ(lines[5],
+            "twin,1,,,,,,,1,,,,,,,,,,,,,,,,,,,engines,11,5,3,1,2,0.636364,0.241379,0.625");
+  EXPECT_EQ(lines[7].substr(0, 32), "twin,1,glue_stick,2,top,adaptive");
+  EXPECT_NE(lines[7].find(",{},,,,,,,,,engines,5,3,1,0,1,0.800000,0.545455,1"), std::string::npos)
+      << lines[7];
+  EXPECT_NE(csv.find(",mujoco,setting,,,,,,,,\n"), std::string::npos) << csv;
 }
 
 // A sweep of two values over two grasps with chosen outcomes: each value is a setting of its own
