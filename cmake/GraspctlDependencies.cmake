@@ -20,6 +20,20 @@ if(NOT MPI_CXX_FOUND)
   message(STATUS "MPI not found: graspctl-mpi is built without it and refuses to run")
 endif()
 
+# optional: the second physics engine (engine = "mujoco", docs/simulation.md), Debian's
+# libmujoco-dev; without it everything else builds and the engine is refused with a message
+option(GRASPCTL_WITH_MUJOCO "Build the MuJoCo engine when MuJoCo is found" ON)
+set(GRASPCTL_HAVE_MUJOCO OFF)
+if(GRASPCTL_WITH_MUJOCO)
+  find_package(mujoco QUIET)
+  if(mujoco_FOUND)
+    set(GRASPCTL_HAVE_MUJOCO ON)
+  endif()
+endif()
+if(NOT GRASPCTL_HAVE_MUJOCO)
+  message(STATUS "MuJoCo not used: the engine 'mujoco' is refused, 'ode' runs everything")
+endif()
+
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)

@@ -18,12 +18,13 @@ GRASPCTL_BUILD_PACKAGES=(
 )
 # what the test suite needs on top: the test frameworks, a terminal for the console tests,
 # Open MPI for graspctl-mpi and its tests under mpirun (optional for a build: without it
-# graspctl-mpi refuses to run), a real kernel with CAN under qemu for the CAN bus tests, and
+# graspctl-mpi refuses to run), MuJoCo for the second physics engine (optional too: without it
+# the engine 'mujoco' is refused), a real kernel with CAN under qemu for the CAN bus tests, and
 # clang with its sanitizer and libFuzzer run-time libraries and the symbolizer for the sanitizer
 # build (build-sanitize/)
 GRASPCTL_TEST_PACKAGES=(
   googletest libgtest-dev libgmock-dev libbenchmark-dev tmux can-utils
-  libopenmpi-dev openmpi-bin
+  libopenmpi-dev openmpi-bin libmujoco-dev
   qemu-system-x86 linux-image-amd64 busybox-static cpio gzip kmod
   clang-format clang-tidy
   clang-14 libclang-rt-14-dev llvm-14

@@ -2,7 +2,7 @@
 # found it); implements HandBackend.
 set(graspctl_sim_engines ode_support.cpp ode_scene.cpp)
 if(GRASPCTL_HAVE_MUJOCO)
-  list(APPEND graspctl_sim_engines mujoco_scene.cpp)
+  list(APPEND graspctl_sim_engines mujoco_model.cpp mujoco_scene.cpp)
 endif()
 graspctl_library(sim
   SOURCES ${graspctl_sim_engines} scene.cpp sim_backend.cpp trial.cpp trial_outcome.cpp trial_trace.cpp

@@ -177,12 +177,7 @@ OdeScene::~OdeScene() {
     dWorldSetStepThreadingImplementation(impl_->world.get(), nullptr, nullptr);
 }
 
-namespace {
-const std::array<float, 4> kPalmColour{0.35F, 0.37F, 0.40F, 1.0F};
-const std::array<float, 4> kLinkColour{0.55F, 0.57F, 0.60F, 1.0F};
-const std::array<float, 4> kTipColour{0.25F, 0.25F, 0.28F, 1.0F};
-
-}  // namespace
+namespace {}  // namespace
 
 void OdeScene::build_hand() {
   const Eigen::Isometry3d world_T_palm = palm_pose();

@@ -118,6 +118,11 @@ struct ShapeSnapshot {
   std::array<float, 4> colour{0.7F, 0.7F, 0.7F, 1.0F};  //!< RGBA in 0..1
 };
 
+//! The hand's colours in a snapshot, on every engine (RGBA in 0..1).
+inline constexpr std::array<float, 4> kPalmColour{0.35F, 0.37F, 0.40F, 1.0F};
+inline constexpr std::array<float, 4> kLinkColour{0.55F, 0.57F, 0.60F, 1.0F};
+inline constexpr std::array<float, 4> kTipColour{0.25F, 0.25F, 0.28F, 1.0F};
+
 //! Every shape of the scene at one moment.
 struct SceneSnapshot {
   double time = 0.0;  //!< [s]

@@ -232,21 +232,24 @@ TEST(TrialCli, BadInputExitsTwoWithAClearMessage) {
     std::string expect;
   };
   const std::vector<Case> cases = {
-      {{"--object", "teapot"}, "teapot"},
-      {{"--form", "4"}, "--form"},
-      {{"--offset", "abc"}, "--offset"},
-      {{"--offset", "20"}, "--offset"},
-      {{"--offset", "20,0,3"}, "--offset"},
-      {{"--offset", "100,0"}, "reach"},
-      {{"--approach", "below"}, "--approach"},
-      {{"--strategy", "random"}, "--strategy"},
-      {{"--engine", "bullet"}, "--engine: expected ode or mujoco"},
-      {{"--param", "closing_speed"}, "--param"},
-      {{"--param", "no_such_parameter=1"}, "no_such_parameter"},
-      {{"--objects", "/nonexistent/objects.toml"}, "objects.toml"},
-      {{"--disturbance", "push"}, "--disturbance"},
-      {{"--disturbance-magnitude", "1000"}, "magnitude"},
-      {{"--disturbance-duration", "-1"}, "duration"},
+    {{"--object", "teapot"}, "teapot"},
+    {{"--form", "4"}, "--form"},
+    {{"--offset", "abc"}, "--offset"},
+    {{"--offset", "20"}, "--offset"},
+    {{"--offset", "20,0,3"}, "--offset"},
+    {{"--offset", "100,0"}, "reach"},
+    {{"--approach", "below"}, "--approach"},
+    {{"--strategy", "random"}, "--strategy"},
+    {{"--engine", "bullet"}, "--engine: expected ode or mujoco"},
+#if !GRASPCTL_TEST_HAS_MUJOCO
+    {{"--engine", "mujoco"}, "--engine: simulation: engine 'mujoco' is not in this build"},
+#endif
+    {{"--param", "closing_speed"}, "--param"},
+    {{"--param", "no_such_parameter=1"}, "no_such_parameter"},
+    {{"--objects", "/nonexistent/objects.toml"}, "objects.toml"},
+    {{"--disturbance", "push"}, "--disturbance"},
+    {{"--disturbance-magnitude", "1000"}, "magnitude"},
+    {{"--disturbance-duration", "-1"}, "duration"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args = {"trial"};
