@@ -293,8 +293,12 @@ void draw_success_map(Canvas& canvas, const Rect& rect, const SuccessMap& map, i
       with_legend ? legend_height(canvas.regular_font(), rect.w - 2 * px, entries, px) : 0.0;
   const MapLayout layout = layout_map(map, rect, px, legend_h);
   canvas.fill_rect(layout.title, palette::kTitleBand);
-  canvas.text(layout.title.centre(), map.title, static_cast<int>(px * 1.2), palette::kText,
-              HAlign::kCentre, VAlign::kMiddle, true);
+  // a title too long for the band gets a smaller font, never cut at the picture's edges
+  int title_px = static_cast<int>(px * 1.2);
+  while (title_px > px / 2 && canvas.text_width(map.title, title_px, true) > rect.w - px)
+    --title_px;
+  canvas.text(layout.title.centre(), map.title, title_px, palette::kText, HAlign::kCentre,
+              VAlign::kMiddle, true);
   draw_map_body(canvas, layout, map, px);
   canvas.text(layout.areas_anchor, areas_text(covered_areas(map), map.series), px, palette::kText,
               HAlign::kCentre, VAlign::kTop);
