@@ -248,6 +248,13 @@ void show_command(CliContext& ctx, const std::string& db_option, const std::stri
   for (const auto& st : plan["strategies"])
     strategies += (strategies.empty() ? "" : ", ") + st.get<std::string>();
   ctx.out << fmt::format("  strategies:  {}\n", strategies);
+  // a plan names its engines only when they are not ODE alone
+  if (plan.contains("engines")) {
+    std::string engines;
+    for (const auto& e : plan["engines"])
+      engines += (engines.empty() ? "" : ", ") + e.get<std::string>();
+    ctx.out << fmt::format("  engines:     {}\n", engines);
+  }
   if (plan.contains("grid")) {
     const auto& g = plan["grid"];
     ctx.out << fmt::format("  grid:        x {} to {} mm, y {} to {} mm, step {} mm\n",

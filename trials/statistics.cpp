@@ -334,7 +334,7 @@ CampaignSummary summarize(const TrialStore& store, const CampaignInfo& campaign)
 }
 
 std::string value_label(const ValueSummary& v) {
-  const std::string swept = params_label(v.params);
+  std::string swept = params_label(v.params);
   if (v.engine.empty()) return swept;
   return swept.empty() ? "on " + v.engine : swept + " on " + v.engine;
 }

@@ -108,6 +108,9 @@ TEST(MujocoCli, ACampaignOnBothEnginesStoresThemAndSummarisesTheAgreement) {
   EXPECT_EQ(e["both"].get<int>() + e["ode_only"].get<int>() + e["mujoco_only"].get<int>() +
                 e["neither"].get<int>(),
             4);
+  const ProcessResult show = run_graspctl({"campaign", "show", "twin", "--db", two});
+  ASSERT_EQ(show.status, 0) << show.err;
+  EXPECT_NE(show.out.find("  engines:     ode, mujoco\n"), std::string::npos) << show.out;
   // the disagreement map of the adaptive strategy
   const auto png = dir / "engines.png";
   const ProcessResult map = run_graspctl({"export", "engines", "--db", two, "--campaign", "twin",

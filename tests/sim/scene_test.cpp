@@ -12,8 +12,8 @@
 #include "controller/errors.hpp"
 #include "protocol/data_files.hpp"
 #include "sim/object_catalogue.hpp"
-#include "sim/ode_support.hpp"
 #include "sim/ode_scene.hpp"
+#include "sim/ode_support.hpp"
 #include "sim/sim_backend.hpp"
 
 namespace graspctl::sim {
