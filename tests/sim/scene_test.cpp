@@ -15,34 +15,15 @@
 #include "sim/ode_scene.hpp"
 #include "sim/ode_support.hpp"
 #include "sim/sim_backend.hpp"
+#include "tests/sim/scene_helpers.hpp"
 
 namespace graspctl::sim {
 namespace {
 
-// palm facing down at height z above the table origin (the top approach)
-Eigen::Isometry3d palm_down(double z, double x = 0.0) {
-  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-  t.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  t.translation() = Eigen::Vector3d(x, 0, z);
-  return t;
-}
-
-FingerMatrix posture(double abduction, double base, double medial) {
-  FingerMatrix q = FingerMatrix::Zero();
-  for (int f = 0; f < default_hand_model().finger_count(); ++f)
-    q.col(f) << abduction, base, medial;
-  return q;
-}
-
-// joint-space PD towards q_d [Nm]
-FingerMatrix pd(const FingerMatrix& q, const FingerMatrix& dq, const FingerMatrix& q_d,
-                double kp = 2.0, double kd = 0.02) {
-  return kp * (q_d - q) - kd * dq;
-}
-
-double tilt_of(const Eigen::Isometry3d& t) {
-  return std::acos(std::clamp(t.linear()(2, 2), -1.0, 1.0));
-}
+using test::palm_down;
+using test::pd;
+using test::posture;
+using test::tilt_of;
 
 TEST(Scene, HandIsBuiltWhereItsModelSays) {
   std::mt19937_64 rng(42);
