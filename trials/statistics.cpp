@@ -406,8 +406,8 @@ std::string summary_text(const std::vector<CampaignSummary>& summaries) {
       for (const ValueSummary& v : s.values)
         out += fmt::format("    {}: {}\n", value_label(v), paired_sentence(v));
     }
-    if (both)
-      out += "  " + (s.engine.empty() ? "" : "on " + s.engine + ": ") + paired_sentence(s) + "\n";
+    // on several engines the per-engine lines above already say it, the first engine's included
+    if (both && s.engine.empty()) out += "  " + paired_sentence(s) + "\n";
     if (!s.judges.empty()) {
       std::string who;
       for (const auto& [name, n] : s.judges)

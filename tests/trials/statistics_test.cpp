@@ -292,7 +292,10 @@ TEST_F(TwoEngines, SummaryCrossChecksTheEngines) {
   EXPECT_NE(text.find("  per engine, over every grasp:\n    on ode: adaptive 4/5"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("\n  on ode: adaptive 4/5"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n    on mujoco: adaptive 3/"), std::string::npos) << text;
+  // said once per engine, never again pooled or repeated
+  EXPECT_EQ(text.find("\n  adaptive "), std::string::npos) << text;
+  EXPECT_EQ(text.find("on ode: adaptive"), text.rfind("on ode: adaptive")) << text;
 }
 
 TEST_F(TwoEngines, TextJsonAndCsvSayTheCrossCheck) {
