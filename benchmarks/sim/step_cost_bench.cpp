@@ -1,7 +1,9 @@
 // Where a trial's physics time goes: for each Fig. 5 and Fig. 7 setting, one trial stepped with an
 // observer that records, per stage of the script, the constraint rows of each step (sim::StepLoad:
 // the hand's joints and the contacts by the bodies they join) and the wall time per physics step.
-// The floor to compare against: the bare hand (no object, so no contacts) held open.
+// The floor to compare against: the bare hand (no object, so no contacts) held open. Each on every
+// engine the build has (the last argument: 0 ODE, 1 MuJoCo; StepLoad counts ODE's row model on
+// both).
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -13,7 +15,7 @@
 #include "controller/hand_model.hpp"
 #include "protocol/data_files.hpp"
 #include "protocol/object_catalogue.hpp"
-#include "sim/ode_scene.hpp"
+#include "sim/scene.hpp"
 #include "sim/trial.hpp"
 
 namespace {
@@ -44,7 +46,12 @@ void report(benchmark::State& state, const std::array<StageCost, kStages>& cost,
 }
 
 // one trial of a setting, timed per stage
-void BM_TrialStepCost(benchmark::State& state, const graspctl::TrialSpec& spec) {
+void BM_TrialStepCost(benchmark::State& state, graspctl::TrialSpec spec) {
+  spec.engine = static_cast<graspctl::Engine>(state.range(0));
+  if (!graspctl::sim::engine_available(spec.engine)) {
+    state.SkipWithError("the engine is not in this build");
+    return;
+  }
   std::array<StageCost, kStages> cost{};
   int steps = 1;
   for (auto _ : state) {
@@ -92,22 +99,32 @@ using graspctl::Approach;
 using graspctl::Strategy;
 BENCHMARK_CAPTURE(BM_TrialStepCost, glue_2f_top_adaptive_0mm,
                   setting("glue_stick", 2, Approach::kTop, Strategy::kAdaptive, 0.0))
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_TrialStepCost, glue_3f_top_adaptive_0mm,
                   setting("glue_stick", 3, Approach::kTop, Strategy::kAdaptive, 0.0))
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_TrialStepCost, spray_5f_top_adaptive_10mm,
                   setting("spray_bottle", 5, Approach::kTop, Strategy::kAdaptive, 0.01))
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_TrialStepCost, spray_5f_top_non_adaptive_30mm,
                   setting("spray_bottle", 5, Approach::kTop, Strategy::kNonAdaptive, 0.03))
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 BENCHMARK_CAPTURE(BM_TrialStepCost, glue_2f_side_adaptive_0mm,
                   setting("glue_stick", 2, Approach::kSide, Strategy::kAdaptive, 0.0))
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
@@ -115,6 +132,11 @@ BENCHMARK_CAPTURE(BM_TrialStepCost, glue_2f_side_adaptive_0mm,
 void BM_BareHandStep(benchmark::State& state) {
   const graspctl::HandModel& hand = graspctl::default_hand_model();
   const int form = static_cast<int>(state.range(0));
+  const auto engine = static_cast<graspctl::Engine>(state.range(1));
+  if (!graspctl::sim::engine_available(engine)) {
+    state.SkipWithError("the engine is not in this build");
+    return;
+  }
   const auto& objects = graspctl::ObjectCatalogue::default_catalogue();
   const graspctl::GraspPlan plan = graspctl::plan_grasp(
       hand, form, graspctl::Approach::kTop,
@@ -125,7 +147,8 @@ void BM_BareHandStep(benchmark::State& state) {
   setup.q_initial = plan.open_posture();
   for (int k = 0; k < plan.form_size; ++k)
     setup.fingers.push_back(plan.form[static_cast<std::size_t>(k)]);
-  graspctl::sim::OdeScene scene(setup, graspctl::sim::PhysicsParams{});
+  const auto owned = graspctl::sim::make_scene(setup, graspctl::sim::PhysicsParams{}, engine);
+  graspctl::sim::Scene& scene = *owned;
   graspctl::FingerMatrix q, dq, tau;
   double rows = 0;
   for (auto _ : state) {
@@ -145,6 +168,6 @@ void BM_BareHandStep(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_BareHandStep)->Arg(2)->Arg(3)->Arg(5)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareHandStep)->ArgsProduct({{2, 3, 5}, {0, 1}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
