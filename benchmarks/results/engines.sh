@@ -20,13 +20,8 @@ both() {  # both SOURCE TARGET
 }
 both "$here/top-x.toml" "$out/top-x.toml"
 both "$here/../../data/presets/paper-objects.toml" "$out/objects.toml"
-timed() {  # timed NAME COMMAND...
-  local begin end
-  begin=$(date +%s.%N)
-  "${@:2}" >"$out/$1.log" 2>&1
-  end=$(date +%s.%N)
-  echo "$1: $(awk -v b="$begin" -v e="$end" 'BEGIN { printf "%.0f", e - b }') s"
-}
+# shellcheck source=timed.sh
+source "$here/timed.sh"
 timed top-x "$g" campaign run "$out/top-x.toml" --db "$db"
 timed objects "$g" campaign run "$out/objects.toml" --db "$db"
 "$g" summary --db "$db" >"$out/summary.txt"

@@ -13,13 +13,8 @@ here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 out="${2:-$(mktemp -d)}"
 mkdir -p "$out"
 db="$out/results.db"
-timed() {  # timed NAME COMMAND...
-  local begin end
-  begin=$(date +%s.%N)
-  "${@:2}" >"$out/$1.log" 2>&1
-  end=$(date +%s.%N)
-  echo "$1: $(awk -v b="$begin" -v e="$end" 'BEGIN { printf "%.0f", e - b }') s"
-}
+# shellcheck source=timed.sh
+source "$here/timed.sh"
 timed top-x "$g" campaign run "$here/top-x.toml" --db "$db"
 timed side-x "$g" campaign run "$here/side-x.toml" --db "$db"
 timed objects "$g" campaign run --preset paper-objects --db "$db"
