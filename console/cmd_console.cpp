@@ -79,8 +79,8 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
                       : std::filesystem::temp_directory_path()) /
                  "graspctl-console.log";
     }
-    refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
-                                {CommandFile::Kind::kOutput, "--log", log_path}});
+    check_command_files({{CommandFile::Kind::kDatabase, "the database", db},
+                         {CommandFile::Kind::kOutput, "--log", log_path, OutputFormat::kLog}});
     // before the log file is made: a console that cannot start leaves no file behind
     if (isatty(STDIN_FILENO) != 1 || isatty(STDOUT_FILENO) != 1)
       throw ConfigError(

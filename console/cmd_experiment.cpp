@@ -10,6 +10,7 @@
 
 #include "console/cli.hpp"
 #include "console/commands.hpp"
+#include "controller/output_file.hpp"
 #include "sim/experiments.hpp"
 
 namespace graspctl {
@@ -50,6 +51,7 @@ void add_experiment_commands(CLI::App& app, CliContext& ctx) {
   springs->add_option("--param", springs_args->params, "Controller parameter override name=value");
   springs->add_flag("--json", springs_args->json, "Print the summary as JSON");
   springs->callback([&ctx, springs_args] {
+    require_output_path("--out", springs_args->out, OutputFormat::kCsv);
     const auto s =
         sim::run_springs_experiment(springs_args->out, parse_param_overrides(springs_args->params));
     report(ctx, s, springs_args->out, springs_args->json);
@@ -64,6 +66,7 @@ void add_experiment_commands(CLI::App& app, CliContext& ctx) {
                         "Controller parameter override name=value");
   collision->add_flag("--json", collision_args->json, "Print the summary as JSON");
   collision->callback([&ctx, collision_args] {
+    require_output_path("--out", collision_args->out, OutputFormat::kCsv);
     const auto s = sim::run_collision_experiment(collision_args->out,
                                                  parse_param_overrides(collision_args->params));
     report(ctx, s, collision_args->out, collision_args->json);

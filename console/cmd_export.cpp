@@ -14,6 +14,7 @@
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
 #include "console/param_filters.hpp"
+#include "controller/output_file.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
 #include "storage/output_guard.hpp"
@@ -39,14 +40,15 @@ void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& 
       ->allow_extra_args(false);
   cmd->add_option("--out", *out, "The file to write")->required();
   cmd->callback([&ctx, db, campaign, out, params, format] {
+    const OutputFormat output_format = format == "csv" ? OutputFormat::kCsv : OutputFormat::kJson;
     const std::filesystem::path db_path = resolve_db_path(*db);
-    refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db_path},
-                                {CommandFile::Kind::kOutput, "--out", *out}});
+    check_command_files({{CommandFile::Kind::kDatabase, "the database", db_path},
+                         {CommandFile::Kind::kOutput, "--out", *out, output_format}});
     Database database = Database::open(db_path, Database::Mode::kReadOnly);
     const TrialStore store(database);
     const auto filters = swept_value_filters(*params, store, store.require_campaign(*campaign));
     const QueryResult rows = store.query(*campaign, {}, filters);
-    write_file_atomically(*out, format == "csv" ? to_csv(rows) : to_json(rows));
+    write_output_file(*out, format == "csv" ? to_csv(rows) : to_json(rows), output_format);
     ctx.err << fmt::format("wrote {} rows of campaign {} to {}\n", rows.rows.size(), *campaign,
                            *out);
     ctx.status = kExitOk;

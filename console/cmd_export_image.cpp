@@ -65,8 +65,8 @@ struct MapOptions {
 // files
 Database open_for_map(const MapOptions& o) {
   const std::filesystem::path db = resolve_db_path(o.db);
-  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", db},
-                              {CommandFile::Kind::kOutput, "--out", o.out}});
+  check_command_files({{CommandFile::Kind::kDatabase, "the database", db},
+                       {CommandFile::Kind::kOutput, "--out", o.out, OutputFormat::kPng}});
   return Database::open(db, Database::Mode::kReadOnly);
 }
 

@@ -296,12 +296,12 @@ void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
 }
 
 void run_trial_command(CliContext& ctx, const TrialArgs& args) {
-  refuse_outputs_over_inputs(
+  check_command_files(
       {{CommandFile::Kind::kInput, "the hand model (--hand)", args.hand},
        {CommandFile::Kind::kInput, "the object catalogue (--objects)", args.objects},
-       {CommandFile::Kind::kOutput, "--trace", args.trace},
-       {CommandFile::Kind::kOutput, "--snapshot", args.snapshot},
-       {CommandFile::Kind::kOutput, "--plot", args.plot}});
+       {CommandFile::Kind::kOutput, "--trace", args.trace, OutputFormat::kCsv},
+       {CommandFile::Kind::kOutput, "--snapshot", args.snapshot, OutputFormat::kPng},
+       {CommandFile::Kind::kOutput, "--plot", args.plot, OutputFormat::kPng}});
   const HandModel hand_file =
       args.hand.empty() ? default_hand_model() : HandModel::from_file(args.hand);
   TrialSpec spec = trial_spec(args, hand_file);

@@ -3,12 +3,9 @@
 #include <fmt/format.h>
 #include <png.h>
 
-#include <unistd.h>
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <system_error>
+#include <string_view>
+
+#include "controller/output_file.hpp"
 
 namespace graspctl::render {
 namespace {
@@ -90,37 +87,9 @@ std::vector<std::uint8_t> encode_png(const Image& image) {
 
 void write_png(const Image& image, const std::filesystem::path& path) {
   const std::vector<std::uint8_t> bytes = encode_png(image);
-  namespace fs = std::filesystem;
-  const fs::path dir = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) {
-    throw RenderError(fmt::format("cannot write {}: the directory {} does not exist", path.string(),
-                                  dir.string()));
-  }
-  if (fs::is_directory(path, ec)) {
-    throw RenderError(fmt::format("cannot write {}: it is a directory", path.string()));
-  }
-  // a temporary name beside the target, so that the rename stays on one file system
-  const fs::path tmp = dir / fmt::format(".{}.tmp{}", path.filename().string(), ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw RenderError(fmt::format("cannot write {}: {}", path.string(), std::strerror(errno)));
-    }
-    out.write(reinterpret_cast<const char*>(bytes.data()),
-              static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      fs::remove(tmp, ec);
-      throw RenderError(fmt::format("cannot write {}: writing failed", path.string()));
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    throw RenderError(fmt::format("cannot write {}: {}", path.string(), ec.message()));
-  }
+  write_output_file(path,
+                    std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                    OutputFormat::kPng);
 }
 
 Image read_png(const std::filesystem::path& path) {

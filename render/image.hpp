@@ -53,9 +53,9 @@ class Image {
 //! chunk, so that the same image always gives the same bytes.
 std::vector<std::uint8_t> encode_png(const Image& image);
 
-//! Writes an image as a PNG file: encoded in memory, written to a temporary file beside the
-//! target, then renamed over it, so that a failure never leaves a partial file. Throws
-//! RenderError naming the path when it cannot be written.
+//! Writes an image as a PNG file (write_output_file: a regular file or a new one named *.png,
+//! whole or not at all). Throws ConfigError for a path that may not take it and Error naming the
+//! path when the write fails.
 void write_png(const Image& image, const std::filesystem::path& path);
 
 //! Reads a PNG file into an RGBA image; throws RenderError naming the file when it cannot.

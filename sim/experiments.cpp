@@ -3,15 +3,13 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 #include <stdexcept>
-#include <system_error>
 
 #include "controller/controller_params.hpp"
-#include "controller/errors.hpp"
 #include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
+#include "controller/output_file.hpp"
 #include "protocol/data_files.hpp"
 #include "sim/sim_backend.hpp"
 
@@ -26,37 +24,14 @@ Eigen::Isometry3d palm_high() {
   return t;
 }
 
-// writes text to path through a temporary file, so that no half-written file is left
-void write_atomically(const std::filesystem::path& path, const std::string& text) {
-  if (path.empty()) return;
-  std::filesystem::path tmp = path;
-  tmp += ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw ConfigError(fmt::format("trace {}: cannot write the file", path.string()));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw ConfigError(fmt::format("trace {}: cannot write the file", path.string()));
-  }
+// writes the experiment's trace, when a path is given (a regular file, whole or not at all)
+void write_trace(const std::filesystem::path& path, const std::string& text) {
+  if (!path.empty()) write_output_file(path, text, OutputFormat::kCsv);
 }
 
-void check_writable(const std::filesystem::path& path) {
-  if (path.empty()) return;
-  std::filesystem::path tmp = path;
-  tmp += ".partial";
-  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) throw ConfigError(fmt::format("trace {}: cannot write the file", path.string()));
-  out.close();
-  std::error_code ec;
-  std::filesystem::remove(tmp, ec);
+// refuses a trace path before the experiment runs
+void check_trace_path(const std::filesystem::path& path) {
+  if (!path.empty()) require_output_path("trace", path, OutputFormat::kCsv);
 }
 
 // one experiment's world, controller and loop
@@ -112,7 +87,7 @@ double ExperimentSummary::figure(const std::string& name) const {
 ExperimentSummary run_springs_experiment(const std::filesystem::path& csv,
                                          const std::vector<std::pair<std::string, double>>& params,
                                          double rest_length, double push) {
-  check_writable(csv);
+  check_trace_path(csv);
   // no preload, no squeeze, no line guide: the springs alone pull the fingers to the rest length
   // itself, in all three directions (Fig. 3); no object either, so no finger gives up drawing
   std::vector<std::pair<std::string, double>> p = {
@@ -164,7 +139,7 @@ ExperimentSummary run_springs_experiment(const std::filesystem::path& csv,
                    a.length, b.length, a.force, b.force, a.damping_force, b.damping_force,
                    a.rest_length, d.spring_energy);
   }
-  write_atomically(csv, text);
+  write_trace(csv, text);
   ExperimentSummary s;
   const double da = n_tail > 0 ? sum_a / n_tail : std::nan("");
   const double db = n_tail > 0 ? sum_b / n_tail : std::nan("");
@@ -183,7 +158,7 @@ ExperimentSummary run_springs_experiment(const std::filesystem::path& csv,
 ExperimentSummary run_collision_experiment(
     const std::filesystem::path& csv, const std::vector<std::pair<std::string, double>>& params,
     double push) {
-  check_writable(csv);
+  check_trace_path(csv);
   Rig rig(params, Strategy::kNonAdaptive, 0.0);
   const int index = rig.hand.finger_index("index");
   const int middle = rig.hand.finger_index("middle");
@@ -220,7 +195,7 @@ ExperimentSummary run_collision_experiment(
     fmt::format_to(std::back_inserter(text), "{:.4f},{:.3f},{:.6f},{:.5f},{:.5f},{:.3f}\n", t, f,
                    r.length, r.force, r.damping_force, l_safe);
   }
-  write_atomically(csv, text);
+  write_trace(csv, text);
   ExperimentSummary s;
   s.figures = {{"safe_distance_m", l_safe},
                {"min_distance_m", min_distance},

@@ -4,9 +4,9 @@
 
 #include <iterator>
 #include <numbers>
-#include <system_error>
+#include <utility>
 
-#include "controller/errors.hpp"
+#include "controller/output_file.hpp"
 #include "sim/trial_outcome.hpp"
 
 namespace graspctl::sim {
@@ -58,20 +58,12 @@ void TrialTrace::add(double t, TrialStage stage, const Diagnostics& d, const Sce
   text_ += "\n";
 }
 
-TraceFile::TraceFile(const std::filesystem::path& path) : path_(path), partial_(path) {
-  partial_ += ".partial";
-  file_.open(partial_, std::ios::binary | std::ios::trunc);
-  if (!file_) throw ConfigError(fmt::format("trace {}: cannot write the file", path_.string()));
+TraceFile::TraceFile(std::filesystem::path path) : path_(std::move(path)) {
+  require_output_path("trace", path_, OutputFormat::kCsv);
 }
 
-void TraceFile::commit(const std::string& text) {
-  file_ << text;
-  file_.close();
-  std::error_code ec;
-  if (!file_ || (std::filesystem::rename(partial_, path_, ec), ec)) {
-    std::filesystem::remove(partial_, ec);
-    throw ConfigError(fmt::format("trace {}: cannot write the file", path_.string()));
-  }
+void TraceFile::commit(const std::string& text) const {
+  write_output_file(path_, text, OutputFormat::kCsv);
 }
 
 }  // namespace graspctl::sim

@@ -3,7 +3,6 @@
 //! cycle in SI units, written whole or not at all.
 
 #include <filesystem>
-#include <fstream>
 #include <string>
 
 #include "controller/grasp_controller.hpp"
@@ -28,19 +27,18 @@ class TrialTrace {
   std::string text_;
 };
 
-//! A trace file written as PATH.partial and renamed to PATH once whole, so that an interrupted
-//! trial never leaves half a trace. Every failure is a ConfigError naming the file.
+//! A trace file, checked when the trial starts and written whole once it ends
+//! (write_output_file), so that an interrupted trial never leaves half a trace. A path that may
+//! not take it is a ConfigError naming the file.
 class TraceFile {
  public:
-  //! Opens PATH.partial (throws when it cannot be written).
-  explicit TraceFile(const std::filesystem::path& path);
-  //! Writes text and renames the file into place (throws; removes the partial file on failure).
-  void commit(const std::string& text);
+  //! Checks that path may take a CSV trace (throws ConfigError when not).
+  explicit TraceFile(std::filesystem::path path);
+  //! Writes text to the file (throws; the file is as it was on failure).
+  void commit(const std::string& text) const;
 
  private:
   std::filesystem::path path_;
-  std::filesystem::path partial_;
-  std::ofstream file_;
 };
 
 }  // namespace graspctl::sim

@@ -334,6 +334,12 @@ Database Database::open(const std::filesystem::path& path, Mode mode) {
         name));
   if (!memory && std::filesystem::is_directory(path, ec))
     throw StorageError(fmt::format("database {}: is a directory, not a database file", name));
+  // SQLite would write a device or a pipe, and make its -wal and -shm files beside it
+  if (!memory && std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw StorageError(fmt::format(
+        "database {}: is not a regular file (a device, a named pipe or a socket), not a database "
+        "file; graspctl leaves it untouched",
+        name));
   // a reader opens read-write too, so that it can clean up the WAL if it closes last
   // (database.hpp); query_only keeps it from writing
   int flags = SQLITE_OPEN_NOMUTEX;

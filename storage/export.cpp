@@ -1,13 +1,8 @@
 #include "storage/export.hpp"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 #include <nlohmann/json.hpp>
 
 namespace graspctl {
@@ -29,31 +24,6 @@ std::string csv_field(const std::string& s) {
   }
   return out + "\"";
 }
-
-// closes a file descriptor and removes a temporary file unless released
-class TempFile {
- public:
-  TempFile(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  ~TempFile() {
-    if (fd_ >= 0) ::close(fd_);
-    if (!released_) ::unlink(path_.c_str());
-  }
-  int fd() const { return fd_; }
-  int close_fd() {
-    const int rc = ::close(fd_);
-    fd_ = -1;
-    return rc;
-  }
-  void release() { released_ = true; }
-  const std::string& path() const { return path_; }
-
- private:
-  int fd_;
-  std::string path_;
-  bool released_ = false;
-};
 
 }  // namespace
 
@@ -126,38 +96,6 @@ std::string to_table(const QueryResult& result, const std::vector<std::string>& 
     emit(line);
   out += fmt::format("({} row{})\n", result.rows.size(), result.rows.size() == 1 ? "" : "s");
   return out;
-}
-
-void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
-  const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : ".";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec))
-    throw StorageError(
-        fmt::format("{}: the folder {} does not exist", path.string(), dir.string()));
-  if (std::filesystem::is_directory(path, ec))
-    throw StorageError(fmt::format("{}: is a folder, not a file", path.string()));
-  std::string pattern = (dir / ("." + path.filename().string() + ".tmp-XXXXXX")).string();
-  const int fd = ::mkstemp(pattern.data());
-  if (fd < 0)
-    throw StorageError(fmt::format("{}: cannot write in {}: {}", path.string(), dir.string(),
-                                   std::strerror(errno)));
-  TempFile tmp(fd, pattern);
-  ::fchmod(fd, 0644);
-  std::size_t written = 0;
-  while (written < content.size()) {
-    const ssize_t n = ::write(fd, content.data() + written, content.size() - written);
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      throw StorageError(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
-    }
-    written += static_cast<std::size_t>(n);
-  }
-  if (::fsync(fd) != 0 || tmp.close_fd() != 0)
-    throw StorageError(fmt::format("{}: write failed: {}", path.string(), std::strerror(errno)));
-  if (::rename(tmp.path().c_str(), path.c_str()) != 0)
-    throw StorageError(
-        fmt::format("{}: cannot replace the file: {}", path.string(), std::strerror(errno)));
-  tmp.release();
 }
 
 }  // namespace graspctl

@@ -1,9 +1,7 @@
 #pragma once
-//! Query results as CSV or JSON, and writing a file so that it is never seen half-written.
+//! Query results as CSV, JSON or an aligned table (written with controller/output_file.hpp).
 
-#include <filesystem>
 #include <string>
-#include <string_view>
 
 #include "storage/trial_store.hpp"
 
@@ -15,10 +13,5 @@ std::string to_csv(const QueryResult& result);
 std::string to_json(const QueryResult& result);
 //! An aligned plain-text table of the given columns (all if empty), for a terminal.
 std::string to_table(const QueryResult& result, const std::vector<std::string>& columns = {});
-
-//! Writes content to a temporary file beside path, flushes it to disk and renames it over path,
-//! so that path holds either its old content or all of the new. Throws StorageError naming the
-//! path if the folder does not exist or cannot be written; leaves no temporary file behind.
-void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
 }  // namespace graspctl

@@ -67,7 +67,7 @@ bool same_file(const fs::path& a, const fs::path& b) {
   return real_a == real_b;
 }
 
-void refuse_outputs_over_inputs(const std::vector<CommandFile>& files) {
+void check_command_files(const std::vector<CommandFile>& files) {
   for (const CommandFile& out : files) {
     if (out.kind != CommandFile::Kind::kOutput || out.path.empty()) continue;
     for (const CommandFile& other : files) {
@@ -76,6 +76,7 @@ void refuse_outputs_over_inputs(const std::vector<CommandFile>& files) {
         if (same_file(out.path, taken.path)) throw ConfigError(clash_message(out, other, taken));
       }
     }
+    require_output_path(out.role, out.path, out.format);
   }
 }
 

@@ -1,7 +1,10 @@
 #include "console/tui/log.hpp"
 
+#include <fcntl.h>
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cerrno>
@@ -9,6 +12,7 @@
 #include <cstring>
 
 #include "controller/errors.hpp"
+#include "controller/output_file.hpp"
 #include "storage/database.hpp"
 
 namespace graspctl::tui {
@@ -27,9 +31,27 @@ void report_to_log(const char* line) {
   }
 }
 
+// opens path to append to it: a regular file or a new one, never through a link, never blocking
+// on a pipe, and refused when what it opened is not a regular file
+std::FILE* open_log(const std::filesystem::path& path) {
+  require_output_path("the console log file", path, OutputFormat::kLog);
+  const int fd = ::open(path.c_str(),
+                        O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC, 0644);
+  struct stat st {};
+  if (fd < 0 || ::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    const int error = fd < 0 ? errno : EINVAL;
+    if (fd >= 0) ::close(fd);
+    throw ConfigError(fmt::format("cannot open the console log file {}: {}", path.string(),
+                                  std::strerror(error)));
+  }
+  std::FILE* file = ::fdopen(fd, "a");
+  if (file == nullptr) ::close(fd);
+  return file;
+}
+
 }  // namespace
 
-Log::Log(const std::filesystem::path& path) : path_(path), file_(std::fopen(path.c_str(), "a")) {
+Log::Log(const std::filesystem::path& path) : path_(path), file_(open_log(path)) {
   if (!file_) {
     throw ConfigError(fmt::format("cannot open the console log file {}: {}", path.string(),
                                   std::strerror(errno)));

@@ -8,6 +8,7 @@
 #include "console/tui/export_path.hpp"
 #include "console/tui/panes.hpp"
 #include "controller/errors.hpp"
+#include "controller/output_file.hpp"
 #include "storage/export.hpp"
 #include "storage/output_guard.hpp"
 
@@ -277,8 +278,8 @@ bool QueryPane::handle(const Key& key) {
 }
 
 void QueryPane::export_csv(const std::string& path) {
-  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", app_.config().db_path},
-                              {CommandFile::Kind::kOutput, "the CSV file", path}});
+  check_command_files({{CommandFile::Kind::kDatabase, "the database", app_.config().db_path},
+                       {CommandFile::Kind::kOutput, "the CSV file", path, OutputFormat::kCsv}});
   const auto data = app_.db().trials.get();
   const auto shown = rows(data->table);
   std::string csv;
@@ -292,7 +293,7 @@ void QueryPane::export_csv(const std::string& path) {
   line(data->table.columns);
   for (const auto* row : shown)
     line(*row);
-  write_file_atomically(path, csv);
+  write_output_file(path, csv, OutputFormat::kCsv);
   app_.log().write(fmt::format("exported {} trials to {}", shown.size(), path));
   app_.message(fmt::format("Exported {} trials to {}.", shown.size(), path));
 }

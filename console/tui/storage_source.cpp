@@ -109,8 +109,8 @@ Table StorageSource::trials(const std::string& campaign) {
 }
 
 std::string StorageSource::write_map(const MapImageRequest& request) {
-  refuse_outputs_over_inputs({{CommandFile::Kind::kDatabase, "the database", path_},
-                              {CommandFile::Kind::kOutput, "the map", request.path}});
+  check_command_files({{CommandFile::Kind::kDatabase, "the database", path_},
+                       {CommandFile::Kind::kOutput, "the map", request.path, OutputFormat::kPng}});
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(request.campaign);
   const GraspSetting setting{request.object, request.form, request.approach, request.params};

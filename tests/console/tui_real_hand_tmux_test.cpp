@@ -247,7 +247,7 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   t.type((dir / "no-such-dir" / "m.png").string());
   t.keys({"Enter"});
   // the path shows in the prompt as it is typed: the error's own words say the job has ended
-  ASSERT_TRUE(t.wait_for_all({"cannot write "}, {"Writing ", "Wrote "}, 30s)) << t.screen();
+  ASSERT_TRUE(t.wait_for_all({"cannot be written"}, {"Writing ", "Wrote "}, 30s)) << t.screen();
   EXPECT_FALSE(std::filesystem::exists(dir / "no-such-dir"));
   t.keys({"q"});
   ASSERT_TRUE(t.wait_for_end()) << t.screen();

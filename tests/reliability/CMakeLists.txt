@@ -6,7 +6,7 @@ target_link_libraries(graspctl_reliability_child PUBLIC graspctl_test_support
   PRIVATE graspctl_test_options fmt::fmt SQLite::SQLite3)
 graspctl_test(reliability_tests
   SOURCES crash_test.cpp concurrency_test.cpp signal_test.cpp storage_fault_test.cpp
-    bad_input_test.cpp
+    bad_input_test.cpp output_path_test.cpp
   DEPENDS graspctl_reliability_child graspctl::storage fmt::fmt
   LABELS reliability
   # twenty kills in a row (of a campaign, a migration, an export) and campaigns side by side:

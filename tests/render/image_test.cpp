@@ -94,15 +94,15 @@ TEST(Png, SameImageGivesSameBytes) {
 TEST(Png, UnwritablePathThrowsAndLeavesNothing) {
   TempDir dir;
   const Image image = random_image(8, 8, 1);
-  EXPECT_THROW(write_png(image, dir.path() / "missing" / "x.png"), RenderError);
-  EXPECT_THROW(write_png(image, dir.path()), RenderError);  // a directory
+  EXPECT_THROW(write_png(image, dir.path() / "missing" / "x.png"), Error);
+  EXPECT_THROW(write_png(image, dir.path()), Error);  // a directory
   fs::create_directories(dir.path() / "ro");
   fs::permissions(dir.path() / "ro", fs::perms::owner_read | fs::perms::owner_exec);
   // root may write anyway; then the file must be complete
   try {
     write_png(image, dir.path() / "ro" / "x.png");
     EXPECT_EQ(read_png(dir.path() / "ro" / "x.png").bytes(), image.bytes());
-  } catch (const RenderError& e) {
+  } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("x.png"), std::string::npos) << e.what();
   }
   fs::permissions(dir.path() / "ro", fs::perms::owner_all);

@@ -35,8 +35,7 @@ TEST(OutputGuard, RefusesAnOutputOverAnInputADatabaseOrItsCompanions) {
   std::ofstream(db) << "x";
   const auto refused = [&](const std::filesystem::path& out) {
     try {
-      refuse_outputs_over_inputs(
-          {{Kind::kDatabase, "the database", db}, {Kind::kOutput, "--out", out}});
+      check_command_files({{Kind::kDatabase, "the database", db}, {Kind::kOutput, "--out", out}});
     } catch (const ConfigError& e) {
       return std::string(e.what());
     }
@@ -52,18 +51,18 @@ TEST(OutputGuard, RefusesAnOutputOverAnInputADatabaseOrItsCompanions) {
   EXPECT_EQ(refused(dir / "t.csv"), "");
   EXPECT_EQ(refused(dir / "t.db-walrus"), "");
   // not given, or in memory: nothing to protect
-  EXPECT_NO_THROW(refuse_outputs_over_inputs(
-      {{Kind::kDatabase, "the database", ""}, {Kind::kOutput, "--out", db}}));
-  EXPECT_NO_THROW(refuse_outputs_over_inputs(
+  EXPECT_NO_THROW(
+      check_command_files({{Kind::kDatabase, "the database", ""}, {Kind::kOutput, "--out", db}}));
+  EXPECT_NO_THROW(check_command_files(
       {{Kind::kDatabase, "the database", ":memory:"}, {Kind::kOutput, "--out", ":memory:-wal"}}));
   // an input, and two outputs on one file
-  EXPECT_THROW(refuse_outputs_over_inputs({{Kind::kInput, "--hand", dir / "h.toml"},
-                                           {Kind::kOutput, "--trace", dir / "h.toml"}}),
+  EXPECT_THROW(check_command_files({{Kind::kInput, "--hand", dir / "h.toml"},
+                                    {Kind::kOutput, "--trace", dir / "h.toml"}}),
                ConfigError);
-  EXPECT_THROW(refuse_outputs_over_inputs({{Kind::kOutput, "--plot", dir / "p.png"},
-                                           {Kind::kOutput, "--snapshot", dir / "p.png"}}),
+  EXPECT_THROW(check_command_files({{Kind::kOutput, "--plot", dir / "p.png"},
+                                    {Kind::kOutput, "--snapshot", dir / "p.png"}}),
                ConfigError);
-  EXPECT_NO_THROW(refuse_outputs_over_inputs(
+  EXPECT_NO_THROW(check_command_files(
       {{Kind::kInput, "--hand", dir / "h.toml"}, {Kind::kInput, "--objects", dir / "h.toml"}}));
 }
 

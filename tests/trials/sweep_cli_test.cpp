@@ -98,7 +98,10 @@ TEST(SweepCli, ASweepRunsAndIsSummarisedAndExportedPerValue) {
   EXPECT_EQ(map.status, 0) << map.err;
   EXPECT_NE(map.out.find("physics.table_friction=0.8"), std::string::npos) << map.out;
   EXPECT_TRUE(std::filesystem::exists(png));
-  const auto none = dir / "none.csv";
+  // each export's file, named for its format
+  const auto none = [&dir](const std::string& format) {
+    return dir / ("none." + (format == "map" ? std::string("png") : format));
+  };
   struct Refused {
     std::vector<std::string> args;
     std::string expect;
@@ -112,12 +115,13 @@ TEST(SweepCli, ASweepRunsAndIsSummarisedAndExportedPerValue) {
            {{"export", "csv", "--param", "physics.table_friction"}, "expected name=value"},
        }) {
     std::vector<std::string> args = r.args;
-    args.insert(args.end(), {"--db", db, "--campaign", "sweep", "--out", none.string()});
+    args.insert(args.end(), {"--db", db, "--campaign", "sweep", "--out", none(r.args[1]).string()});
     const ProcessResult p = run_graspctl(args);
     EXPECT_EQ(p.status, 2) << p.err;
     EXPECT_NE(p.err.find(r.expect), std::string::npos) << r.expect << " in " << p.err;
   }
-  EXPECT_FALSE(std::filesystem::exists(none));
+  for (const char* format : {"csv", "json", "map"})
+    EXPECT_FALSE(std::filesystem::exists(none(format)));
   const ProcessResult query = run_graspctl({"query", "--db", db, "--campaign", "sweep"});
   EXPECT_NE(query.out.find(R"({"physics.table_friction":0.2})"), std::string::npos) << query.out;
   const ProcessResult show = run_graspctl({"campaign", "show", "sweep", "--db", db});
