@@ -56,8 +56,9 @@ class Reader {
   double number(std::string_view key) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "missing (expected a number)");
-    if (auto v = node->value<double>()) return *v;
-    fail(key, fmt::format("expected a number, found {}", toml_type_name(*node)));
+    const TomlNumber v = toml_number(*node);
+    if (!v.problem.empty()) fail(key, v.problem);
+    return v.value;
   }
   double number_or(std::string_view key, double fallback) const {
     return has(key) ? number(key) : fallback;
@@ -81,11 +82,9 @@ class Reader {
     if (arr == nullptr || arr->size() != 3) fail(key, "expected an array of 3 numbers");
     Eigen::Vector3d out;
     for (int i = 0; i < 3; ++i) {
-      auto v = (*arr)[static_cast<std::size_t>(i)].value<double>();
-      if (!v) fail(key, fmt::format("element {} is not a number", i));
-      if (!std::isfinite(*v))
-        fail(key, fmt::format("element {} is {}, not a finite number", i, *v));
-      out[i] = *v;
+      const TomlNumber v = toml_number((*arr)[static_cast<std::size_t>(i)]);
+      if (!v.problem.empty()) fail(key, fmt::format("element {}: {}", i, v.problem));
+      out[i] = v.value;
     }
     return out;
   }
@@ -395,7 +394,16 @@ HandModel HandModel::from_toml(std::string_view text, std::string_view source) {
     FingerForm form;
     const toml::node* id = t->get("id");
     if (id == nullptr || !id->is_integer()) fr.fail("id", "expected an integer (2, 3 or 5)");
-    form.id = static_cast<int>(*id->value<std::int64_t>());
+    const std::int64_t id_value = id->as_integer()->get();
+    if (id_value < 2 || id_value > kMaxFingers)
+      fr.fail("id", fmt::format("expected the form's number of fingers, from 2 to {}, found {}",
+                                kMaxFingers, id_value));
+    form.id = static_cast<int>(id_value);
+    for (std::size_t k = 0; k < forms.size(); ++k)
+      if (forms[k].id == form.id)
+        fr.fail("id",
+                fmt::format("the id {} is used twice (also at {}:{}: forms[{}])", form.id, source,
+                            (*forms_arr)[k].as_table()->get("id")->source().begin.line, k));
     const toml::node* list = t->get("fingers");
     if (list == nullptr || !list->is_array())
       fr.fail("fingers", "expected an array of finger names");

@@ -10,6 +10,7 @@
 #include "controller/errors.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/text_file.hpp"
+#include "controller/toml_names.hpp"
 #include "protocol/data_files.hpp"
 
 namespace graspctl {
@@ -52,9 +53,9 @@ class Fields {
   double number(std::string_view key) const {
     const toml::node* node = table_.get(key);
     if (node == nullptr) fail(key, "missing (expected a number)");
-    auto v = node->value<double>();
-    if (!v || !std::isfinite(*v)) fail(key, "expected a finite number");
-    return *v;
+    const TomlNumber v = toml_number(*node);
+    if (!v.problem.empty()) fail(key, v.problem);
+    return v.value;
   }
   double positive(std::string_view key) const {
     const double v = number(key);
@@ -74,9 +75,9 @@ class Fields {
                     : fmt::format("expected an array of {} to {} numbers", min_n, max_n));
     std::vector<double> out;
     for (const auto& e : *arr) {
-      auto v = e.value<double>();
-      if (!v || !std::isfinite(*v)) fail(key, "every element must be a finite number");
-      out.push_back(*v);
+      const TomlNumber v = toml_number(e);
+      if (!v.problem.empty()) fail(key, fmt::format("element {}: {}", out.size(), v.problem));
+      out.push_back(v.value);
     }
     return out;
   }
@@ -212,10 +213,18 @@ ObjectModel read_object(const Fields& f, std::size_t index) {
   Eigen::AlignedBox3d bounds;
   for (const ObjectPart& p : o.parts)
     bounds.extend(part_bounds(p));
-  if (std::abs(bounds.min().z()) > 1e-4)
-    f.fail(has_parts ? "parts" : "shape",
-           fmt::format("the lowest point must be at z = 0 (on the table), found {:.1f} mm",
-                       bounds.min().z() / kMm));
+  if (std::abs(bounds.min().z()) > 1e-4) {
+    const std::string what =
+        fmt::format("the lowest point must be at z = 0 (on the table), found {:.1f} mm",
+                    bounds.min().z() / kMm);
+    if (!has_parts) f.fail("shape", what);
+    // named at the part that holds the lowest point
+    std::size_t lowest = 0;
+    for (std::size_t i = 1; i < o.parts.size(); ++i)
+      if (part_bounds(o.parts[i]).min().z() < part_bounds(o.parts[lowest]).min().z()) lowest = i;
+    const toml::array& parts = *f.raw().get("parts")->as_array();
+    f.sub(*parts[lowest].as_table(), fmt::format("parts[{}]", lowest)).fail("position_mm", what);
+  }
   o.height = bounds.max().z();
   o.grasp_width = f.has("grasp_width_mm") ? f.positive("grasp_width_mm") * kMm
                                           : bounds.max().x() - bounds.min().x();

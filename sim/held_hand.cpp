@@ -1,9 +1,5 @@
 #include "sim/held_hand.hpp"
 
-#include <fmt/format.h>
-
-#include <cmath>
-
 #include "controller/errors.hpp"
 #include "protocol/data_files.hpp"
 
@@ -20,11 +16,7 @@ GraspPlan plan_for(const HeldHandSetup& s) {
 
 HeldHand::HeldHand(const HeldHandSetup& s) : plan_(plan_for(s)) {
   const HandModel& hand = s.hand != nullptr ? *s.hand : default_hand_model();
-  const double steps = s.cycle_period / s.physics.step;
-  if (!(s.cycle_period > 0) || std::abs(steps - std::round(steps)) > 1e-6 || steps < 0.5)
-    throw ConfigError(
-        fmt::format("a cycle of {:.4f} ms is not a whole multiple of the physics step ({:.4f} ms)",
-                    s.cycle_period * 1e3, s.physics.step * 1e3));
+  physics_steps_per_cycle(s.cycle_period, s.physics.step);
   // the expected object's frame is the world frame: the palm holds the pre-grasp pose above it
   SceneSetup setup;
   setup.hand = &hand;

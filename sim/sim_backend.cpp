@@ -10,15 +10,24 @@
 
 namespace graspctl::sim {
 
+int physics_steps_per_cycle(double cycle, double step) {
+  const double ratio = cycle / step;
+  const long steps = std::isfinite(ratio) ? std::lround(ratio) : 0;
+  if (!(cycle > 0.0) || !(step > 0.0) || steps < 1 ||
+      std::abs(ratio - static_cast<double>(steps)) > 1e-6)
+    throw ConfigError(fmt::format(
+        "the control cycle {:g} s (controller.cycle_period) is not a whole multiple of the "
+        "physics step {:g} s (physics.step)",
+        cycle, step));
+  return static_cast<int>(steps);
+}
+
 SimBackend::SimBackend(Scene& scene, double cycle, const SensorParams& sensors)
-    : scene_(scene), cycle_(cycle), sensors_(sensors), rng_(sensors.seed) {
-  const double ratio = cycle / scene.physics().step;
-  steps_ = static_cast<int>(std::lround(ratio));
-  if (!(cycle > 0.0) || steps_ < 1 || std::abs(ratio - steps_) > 1e-6)
-    throw ConfigError(
-        fmt::format("simulation: the control cycle {} s is not a whole multiple of "
-                    "the physics step {} s",
-                    cycle, scene.physics().step));
+    : scene_(scene),
+      cycle_(cycle),
+      steps_(physics_steps_per_cycle(cycle, scene.physics().step)),
+      sensors_(sensors),
+      rng_(sensors.seed) {
   if (!(sensors.torque_noise >= 0.0))
     throw ConfigError("simulation: the torque sensor noise must not be negative");
   state_.finger_count = scene.hand().finger_count();

@@ -18,6 +18,10 @@
 
 namespace graspctl::sim {
 
+//! The physics steps of one control cycle: cycle / step, a whole number of at least 1. Throws
+//! ConfigError naming both when cycle is not a whole multiple of step.
+int physics_steps_per_cycle(double cycle, double step);
+
 //! Sensor emulation settings.
 struct SensorParams {
   double torque_noise = kTorqueSensorNoise;  //!< standard deviation of the sensor noise [Nm]

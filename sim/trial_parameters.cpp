@@ -6,6 +6,7 @@
 
 #include "controller/contact_detector.hpp"
 #include "controller/errors.hpp"
+#include "sim/sim_backend.hpp"
 
 namespace graspctl {
 namespace {
@@ -187,6 +188,15 @@ void apply_trial_parameters(const ParameterValues& values, const ParameterTarget
     if (w.option != nullptr && targets.options != nullptr) targets.options->*(w.option) = value;
     if (w.object != nullptr && targets.object != nullptr) targets.object->*(w.object) = value;
   }
+}
+
+void check_simulated_setting(const ParameterValues& values) {
+  ControllerParams controller;
+  sim::PhysicsParams physics;
+  TrialOptions options;
+  apply_trial_parameters(values, {&controller, &physics, &options});
+  controller.validate();
+  sim::physics_steps_per_cycle(controller.cycle_period, physics.step);
 }
 
 void apply_controller_overrides(const ParameterValues& values, ControllerParams& params) {

@@ -50,6 +50,12 @@ struct ParameterTargets {
 //! (ControllerParams::validate does that).
 void apply_trial_parameters(const ParameterValues& values, const ParameterTargets& targets);
 
+//! Checks one whole setting of a simulated trial, before anything runs: every override
+//! (check_trial_parameter), then the values together over the defaults: the controller's
+//! (ControllerParams::validate) and a control cycle of a whole number of physics steps. Throws
+//! ConfigError naming what is wrong.
+void check_simulated_setting(const ParameterValues& values);
+
 //! apply_trial_parameters with the controller's overrides only applied: every override checked.
 void apply_controller_overrides(const ParameterValues& values, ControllerParams& params);
 

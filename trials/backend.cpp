@@ -179,22 +179,17 @@ void check_campaign(const Campaign& campaign) {
   } catch (const ConfigError& e) {
     throw ConfigError(fmt::format("{}: [controller]: {}", where, e.what()));
   }
-  // a simulated control cycle is a whole number of physics steps: every cycle_period the
-  // campaign gives, fixed or swept
+  // every combination of swept values is a setting a simulated trial can run (the campaign
+  // reader refuses one at its line; a plan stored by an older build is checked here)
   if (campaign.backend == "sim") {
-    std::vector<double> periods{params.cycle_period};
-    for (const auto& [name, values] : campaign.sweep)
-      if (name == "controller.cycle_period")
-        periods.insert(periods.end(), values.begin(), values.end());
-    const double step = sim::PhysicsParams{}.step;
-    for (double period : periods) {
-      const double ratio = period / step;
-      if (std::lround(ratio) < 1 ||
-          std::abs(ratio - static_cast<double>(std::lround(ratio))) > 1e-6)
-        throw ConfigError(fmt::format(
-            "{}: controller.cycle_period {} s is not a whole multiple of the simulation's physics "
-            "step of {} s",
-            where, period, step));
+    for (const ParameterValues& combination : campaign.sweep_combinations()) {
+      ParameterValues setting(campaign.controller.begin(), campaign.controller.end());
+      setting.insert(setting.end(), combination.begin(), combination.end());
+      try {
+        check_simulated_setting(setting);
+      } catch (const ConfigError& e) {
+        throw ConfigError(fmt::format("{}: [sweep]: {}", where, e.what()));
+      }
     }
   }
   check_grasp_plans(campaign, where);

@@ -117,11 +117,9 @@ class Reader {
     return number_of(*n, key);
   }
   double number_of(const toml::node& n, std::string_view key) const {
-    if (!n.is_number())
-      fail_at(n.source(), key, fmt::format("expected a number, found {}", toml_type_name(n)));
-    const double v = *n.value<double>();
-    if (!std::isfinite(v)) fail_at(n.source(), key, "expected a finite number");
-    return v;
+    const TomlNumber v = toml_number(n);
+    if (!v.problem.empty()) fail_at(n.source(), key, v.problem);
+    return v.value;
   }
   const toml::array& array(std::string_view key) const {
     const toml::node* n = node(key);
@@ -420,6 +418,12 @@ void read_controller(const Reader& r, std::string_view source, Campaign& c) {
   Reader cr = r.sub("controller");
   for (const auto& [key, value] : cr.raw()) {
     static const std::regex kParam("[a-z][a-z0-9_]*");
+    // a dotted key (controller.closing_speed = 1) is a table to TOML; a quoted one holds dots
+    if (value.is_table() || std::string_view(key.str()).find('.') != std::string_view::npos)
+      cr.fail_at(key.source(), key.str(),
+                 "[controller] takes a controller parameter by its bare name (closing_speed = "
+                 "0.02, not controller.closing_speed); physics, trial and object parameters are "
+                 "swept in [sweep] (physics.step = [0.0005]), not set here");
     if (!std::regex_match(std::string(key.str()), kParam))
       cr.fail(key.str(), "expected a controller parameter name");
     const double v = cr.number_of(value, key.str());
@@ -467,16 +471,35 @@ void read_disturbance(const Reader& r, Campaign& c) {
   c.disturbance = d;
 }
 
+// why a [sweep] name without a group is refused, with what the user most likely meant
+std::string unqualified_sweep_name(const std::string& name) {
+  if (name.empty())
+    return "an empty parameter name: a swept parameter is named with its group, for example "
+           "controller.closing_speed = [0.01, 0.02] (graspctl parameters lists them)";
+  for (const char* group : {"controller", "physics", "trial", "object"})
+    if (name == group)
+      return fmt::format(
+          "parameter '{}': that is a group; name one of its parameters, for example {}.NAME = "
+          "[...] (graspctl parameters lists them)",
+          name, name);
+  for (const TrialParameter& p : trial_parameters())
+    if (p.name.ends_with("." + name))
+      return fmt::format(
+          "parameter '{}': a swept parameter is named with its group: {} (graspctl parameters "
+          "lists them)",
+          name, p.name);
+  return fmt::format(
+      "parameter '{}': unknown; a swept parameter is named with its group, as GROUP.NAME "
+      "(controller, physics, trial or object; graspctl parameters lists them)",
+      name);
+}
+
 // the parameter a [sweep] entry names, refused when it cannot be swept in this campaign
 const TrialParameter& swept_parameter(const Reader& r, const Reader& sr, std::string_view source,
                                       const SweepEntry& e, const Campaign& c) {
   const TrialParameter* p = nullptr;
   try {
-    if (e.name.find('.') == std::string::npos)
-      throw ConfigError(
-          fmt::format("parameter '{}': a swept parameter is named with its group, for example "
-                      "controller.{} (graspctl parameters lists them)",
-                      e.name, e.name));
+    if (e.name.find('.') == std::string::npos) throw ConfigError(unqualified_sweep_name(e.name));
     p = &require_trial_parameter(e.name);
   } catch (const ConfigError& error) {
     fail_parameter(source, e.region, "sweep", error);
@@ -554,6 +577,76 @@ void read_sweep(const Reader& r, std::string_view source, Campaign& c) {
   std::sort(c.sweep.begin(), c.sweep.end());
 }
 
+// "physics.step = 0.0004, controller.closing_speed = 0.02"
+std::string setting_text(const ParameterValues& values) {
+  std::string out;
+  for (const auto& [name, value] : values)
+    out += fmt::format("{}{} = {:g}", out.empty() ? "" : ", ", name, value);
+  return out;
+}
+
+// a setting of [controller]'s values alone that cannot run: refused at the entry the error names
+[[noreturn]] void fail_at_controller(const Reader& r, const ConfigError& e) {
+  const std::string_view what = e.what();
+  if (!r.has("controller")) r.fail("controller", e.what());
+  Reader cr = r.sub("controller");
+  for (const auto& [key, value] : cr.raw())
+    if (what.find(key.str()) != std::string_view::npos)
+      cr.fail_at(value.source(), key.str(), e.what());
+  r.fail("controller", e.what());
+}
+
+// every combination of the swept values of the controller and the physics, with [controller]'s,
+// is one setting a simulated trial can run (the values together: the controller's checks, a
+// control cycle of a whole number of physics steps); a combination that is not is refused at the
+// line of its last swept value, before anything is stored. The script's and the object's
+// parameters act alone: their ranges were checked where they stand.
+void check_settings(const Reader& r, std::string_view source, const Campaign& c) {
+  if (c.backend != "sim") return;
+  std::vector<SweepEntry> entries;
+  if (r.has("sweep")) sweep_entries(*r.node("sweep")->as_table(), "", entries);
+  std::vector<std::pair<const SweepEntry*, const std::vector<double>*>> joint;
+  for (const SweepEntry& e : entries) {
+    const TrialParameter& p = require_trial_parameter(e.name);
+    if (p.group != ParameterGroup::kController && p.group != ParameterGroup::kPhysics) continue;
+    for (const auto& [name, values] : c.sweep)
+      if (name == p.name) joint.emplace_back(&e, &values);
+  }
+  ParameterValues setting(c.controller.begin(), c.controller.end());
+  const std::size_t fixed = setting.size();
+  for (const auto& [entry, values] : joint)
+    setting.emplace_back(require_trial_parameter(entry->name).name, 0.0);
+  std::vector<std::size_t> at(joint.size(), 0);
+  for (;;) {
+    for (std::size_t k = 0; k < joint.size(); ++k)
+      setting[fixed + k].second = (*joint[k].second)[at[k]];
+    try {
+      check_simulated_setting(setting);
+    } catch (const ConfigError& e) {
+      if (joint.empty()) fail_at_controller(r, e);
+      const SweepEntry& last = *joint.back().first;
+      fail_parameter(
+          source, (*last.values->as_array())[at.back()].source(), "sweep",
+          ConfigError(fmt::format(
+              "the setting {} cannot run: {}",
+              setting_text({setting.begin() + static_cast<std::ptrdiff_t>(fixed), setting.end()}),
+              e.what())));
+    }
+    std::size_t k = 0;
+    while (k < at.size() && ++at[k] == joint[k].second->size())
+      at[k++] = 0;
+    if (k == at.size()) return;
+  }
+}
+
+// the offsets of one grasp: the grid's cells or the random placements
+std::size_t placement_count(const Campaign& c) {
+  if (const auto* g = std::get_if<GridPlacement>(&c.placement))
+    return GridPlacement::axis(g->x_min_mm, g->x_max_mm, g->step_mm).size() *
+           GridPlacement::axis(g->y_min_mm, g->y_max_mm, g->step_mm).size();
+  return static_cast<std::size_t>(std::get<RandomPlacement>(c.placement).count);
+}
+
 void check_size(const Reader& r, const Campaign& c) {
   const std::size_t n = c.trial_count();
   if (n == 0) r.fail("grid", "the plan has no trials");
@@ -561,7 +654,13 @@ void check_size(const Reader& r, const Campaign& c) {
   const std::string count = n == std::numeric_limits<std::size_t>::max()
                                 ? "more trials than can be counted"
                                 : fmt::format("{} trials", n);
-  const std::string key = !c.sweep.empty() ? "sweep" : r.has("grid") ? "grid" : "random";
+  // named at its largest factor: the placements, the swept combinations or the repetitions
+  const std::size_t placements = placement_count(c);
+  const std::size_t combinations = c.sweep_combinations_count();
+  const auto reps = static_cast<std::size_t>(c.repetitions);
+  std::string key = r.has("grid") ? "grid" : "random";
+  if (combinations > placements && combinations >= reps) key = "sweep";
+  if (reps > placements && reps > combinations) key = "repetitions";
   r.fail(key, fmt::format("the plan has {}{}, more than the {} a campaign may have", count,
                           c.sweep.empty() ? ""
                                           : fmt::format(" ({} combinations of swept values)",
@@ -602,6 +701,7 @@ Campaign Campaign::from_toml(std::string_view text, std::string_view source) {
   read_sweep(r, source, c);
   read_disturbance(r, c);
   check_size(r, c);
+  check_settings(r, source, c);
   return c;
 }
 
@@ -689,13 +789,7 @@ CampaignInfo Campaign::info(int revision) const {
 }
 
 std::size_t Campaign::trial_count() const {
-  std::size_t cells = 0;
-  if (const auto* g = std::get_if<GridPlacement>(&placement)) {
-    cells = GridPlacement::axis(g->x_min_mm, g->x_max_mm, g->step_mm).size() *
-            GridPlacement::axis(g->y_min_mm, g->y_max_mm, g->step_mm).size();
-  } else {
-    cells = static_cast<std::size_t>(std::get<RandomPlacement>(placement).count);
-  }
+  const std::size_t cells = placement_count(*this);
   std::size_t n = times(grasps.size(), static_cast<std::size_t>(repetitions));
   n = times(n, cells);
   n = times(n, strategies.size());

@@ -1,7 +1,7 @@
 graspctl_test(controller_tests
   SOURCES hand_model_test.cpp kinematics_test.cpp controller_params_test.cpp grasp_plan_test.cpp
     contact_detector_test.cpp virtual_springs_test.cpp grasp_controller_test.cpp text_file_test.cpp
-    output_file_test.cpp
+    output_file_test.cpp hand_model_number_test.cpp
   DEPENDS graspctl::controller graspctl::protocol fmt::fmt
   # 100,000 control cycles of one grasp, a count the property scale does not lower (Release pass
   # only)

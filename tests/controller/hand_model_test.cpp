@@ -175,12 +175,13 @@ TEST(HandModel, MalformedFilesAreRefusedNamingTheField) {
       {"position = [-0.020, 0.035, 0.0]", "position = [-0.020, 0.025]", "fingers[0].position"},
       // found by the hand_model fuzz target: a NaN in a mount was accepted and gave NaN fingertips
       {"position = [0.040, 0.015, 0.0]", "position = [0.040, 0.015, nan]",
-       "fingers[2].position: element 2 is nan, not a finite number"},
+       "fingers[2].position: element 2: expected a finite number, found nan"},
       {"rpy_deg = [0.0, -35.0, 0.0]", "rpy_deg = [inf, -35.0, 0.0]",
-       "fingers[0].rpy_deg: element 0 is inf, not a finite number"},
+       "fingers[0].rpy_deg: element 0: expected a finite number, found inf"},
       {"inertia = [6.26e-6, 6.26e-6, 9.32e-7]", "inertia = [6.26e-6, -nan, 9.32e-7]",
-       "inertia: element 1 is"},
-      {"size = [0.090, 0.110, 0.030]", "size = [0.090, 0.110, inf]", "palm.size: element 2 is inf"},
+       "inertia: element 1: expected a finite number"},
+      {"size = [0.090, 0.110, 0.030]", "size = [0.090, 0.110, inf]",
+       "palm.size: element 2: expected a finite number, found inf"},
       {"name = \"index\"", "name = \"thumb\"", "fingers[1].name: 'thumb' names two fingers"},
       {"[palm]", "[palm", "test.toml:"},
   };
@@ -209,7 +210,7 @@ TEST(HandModel, ModelChecksNameTheLineOfTheField) {
   };
   const Case cases[] = {
       {"lower_deg = 0.0", "lower_deg = 90.0", "fingers[thumb].joints.base_flexion.lower_deg"},
-      {"tip_radius = 0.009", "tip_radius = nan", "fingers[thumb].tip_radius"},
+      {"tip_radius = 0.009", "tip_radius = -0.009", "fingers[thumb].tip_radius"},
       {"name = \"little\"\n", "name = \"little\"\ntip_radius = 0.2\n",
        "fingers[little].tip_radius"},
       {"id = 2", "id = 0", "forms[0].id"},

@@ -1,6 +1,6 @@
 graspctl_test(trials_tests
   SOURCES campaign_test.cpp quality_summary_test.cpp runner_test.cpp statistics_test.cpp
-    sweep_test.cpp
+    sweep_test.cpp campaign_number_test.cpp
   DEPENDS graspctl::trials graspctl_test_support fmt::fmt nlohmann_json::nlohmann_json
   # 36 grasp plans, seconds each under the sanitizers (Release pass only)
   LONG Campaign.EveryPaperObjectGraspCanBePlanned)

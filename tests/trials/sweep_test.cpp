@@ -120,7 +120,16 @@ TEST(Sweep, EveryMistakeNamesTheFileLineAndColumn) {
   };
   const std::vector<Case> cases = {
       {"object.frictio = [0.3]", "c.toml:14:8:", "'object.frictio': unknown"},
-      {"closing_speed = [0.03]", "c.toml:14:1:", "named with its group, for example controller."},
+      {"closing_speed = [0.03]", "c.toml:14:1:", "named with its group: controller.closing_speed"},
+      {"controller = [0.3]", "c.toml:14:1:", "'controller': that is a group"},
+      {"\"\" = [1]", "c.toml:14:1:", "an empty parameter name"},
+      {"step = [0.001]", "c.toml:14:1:", "named with its group: physics.step"},
+      {"physics.step = [0.0005, 0.0004]",
+       "c.toml:14:25:", "the setting physics.step = 0.0004 cannot run: the control cycle 0.001 s"},
+      {"controller.cycle_period = [0.001, 0.002]\nphysics.step = [0.0005, 0.0008]",
+       "c.toml:15:25:", "controller.cycle_period = 0.001, physics.step = 0.0008 cannot run"},
+      {"controller.closing_speed = [0.02, 9007199254740993]",
+       "c.toml:14:35:", "9007199254740993 is an integer beyond 2^53"},
       {"trial.max_tilt = [0.1]", "c.toml:14:7:", "success criterion"},
       {"colour.red = [1]", "c.toml:14:8:", "unknown group 'colour'"},
       {"object.friction = [0.3, 2]", "c.toml:14:25:", "2 is outside its range [0.05, 1.5]"},
@@ -180,8 +189,16 @@ TEST(Sweep, TheShippedExampleIsSmallAndSweeps) {
   EXPECT_GE(c.sweep_combinations_count(), 2u);
 }
 
-// a value of p drawn inside its range (whole numbers for a count)
+// a value of p drawn inside its range (whole numbers for a count); the control cycle and the
+// physics step from values of which every cycle is a whole number of steps, since a setting
+// where it is not is refused (Sweep.EveryMistakeNamesTheFileLineAndColumn)
 double random_value(const TrialParameter& p, std::mt19937_64& rng) {
+  if (p.name == "physics.step" || p.name == "controller.cycle_period") {
+    const std::vector<double> steps = {0.0001, 0.0002, 0.00025, 0.0005};
+    const std::vector<double> cycles = {0.001, 0.002, 0.005, 0.01};
+    const auto& from = p.name == "physics.step" ? steps : cycles;
+    return from[rng() % from.size()];
+  }
   if (p.whole)
     return static_cast<double>(
         std::uniform_int_distribution<long>(static_cast<long>(std::ceil(p.range.min)),
