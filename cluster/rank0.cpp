@@ -90,7 +90,8 @@ PreparedCampaign prepare(const MpiRunOptions& options, std::ostream& err) {
   const std::filesystem::path db_path = resolve_db_path(options.db);
   Database db = Database::open(db_path, Database::Mode::kCreate);
   TrialStore store(db);
-  PreparedCampaign prepared = prepare_campaign(store, campaign, options.new_revision);
+  PreparedCampaign prepared = prepare_campaign(
+      store, campaign, options.new_revision ? Revision::kNewIfChanged : Revision::kResume);
   const CampaignProgress p = store.progress(prepared.info.id);
   if (prepared.created)
     err << fmt::format("campaign {} revision {}: stored the plan of {} trials in {}\n",

@@ -5,12 +5,14 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <new>
 #include <ostream>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "console/commands.hpp"
+#include "console/stop_signals.hpp"
 #include "console/version.hpp"
 #include "controller/errors.hpp"
 
@@ -49,6 +51,7 @@ std::string explain_missing_subcommand(const CLI::App& app, const CLI::ParseErro
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+  g_stop = false;  // a signal of this command's, not of one before it in the same process
   CLI::App app{
       "graspctl: operator console and trial manager for adaptive compliant grasping\n"
       "with a multi-finger robot hand (simulated in ODE, or real over SocketCAN).",
@@ -94,6 +97,13 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     return kExitUsage;
   } catch (const Error& e) {
     err << "graspctl: " << e.what() << "\n";
+    // a signal stopped it (a read that was interrupted, a plan being stored)
+    if (dynamic_cast<const StoppedError*>(&e) != nullptr || g_stop.load()) return kExitInterrupted;
+    return kExitUsage;
+  } catch (const std::bad_alloc&) {
+    // a limit on memory (ulimit -v, a container's): every result stored before is kept
+    err << "graspctl: out of memory: the command stopped; everything stored before is kept "
+           "(a campaign resumes where it stopped; with fewer --jobs it needs less memory)\n";
     return kExitUsage;
   } catch (const std::exception& e) {
     err << "graspctl: internal error: " << e.what() << "\n";

@@ -104,7 +104,18 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
     };
   const std::filesystem::path db_path = resolve_db_path(db_option);
 
-  const CampaignStart start = start_campaign(db_path, campaign, new_revision);
+  // from here a signal stops the command cleanly: while the plan is stored nothing of it is kept
+  // (a database file this command made is removed again), later the trials in progress end
+  const StopSignals signals;
+  CampaignStart start;
+  try {
+    start = start_campaign(db_path, campaign,
+                           new_revision ? Revision::kNewIfChanged : Revision::kResume, &g_stop);
+  } catch (const StoppedError& e) {
+    ctx.err << "graspctl: " << e.what() << "\n";
+    ctx.status = kExitInterrupted;
+    return;
+  }
   if (start.created)
     ctx.err << fmt::format("campaign {} revision {}: stored the plan of {} trials in {}\n",
                            campaign.name, start.info.revision, start.progress.planned,
@@ -114,12 +125,13 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
                            campaign.name, start.info.revision, start.progress.done,
                            start.progress.planned);
 
-  const int workers = campaign_workers(start, jobs);
+  const WorkerCount count = campaign_workers(start, jobs);
+  if (!count.note.empty()) ctx.err << count.note << "\n";
+  const int workers = count.workers;
   const bool terminal = &ctx.err == &std::cerr && isatty(STDERR_FILENO) == 1;
   ProgressReporter reporter(ctx.err, terminal);
   RunSummary summary;
   {
-    StopSignals signals;
     RunOptions options;
     options.jobs = workers;
     options.stop = &g_stop;
@@ -146,7 +158,8 @@ void run_command(CliContext& ctx, const std::string& file, const std::string& pr
   }
   const bool interrupted = g_stop.load();
   ctx.err << fmt::format("ran {} trials on {} worker{} in {:.1f} s ({:.2f} trials/s)\n",
-                         summary.ran, workers, workers == 1 ? "" : "s", summary.elapsed,
+                         summary.ran, summary.workers, summary.workers == 1 ? "" : "s",
+                         summary.elapsed,
                          summary.elapsed > 0 ? summary.ran / summary.elapsed : 0.0);
   if (summary.remaining > 0) {
     // an operator's stop at the guide's prompt is a normal end; Ctrl-C is an interruption
@@ -333,6 +346,7 @@ void add_campaign_commands(CLI::App& app, CliContext& ctx) {
   add_db_option(*list, list_db);
   list->add_flag("--json", *list_json, "As JSON");
   list->callback([&ctx, list_db, list_json] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     list_command(ctx, *list_db, *list_json);
     ctx.status = kExitOk;
   });
@@ -348,6 +362,7 @@ void add_campaign_commands(CLI::App& app, CliContext& ctx) {
   add_db_option(*show, show_db);
   show->add_flag("--json", *show_json, "As JSON");
   show->callback([&ctx, show_db, name, revision, show_json] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     show_command(ctx, *show_db, *name, *revision > 0 ? std::optional<int>(*revision) : std::nullopt,
                  *show_json);
     ctx.status = kExitOk;

@@ -14,6 +14,7 @@
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
 #include "console/param_filters.hpp"
+#include "console/stop_signals.hpp"
 #include "controller/output_file.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
@@ -40,6 +41,7 @@ void add_table_export(CLI::App& export_cmd, CliContext& ctx, const std::string& 
       ->allow_extra_args(false);
   cmd->add_option("--out", *out, "The file to write")->required();
   cmd->callback([&ctx, db, campaign, out, params, format] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     const OutputFormat output_format = format == "csv" ? OutputFormat::kCsv : OutputFormat::kJson;
     const std::filesystem::path db_path = resolve_db_path(*db);
     check_command_files({{CommandFile::Kind::kDatabase, "the database", db_path},

@@ -19,6 +19,7 @@
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
 #include "console/param_filters.hpp"
+#include "console/stop_signals.hpp"
 #include "console/tui/map_image.hpp"
 #include "console/tui/quality_image.hpp"
 #include "controller/errors.hpp"
@@ -267,6 +268,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
   add_map_options(map_cmd, *map_opts, true);
   add_engine_option(map_cmd, *map_opts);
   map_cmd->callback([&ctx, map_opts] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     const MapOptions& o = *map_opts;
     const auto [w, h] =
         o.size.empty() ? std::pair{kMapImageSize, kMapImageSize} : parse_size(o.size);
@@ -288,6 +290,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
   add_map_options(quality_cmd, *quality_opts, true);
   add_engine_option(quality_cmd, *quality_opts);
   quality_cmd->callback([&ctx, quality_opts] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     const MapOptions& o = *quality_opts;
     const auto [w, h] = o.size.empty() ? std::pair{1200, 800} : parse_size(o.size);
     Database db = open_for_map(o);
@@ -306,6 +309,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
   add_map_options(panel_cmd, *panel_opts, false);
   add_engine_option(panel_cmd, *panel_opts);
   panel_cmd->callback([&ctx, panel_opts] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     MapOptions o = *panel_opts;
     Database db = open_for_map(o);
     const TrialStore store(db);
@@ -342,6 +346,7 @@ void add_export_image_commands(CLI::App& app, CliContext& ctx) {
                           "The strategy: adaptive or non_adaptive (needed when the setting's "
                           "pairs have both)");
   engines_cmd->callback([&ctx, engines_opts] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     MapOptions o = *engines_opts;
     const auto [w, h] =
         o.size.empty() ? std::pair{kMapImageSize, kMapImageSize} : parse_size(o.size);

@@ -12,6 +12,7 @@
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
+#include "console/stop_signals.hpp"
 #include "controller/errors.hpp"
 #include "storage/database.hpp"
 #include "storage/export.hpp"
@@ -38,6 +39,7 @@ void add_query_commands(CLI::App& app, CliContext& ctx) {
   auto* json_flag = cmd->add_flag("--json", *json, "As JSON");
   cmd->add_flag("--csv", *csv, "As CSV")->excludes(json_flag);
   cmd->callback([&ctx, cmd, db, campaign, filters, sql, json, csv] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     std::vector<ColumnFilter> conditions;
     for (const std::string& f : *filters) {
       const auto eq = f.find('=');

@@ -9,6 +9,7 @@
 #include "console/commands.hpp"
 #include "console/db_option.hpp"
 #include "console/option_checks.hpp"
+#include "console/stop_signals.hpp"
 #include "storage/database.hpp"
 #include "storage/trial_store.hpp"
 #include "trials/statistics.hpp"
@@ -31,6 +32,7 @@ void add_summary_commands(CLI::App& app, CliContext& ctx) {
   auto* json_flag = cmd->add_flag("--json", *json, "As JSON");
   cmd->add_flag("--csv", *csv, "As CSV")->excludes(json_flag);
   cmd->callback([&ctx, db, campaign, json, csv] {
+    const ReadSignals signals;  // Ctrl-C: closes the database cleanly, writes nothing
     Database database = Database::open(resolve_db_path(*db), Database::Mode::kReadOnly);
     TrialStore store(database);
     std::vector<CampaignSummary> summaries;

@@ -20,6 +20,7 @@
 #include "protocol/object_catalogue.hpp"
 #include "sim/scene.hpp"
 #include "sim/trial.hpp"
+#include "sim/trial_parameters.hpp"
 #include "storage/output_guard.hpp"
 
 namespace graspctl {
@@ -52,6 +53,18 @@ DisturbanceParams disturbance_params(const TrialArgs& args) {
   if (!kind)
     throw ConfigError(
         fmt::format("--disturbance: expected none, pull6 or bump, found \"{}\"", args.disturbance));
+  if (*kind == DisturbanceKind::kNone) {
+    if (args.disturbance_magnitude != 0.0)
+      throw ConfigError(fmt::format(
+          "--disturbance-magnitude {}: given without --disturbance pull6 or bump, whose size it "
+          "sets",
+          args.disturbance_magnitude));
+    if (args.disturbance_duration != 0.0)
+      throw ConfigError(fmt::format(
+          "--disturbance-duration {}: given without --disturbance pull6 or bump, whose length "
+          "it sets",
+          args.disturbance_duration));
+  }
   DisturbanceParams d;
   d.kind = *kind;
   d.magnitude = args.disturbance_magnitude;
@@ -100,7 +113,18 @@ std::vector<std::pair<std::string, double>> parse_param_overrides(
           fmt::format("--param: expected name=value with a number (for example "
                       "closing_speed=0.05), found \"{}\"",
                       item));
-    out.emplace_back(item.substr(0, eq), v);
+    std::string name = item.substr(0, eq);
+    // a parameter given twice, bare or qualified, would run the last value silently
+    const TrialParameter* p = find_trial_parameter(name);
+    const std::string& qualified = p != nullptr ? p->name : name;
+    for (const auto& [other, value] : out) {
+      const TrialParameter* q = find_trial_parameter(other);
+      if ((q != nullptr ? q->name : other) == qualified)
+        throw ConfigError(
+            fmt::format("--param {}: {} is given twice (also as {}={}); give each parameter once",
+                        item, qualified, other, value));
+    }
+    out.emplace_back(std::move(name), v);
   }
   return out;
 }
@@ -250,6 +274,12 @@ TrialSpec trial_spec(const TrialArgs& args, const HandModel& hand) {
 
 // the result as text: the outcome, the approach, each finger's contact and force, the lift, the
 // files written
+// why a disturbance test asked for has no result: it runs after a successful hold only
+const char* no_disturbance_result(const TrialResult& r) {
+  return r.outcome == Outcome::kSuccess ? "no result (a stop or a fault cut the test short)"
+                                        : "not run (it follows a successful hold only)";
+}
+
 void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
                  const HandModel& hand, const TrialArgs& args) {
   const TrialMetrics& m = r.metrics;
@@ -286,10 +316,14 @@ void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
     for (std::size_t k = 0; k < kPullDirections.size(); ++k)
       out << fmt::format(" {} {:.2f} N", kPullDirections[k], m.pull_held_force[k]);
     out << "\n";
+  } else if (spec.disturbance.kind == DisturbanceKind::kPull6) {
+    out << "  pulled: " << no_disturbance_result(r) << "\n";
   }
   if (m.bump_recovered >= 0)
     out << (m.bump_recovered == 1 ? "  bumped: the grasp recovered\n"
                                   : "  bumped: the grasp did not recover\n");
+  else if (spec.disturbance.kind == DisturbanceKind::kBump)
+    out << "  bumped: " << no_disturbance_result(r) << "\n";
   if (!args.trace.empty()) out << "  trace: " << args.trace << "\n";
   if (!args.snapshot.empty()) out << "  snapshot: " << args.snapshot << "\n";
   if (!args.plot.empty()) out << "  plot: " << args.plot << "\n";

@@ -2,6 +2,10 @@
 
 #include <unistd.h>
 
+#include "controller/errors.hpp"
+#include "controller/output_file.hpp"
+#include "storage/database.hpp"
+
 namespace graspctl {
 
 std::atomic<bool> g_stop{false};
@@ -22,7 +26,28 @@ extern "C" void on_stop_signal(int) {
   if (g_abort.exchange(true)) _exit(kExitInterrupted);
 }
 
+extern "C" void on_read_signal(int) {
+  if (g_stop.exchange(true)) _exit(kExitInterrupted);
+  interrupt_open_databases();
+}
+
 }  // namespace
+
+ReadSignals::ReadSignals() {
+  g_stop = false;
+  struct sigaction sa {};
+  sa.sa_handler = on_read_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int_);
+  sigaction(SIGTERM, &sa, &old_term_);
+  stop_outputs_on(&g_stop);
+}
+
+ReadSignals::~ReadSignals() {
+  stop_outputs_on(nullptr);
+  sigaction(SIGINT, &old_int_, nullptr);
+  sigaction(SIGTERM, &old_term_, nullptr);
+}
 
 StopSignals::StopSignals() {
   g_stop = false;

@@ -38,4 +38,21 @@ class StopSignals {
   struct sigaction old_term_ {};
 };
 
+//! Ctrl-C and SIGTERM during a command that reads the database (query, summary, export, campaign
+//! list and show): the first interrupts the statement running (interrupt_open_databases), so that
+//! the command unwinds, closes the database as ever (no -wal or -shm left behind) and exits 130;
+//! an output not yet written is not written (stop_outputs_on). A second quits there and then.
+//! Restores the old handlers when it goes.
+class ReadSignals {
+ public:
+  ReadSignals();
+  ReadSignals(const ReadSignals&) = delete;
+  ReadSignals& operator=(const ReadSignals&) = delete;
+  ~ReadSignals();
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
 }  // namespace graspctl

@@ -20,6 +20,13 @@ class ModelError : public Error {
   using Error::Error;
 };
 
+//! A signal stopped a long operation (storing a plan) before it ended; what it had begun was
+//! rolled back, nothing of it was kept.
+class StoppedError : public Error {
+ public:
+  using Error::Error;
+};
+
 //! A configuration value (controller parameter, campaign field, command line value) is invalid.
 class ConfigError : public Error {
  public:

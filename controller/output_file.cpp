@@ -95,12 +95,18 @@ class TempFile {
   bool released_ = false;
 };
 
+std::atomic<const std::atomic<bool>*> g_output_stop{nullptr};
+
 [[noreturn]] void write_failed(const fs::path& path, std::string_view what) {
   throw Error(
       fmt::format("{}: {}: {} (the file is as it was)", path.string(), what, std::strerror(errno)));
 }
 
 }  // namespace
+
+void stop_outputs_on(const std::atomic<bool>* flag) noexcept {
+  g_output_stop.store(flag);
+}
 
 std::string_view output_extension(OutputFormat format) noexcept {
   switch (format) {
@@ -163,6 +169,8 @@ void write_output_file(const fs::path& path, std::string_view content, OutputFor
     written += static_cast<std::size_t>(n);
   }
   if (::fsync(fd) != 0 || tmp.close_fd() != 0) write_failed(path, "write failed");
+  if (const std::atomic<bool>* stop = g_output_stop.load(); stop != nullptr && stop->load())
+    throw StoppedError(fmt::format("{}: stopped by a signal; nothing was written", path.string()));
   // the path may have changed since it was checked: never rename over anything but a file
   struct stat st {};
   if (::lstat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))

@@ -7,6 +7,7 @@
 //! never touched; a regular file is replaced whole (a temporary file beside it, flushed to disk,
 //! then renamed over it), so that it holds either its old content or all of the new.
 
+#include <atomic>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -34,6 +35,10 @@ std::string output_path_problem(const std::filesystem::path& path, OutputFormat 
 //! is not empty. Call it before any work.
 void require_output_path(std::string_view role, const std::filesystem::path& path,
                          OutputFormat format);
+
+//! While flag is set (not null), every write_output_file looks at it before its rename and, when
+//! it is true (a signal came), throws StoppedError and writes nothing. Null: no such check.
+void stop_outputs_on(const std::atomic<bool>* flag) noexcept;
 
 //! Checks path again (require_output_path, role "output"), then writes content to a temporary
 //! file beside it, flushes it to disk and renames it over path. Throws ConfigError for a path

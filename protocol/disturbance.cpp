@@ -53,7 +53,8 @@ void DisturbanceParams::validate() const {
   if (magnitude != 0.0)
     check("magnitude", magnitude, 0.1, 100.0, "times the object's weight (0: the kind's default)");
   check("duration", duration, 0.0, 10.0, "s (0: the kind's default)");
-  check("move_threshold", move_threshold, 1e-4, 0.05, "m");
+  // in millimetres, as the campaign file and the command line give it
+  check("move_threshold_mm", move_threshold * 1e3, 0.1, 50.0, "mm");
   check("recover_time", recover_time, 0.05, 10.0, "s");
 }
 

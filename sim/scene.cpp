@@ -59,7 +59,7 @@ void require_engine(Engine engine) {
   if (!engine_available(engine))
     throw ConfigError(fmt::format(
         "simulation: engine '{}' is not in this build of graspctl (CMake did not find MuJoCo: "
-        "install libmujoco-dev and build again); 'ode' is",
+        "install libmujoco-dev and build again); the engine 'ode' is always there",
         to_string(engine)));
 }
 

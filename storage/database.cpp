@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cctype>
 #include <cmath>
@@ -56,7 +57,26 @@ void report_close(const char* line) noexcept {
 // of it is open; that is a bug of ours, so it is reported, statement by statement, before
 // sqlite3_close_v2 leaves the connection to close itself once the last of them is finalised.
 // Allocates nothing: it runs in destructors.
+// the connections open now, for interrupt_open_databases (a signal handler): lock-free slots
+constexpr std::size_t kConnectionSlots = 32;
+std::array<std::atomic<sqlite3*>, kConnectionSlots> g_connections{};
+
+void register_connection(sqlite3* db) noexcept {
+  for (auto& slot : g_connections) {
+    sqlite3* empty = nullptr;
+    if (slot.compare_exchange_strong(empty, db)) return;
+  }
+}
+
+void unregister_connection(sqlite3* db) noexcept {
+  for (auto& slot : g_connections) {
+    sqlite3* mine = db;
+    if (slot.compare_exchange_strong(mine, nullptr)) return;
+  }
+}
+
 void close_connection(sqlite3* db, const std::string& path) noexcept {
+  if (db != nullptr) unregister_connection(db);
   if (db == nullptr || sqlite3_close(db) == SQLITE_OK) return;
   char line[512];
   std::snprintf(line, sizeof(line), "database %s: cannot close the connection: %s", path.c_str(),
@@ -302,7 +322,14 @@ bool Statement::is_readonly() const noexcept {
 // Database
 
 Database::Database(sqlite3* db, std::string path, bool read_only) noexcept
-    : db_(db), path_(std::move(path)), read_only_(read_only) {}
+    : db_(db), path_(std::move(path)), read_only_(read_only) {
+  register_connection(db_);
+}
+
+void interrupt_open_databases() noexcept {
+  for (auto& slot : g_connections)
+    if (sqlite3* db = slot.load(); db != nullptr) sqlite3_interrupt(db);
+}
 
 Database::Database(Database&& other) noexcept
     : db_(std::exchange(other.db_, nullptr)),
@@ -404,6 +431,11 @@ void Database::configure(Mode mode) {
         "database {}: not a graspctl database (an SQLite file with application id {:#x}, "
         "expected {:#x})",
         path_, app_id, kApplicationId));
+  if (!empty && version < 1)
+    throw StorageError(fmt::format(
+        "database {}: schema version {} is none that graspctl ever wrote (versions 1 to {}): "
+        "the file is damaged or was changed by hand; it is left as it is",
+        path_, version, kSchemaVersion));
   if (version > kSchemaVersion)
     throw StorageError(fmt::format(
         "database {}: schema version {} is newer than this graspctl knows ({}); use a newer "
@@ -451,8 +483,17 @@ void Database::migrate() {
   Transaction tx(*this);
   // re-read inside the write lock: another process may have migrated in the meantime
   const int from = static_cast<int>(scalar_int("PRAGMA user_version").value_or(0));
-  for (int v = from; v < kSchemaVersion; ++v)
-    exec(schema::migration(v + 1));
+  for (int v = from; v < kSchemaVersion; ++v) {
+    try {
+      exec(schema::migration(v + 1));
+    } catch (const StorageError& e) {
+      // the transaction rolls back: the file stays at its version
+      throw StorageError(fmt::format(
+          "database {}: its tables do not match its schema version {} (the migration to version "
+          "{} failed: {}): the file is damaged or was changed by hand; it is left as it is",
+          path_, from, v + 1, e.what()));
+    }
+  }
   exec(fmt::format("PRAGMA application_id = {}; PRAGMA user_version = {}", kApplicationId,
                    kSchemaVersion));
   tx.commit();

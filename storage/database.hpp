@@ -49,6 +49,10 @@ using CloseReport = void (*)(const char* line);
 //! as it closes; SQLite then frees the connection when the last of them is finalised.
 CloseReport set_close_report(CloseReport report) noexcept;
 
+//! Asks every open connection to stop the statement it runs (sqlite3_interrupt), which then fails
+//! as "interrupted" and rolls back; for a signal handler: it takes no lock and allocates nothing.
+void interrupt_open_databases() noexcept;
+
 //! A value of one column of one row: NULL, an integer, a real or a text.
 using SqlValue = std::variant<std::nullptr_t, std::int64_t, double, std::string>;
 

@@ -15,6 +15,37 @@ std::string text_of(const SqlValue& v) {
   return std::get<std::string>(v);
 }
 
+// the length of the valid UTF-8 sequence at text[i] that is no control character (C1 included),
+// or 0
+std::size_t printable_sequence(std::string_view text, std::size_t i) {
+  const auto c = static_cast<unsigned char>(text[i]);
+  if (c < 0x80) return c >= 0x20 && c != 0x7f ? 1 : 0;
+  const std::size_t n = c >= 0xf0 && c < 0xf5 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c < 0xe0 ? 2 : 0;
+  if (n == 0 || i + n > text.size()) return 0;
+  for (std::size_t k = 1; k < n; ++k)
+    if ((static_cast<unsigned char>(text[i + k]) & 0xc0U) != 0x80) return 0;
+  // U+0080 to U+009F: the C1 controls (CSI among them)
+  if (c == 0xc2 && static_cast<unsigned char>(text[i + 1]) < 0xa0) return 0;
+  return n;
+}
+
+// text as a terminal may show it: control characters, invalid UTF-8 and blobs' bytes as \xHH, so
+// that what a database holds cannot move the cursor or change the terminal
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size();) {
+    if (const std::size_t n = printable_sequence(text, i); n > 0) {
+      out.append(text.substr(i, n));
+      i += n;
+    } else {
+      out += fmt::format("\\x{:02x}", static_cast<unsigned char>(text[i]));
+      ++i;
+    }
+  }
+  return out;
+}
+
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
   std::string out = "\"";
@@ -73,7 +104,7 @@ std::string to_table(const QueryResult& result, const std::vector<std::string>& 
   for (const auto& row : result.rows) {
     std::vector<std::string> line;
     for (std::size_t k = 0; k < pick.size(); ++k) {
-      line.push_back(text_of(row[pick[k]]));
+      line.push_back(printable(text_of(row[pick[k]])));
       width[k] = std::max(width[k], line.back().size());
     }
     cells.push_back(std::move(line));

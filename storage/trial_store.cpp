@@ -162,6 +162,15 @@ SqlValue filter_value(const ColumnFilter& f) {
     case schema::ColumnType::kText:
       break;
   }
+  // the swept values as the canonical JSON they are stored as: numbers match as numbers (110
+  // finds 110.0), whatever the order of the names
+  if (f.column == "params") {
+    try {
+      return encode_params(decode_params(text));
+    } catch (const StorageError&) {
+      fail("a JSON object of swept values (for example params='{\"object.friction\":0.3}')");
+    }
+  }
   const std::vector<std::string_view> words = schema::trial_results_column_values(f.column);
   if (!words.empty() && std::ranges::find(words, text) == words.end())
     fail(fmt::format("one of: {}", fmt::join(words, ", ")));
@@ -251,7 +260,8 @@ CampaignInfo TrialStore::require_campaign(std::string_view name,
 }
 
 CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
-                                         const std::vector<PlannedTrial>& trials) {
+                                         const std::vector<PlannedTrial>& trials,
+                                         const std::atomic<bool>* stop) {
   check_text(db_, "campaign " + info.name, kLabelLimit, info.label);
   check_text(db_, "campaign " + info.name, kDescriptionLimit, info.description);
   check_text(db_, "campaign " + info.name, kOperatorLimit, info.operator_name);
@@ -273,7 +283,15 @@ CampaignInfo TrialStore::create_campaign(const CampaignInfo& info,
       "INSERT INTO trials (campaign_id, position, object, form, approach, strategy, offset_x_mm, "
       "offset_y_mm, repetition, seed, params, engine) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
       "?10, ?11, ?12)");
-  for (const PlannedTrial& p : trials) {
+  // a signal is looked for every few thousand rows: a plan of a million trials takes seconds
+  constexpr std::size_t kStopCheck = 4096;
+  for (std::size_t i = 0; i < trials.size(); ++i) {
+    const PlannedTrial& p = trials[i];
+    if (stop != nullptr && i % kStopCheck == 0 && stop->load())
+      throw StoppedError(
+          fmt::format("campaign '{}': stopped while its plan of {} trials was "
+                      "stored; nothing of it was stored",
+                      info.name, trials.size()));
     t.bind(1, id).bind(2, p.position).bind(3, p.object).bind(4, p.form).bind(5, p.approach);
     t.bind(6, p.strategy).bind(7, p.offset_x_mm).bind(8, p.offset_y_mm).bind(9, p.repetition);
     t.bind(10, p.seed).bind(11, p.params).bind_text_or_null(12, p.engine);

@@ -6,6 +6,7 @@
 //! simulation, the trials layer converts.
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <optional>
@@ -204,8 +205,10 @@ class TrialStore {
   //! Stores a new campaign revision and its planned trials in one transaction; returns it with
   //! its id and creation time. Throws StorageError if that name and revision exist already, or
   //! if a trial's engine does not fit the backend (a real hand's trials have none, every other
-  //! trial "ode" or "mujoco"), storing nothing.
-  CampaignInfo create_campaign(const CampaignInfo& info, const std::vector<PlannedTrial>& trials);
+  //! trial "ode" or "mujoco"), storing nothing. When stop turns true while the trials are
+  //! stored, the transaction is rolled back and StoppedError thrown: nothing is stored.
+  CampaignInfo create_campaign(const CampaignInfo& info, const std::vector<PlannedTrial>& trials,
+                               const std::atomic<bool>* stop = nullptr);
   //! Every campaign revision with its progress, by name and revision.
   std::vector<CampaignProgress> list_campaigns() const;
   CampaignProgress progress(std::int64_t campaign_id) const;

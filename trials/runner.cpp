@@ -37,11 +37,19 @@ std::string finger_array(const std::array<double, kMaxFingers>& values, double s
 
 }  // namespace
 
-PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, bool new_revision) {
+PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, Revision mode,
+                                  const std::atomic<bool>* stop) {
+  const bool new_revision = mode != Revision::kResume;
   // another run may store the same revision between the look and the store: look again then
   for (int attempt = 0;; ++attempt) {
     const std::optional<CampaignInfo> stored = store.find_campaign(campaign.name);
     const int revision = !stored ? 1 : stored->revision + 1;
+    if (stored && mode == Revision::kNewIfChanged && stored->plan == campaign.plan_json())
+      throw ConfigError(fmt::format(
+          "campaign '{}': revision {} is stored with this same plan; --new-revision would store a "
+          "copy and run every trial again (leave it out to resume revision {}, or change the "
+          "plan)",
+          campaign.name, stored->revision, stored->revision));
     if (stored && !new_revision) {
       if (stored->plan != campaign.plan_json())
         throw ConfigError(fmt::format(
@@ -51,7 +59,7 @@ PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, b
       return {*stored, false};
     }
     try {
-      return {store.create_campaign(campaign.info(revision), campaign.expand()), true};
+      return {store.create_campaign(campaign.info(revision), campaign.expand(), stop), true};
     } catch (const StorageError&) {
       // stored by another run meanwhile: look again (a new revision then takes the next number)
       if (attempt >= 2 || store.find_campaign(campaign.name, revision) == std::nullopt) throw;
@@ -174,7 +182,10 @@ class CampaignRun {
   }
   void notice(const std::string& line);  // mutex_ held
   void report_others();                  // mutex_ held
+  // starts up to jobs workers; how many started (fewer when the system refuses more)
+  int start_workers(std::vector<std::jthread>& threads, int jobs);
   void worker();
+  void work();
   bool wait_for_others();
   void finish_trial(const PlannedTrial& planned, const TrialResult& result, double wall);
   void fail(std::exception_ptr error);  // mutex_ held
@@ -253,7 +264,37 @@ bool CampaignRun::wait_for_others() {
   return true;
 }
 
+int CampaignRun::start_workers(std::vector<std::jthread>& threads, int jobs) {
+  for (int i = 0; i < jobs; ++i) {
+    try {
+      threads.emplace_back([this] { worker(); });
+    } catch (const std::exception& e) {
+      // no memory or no threads left for more (a limit on processes or on address space): the
+      // run goes on with those that started, and says so
+      if (threads.empty()) throw;
+      std::lock_guard lock(mutex_);
+      notice(
+          fmt::format("started {} of {} workers: the system refused more ({}); the run goes "
+                      "on with {}",
+                      threads.size(), jobs, e.what(), threads.size()));
+      break;
+    }
+  }
+  return static_cast<int>(threads.size());
+}
+
 void CampaignRun::worker() {
+  // nothing may escape a worker's thread (it would end the process): a failure ends the run,
+  // with the trials stored before it kept
+  try {
+    work();
+  } catch (...) {
+    std::lock_guard lock(mutex_);
+    fail(std::current_exception());
+  }
+}
+
+void CampaignRun::work() {
   for (;;) {
     std::optional<PlannedTrial> planned;
     {
@@ -360,15 +401,16 @@ RunSummary CampaignRun::run() {
                       "trials nobody runs",
                       describe(r), r.claims, r.claims == 1 ? "" : "s"));
   }
+  int started = 0;
   {
     std::jthread beat([this](const std::stop_token& token) { heartbeat(token); });
     std::vector<std::jthread> threads;
     threads.reserve(static_cast<std::size_t>(jobs));
-    for (int i = 0; i < jobs; ++i)
-      threads.emplace_back([this] { worker(); });
+    started = start_workers(threads, jobs);
   }
   if (first_error_) std::rethrow_exception(first_error_);
   RunSummary summary;
+  summary.workers = started;
   const auto [planned_end, unfinished_end] = claims_.planned_and_unfinished();
   summary.planned = planned_end;
   summary.ran = progress_.done_this_run;

@@ -63,6 +63,7 @@ struct RunOptions {
 struct RunSummary {
   int planned = 0;
   int ran = 0;        //!< trials run and stored by this run
+  int workers = 0;    //!< the workers this run started (at most its unfinished trials)
   int remaining = 0;  //!< trials without a result when it ended (whoever ran the others)
   bool stopped = false;
   double elapsed = 0.0;  //!< [s]
@@ -76,10 +77,17 @@ struct PreparedCampaign {
   bool created = false;  //!< a new campaign or a new revision was stored
 };
 
-//! Stores the campaign's plan, or finds it stored already. The same plan under the same name
-//! resumes; a different plan under a stored name is refused with ConfigError unless
-//! new_revision is set, which stores it as the next revision.
-PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, bool new_revision);
+//! What a start does with a campaign stored already under the same name.
+enum class Revision : std::uint8_t {
+  kResume,        //!< resume it: the same plan resumes, another plan is refused
+  kNewIfChanged,  //!< store the plan as the next revision, refused when it is the stored one's
+  kNew,           //!< store the plan as the next revision even when it is the same (a rerun)
+};
+
+//! Stores the campaign's plan, or finds it stored already, as revision says. A refusal is a
+//! ConfigError that says what to do instead.
+PreparedCampaign prepare_campaign(TrialStore& store, const Campaign& campaign, Revision revision,
+                                  const std::atomic<bool>* stop = nullptr);
 
 //! The controller parameter overrides of a stored campaign (from its plan), by name, SI units.
 std::vector<std::pair<std::string, double>> controller_overrides(const CampaignInfo& campaign);

@@ -35,7 +35,7 @@ std::filesystem::path run_each_iteration(benchmark::State& state, const Campaign
     {
       Database db = Database::open(path, Database::Mode::kCreate);
       TrialStore store(db);
-      id = prepare_campaign(store, campaign, false).info.id;
+      id = prepare_campaign(store, campaign, Revision::kResume).info.id;
     }
     state.ResumeTiming();
     RunOptions options;

@@ -216,7 +216,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     const CampaignStart start =
         request.campaign.empty()
             ? start_campaign(db, checked_campaign(request.file, request.preset),
-                             request.new_revision)
+                             request.new_revision ? Revision::kNew : Revision::kResume)
             : resume_campaign(db, request.campaign);
     const graspctl::CampaignInfo& info = start.info;
     {
@@ -266,7 +266,7 @@ CampaignRunFn make_campaign_runner(const std::filesystem::path& db) {
     RunOptions options;
     options.stop = &context.stop;
     // a real hand is one hand, and one operator guides its trials: one at a time
-    options.jobs = campaign_workers(start, 0);
+    options.jobs = campaign_workers(start, 0).workers;
     // the real hand's cycles come to the guide; a watcher turns the latest into the live view
     std::jthread watcher;
     if (real_hand) {

@@ -242,9 +242,15 @@ TEST_P(Operator, NewOffersPresetsAndFilesCompletesAndOffersARevision) {
                               {"r: resume"}))
       << t->screen();
   t->keys({"v"});
+  // the status line said "finished" for revision 1 already: wait for revision 2 in the file
+  ProcessResult list;
+  for (int i = 0; i < 300; ++i) {
+    list = run_graspctl({"campaign", "list", "--db", db().string()});
+    if (std::regex_search(list.out, std::regex(R"(one +2 +sim +1/1)"))) break;
+    std::this_thread::sleep_for(200ms);
+  }
+  EXPECT_TRUE(std::regex_search(list.out, std::regex(R"(one +2 +sim +1/1)"))) << list.out;
   ASSERT_TRUE(t->wait_for_text("Campaign one finished: 1 of 1 trials stored.", 60s)) << t->screen();
-  const ProcessResult list = run_graspctl({"campaign", "list", "--db", db().string()});
-  EXPECT_TRUE(std::regex_search(list.out, std::regex(R"(one +2 )"))) << list.out;
   // a campaign stopped half way is offered to resume
   t->keys({"n"});
   t->type("side.toml");

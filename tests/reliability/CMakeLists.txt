@@ -9,6 +9,7 @@ graspctl_test(reliability_tests
     bad_input_test.cpp output_path_test.cpp
   DEPENDS graspctl_reliability_child graspctl::storage fmt::fmt
   LABELS reliability
-  # twenty kills in a row (of a campaign, a migration, an export) and campaigns side by side:
+  # twenty kills in a row (of a campaign, a migration, an export), campaigns side by side and a
+  # run under an address-space limit (which the sanitizers cannot start within):
   # graspctl started again and again (Release pass only)
-  LONG Crash.TwentyKills* Concurrency.*)
+  LONG Crash.TwentyKills* Concurrency.* MemoryLimit.*)

@@ -103,5 +103,112 @@ TEST_F(DoubleSignal, TwoQuickSigintsEndAtOnceAndLeaveNoFilesBehind) {
   RecordProperty("seconds_to_stop", fmt::format("{:.3f}", seconds));
 }
 
+// a plan of 400,000 trials: seconds to store, so that a signal meets it being stored
+std::string large_plan() {
+  return "name = \"large\"\nobjects = [\"glue_stick\"]\nforms = [2]\napproaches = "
+         "[\"top\"]\nrepetitions = 2\n[random]\ncount = 100000\nradius_mm = 10\n";
+}
+
+// waits until the plan is being stored: its -wal has grown past a megabyte
+bool wait_for_storing(const std::filesystem::path& db, double timeout_s = 60.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  std::error_code ec;
+  while (std::chrono::steady_clock::now() < end) {
+    const auto size = std::filesystem::file_size(db.string() + "-wal", ec);
+    if (!ec && size > (1U << 20U)) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+class StoringSignals : public ::testing::TestWithParam<int> {};
+
+// a signal while the plan is stored: exit 130, nothing of the plan kept, the file closed cleanly;
+// a database file the command created is gone, one that was there keeps what it held
+TEST_P(StoringSignals, LeaveNothingOfThePlanAndNoFileTheCommandMade) {
+  TempDir dir;
+  std::ofstream(dir / "large.toml") << large_plan();
+  std::ofstream(dir / "small.toml") << short_campaign("small", 1, 1);
+  const auto existing = dir / "existing.db";
+  ASSERT_EQ(run_with_deadline(
+                {"campaign", "run", (dir / "small.toml").string(), "--db", existing.string()})
+                .status,
+            0);
+  const auto kept = result_rows(existing);
+  for (const auto& db : {dir / "new.db", existing}) {
+    Child run({"campaign", "run", (dir / "large.toml").string(), "--db", db.string()});
+    ASSERT_TRUE(wait_for_storing(db)) << run.err();
+    const auto t0 = std::chrono::steady_clock::now();
+    run.signal(GetParam());
+    const std::optional<int> status = run.wait(std::chrono::duration<double>(kStopDeadlineS));
+    ASSERT_TRUE(status.has_value()) << "no end after the signal";
+    EXPECT_EQ(*status, 130) << run.err();
+    EXPECT_NE(run.err().find("nothing of it was stored"), std::string::npos) << run.err();
+    EXPECT_FALSE(std::filesystem::exists(db.string() + "-wal")) << db;
+    EXPECT_FALSE(std::filesystem::exists(db.string() + "-shm")) << db;
+    if (db == existing) {
+      EXPECT_EQ(integrity(db), "ok");
+      EXPECT_EQ(result_rows(db), kept);
+      EXPECT_EQ(count_of(db, "SELECT count(*) FROM campaigns"), 1);
+    } else {
+      EXPECT_FALSE(std::filesystem::exists(db)) << "the new database file was left";
+    }
+    RecordProperty(
+        db == existing ? "seconds_to_stop_existing" : "seconds_to_stop_new",
+        fmt::format("{:.2f}",
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(IntAndTerm, StoringSignals, ::testing::Values(SIGINT, SIGTERM),
+                         [](const auto& param) {
+                           return std::string(param.param == SIGINT ? "SIGINT" : "SIGTERM");
+                         });
+
+// a signal during a read: the statement is interrupted, the database closed as ever (no -wal or
+// -shm left beside it, which a killed reader leaves), exit 130
+TEST_P(StoringSignals, AReadStoppedBySignalClosesTheDatabaseCleanly) {
+  TempDir dir;
+  std::ofstream(dir / "small.toml") << short_campaign("small", 1, 1);
+  const auto db = dir / "small.db";
+  ASSERT_EQ(
+      run_with_deadline({"campaign", "run", (dir / "small.toml").string(), "--db", db.string()})
+          .status,
+      0);
+  // a query that never ends by itself
+  Child read({"query", "--db", db.string(), "--sql",
+              "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) SELECT count(*) "
+              "FROM n"});
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!std::filesystem::exists(db.string() + "-shm") && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  read.signal(GetParam());
+  const std::optional<int> status = read.wait(std::chrono::duration<double>(kStopDeadlineS));
+  ASSERT_TRUE(status.has_value()) << "no end after the signal";
+  EXPECT_EQ(*status, 130) << read.err();
+  EXPECT_FALSE(std::filesystem::exists(db.string() + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(db.string() + "-shm"));
+  EXPECT_EQ(integrity(db), "ok");
+}
+
+// far more workers than an address-space limit leaves room for: fewer start, the run says so
+// and ends normally (it crashed with std::bad_alloc and left its runner, claims and WAL)
+TEST(MemoryLimit, FewerWorkersStartAndTheRunSaysSoAndEndsCleanly) {
+  TempDir dir;
+  std::ofstream(dir / "c.toml") << short_campaign("limited", 4, 2);
+  const auto db = dir / "limited.db";
+  const Timed t = run_with_deadline(
+      {"campaign", "run", (dir / "c.toml").string(), "--db", db.string(), "--jobs", "210"}, 300.0,
+      {"prlimit", "--as=1200000000", "--"});
+  ASSERT_EQ(t.status, 0) << t.err;
+  EXPECT_NE(t.err.find("instead of 16: the address-space limit of this process"), std::string::npos)
+      << t.err;
+  EXPECT_EQ(count_of(db, "SELECT count(*) FROM results"), 16);
+  EXPECT_EQ(integrity(db), "ok");
+  EXPECT_EQ(runners_and_claims(db), std::make_pair(0LL, 0LL));
+  EXPECT_FALSE(std::filesystem::exists(db.string() + "-wal"));
+}
+
 }  // namespace
 }  // namespace graspctl::test

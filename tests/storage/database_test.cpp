@@ -89,6 +89,48 @@ TEST(Database, TruncatedFileIsNamedAsTruncatedAndLeftAsItWas) {
   }
 }
 
+// a schema version graspctl never wrote, or one that does not match the file's tables (changed by
+// hand), is named as such with the file, and the file is left as it was
+TEST(Database, AVersionThatDoesNotMatchTheTablesIsNamedAndLeftAsItWas) {
+  TempDir dir;
+  const auto path = dir / "t.db";
+  { Database::open(path, Database::Mode::kCreate); }
+  const auto set_version = [&](int v) {
+    sqlite3* raw = nullptr;
+    ASSERT_EQ(sqlite3_open(path.c_str(), &raw), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(raw, fmt::format("PRAGMA user_version = {}", v).c_str(), nullptr,
+                           nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(raw);
+  };
+  const auto refusal = [&](Database::Mode mode) {
+    try {
+      Database::open(path, mode);
+    } catch (const StorageError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  ASSERT_NO_FATAL_FAILURE(set_version(-1));
+  const std::string before = test::read_file(path);
+  for (auto mode : {Database::Mode::kReadOnly, Database::Mode::kReadWrite}) {
+    const std::string why = refusal(mode);
+    EXPECT_NE(why.find(path.string() + ": schema version -1 is none that graspctl ever wrote"),
+              std::string::npos)
+        << why;
+  }
+  EXPECT_EQ(test::read_file(path), before);
+  // the newest tables under an older number: the migration meets columns that exist already
+  ASSERT_NO_FATAL_FAILURE(set_version(kSchemaVersion - 1));
+  const std::string older = test::read_file(path);
+  const std::string why = refusal(Database::Mode::kReadWrite);
+  EXPECT_NE(
+      why.find(fmt::format("its tables do not match its schema version {}", kSchemaVersion - 1)),
+      std::string::npos)
+      << why;
+  EXPECT_EQ(test::read_file(path), older);
+}
+
 TEST(Database, ForeignSqliteDatabaseIsRefused) {
   TempDir dir;
   const auto path = dir / "other.db";

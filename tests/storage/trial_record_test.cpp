@@ -43,7 +43,7 @@ std::int64_t store_plan(const std::filesystem::path& path, const std::string& to
   check_campaign(campaign);
   Database db = Database::open(path, Database::Mode::kCreate);
   TrialStore store(db);
-  return prepare_campaign(store, campaign, false).info.id;
+  return prepare_campaign(store, campaign, Revision::kResume).info.id;
 }
 
 TEST(TrialRecord, ASimulatedTrialsTiltWhenGraspedRoundTrips) {

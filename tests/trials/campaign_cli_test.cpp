@@ -214,6 +214,15 @@ TEST(CampaignCli, CommandsThatEndNormallyLeaveNoWalFiles) {
     EXPECT_EQ(r.status, 0) << args[0] << " " << args[1] << ": " << r.err;
     EXPECT_FALSE(has_wal_files(db)) << "after " << args[0] << " " << args[1];
   }
+  // what a database holds cannot reach the terminal as control characters
+  const ProcessResult escaped =
+      run_graspctl({"query", "--db", db_s, "--sql",
+                    "SELECT char(27) || '[2J' AS screen, x'00ff9b41' AS blob, 'grün' AS word"});
+  ASSERT_EQ(escaped.status, 0) << escaped.err;
+  EXPECT_EQ(escaped.out.find('\x1b'), std::string::npos) << escaped.out;
+  EXPECT_NE(escaped.out.find("\\x1b[2J"), std::string::npos) << escaped.out;
+  EXPECT_NE(escaped.out.find("\\x00\\xff\\x9bA"), std::string::npos) << escaped.out;
+  EXPECT_NE(escaped.out.find("grün"), std::string::npos) << escaped.out;
   // a refused command leaves none either
   const ProcessResult refused =
       run_graspctl({"query", "--db", db_s, "--sql", "DELETE FROM trials"});

@@ -317,7 +317,8 @@ TEST(Campaign, MistakesAreRefusedWithFileLineAndColumn) {
       {"disturbance threshold",
        replace(kFull, "can:can0", "sim") +
            "[disturbance]\nkind = \"pull6\"\nmove_threshold_mm = 80\n",
-       "disturbance.move_threshold_mm: disturbance move_threshold: expected 0.0001 to 0.05 m"},
+       "disturbance.move_threshold_mm: disturbance move_threshold_mm: expected 0.1 to 50 mm, "
+       "found 80"},
       {"too many trials",
        replace(replace(kFull, "repetitions = 3", "repetitions = 1000"), "step_mm = 5",
                "step_mm = 0.1"),

@@ -178,7 +178,7 @@ struct CampaignDb {
     check_campaign(c);
     Database db = Database::open(path, Database::Mode::kCreate);
     TrialStore store(db);
-    info = prepare_campaign(store, c, false).info;
+    info = prepare_campaign(store, c, Revision::kResume).info;
   }
 };
 

@@ -55,7 +55,7 @@ struct Fixture {
   Fixture() {
     Database db = Database::open(path, Database::Mode::kCreate);
     TrialStore store(db);
-    info = prepare_campaign(store, campaign, false).info;
+    info = prepare_campaign(store, campaign, Revision::kResume).info;
   }
   std::int64_t scalar(const std::string& sql) {
     Database db = Database::open(path, Database::Mode::kReadOnly);
@@ -181,7 +181,7 @@ TEST(Runner, ChangedPlanNeedsANewRevision) {
   Fixture f;
   Database db = Database::open(f.path, Database::Mode::kReadWrite);
   TrialStore store(db);
-  const PreparedCampaign again = prepare_campaign(store, f.campaign, false);
+  const PreparedCampaign again = prepare_campaign(store, f.campaign, Revision::kResume);
   EXPECT_FALSE(again.created);
   EXPECT_EQ(again.info.id, f.info.id);
 
@@ -189,19 +189,30 @@ TEST(Runner, ChangedPlanNeedsANewRevision) {
   changed.repetitions = 3;
   const Campaign other = Campaign::from_toml(changed.toml(), "unit.toml");
   try {
-    prepare_campaign(store, other, false);
+    prepare_campaign(store, other, Revision::kResume);
     ADD_FAILURE() << "a changed plan was accepted";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("--new-revision"), std::string::npos) << e.what();
   }
   EXPECT_EQ(db.scalar_int("SELECT count(*) FROM campaigns"), 1);
-  const PreparedCampaign rev2 = prepare_campaign(store, other, true);
+  const PreparedCampaign rev2 = prepare_campaign(store, other, Revision::kNewIfChanged);
   EXPECT_TRUE(rev2.created);
   EXPECT_EQ(rev2.info.revision, 2);
   EXPECT_EQ(store.planned_trials(rev2.info.id, true).size(), other.trial_count());
   // the name now means revision 2, whose plan is the changed one
-  EXPECT_FALSE(prepare_campaign(store, other, false).created);
-  EXPECT_THROW(prepare_campaign(store, f.campaign, false), ConfigError);
+  EXPECT_FALSE(prepare_campaign(store, other, Revision::kResume).created);
+  EXPECT_THROW(prepare_campaign(store, f.campaign, Revision::kResume), ConfigError);
+  // the same plan again as a new revision: refused on --new-revision (it would only rerun
+  // everything), stored when a rerun is asked for
+  try {
+    prepare_campaign(store, other, Revision::kNewIfChanged);
+    ADD_FAILURE() << "an unchanged plan was stored again";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("revision 2 is stored with this same plan"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(prepare_campaign(store, other, Revision::kNew).info.revision, 3);
 }
 
 // a sweep's values reach each trial on top of the campaign's [controller] overrides, and a
@@ -216,10 +227,11 @@ TEST(Runner, EachTrialGetsItsSweptValuesOnTopOfTheControllerOverrides) {
   {
     Database db = Database::open(path, Database::Mode::kCreate);
     TrialStore store(db);
-    info = prepare_campaign(store, campaign, false).info;
+    info = prepare_campaign(store, campaign, Revision::kResume).info;
     test::CampaignFile changed = file;
     changed.tables.replace(changed.tables.find("[0.3, 0.8]"), 10, "[0.3, 0.9]");
-    EXPECT_THROW(prepare_campaign(store, Campaign::from_toml(changed.toml(), "sweep.toml"), false),
+    EXPECT_THROW(prepare_campaign(store, Campaign::from_toml(changed.toml(), "sweep.toml"),
+                                  Revision::kResume),
                  ConfigError);
   }
   std::mutex m;

@@ -77,6 +77,14 @@ TEST(SweepCli, ASweepRunsAndIsSummarisedAndExportedPerValue) {
   EXPECT_EQ(lines(high) - 1, static_cast<std::size_t>(std::count(high.begin(), high.end(), '{')));
   EXPECT_NE(high.find(R"("{""physics.table_friction"":0.8}")"), std::string::npos) << high;
   EXPECT_EQ(high.find("0.2}"), std::string::npos) << high;
+  // the params filter matches numbers as numbers, whatever their spelling
+  for (const char* spelling :
+       {R"(params={"physics.table_friction":0.8})", R"(params={"physics.table_friction":8e-1})",
+        R"(params={ "physics.table_friction" : 0.80 })"}) {
+    const ProcessResult q = run_graspctl({"query", "--db", db, "--csv", spelling});
+    ASSERT_EQ(q.status, 0) << spelling << ": " << q.err;
+    EXPECT_EQ(lines(q.out), 5u) << spelling << ": " << q.out;
+  }
   const auto json = dir / "one.json";
   ASSERT_EQ(run_graspctl({"export", "json", "--db", db, "--campaign", "sweep", "--param",
                           "physics.table_friction=0.2", "--out", json.string()})
