@@ -599,8 +599,8 @@ std::string setting_text(const ParameterValues& values) {
 // every combination of the swept values of the controller and the physics, with [controller]'s,
 // is one setting a simulated trial can run (the values together: the controller's checks, a
 // control cycle of a whole number of physics steps); a combination that is not is refused at the
-// line of its last swept value, before anything is stored. The script's and the object's
-// parameters act alone: their ranges were checked where they stand.
+// line of its value of the last such entry in the file, before anything is stored. The script's
+// and the object's parameters act alone: their ranges were checked where they stand.
 void check_settings(const Reader& r, std::string_view source, const Campaign& c) {
   if (c.backend != "sim") return;
   std::vector<SweepEntry> entries;

@@ -208,7 +208,7 @@ TEST(OutputFileProperty, EitherWritesExactlyTheContentOrChangesNothing) {
   const int cases = testing::property_cases(400);
   for (int i = 0; i < cases; ++i) {
     const Node node = nodes[rng() % nodes.size()];
-    const std::string ending = endings[rng() % endings.size()];
+    const std::string& ending = endings[rng() % endings.size()];
     const OutputFormat format = formats[rng() % formats.size()];
     const fs::path path = dir / ("case" + std::to_string(i) + ending);
     if (!make_node(path, node)) continue;

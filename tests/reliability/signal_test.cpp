@@ -176,9 +176,9 @@ TEST_P(StoringSignals, AReadStoppedBySignalClosesTheDatabaseCleanly) {
           .status,
       0);
   // a query that never ends by itself
-  Child read({"query", "--db", db.string(), "--sql",
-              "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) SELECT count(*) "
-              "FROM n"});
+  const std::string endless =
+      "WITH RECURSIVE n(i) AS (SELECT 1 UNION ALL SELECT i + 1 FROM n) SELECT count(*) FROM n";
+  Child read({"query", "--db", db.string(), "--sql", endless});
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!std::filesystem::exists(db.string() + "-shm") && std::chrono::steady_clock::now() < until)
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
