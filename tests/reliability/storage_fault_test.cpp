@@ -31,10 +31,23 @@ class StorageFault : public ::testing::Test {
     ASSERT_EQ(t.status, 0) << t.err;
     // a plan that the file has not run yet, for the writes that meet the fault
     std::ofstream(*source / "more.toml") << short_campaign("more", 4, 3);
+    // the permission tests run graspctl as the user nobody, who must reach its data files: a
+    // tree in a folder only its owner may enter (mktemp -d makes one) cannot be tested so
+    const Timed probe = run_with_deadline({"hand-model"}, 60.0, as_unprivileged());
+    unprivileged_problem = new std::string(probe.status == 0 ? "" : probe.err);
+  }
+  // why the tests as nobody cannot run here (empty: they can)
+  static std::string* unprivileged_problem;
+  void skip_unless_unprivileged_can_run() const {
+    if (!unprivileged_problem->empty())
+      GTEST_SKIP() << "the user nobody cannot run graspctl from this tree: "
+                   << *unprivileged_problem;
   }
   static void TearDownTestSuite() {
     delete source;
     source = nullptr;
+    delete unprivileged_problem;
+    unprivileged_problem = nullptr;
   }
   void SetUp() override {
     // a folder that the user nobody may enter and write
@@ -83,8 +96,10 @@ class StorageFault : public ::testing::Test {
 };
 
 TempDir* StorageFault::source = nullptr;
+std::string* StorageFault::unprivileged_problem = nullptr;
 
 TEST_F(StorageFault, AReadOnlyDatabase) {
+  skip_unless_unprivileged_can_run();
   std::filesystem::permissions(db_, std::filesystem::perms::owner_read |
                                         std::filesystem::perms::group_read |
                                         std::filesystem::perms::others_read);
@@ -94,6 +109,7 @@ TEST_F(StorageFault, AReadOnlyDatabase) {
 }
 
 TEST_F(StorageFault, AReadOnlyFolder) {
+  skip_unless_unprivileged_can_run();
   std::filesystem::permissions(
       dir_.path(), std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
                        std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
