@@ -38,6 +38,7 @@ class StorageFault : public ::testing::Test {
   }
   // why the tests as nobody cannot run here (empty: they can)
   static std::string* unprivileged_problem;
+  // (GTEST_SKIP returns from this function only: the test returns when IsSkipped())
   void skip_unless_unprivileged_can_run() const {
     if (!unprivileged_problem->empty())
       GTEST_SKIP() << "the user nobody cannot run graspctl from this tree: "
@@ -100,6 +101,7 @@ std::string* StorageFault::unprivileged_problem = nullptr;
 
 TEST_F(StorageFault, AReadOnlyDatabase) {
   skip_unless_unprivileged_can_run();
+  if (IsSkipped()) return;
   std::filesystem::permissions(db_, std::filesystem::perms::owner_read |
                                         std::filesystem::perms::group_read |
                                         std::filesystem::perms::others_read);
@@ -110,6 +112,7 @@ TEST_F(StorageFault, AReadOnlyDatabase) {
 
 TEST_F(StorageFault, AReadOnlyFolder) {
   skip_unless_unprivileged_can_run();
+  if (IsSkipped()) return;
   std::filesystem::permissions(
       dir_.path(), std::filesystem::perms::owner_all | std::filesystem::perms::group_read |
                        std::filesystem::perms::group_exec | std::filesystem::perms::others_read |
