@@ -31,22 +31,31 @@ extern "C" void on_read_signal(int) {
   interrupt_open_databases();
 }
 
+// installs handler for SIGINT and SIGTERM, keeping the old actions; restore() puts them back
+void install(void (*handler)(int), struct sigaction& old_int, struct sigaction& old_term) {
+  struct sigaction sa {};
+  sa.sa_handler = handler;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, &old_int);
+  sigaction(SIGTERM, &sa, &old_term);
+}
+
+void restore(const struct sigaction& old_int, const struct sigaction& old_term) {
+  sigaction(SIGINT, &old_int, nullptr);
+  sigaction(SIGTERM, &old_term, nullptr);
+}
+
 }  // namespace
 
 ReadSignals::ReadSignals() {
   g_stop = false;
-  struct sigaction sa {};
-  sa.sa_handler = on_read_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int_);
-  sigaction(SIGTERM, &sa, &old_term_);
+  install(on_read_signal, old_int_, old_term_);
   stop_outputs_on(&g_stop);
 }
 
 ReadSignals::~ReadSignals() {
   stop_outputs_on(nullptr);
-  sigaction(SIGINT, &old_int_, nullptr);
-  sigaction(SIGTERM, &old_term_, nullptr);
+  restore(old_int_, old_term_);
 }
 
 StopSignals::StopSignals() {
@@ -55,16 +64,11 @@ StopSignals::StopSignals() {
   g_hand_moving = false;
   g_closing_ordered = false;
   g_emergency_stop = false;
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, &old_int_);
-  sigaction(SIGTERM, &sa, &old_term_);
+  install(on_stop_signal, old_int_, old_term_);
 }
 
 StopSignals::~StopSignals() {
-  sigaction(SIGINT, &old_int_, nullptr);
-  sigaction(SIGTERM, &old_term_, nullptr);
+  restore(old_int_, old_term_);
 }
 
 }  // namespace graspctl
