@@ -14,6 +14,7 @@
 #include "console/commands.hpp"
 #include "console/option_checks.hpp"
 #include "console/trial_pictures.hpp"
+#include "controller/approach_clearance.hpp"
 #include "controller/errors.hpp"
 #include "controller/grasp_types.hpp"
 #include "protocol/data_files.hpp"
@@ -146,7 +147,24 @@ nlohmann::json pull_json(const TrialMetrics& m) {
   return out;
 }
 
-nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
+nlohmann::json plan_json(const GraspPlan& plan, const HandModel& hand) {
+  const DescentClearance& d = plan.descent;
+  nlohmann::json exposed = nullptr;
+  if (d.exposed_cells > 0)
+    exposed = {{"cells", d.exposed_cells},
+               {"of", d.cells},
+               {"x_mm", {d.exposed_min.x() * 1e3, d.exposed_max.x() * 1e3}},
+               {"y_mm", {d.exposed_min.y() * 1e3, d.exposed_max.y() * 1e3}}};
+  return {{"grasp_height_mm", plan.object.grasp_height * 1e3},
+          {"grasp_depth_mm", plan.grasp_depth * 1e3},
+          {"error_mm", {d.error.x() * 1e3, d.error.y() * 1e3}},
+          {"clearance_mm", d.clearance * 1e3},
+          {"clear", d.clear},
+          {"least_clear_part", part_name(hand, d.finger, d.link)},
+          {"exposed", exposed}};
+}
+
+nlohmann::json to_json(const TrialResult& r, const HandModel& hand, const GraspPlan& plan) {
   const TrialMetrics& m = r.metrics;
   nlohmann::json fingers = nlohmann::json::object();
   for (int f = 0; f < hand.finger_count(); ++f) {
@@ -167,10 +185,16 @@ nlohmann::json to_json(const TrialResult& r, const HandModel& hand) {
           {"offset_y_mm", r.spec.offset_y * 1e3},
           {"seed", r.spec.seed},
           {"params", params},
+          {"plan", plan_json(plan, hand)},
           {"outcome", to_string(r.outcome)},
           {"failure_reason", r.failure_reason},
           {"metrics",
-           {{"approach_displacement_mm", m.approach_displacement * 1e3},
+           {{"approach_strike", m.approach_strike < 0
+                                    ? nlohmann::json(nullptr)
+                                    : nlohmann::json(m.approach_strike == kPalmStrike
+                                                         ? std::string("palm")
+                                                         : hand.finger(m.approach_strike).name)},
+            {"approach_displacement_mm", m.approach_displacement * 1e3},
             {"approach_tilt_deg", m.approach_tilt * 180.0 / M_PI},
             {"first_contact_finger", m.first_contact_finger >= 0
                                          ? nlohmann::json(hand.finger(m.first_contact_finger).name)
@@ -280,8 +304,35 @@ const char* no_disturbance_result(const TrialResult& r) {
                                         : "not run (it follows a successful hold only)";
 }
 
+// where the plan grasps the object and how its approach clears the object widened by the error
+// the grasp is planned to absorb (the approach-clearance rule, docs/controller.md)
+void print_plan(std::ostream& out, const GraspPlan& plan, const HandModel& hand) {
+  const DescentClearance& d = plan.descent;
+  out << fmt::format(
+      "  plan: grasped {:.1f} mm above the table ({:.1f} mm high), {:.1f} mm below the palm; the "
+      "approach clears the object widened by +-{:.1f} mm along x and +-{:.1f} mm across {}\n",
+      plan.object.grasp_height * 1e3, plan.object.height * 1e3, plan.grasp_depth * 1e3,
+      d.error.x() * 1e3, d.error.y() * 1e3,
+      d.clear ? fmt::format("by {:.1f} mm", d.clearance * 1e3)
+              : fmt::format("only to {:.1f} mm ({})", d.clearance * 1e3,
+                            part_name(hand, d.finger, d.link)));
+  if (d.exposed_cells > 0)
+    out << fmt::format(
+        "  exposed: an object placed at x {:+.1f} to {:+.1f} mm, y {:+.1f} to {:+.1f} mm is "
+        "struck on the way by a part but the pads ({} of {} offsets {:.1f} mm apart)\n",
+        d.exposed_min.x() * 1e3, d.exposed_max.x() * 1e3, d.exposed_min.y() * 1e3,
+        d.exposed_max.y() * 1e3, d.exposed_cells, d.cells, kExposureStep * 1e3);
+}
+
+std::string strike_text(const TrialMetrics& m, const HandModel& hand) {
+  if (m.approach_strike < 0) return "only the fingertip pads touched it";
+  if (m.approach_strike == kPalmStrike) return "the palm struck it";
+  return fmt::format("the {}'s proximal or medial link struck it",
+                     hand.finger(m.approach_strike).name);
+}
+
 void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
-                 const HandModel& hand, const TrialArgs& args) {
+                 const HandModel& hand, const GraspPlan& plan, const TrialArgs& args) {
   const TrialMetrics& m = r.metrics;
   out << fmt::format(
       "{} {}-finger {} {} grasp at offset ({:.1f}, {:.1f}) mm, seed {}{}: {}{}\n", spec.object,
@@ -289,8 +340,10 @@ void print_trial(std::ostream& out, const TrialSpec& spec, const TrialResult& r,
       spec.offset_y * 1e3, spec.seed,
       spec.engine == Engine::kOde ? "" : fmt::format(", on {}", to_string(spec.engine)),
       to_string(r.outcome), r.failure_reason.empty() ? "" : " (" + r.failure_reason + ")");
-  out << fmt::format("  approach: object moved {:.1f} mm, tilted up to {:.1f} deg\n",
-                     m.approach_displacement * 1e3, m.approach_tilt * 180.0 / M_PI);
+  print_plan(out, plan, hand);
+  out << fmt::format("  approach: {}; object moved {:.1f} mm, tilted up to {:.1f} deg\n",
+                     strike_text(m, hand), m.approach_displacement * 1e3,
+                     m.approach_tilt * 180.0 / M_PI);
   if (m.first_contact_finger >= 0)
     out << fmt::format("  first contact: {}, {}\n", hand.finger(m.first_contact_finger).name,
                        contact_time_text(m.first_contact_time, 3));
@@ -354,10 +407,15 @@ void run_trial_command(CliContext& ctx, const TrialArgs& args) {
   }
   const TrialResult r = run_trial(spec, options);
   if (pictures) pictures->write();
+  const GraspPlan plan =
+      plan_trial(spec, hand_file,
+                 catalogue != nullptr ? *catalogue : ObjectCatalogue::default_catalogue(),
+                 &apply_controller_overrides)
+          .plan;
   if (args.json)
-    ctx.out << to_json(r, hand_file).dump(2) << "\n";
+    ctx.out << to_json(r, hand_file, plan).dump(2) << "\n";
   else
-    print_trial(ctx.out, spec, r, hand_file, args);
+    print_trial(ctx.out, spec, r, hand_file, plan, args);
   ctx.status = r.outcome == Outcome::kError ? kExitFailure : kExitOk;
 }
 

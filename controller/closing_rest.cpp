@@ -2,9 +2,10 @@
 
 namespace graspctl {
 
-bool ClosingRest::update(const HandState& measured, double since_close, double dt) noexcept {
+bool ClosingRest::update(const HandState& measured, const Diagnostics& diagnostics,
+                         double since_close, double dt) noexcept {
   if (!(params_.duration > 0.0)) return false;
-  bool still = true;
+  bool still = diagnostics.undecided == 0;
   for (int k = 0; k < plan_.form_size && still; ++k) {
     const int f = plan_.form[static_cast<std::size_t>(k)];
     still = measured.dq.col(f).cwiseAbs().maxCoeff() < params_.speed;

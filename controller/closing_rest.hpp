@@ -1,9 +1,13 @@
 #pragma once
-//! When a closing has come to rest: every finger of the form has moved slower than a joint speed
-//! for a while, from the hand's own measurements (what a real hand reports). A trial script lifts
-//! (or hands the grasp to the operator) then, instead of waiting out its closing timeout with
-//! fingers that no longer move.
+//! When a closing has come to rest: every finger of the form has made its contact or given up by
+//! its documented timeout (the controller's Diagnostics::undecided is 0: no finger is still being
+//! drawn towards the object or still short of its trajectory's end), and every finger of the form
+//! has moved slower than a joint speed for a while, from the hand's own measurements (what a real
+//! hand reports). A trial script lifts (or hands the grasp to the operator) then, instead of
+//! waiting out its closing timeout with fingers that no longer move; never while a finger is
+//! still on its way, which would lift the object out of a grasp not yet made.
 
+#include "controller/grasp_controller.hpp"
 #include "controller/grasp_plan.hpp"
 #include "controller/hand_state.hpp"
 
@@ -21,8 +25,10 @@ class ClosingRest {
  public:
   ClosingRest(const GraspPlan& plan, const ClosingRestParams& params) noexcept
       : plan_(plan), params_(params) {}
-  //! One cycle of the closing, since_close seconds after it began; true once it is at rest.
-  bool update(const HandState& measured, double since_close, double dt) noexcept;
+  //! One cycle of the closing, since_close seconds after it began, with the controller's
+  //! diagnostics of that cycle; true once it is at rest.
+  bool update(const HandState& measured, const Diagnostics& diagnostics, double since_close,
+              double dt) noexcept;
 
  private:
   const GraspPlan& plan_;

@@ -129,6 +129,34 @@ constexpr std::array kFields = {
     real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp",
          closed(0.0, 10.0),
          "0: at once; chosen bound: 10 s, far beyond the trial's 0.4 s squeeze wait"),
+    real("across_margin", &ControllerParams::across_margin, "m",
+         "approach clearance: the error across the closing direction the descent must clear",
+         closed(0.0, 0.03),
+         "plan choice: 10 mm, two cells of the paper's 5 mm maps across; bound: 30 mm, half "
+         "the finger row's width beside the object"),
+    real("plan_clearance", &ControllerParams::plan_clearance, "m",
+         "clearance of the hand from the widened footprint on the way down and from the table",
+         closed(0.001, 0.02),
+         "plan choice: 5 mm, a little more than the arm's placement error; chosen bounds: 1 to "
+         "20 mm"),
+    real("tip_gap", &ControllerParams::tip_gap, "m",
+         "least gap between adjacent fingertips across their parallel lines", closed(0.0, 0.01),
+         "0: the tips may touch side by side; chosen bound: 10 mm, beyond which four fingers no "
+         "longer fit round the 50 mm bottle"),
+    real("depth_spread", &ControllerParams::depth_spread, "m",
+         "from the top, how far from a common depth each finger may touch the object",
+         closed(0.0, 0.05),
+         "0: every finger at one depth; chosen bound: 50 mm, about the shortest object's height"),
+    real("fan_angle", &ControllerParams::fan_angle, "rad",
+         "from the top, the fingers fan round the object at most this far from the closing axis",
+         closed(0.0, 1.3),
+         "0: every finger on the closing axis; bound: 1.3 rad (75 deg), beyond which the closing "
+         "motion only grazes the surface"),
+    real("least_grasp_fraction", &ControllerParams::least_grasp_fraction, "-",
+         "the lowest grasp height, as a fraction of the object's height (none of its own)",
+         closed(0.1, 0.95),
+         "plan choice: half the height, at or above an upright object's centre of mass; bounds: "
+         "0.1 to 0.95 of the height"),
 };
 
 const Field* find(std::string_view name) noexcept {

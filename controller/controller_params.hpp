@@ -101,6 +101,25 @@ struct ControllerParams {
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]
 
+  // the grasp plan (controller/grasp_plan.hpp, docs/controller.md, The grasp plan)
+  //! the approach-clearance rule: the error across the closing direction that the descent must
+  //! clear, beside the error along it (half the opening minus half the object's width) [m]
+  double across_margin = 0.010;
+  //! clearance kept between the hand and the object's widened footprint on the way down, and
+  //! between the palm or the fingertips and the table [m]
+  double plan_clearance = 0.005;
+  //! least gap between the surfaces of adjacent fingertips across their parallel lines [m]
+  double tip_gap = 0.002;
+  //! from the top, how far above or below a common depth from the palm each finger may touch
+  //! the upright object [m]
+  double depth_spread = 0.02;
+  //! from the top, the non-thumb fingers fan round the object at most this far from the
+  //! closing direction [rad]
+  double fan_angle = 1.0471975511965976;
+  //! without a grasp height of its own, an object is grasped no lower than this fraction of its
+  //! height (the clearance rule may put it higher) [-]
+  double least_grasp_fraction = 0.5;
+
   //! Throws ConfigError naming the first parameter outside its range (see info()), the range and
   //! the value found.
   void validate() const;

@@ -175,6 +175,28 @@ double GraspController::progress(double t) const noexcept {
   return std::max(0.0, params_.closing_speed * (t - closing_time_) / longest_);
 }
 
+bool GraspController::trajectory_ended(int f, double t) const noexcept {
+  // a trajectory ends squeeze_depth past the planned surface point
+  const FingerPlan& p = plan_.fingers[static_cast<std::size_t>(f)];
+  const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
+  return progress(t) * longest_ / p.trajectory_length >= s_end;
+}
+
+bool GraspController::finger_decided(int f, double t) const noexcept {
+  const auto fs = static_cast<std::size_t>(f);
+  switch (mode_[fs]) {
+    case FingerMode::kCompliant:
+    case FingerMode::kGrasp:
+    case FingerMode::kMissed:
+      return true;
+    case FingerMode::kApproach:
+      // on its line: decided once it touches or its trajectory has ended without a contact
+      return detector_.in_contact(f) || trajectory_ended(f, t);
+    default:
+      return false;
+  }
+}
+
 void GraspController::update_modes(const HandState& s) noexcept {
   if (phase_ != GraspPhase::kClosing) return;
   int contacts = 0;
@@ -191,9 +213,7 @@ void GraspController::update_modes(const HandState& s) noexcept {
       mode_[fs] = FingerMode::kCompliant;
       q_contact_[fs] = s.q.col(f);
     }
-    const FingerPlan& p = plan_.fingers[fs];
-    const double s_end = (p.trajectory_length + params_.squeeze_depth) / p.trajectory_length;
-    if (progress(s.time) * longest_ / p.trajectory_length < s_end) trajectories_done = false;
+    if (!trajectory_ended(f, s.time)) trajectories_done = false;
   }
   if (strategy_ == Strategy::kAdaptive && any && std::isnan(drawn_time_)) {
     // the first contact: the grasp springs' rest lengths start from where the fingers are
@@ -362,6 +382,7 @@ double GraspController::grasp_rest_lengths(double t, std::uint32_t grasp_mask,
 void GraspController::record_cycle(const TorqueCommand& out, int clamped) noexcept {
   diag_.phase = phase_;
   diag_.contacts = 0;
+  diag_.undecided = 0;
   for (int f = 0; f < out.finger_count; ++f) {
     const auto fs = static_cast<std::size_t>(f);
     FingerDiagnostics& d = diag_.fingers[fs];
@@ -373,6 +394,8 @@ void GraspController::record_cycle(const TorqueCommand& out, int clamped) noexce
     d.tip = kin_[fs].tip;
     d.command = out.tau.col(f);
     if (in_mask(form_mask_, f) && d.in_contact) ++diag_.contacts;
+    if (in_mask(form_mask_, f) && phase_ == GraspPhase::kClosing && !finger_decided(f, diag_.time))
+      ++diag_.undecided;
   }
   diag_.closing_time = closing_time_;
   diag_.grasp_time = grasp_time_;

@@ -83,7 +83,11 @@ struct Diagnostics {
   Strategy strategy = Strategy::kAdaptive;
   int finger_count = 0;
   std::array<FingerDiagnostics, kMaxFingers> fingers{};
-  int contacts = 0;            //!< fingers of the form in contact
+  int contacts = 0;  //!< fingers of the form in contact
+  //! fingers of the form that have neither made their contact nor given up: drawn by the springs
+  //! within their draw_timeout, or still short of their trajectory's end (a trial script lifts
+  //! only once this is 0)
+  int undecided = 0;
   int spring_count = 0;        //!< 2n - 3
   SpringReadings springs{};    //!< every spring's endpoints, length, forces
   double spring_energy = 0.0;  //!< V, eq. (12) plus eq. (15) [J]
@@ -137,6 +141,10 @@ class GraspController {
                             std::array<double, kMaxSprings>& rest) const noexcept;
   void record_cycle(const TorqueCommand& out, int clamped) noexcept;
   double progress(double t) const noexcept;
+  // whether finger f's trajectory has reached its end at time t
+  bool trajectory_ended(int f, double t) const noexcept;
+  // whether finger f of the form has made its contact or given up at time t
+  bool finger_decided(int f, double t) const noexcept;
 
   const HandModel* model_;
   GraspPlan plan_;

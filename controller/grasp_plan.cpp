@@ -10,6 +10,7 @@
 #include <optional>
 #include <vector>
 
+#include "controller/approach_clearance.hpp"
 #include "controller/errors.hpp"
 #include "controller/kinematics.hpp"
 
@@ -18,23 +19,12 @@ namespace {
 
 // a fingertip must reach its point closer than this [m]
 constexpr double kIkTolerance = 1e-7;
-// clearance kept between the open fingertips and the object, and between palm and object or
-// table [m]
-constexpr double kClearance = 0.005;
-// the non-thumb fingers of a top grasp fan out around the object with their fingertip centres
-// l_safe apart (the collision springs' safe distance), but never further round than this from
-// the closing direction, where the closing motion would only graze the surface [rad]
-constexpr double kMaxFanAngle = std::numbers::pi / 3.0;
-constexpr double kFanSpacing = 0.03;
-// least gap between the surfaces of adjacent fingertips across their parallel lines [m]
-constexpr double kTipGap = 0.002;
-// candidate grasp depths searched [m]
+// candidate grasp depths searched: from the palm to the fingers' reach [m]
 constexpr double kDepthMin = 0.02;
 constexpr double kDepthMax = 0.11;
 constexpr double kDepthStep = 0.001;
-// on a top grasp each finger may touch the upright object this far above or below the grasp
-// height, where it reaches best [m]
-constexpr double kMaxDepthSpread = 0.02;
+// the grasp height the clearance rule chooses is found to this [m]
+constexpr double kHeightTolerance = 1e-4;
 
 // damped least squares on the fingertip position within joint limits: the posture that brings
 // the fingertip nearest to target, and how near it got
@@ -129,6 +119,18 @@ double line_reserve(const FingerModel& f, const Eigen::Vector3d& open, const Eig
 
 }  // namespace
 
+PlanParams plan_params(const ControllerParams& params) noexcept {
+  PlanParams p;
+  p.across_margin = params.across_margin;
+  p.clearance = params.plan_clearance;
+  p.tip_gap = params.tip_gap;
+  p.depth_spread = params.depth_spread;
+  p.fan_angle = params.fan_angle;
+  p.fan_spacing = params.safe_distance;
+  p.least_grasp_fraction = params.least_grasp_fraction;
+  return p;
+}
+
 FingerMatrix GraspPlan::open_posture() const noexcept {
   FingerMatrix q = FingerMatrix::Zero();
   for (int f = 0; f < finger_count; ++f)
@@ -167,13 +169,16 @@ void check_object(const ExpectedObject& object) {
 // The steps of plan_grasp, in the order they run, over the state they build up.
 class Planner {
  public:
-  Planner(const HandModel& model, int form_id, Approach approach, const ExpectedObject& object)
+  Planner(const HandModel& model, int form_id, Approach approach, const ExpectedObject& object,
+          const PlanParams& params)
       : model_(model),
         form_id_(form_id),
         approach_(approach),
         object_(object),
+        p_(params),
         form_(model.form(form_id)),
-        thumb_(form_.fingers.front()) {}
+        thumb_(form_.fingers.front()),
+        grasp_height_(object.grasp_height) {}
 
   GraspPlan run() {
     check_object(object_);
@@ -184,8 +189,10 @@ class Planner {
     plan_.grasp_depth = approach_ == Approach::kTop ? choose_top_depth() : choose_side_depth();
     check_depth_spread();
     fill_fingers();
+    plan_.object.grasp_height = grasp_height_;
     place_palm();
     check_clearances();
+    measure_exposure();
     fill_top_view();
     return plan_;
   }
@@ -217,11 +224,11 @@ class Planner {
     y_fingers /= plan_.form_size - 1;
     x_c_ = 0.5 * (finger(thumb_).palm_T_base.translation().x() + x_fingers);
     y_c_ = y_fingers;
-    if (0.5 * model_.open_gap() - object_.radius < kClearance)
+    if (0.5 * model_.open_gap() - object_.radius < p_.clearance)
       fail(
           fmt::format("object radius: {:.1f} mm is too large for the {:.0f} mm opening of form {} "
                       "(the open fingertips need {:.0f} mm of clearance)",
-                      object_.radius * 1e3, model_.open_gap() * 1e3, form_id_, kClearance * 1e3));
+                      object_.radius * 1e3, model_.open_gap() * 1e3, form_id_, p_.clearance * 1e3));
   }
 
   // non-thumb fingers in the order of their base y, then their fan angles about the closing axis
@@ -235,8 +242,8 @@ class Planner {
       const int f = others_[static_cast<std::size_t>(i)];
       const double reach = object_.radius + finger(f).tip_radius;
       if (approach_ == Approach::kTop) {
-        const double step = 2.0 * std::asin(std::min(1.0, kFanSpacing / (2.0 * reach)));
-        const double phi = std::clamp((i - 0.5 * (m - 1)) * step, -kMaxFanAngle, kMaxFanAngle);
+        const double step = 2.0 * std::asin(std::min(1.0, p_.fan_spacing / (2.0 * reach)));
+        const double phi = std::clamp((i - 0.5 * (m - 1)) * step, -p_.fan_angle, p_.fan_angle);
         lateral_[static_cast<std::size_t>(f)] = y_c_ + reach * std::sin(phi);
       } else {
         // side: each finger meets the upright object at its own height
@@ -251,7 +258,7 @@ class Planner {
   }
 
   // the lines are parallel, so adjacent fingertips stay as far apart across them as the lines
-  // are: at least two tip radii and kTipGap, else they touch from the open posture on (four
+  // are: at least two tip radii and p_.tip_gap, else they touch from the open posture on (four
   // fingers fanned 30 mm apart round the 50 mm bottle were 14.5 mm apart across). Where the fan
   // is closer, the lines are spread evenly instead, as far as the fan's widest angle allows.
   void spread_parallel_lines() {
@@ -267,9 +274,9 @@ class Planner {
             lateral_[static_cast<std::size_t>(f)] -
                 lateral_[static_cast<std::size_t>(others_[static_cast<std::size_t>(i - 1)])]);
     }
-    const double wanted = 2.0 * widest_tip + kTipGap;
+    const double wanted = 2.0 * widest_tip + p_.tip_gap;
     if (closest < wanted) {
-      const double span = 2.0 * (object_.radius + widest_tip) * std::sin(kMaxFanAngle);
+      const double span = 2.0 * (object_.radius + widest_tip) * std::sin(p_.fan_angle);
       const double spacing = std::min(wanted, span / (m - 1));
       for (int i = 0; i < m; ++i)
         lateral_[static_cast<std::size_t>(others_[static_cast<std::size_t>(i)])] =
@@ -282,7 +289,7 @@ class Planner {
   std::optional<double> grasp_x(int f, double lat) const {
     const double reach = object_.radius + finger(f).tip_radius;
     const double off = approach_ == Approach::kTop ? lat - y_c_ : 0.0;
-    if (std::abs(off) > reach * std::sin(kMaxFanAngle) + 1e-9) return std::nullopt;
+    if (std::abs(off) > reach * std::sin(p_.fan_angle) + 1e-9) return std::nullopt;
     const double along = std::sqrt(reach * reach - off * off);
     return f == thumb_ ? x_c_ - along : x_c_ + along;
   }
@@ -290,12 +297,9 @@ class Planner {
   // per finger: the line across that it closes along (the planned one, else the nearest towards
   // its own base that it can reach) and every depth at which it reaches the whole trajectory
   void collect_options() {
-    // top: the palm stays clear of the object's top; side: the palm stays clear of its surface
-    min_depth_ = approach_ == Approach::kTop ? object_.height - object_.grasp_height + kClearance
-                                             : object_.radius + kClearance;
-    // the shallowest option that can be chosen; shallower ones need no reserve
-    const double least_depth =
-        approach_ == Approach::kTop ? min_depth_ - kMaxDepthSpread : min_depth_;
+    // from the side the palm stays clear of the object's surface; from the top the clearance rule
+    // keeps it above the object's top (choose_top_depth)
+    min_depth_ = approach_ == Approach::kTop ? kDepthMin : object_.radius + p_.clearance;
     for (int f : form_.fingers) {
       const FingerModel& fin = finger(f);
       auto& found = options_[static_cast<std::size_t>(f)];
@@ -312,7 +316,7 @@ class Planner {
           // the open point is the hardest to reach (the finger nearly straight): try it alone
           if (solve_ik(fin, o.open).error > 1e-5) continue;
           if (!segment_reachable(fin, o.open, o.grasp, o.q_open, o.q_grasp)) continue;
-          if (d >= least_depth - 1e-9)
+          if (d >= min_depth_ - 1e-9)
             o.reserve = line_reserve(fin, o.open, o.grasp, o.q_grasp, 2.0 * half_open);
           found.push_back(o);
         }
@@ -333,31 +337,110 @@ class Planner {
     });
   }
 
-  // from the top, an option this far below the reference touches the object so low that its tip
-  // meets the table
-  bool into_table(int f, const Option& o, double d) const {
+  // from the top, an option this far below the reference touches the object grasped at height
+  // gh so low that its tip meets the table
+  bool into_table(int f, const Option& o, double d, double gh) const {
     return approach_ == Approach::kTop &&
-           o.depth - d > object_.grasp_height - finger(f).tip_radius - kClearance - 1e-6;
+           o.depth - d > gh - finger(f).tip_radius - p_.clearance - 1e-6;
   }
 
   // the controller takes up an error of the object's position along the lines (the paper's 60 -
   // 15 = 45 mm), as far as the drawn fingers can follow them past their grasp points: a depth
   // is as good as the finger that can follow its line least far there
-  double least_reserve(double d, double spread) const {
+  double least_reserve(double d, double spread, double gh) const {
     double least = std::numeric_limits<double>::infinity();
     for (int f : form_.fingers) {
       const Option& n = nearest(f, d);
-      if (std::abs(n.depth - d) > spread + 1e-9 || into_table(f, n, d)) return -1.0;
+      if (std::abs(n.depth - d) > spread + 1e-9 || into_table(f, n, d, gh)) return -1.0;
       least = std::min(least, n.reserve);
     }
     return least;
   }
 
-  // top: the object is upright, so each finger may touch it at its own depth within
-  // kMaxDepthSpread of a common reference, kept below the object's top. The reference where the
-  // fingers can follow their lines farthest (the shallowest of equals); where no depth serves
-  // every finger, the middle of their reachable depths, which check_depth_spread then refuses
-  // naming grasp_height.
+  // the error the grasp is planned to absorb, and the expected object widened by it
+  WidenedObject widened() const {
+    WidenedObject w;
+    w.radius = object_.radius;
+    w.height = object_.height;
+    w.ball = object_.ball;
+    w.error = Eigen::Vector2d(0.5 * model_.open_gap() - object_.radius, p_.across_margin);
+    return w;
+  }
+
+  // the palm's pose in the object frame with the cross-section at depth d grasped at height gh
+  Eigen::Isometry3d palm_pose(double d, double gh) const {
+    Eigen::Matrix3d r;
+    if (approach_ == Approach::kTop) {
+      r.col(0) = Eigen::Vector3d::UnitX();
+      r.col(1) = -Eigen::Vector3d::UnitY();
+      r.col(2) = -Eigen::Vector3d::UnitZ();
+    } else {
+      r.col(0) = Eigen::Vector3d::UnitX();
+      r.col(1) = -Eigen::Vector3d::UnitZ();
+      r.col(2) = Eigen::Vector3d::UnitY();
+    }
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.linear() = r;
+    t.translation() = Eigen::Vector3d(0.0, 0.0, gh) - r * Eigen::Vector3d(x_c_, y_c_, d);
+    return t;
+  }
+
+  // the hand's parts but the pads at the open postures nearest depth d (the parked fingers at
+  // theirs), in the palm frame
+  std::vector<HandPart> parts_at(double d) const {
+    FingerMatrix q = FingerMatrix::Zero();
+    for (int f = 0; f < model_.finger_count(); ++f) {
+      const bool in_form =
+          std::find(form_.fingers.begin(), form_.fingers.end(), f) != form_.fingers.end();
+      q.col(f) = in_form ? nearest(f, d).q_open : parked_posture(finger(f));
+    }
+    return hand_parts(model_, q);
+  }
+
+  static std::vector<HandPart> moved(std::vector<HandPart> parts, const Eigen::Isometry3d& t) {
+    for (HandPart& p : parts) {
+      p.a = t * p.a;
+      p.b = t * p.b;
+    }
+    return parts;
+  }
+
+  Clearance clearance_at(const std::vector<HandPart>& palm_parts, double d, double gh) const {
+    return least_clearance(moved(palm_parts, palm_pose(d, gh)), widened(), approach_);
+  }
+
+  // the grasp heights a top grasp may take: from the object's own (or the least fraction of its
+  // height) to where the fingertip pads still lie wholly below its top
+  std::pair<double, double> height_range() const {
+    double widest_tip = 0.0;
+    for (int f : form_.fingers)
+      widest_tip = std::max(widest_tip, finger(f).tip_radius);
+    const double high = std::max(object_.height - widest_tip, 0.5 * object_.height);
+    const double low = object_.own_grasp_height ? object_.grasp_height
+                                                : std::max(p_.least_grasp_fraction * object_.height,
+                                                           widest_tip + p_.clearance);
+    return {std::min(low, high), std::max(high, object_.own_grasp_height ? low : high)};
+  }
+
+  // from the top the hand rises with the grasp height, so its clearance never falls as the
+  // height grows: the lowest height in the range at which the rule holds, else the highest
+  double lowest_clear_height(const std::vector<HandPart>& parts, double d) const {
+    auto [low, high] = height_range();
+    if (clearance_at(parts, d, low).clearance >= p_.clearance) return low;
+    if (clearance_at(parts, d, high).clearance < p_.clearance) return high;
+    while (high - low > kHeightTolerance) {
+      const double mid = 0.5 * (low + high);
+      (clearance_at(parts, d, mid).clearance >= p_.clearance ? high : low) = mid;
+    }
+    return high;
+  }
+
+  // top: each finger touches the upright object within depth_spread of a common reference. Of
+  // the references every finger serves, those where the approach clears the widened object at
+  // the lowest grasp height that allows it; of them the one where the fingers can follow their
+  // lines farthest (the shallowest of equals). Where none clears, the one that clears it most.
+  // Where no depth serves every finger, the middle of their reachable depths, which
+  // check_depth_spread then refuses naming grasp_height.
   double choose_top_depth() {
     std::vector<double> middles;
     for (int f : form_.fingers) {
@@ -365,14 +448,27 @@ class Planner {
       middles.push_back(0.5 * (o.front().depth + o.back().depth));
     }
     std::sort(middles.begin(), middles.end());
-    double depth = std::max(middles[middles.size() / 2], min_depth_);
-    double best = -1.0;
-    for (double d = std::ceil(min_depth_ / kDepthStep - 1e-9) * kDepthStep; d <= kDepthMax + 1e-12;
-         d += kDepthStep) {
-      const double r = least_reserve(d, kMaxDepthSpread);
-      if (r > best + 1e-9) {
-        best = r;
+    double depth = middles[middles.size() / 2];
+    grasp_height_ = height_range().second;
+    bool best_clear = false;
+    double best_reserve = -1.0;
+    double best_clearance = -std::numeric_limits<double>::infinity();
+    for (double d = kDepthMin; d <= kDepthMax + 1e-12; d += kDepthStep) {
+      const std::vector<HandPart> parts = parts_at(d);
+      const double gh = lowest_clear_height(parts, d);
+      const double r = least_reserve(d, p_.depth_spread, gh);
+      if (r < 0.0) continue;
+      const double c = clearance_at(parts, d, gh).clearance;
+      const bool clear = c >= p_.clearance - 1e-9;
+      const bool better = clear != best_clear
+                              ? clear
+                              : (clear ? r > best_reserve + 1e-9 : c > best_clearance + 1e-9);
+      if (better) {
+        best_clear = clear;
+        best_reserve = r;
+        best_clearance = c;
         depth = d;
+        grasp_height_ = gh;
       }
     }
     for (int f : form_.fingers)
@@ -380,7 +476,10 @@ class Planner {
     return depth;
   }
 
-  // side: every finger must meet the cross-section at the same depth from the palm
+  // side: every finger must meet the cross-section at the same depth from the palm; of the
+  // depths every finger serves, those where the approach clears the widened object, and of them
+  // the one where the fingers can follow their lines farthest; where none clears, the one that
+  // clears it most
   double choose_side_depth() {
     std::vector<double> common;
     for (const Option& o : options(thumb_)) {
@@ -398,9 +497,24 @@ class Planner {
           fmt::format("object radius: {:.1f} mm cannot be grasped from the side with form {}: no "
                       "depth from the palm (at least {:.1f} mm) is reachable by every finger",
                       object_.radius * 1e3, form_id_, min_depth_ * 1e3));
-    const double depth = *std::max_element(common.begin(), common.end(), [&](double a, double b) {
-      return least_reserve(a, 0.0) < least_reserve(b, 0.0);
-    });
+    double depth = common.front();
+    bool best_clear = false;
+    double best_reserve = -1.0;
+    double best_clearance = -std::numeric_limits<double>::infinity();
+    for (double d : common) {
+      const double c = clearance_at(parts_at(d), d, grasp_height_).clearance;
+      const bool clear = c >= p_.clearance - 1e-9;
+      const double r = least_reserve(d, 0.0, grasp_height_);
+      const bool better = clear != best_clear
+                              ? clear
+                              : (clear ? r > best_reserve + 1e-9 : c > best_clearance + 1e-9);
+      if (better) {
+        best_clear = clear;
+        best_reserve = r;
+        best_clearance = c;
+        depth = d;
+      }
+    }
     for (int f : form_.fingers) {
       const auto& o = options(f);
       chosen_[static_cast<std::size_t>(f)] = &*std::find_if(
@@ -412,14 +526,13 @@ class Planner {
   void check_depth_spread() const {
     const double depth = plan_.grasp_depth;
     for (int f : form_.fingers) {
-      if (std::abs(chosen_[static_cast<std::size_t>(f)]->depth - depth) > kMaxDepthSpread + 1e-9)
+      if (std::abs(chosen_[static_cast<std::size_t>(f)]->depth - depth) > p_.depth_spread + 1e-9)
         fail(fmt::format(
-            "object grasp_height: finger {} reaches the object only from {:.1f} to "
-            "{:.1f} mm below the palm, and the palm must stay {:.1f} mm or more above "
-            "the grasp height ({:.1f} mm) to clear the object's top ({:.1f} mm): "
-            "grasp it higher",
+            "object grasp_height: finger {} reaches the object only from {:.1f} to {:.1f} mm "
+            "below the palm, and no depth within {:.1f} mm of that serves every finger of form "
+            "{} with the palm clear of the object's top ({:.1f} mm): grasp it elsewhere",
             finger(f).name, options(f).front().depth * 1e3, options(f).back().depth * 1e3,
-            min_depth_ * 1e3, object_.grasp_height * 1e3, object_.height * 1e3));
+            p_.depth_spread * 1e3, form_id_, object_.height * 1e3));
     }
   }
 
@@ -450,12 +563,16 @@ class Planner {
   }
 
   // parked: straight, abducted to the side away from the form's fingers
-  void park(const FingerModel& fin, FingerPlan& p) const {
-    Eigen::Vector3d lo(fin.joints[0].lower, 0.0, 0.0);
-    Eigen::Vector3d hi(fin.joints[0].upper, 0.0, 0.0);
+  Eigen::Vector3d parked_posture(const FingerModel& fin) const {
+    const Eigen::Vector3d lo(fin.joints[0].lower, 0.0, 0.0);
+    const Eigen::Vector3d hi(fin.joints[0].upper, 0.0, 0.0);
     const double y_lo = fingertip_position(fin, lo).y();
     const double y_hi = fingertip_position(fin, hi).y();
-    p.q_open = std::abs(y_lo - y_c_) > std::abs(y_hi - y_c_) ? lo : hi;
+    return std::abs(y_lo - y_c_) > std::abs(y_hi - y_c_) ? lo : hi;
+  }
+
+  void park(const FingerModel& fin, FingerPlan& p) const {
+    p.q_open = parked_posture(fin);
     p.q_grasp = p.q_open;
     p.open_point = fingertip_position(fin, p.q_open);
     p.grasp_point = p.open_point;
@@ -464,20 +581,41 @@ class Planner {
   // the palm's pose in the object frame (origin at the base centre, z up, x the closing axis)
   void place_palm() {
     plan_.palm_p_object = Eigen::Vector3d(x_c_, y_c_, plan_.grasp_depth);
-    Eigen::Matrix3d r;
-    if (approach_ == Approach::kTop) {
-      r.col(0) = Eigen::Vector3d::UnitX();
-      r.col(1) = -Eigen::Vector3d::UnitY();
-      r.col(2) = -Eigen::Vector3d::UnitZ();
-    } else {
-      r.col(0) = Eigen::Vector3d::UnitX();
-      r.col(1) = -Eigen::Vector3d::UnitZ();
-      r.col(2) = Eigen::Vector3d::UnitY();
+    plan_.object_T_palm = palm_pose(plan_.grasp_depth, grasp_height_);
+  }
+
+  // how the approach of the plan clears the widened object, and the offsets within the planned
+  // error at which a part but the pads strikes the object itself on the way
+  void measure_exposure() {
+    const std::vector<HandPart> parts =
+        moved(hand_parts(model_, plan_.open_posture()), plan_.object_T_palm);
+    const WidenedObject w = widened();
+    DescentClearance& d = plan_.descent;
+    const Clearance c = least_clearance(parts, w, approach_);
+    d.error = w.error;
+    d.clearance = c.clearance;
+    d.finger = c.finger;
+    d.link = c.link;
+    d.clear = c.clearance >= p_.clearance - 1e-9;
+    WidenedObject placed = w;
+    placed.error.setZero();
+    const int nx = static_cast<int>(std::floor(w.error.x() / kExposureStep + 1e-9));
+    const int ny = static_cast<int>(std::floor(w.error.y() / kExposureStep + 1e-9));
+    for (int i = -nx; i <= nx; ++i) {
+      for (int j = -ny; j <= ny; ++j) {
+        const Eigen::Vector3d offset(i * kExposureStep, j * kExposureStep, 0.0);
+        ++d.cells;
+        if (least_clearance(moved(parts, Eigen::Isometry3d(Eigen::Translation3d(-offset))), placed,
+                            approach_)
+                .clearance >= 0.0)
+          continue;
+        d.exposed_min = d.exposed_cells == 0 ? offset.head<2>().eval()
+                                             : d.exposed_min.cwiseMin(offset.head<2>()).eval();
+        d.exposed_max = d.exposed_cells == 0 ? offset.head<2>().eval()
+                                             : d.exposed_max.cwiseMax(offset.head<2>()).eval();
+        ++d.exposed_cells;
+      }
     }
-    plan_.object_T_palm = Eigen::Isometry3d::Identity();
-    plan_.object_T_palm.linear() = r;
-    plan_.object_T_palm.translation() =
-        Eigen::Vector3d(0.0, 0.0, object_.grasp_height) - r * plan_.palm_p_object;
   }
 
   // nothing of the hand may start below the table, and on a side grasp every finger of the form
@@ -488,23 +626,23 @@ class Planner {
       const double tip_r = finger(f).tip_radius;
       for (const Eigen::Vector3d& pt : {p.open_point, p.grasp_point}) {
         const double z = plan_.to_object(pt).z();
-        if (z - tip_r < kClearance)
+        if (z - tip_r < p_.clearance)
           fail(fmt::format("object grasp_height: {:.1f} mm puts finger {} into the table",
-                           object_.grasp_height * 1e3, finger(f).name));
+                           grasp_height_ * 1e3, finger(f).name));
         if (approach_ == Approach::kSide && z > object_.height)
           fail(
               fmt::format("object grasp_height: {:.1f} mm puts finger {} above the object's top "
                           "({:.1f} mm)",
-                          object_.grasp_height * 1e3, finger(f).name, object_.height * 1e3));
+                          grasp_height_ * 1e3, finger(f).name, object_.height * 1e3));
       }
     }
     const Eigen::Vector3d half = 0.5 * model_.palm().size;
     for (int sx : {-1, 1}) {
       for (int sy : {-1, 1}) {
         const Eigen::Vector3d corner(sx * half.x(), sy * half.y(), 0.0);
-        if (plan_.to_object(corner).z() < kClearance)
+        if (plan_.to_object(corner).z() < p_.clearance)
           fail(fmt::format("object grasp_height: {:.1f} mm puts the palm into the table",
-                           object_.grasp_height * 1e3));
+                           grasp_height_ * 1e3));
       }
     }
   }
@@ -525,8 +663,10 @@ class Planner {
   int form_id_;
   Approach approach_;
   const ExpectedObject& object_;
+  const PlanParams& p_;
   const FingerForm& form_;
   int thumb_;
+  double grasp_height_;  // of the plan: the object's, or from the top the clearance rule's [m]
   GraspPlan plan_;
   double x_c_ = 0.0;  // the object's expected centre in the palm frame [m]
   double y_c_ = 0.0;
@@ -540,8 +680,8 @@ class Planner {
 }  // namespace
 
 GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
-                     const ExpectedObject& object) {
-  return Planner(model, form_id, approach, object).run();
+                     const ExpectedObject& object, const PlanParams& params) {
+  return Planner(model, form_id, approach, object, params).run();
 }
 
 }  // namespace graspctl

@@ -19,6 +19,7 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "controller/controller_params.hpp"
 #include "controller/grasp_types.hpp"
 #include "controller/hand_model.hpp"
 #include "controller/hand_state.hpp"
@@ -30,7 +31,45 @@ struct ExpectedObject {
   double radius = 0.015;       //!< radius of its cross-section where it is grasped [m]
   double height = 0.10;        //!< height of the object standing on the table [m]
   double grasp_height = 0.05;  //!< height above the table at which it is grasped [m]
+  //! the grasp height is the object's own (its catalogue entry names one): from the top the
+  //! plan keeps it where the approach-clearance rule allows; else the rule chooses it
+  bool own_grasp_height = false;
+  bool ball = false;  //!< a ball: widest at half its height, else upright (a prism)
 };
+
+//! The planner's parameters (ControllerParams' plan fields; plan_params() copies them).
+struct PlanParams {
+  double across_margin = 0.010;           //!< error across the closing direction to clear [m]
+  double clearance = 0.005;               //!< of the hand from the widened object and the table [m]
+  double tip_gap = 0.002;                 //!< between adjacent fingertips across their lines [m]
+  double depth_spread = 0.02;             //!< top: each finger's depth about the common one [m]
+  double fan_angle = 1.0471975511965976;  //!< top: the fan's widest angle from x [rad]
+  double fan_spacing = 0.03;  //!< top: fingertip centres this far apart on the fan (l_safe) [m]
+  double least_grasp_fraction = 0.5;  //!< the lowest chosen grasp height / the height [-]
+};
+
+//! The plan's parameters from the controller's: its plan fields and l_safe as the fan spacing.
+PlanParams plan_params(const ControllerParams& params) noexcept;
+
+//! How the approach clears the expected object widened by the planned error (the
+//! approach-clearance rule, approach_clearance.hpp).
+struct DescentClearance {
+  //! the error the grasp is planned to absorb: half-widths along x (half the opening less half
+  //! the object's width) and across (PlanParams::across_margin) [m]
+  Eigen::Vector2d error = Eigen::Vector2d::Zero();
+  double clearance = 0.0;  //!< least clearance of a part but the pads from the widened object [m]
+  int finger = -1;         //!< the part that has it: a finger, or -1 for the palm
+  int link = -1;           //!< 0 proximal, 1 medial; -1: the palm
+  bool clear = false;      //!< clearance of at least PlanParams::clearance: the rule holds
+  //! of the error rectangle's grid of offsets (kExposureStep apart), how many put the object where
+  //! a part but the pads strikes it on the approach, and the bounds of those offsets [m]
+  int cells = 0;
+  int exposed_cells = 0;
+  Eigen::Vector2d exposed_min = Eigen::Vector2d::Zero();
+  Eigen::Vector2d exposed_max = Eigen::Vector2d::Zero();
+};
+//! the grid of offsets on which DescentClearance counts the exposed zone [m]
+inline constexpr double kExposureStep = 0.0025;
 
 //! The plan of one finger. Positions are fingertip centres in the palm frame [m].
 struct FingerPlan {
@@ -74,6 +113,8 @@ struct GraspPlan {
   Eigen::Isometry3d object_T_palm = Eigen::Isometry3d::Identity();
   //! the fingertips seen from above, in the object frame
   std::array<TopViewFinger, kMaxFingers> top_view{};
+  //! how the approach clears the object (object.grasp_height is the height the plan chose)
+  DescentClearance descent;
 
   //! The open postures of every finger (3 x kMaxFingers) [rad], for the simulation's start.
   FingerMatrix open_posture() const noexcept;
@@ -86,10 +127,12 @@ struct GraspPlan {
 
 //! Plans a grasp of the expected object with finger form form_id from approach. Open postures
 //! leave model.open_gap() between the thumb's and the other fingers' tip surfaces along the
-//! closing direction, within joint limits, at the depth from the palm where the fingers can
-//! follow their lines farthest past their grasp points. Throws ConfigError when the form does
+//! closing direction, within joint limits. Of the depths from the palm (and from the top, the
+//! grasp heights) at which the approach clears the widened object (DescentClearance), the one
+//! where the fingers can follow their lines farthest past their grasp points; where none clears,
+//! the one that clears it most, reporting the exposed zone. Throws ConfigError when the form does
 //! not exist or the object cannot be grasped with it.
 GraspPlan plan_grasp(const HandModel& model, int form_id, Approach approach,
-                     const ExpectedObject& object);
+                     const ExpectedObject& object, const PlanParams& params = {});
 
 }  // namespace graspctl

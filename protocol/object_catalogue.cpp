@@ -228,8 +228,9 @@ ObjectModel read_object(const Fields& f, std::size_t index) {
   o.height = bounds.max().z();
   o.grasp_width = f.has("grasp_width_mm") ? f.positive("grasp_width_mm") * kMm
                                           : bounds.max().x() - bounds.min().x();
-  o.grasp_height = f.has("grasp_height_mm") ? f.positive("grasp_height_mm") * kMm
-                                            : std::min(o.height * 2.0 / 3.0, o.height - 0.010);
+  o.own_grasp_height = f.has("grasp_height_mm");
+  o.grasp_height = o.own_grasp_height ? f.positive("grasp_height_mm") * kMm
+                                      : std::min(o.height * 2.0 / 3.0, o.height - 0.010);
   if (o.grasp_height > o.height)
     f.fail("grasp_height_mm", fmt::format("above the object's top ({:.1f} mm)", o.height / kMm));
   if (o.grasp_height <= 0.0) o.grasp_height = 0.5 * o.height;
@@ -323,6 +324,8 @@ ExpectedObject expected_object(const ObjectModel& object) noexcept {
   expected.radius = 0.5 * object.grasp_width;
   expected.height = object.height;
   expected.grasp_height = object.grasp_height;
+  expected.own_grasp_height = object.own_grasp_height;
+  expected.ball = object.parts.size() == 1 && object.parts.front().shape == Shape::kSphere;
   return expected;
 }
 

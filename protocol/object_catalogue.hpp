@@ -41,6 +41,8 @@ struct ObjectModel {
   std::vector<ObjectPart> parts;                        //!< at least one
   //! Height above the table at which fingertips grasp it from the side or the top [m].
   double grasp_height = 0.0;
+  //! grasp_height is the entry's own (grasp_height_mm), not the default
+  bool own_grasp_height = false;
   //! Width of the object along the hand's closing direction at the grasp height [m].
   double grasp_width = 0.0;
   //! Height of the object's top above the table [m].

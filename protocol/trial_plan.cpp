@@ -31,7 +31,8 @@ TrialPlan plan_trial(const TrialSpec& spec, const HandModel& hand, const ObjectC
   // its parameters, the others on what the backend builds
   apply(spec.params, t.params);
   t.params.validate();
-  t.plan = plan_grasp(hand, spec.form, spec.approach, expected_object(*t.object));
+  t.plan =
+      plan_grasp(hand, spec.form, spec.approach, expected_object(*t.object), plan_params(t.params));
   return t;
 }
 

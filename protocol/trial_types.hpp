@@ -62,6 +62,8 @@ const char* to_string(Outcome outcome) noexcept;
 std::string contact_time_text(double time_from_closing, int decimals);
 
 inline constexpr double kNotSeen = std::numeric_limits<double>::quiet_NaN();
+//! TrialMetrics::approach_strike of the palm
+inline constexpr int kPalmStrike = kMaxFingers;
 
 //! What a trial measured. Times are from the start of the finger closing [s] (a contact made
 //! while the hand still approached has a negative time); distances [m];
@@ -72,6 +74,10 @@ struct TrialMetrics {
   double approach_displacement = 0.0;
   double approach_tilt = 0.0;     //!< object's largest tilt while the fingers closed
   int first_contact_finger = -1;  //!< finger that touched first (-1: none did)
+  //! what struck the object before the closing began with a part but a fingertip pad (the
+  //! approach-clearance rule, docs/controller.md): a finger whose proximal or medial link did,
+  //! kPalmStrike for the palm, -1 for nothing (simulation only; not stored)
+  int approach_strike = -1;
   double first_contact_time = kNotSeen;
   std::array<double, kMaxFingers> contact_time{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};
   std::array<double, kMaxFingers> grasp_force{kNotSeen, kNotSeen, kNotSeen, kNotSeen, kNotSeen};

@@ -445,6 +445,7 @@ void MujocoScene::measure_contacts() noexcept {
       if (t.owner == Owner::kFinger) {
         auto& fc = finger_contacts_[static_cast<std::size_t>(t.finger)];
         fc.touching = true;
+        fc.off_pad = fc.off_pad || t.link < kLinksPerFinger - 1;
         fc.normal_force += std::abs(w[0]);
       }
       if (im.object_records.size() >= im.object_records.capacity()) continue;

@@ -631,6 +631,7 @@ void OdeScene::measure_contacts() noexcept {
     if (r.with_object) {
       const auto fi = static_cast<std::size_t>(r.finger);
       finger_contacts_[fi].touching = true;
+      finger_contacts_[fi].off_pad = finger_contacts_[fi].off_pad || r.link < kLinksPerFinger - 1;
       finger_contacts_[fi].normal_force += std::abs(f.dot(r.normal));
     }
   }

@@ -69,7 +69,9 @@ struct SceneSetup {
 
 //! The simulation's ground truth about one finger's contact with the object in the last step.
 struct FingerContact {
-  bool touching = false;      //!< any link of the finger touches the object
+  bool touching = false;  //!< any link of the finger touches the object
+  //! a link but the fingertip pad (the distal phalanx with its fingertip) touches it
+  bool off_pad = false;
   double normal_force = 0.0;  //!< sum of the normal forces on the object [N]
 };
 

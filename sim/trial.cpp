@@ -196,7 +196,7 @@ class SimulatedTrial final : public ScriptedTrial {
         world_g_(0, 0, -physics_.gravity),
         object_start_(scene_.object_pose()),
         lift_from_(world_T_pregrasp_),
-        closing_rest_(plan_, o_.closing_rest),
+        closing_rest_(plan_, {o_.rest_speed, o_.rest_duration, o_.rest_earliest}),
         lift_path_(0, 0, o_.lift_height) {
     result_.spec = spec;
   }
@@ -279,7 +279,7 @@ class SimulatedTrial final : public ScriptedTrial {
 
   bool approached(double in_stage, bool& /*stop*/) override { return in_stage >= o_.approach_time; }
   bool closing_at_rest(double in_stage) override {
-    return closing_rest_.update(cycle_.state(), in_stage, dt_);
+    return closing_rest_.update(cycle_.state(), controller_.diagnostics(), in_stage, dt_);
   }
   bool lifted(double in_stage) override { return in_stage >= o_.lift_time; }
   bool decided() override { return decided_now(); }
@@ -290,6 +290,13 @@ class SimulatedTrial final : public ScriptedTrial {
     const Eigen::Isometry3d obj = scene_.object_pose();
     const auto& contacts = scene_.finger_contacts();
     const TrialStage stage = script_.stage();
+    if (stage == TrialStage::kApproach && m_.approach_strike < 0) {
+      // the approach-clearance rule: nothing but the pads touches the object on the way
+      for (int f = 0; f < plan_.finger_count && m_.approach_strike < 0; ++f)
+        if (contacts[static_cast<std::size_t>(f)].off_pad) m_.approach_strike = f;
+      if (m_.approach_strike < 0 && scene_.step_load().palm_object > 0)
+        m_.approach_strike = kPalmStrike;
+    }
     if (stage >= TrialStage::kApproach && stage <= TrialStage::kSqueeze) {
       // a finger that meets the object while the hand still descends touches before the
       // closing: its time comes out negative (finish_metrics)

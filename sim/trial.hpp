@@ -48,12 +48,16 @@ struct TrialOptions {
   double approach_distance = 0.08;  //!< the arm starts this far back from the pre-grasp pose [m]
   double approach_time = 1.0;       //!< [s]
   double closing_timeout = 4.0;     //!< the arm lifts anyway after this long [s]
-  //! the arm lifts as soon as the closing has come to rest (every finger of the form still)
-  ClosingRestParams closing_rest;
-  double squeeze_wait = 0.4;  //!< kGrasped to lift [s]
-  double lift_height = 0.1;   //!< [m]
-  double lift_time = 1.0;     //!< [s]
-  double hold_time = 1.0;     //!< [s]
+  //! the arm lifts as soon as the closing has come to rest (controller/closing_rest.hpp): every
+  //! finger of the form has made its contact or given up, and every joint of the form has been
+  //! slower than rest_speed for rest_duration, not before rest_earliest into the closing
+  double rest_speed = ClosingRestParams{}.speed;        //!< [rad/s]
+  double rest_duration = ClosingRestParams{}.duration;  //!< 0 turns the test off [s]
+  double rest_earliest = ClosingRestParams{}.earliest;  //!< [s]
+  double squeeze_wait = 0.4;                            //!< kGrasped to lift [s]
+  double lift_height = 0.1;                             //!< [m]
+  double lift_time = 1.0;                               //!< [s]
+  double hold_time = 1.0;                               //!< [s]
 
   // variability from the seed
   double placement_jitter = 0.0007;          //!< standard deviation per axis of the placement [m]

@@ -115,6 +115,42 @@ std::vector<WorldParameter> build_world() {
       option("closing_timeout", &TrialOptions::closing_timeout, "s",
              "the arm lifts anyway once the fingers have closed this long", closed(0.5, 20.0),
              "script choice: at the default closing speed the fingers close in about 1 s"));
+  out.push_back(option(
+      "settle_time", &TrialOptions::settle_time, "s",
+      "the fingers settle in their open posture before the arm moves", closed(0.05, 2.0),
+      "script choice: the open posture's joint impedance settles in about 0.1 s; chosen bound: "
+      "2 s"));
+  out.push_back(option(
+      "approach_distance", &TrialOptions::approach_distance, "m",
+      "the arm starts this far back from the pre-grasp pose (above it from the top)",
+      closed(0.02, 0.3),
+      "script choice: far enough that the open hand starts clear of the object; chosen bounds: "
+      "20 mm to 0.3 m"));
+  out.push_back(option("approach_time", &TrialOptions::approach_time, "s",
+                       "duration of the minimum-jerk approach to the pre-grasp pose",
+                       closed(0.25, 5.0),
+                       "script choice: 80 mm in 1 s peaks at 0.15 m/s; chosen bounds: 0.25 s (a "
+                       "fast arm) to 5 s"));
+  out.push_back(option(
+      "rest_speed", &TrialOptions::rest_speed, "rad/s",
+      "the closing has come to rest when every joint of the form is slower than this",
+      closed(0.001, 0.5),
+      "script choice: a closing finger moves at about 1 rad/s, one held still by its noise at "
+      "about 0.005 rad/s; chosen bounds: 0.001 to 0.5 rad/s"));
+  out.push_back(
+      option("rest_duration", &TrialOptions::rest_duration, "s",
+             "and has been for this long, every finger having made its contact or given up (0: the "
+             "arm waits for the grasp or the closing timeout)",
+             closed(0.0, 3.0),
+             "script choice: 0.3 s, three times the squeeze ramp's settling; chosen bound: 3 s"));
+  out.push_back(option("rest_earliest", &TrialOptions::rest_earliest, "s",
+                       "a closing is not at rest before this long after it began", closed(0.0, 3.0),
+                       "script choice: 0.3 s, before which the fingers are still accelerating; "
+                       "chosen bound: 3 s"));
+  out.push_back(option("lift_height", &TrialOptions::lift_height, "m",
+                       "how far the arm lifts the grasp", closed(0.02, 0.3),
+                       "script choice: 0.1 m clears the table by the object's own height for "
+                       "most of the catalogue; chosen bounds: 20 mm to 0.3 m"));
   out.push_back(object(
       "friction", &ObjectModel::friction, "-",
       "Coulomb coefficient of the object's surface instead of the catalogue's (spread by the "

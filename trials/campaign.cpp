@@ -387,10 +387,18 @@ GridPlacement read_grid(const Reader& gr) {
 }
 
 RandomPlacement read_random(const Reader& rr) {
-  rr.only({"count", "radius_mm"});
+  rr.only({"count", "radius_mm", "across_mm"});
   RandomPlacement p;
   p.count = static_cast<int>(rr.integer("count", 1, 100000));
   p.radius_mm = rr.number("radius_mm");
+  if (rr.has("across_mm")) {
+    p.across_mm = rr.number("across_mm");
+    if (p.across_mm <= 0.0 || p.across_mm > reach_mm() + 1e-9)
+      rr.fail("across_mm",
+              fmt::format("expected a semi-axis above 0 and at most the hand's reach of {:.0f} mm, "
+                          "found {}",
+                          reach_mm(), p.across_mm));
+  }
   if (p.radius_mm <= 0.0 || p.radius_mm > kMaxOffsetMm)
     rr.fail("radius_mm", fmt::format("expected a radius above 0 and at most {} mm, found {}",
                                      kMaxOffsetMm, p.radius_mm));
@@ -756,6 +764,8 @@ std::string Campaign::plan_json() const {
   } else {
     const auto& p = std::get<RandomPlacement>(placement);
     j["random"] = {{"count", p.count}, {"radius_mm", p.radius_mm}};
+    // only for an ellipse, so that the plans of disks read as they always did
+    if (p.across_mm > 0.0) j["random"]["across_mm"] = p.across_mm;
   }
   j["controller"] = nlohmann::json::object();
   for (const auto& [k, v] : controller)
@@ -847,12 +857,14 @@ std::vector<PlannedTrial> Campaign::expand() const {
     } else {
       const auto& p = std::get<RandomPlacement>(placement);
       for (int i = 0; i < p.count; ++i) {
-        // uniform in the disk: r = R sqrt(u), theta = 2 pi v; rounded to 0.01 mm
+        // uniform in the disk (or the ellipse, scaled across): r = sqrt(u), theta = 2 pi v;
+        // rounded to 0.01 mm
         const std::uint64_t h = trial_seed(seed ^ 0x5EEDULL, g, i, -1);
-        const double r = p.radius_mm * std::sqrt(unit(mix(h)));
+        const double r = std::sqrt(unit(mix(h)));
         const double theta = 2.0 * std::numbers::pi * unit(mix(h + 1));
-        offsets.emplace_back(std::round(r * std::cos(theta) * 100.0) / 100.0,
-                             std::round(r * std::sin(theta) * 100.0) / 100.0);
+        const double across = p.across_mm > 0.0 ? p.across_mm : p.radius_mm;
+        offsets.emplace_back(std::round(p.radius_mm * r * std::cos(theta) * 100.0) / 100.0,
+                             std::round(across * r * std::sin(theta) * 100.0) / 100.0);
       }
     }
     for (const auto& combination : combinations) {

@@ -31,10 +31,12 @@ struct GridPlacement {
   static std::vector<double> axis(double min_mm, double max_mm, double step_mm);
 };
 
-//! Random object offsets, uniform within a disk around the expected position.
+//! Random object offsets, uniform within a disk around the expected position, or within an
+//! ellipse whose semi-axes are radius_mm along the closing direction (x) and across_mm across it.
 struct RandomPlacement {
   int count = 20;           //!< placements per setting
   double radius_mm = 30.0;  //!< [mm]
+  double across_mm = 0.0;   //!< 0: a disk; else the ellipse's semi-axis across (y) [mm]
 };
 
 //! One object, form and approach of a campaign.

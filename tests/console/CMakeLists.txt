@@ -1,5 +1,5 @@
 graspctl_test(console_tests
-  SOURCES cli_test.cpp campaign_interrupt_test.cpp
+  SOURCES cli_test.cpp campaign_interrupt_test.cpp approach_cli_test.cpp
   DEPENDS graspctl_test_support graspctl::storage
   LABELS integration)
 

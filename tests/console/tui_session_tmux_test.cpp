@@ -22,9 +22,9 @@ using namespace std::chrono_literals;
 const GlueStickCampaign kSession{.name = "session",
                                  .label = "an operator's session",
                                  .strategies = R"(["adaptive", "non_adaptive"])",
-                                 .x_min_mm = -20,
-                                 .x_max_mm = 20,
-                                 .step_mm = 10};
+                                 .x_min_mm = -40,
+                                 .x_max_mm = 40,
+                                 .step_mm = 20};
 
 std::vector<std::string> lines_of(const std::string& screen) {
   std::vector<std::string> out;

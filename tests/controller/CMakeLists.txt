@@ -1,5 +1,6 @@
 graspctl_test(controller_tests
   SOURCES hand_model_test.cpp kinematics_test.cpp controller_params_test.cpp grasp_plan_test.cpp
+    approach_clearance_test.cpp
     contact_detector_test.cpp virtual_springs_test.cpp grasp_controller_test.cpp text_file_test.cpp
     output_file_test.cpp hand_model_number_test.cpp
   DEPENDS graspctl::controller graspctl::protocol fmt::fmt

@@ -39,7 +39,7 @@ TEST(ControllerParams, DefaultsAreThePapersAndValid) {
 
 TEST(ControllerParams, EveryNameCanBeSetAndRead) {
   const auto names = ControllerParams::names();
-  EXPECT_EQ(names.size(), 26u);
+  EXPECT_EQ(names.size(), 32u);
   for (std::string_view name : names) {
     ControllerParams p;
     const double before = p.get(name);

@@ -95,6 +95,27 @@ TEST(Campaign, GraspTablesAndRandomPlacements) {
   }
 }
 
+// An ellipse (across_mm): every placement within it, the disk's placements scaled across, so the
+// same seed draws the same angles and radii; a semi-axis beyond the reach is refused by name.
+TEST(Campaign, RandomPlacementsInAnEllipseScaleTheDisksAcross) {
+  const std::string ellipse = std::string(kRandom) + "across_mm = 5\n";
+  const auto disk = Campaign::from_toml(kRandom, "r.toml").expand();
+  const auto stretched = Campaign::from_toml(ellipse, "e.toml").expand();
+  ASSERT_EQ(disk.size(), stretched.size());
+  double widest = 0.0;
+  for (std::size_t i = 0; i < disk.size(); ++i) {
+    const auto& t = stretched[i];
+    EXPECT_LE(std::hypot(t.offset_x_mm / 20.0, t.offset_y_mm / 5.0), 1.0 + 1e-3);
+    EXPECT_DOUBLE_EQ(t.offset_x_mm, disk[i].offset_x_mm);
+    EXPECT_NEAR(t.offset_y_mm, disk[i].offset_y_mm / 4.0, 0.01);
+    widest = std::max(widest, std::abs(t.offset_x_mm));
+  }
+  EXPECT_GT(widest, 10.0);  // the draws reach out along x
+  EXPECT_NE(
+      test::campaign_error(std::string(kRandom) + "across_mm = 90\n").find("random.across_mm"),
+      std::string::npos);
+}
+
 TEST(Campaign, PairsShareSeedsAndSettingsDoNot) {
   const auto trials = Campaign::from_toml(kFull, "c.toml").expand();
   std::map<std::tuple<std::string, int, std::string, double, double, int>, std::set<std::int64_t>>

@@ -15,15 +15,15 @@
 namespace graspctl::test {
 namespace {
 
-// four short trials: x = 0 and 20 mm, both strategies (the non-adaptive one fails at 20 mm),
+// four short trials: x = 0 and 40 mm, both strategies (the non-adaptive one fails at 40 mm),
 // each success bumped after the hold
 std::string bumped_campaign(const std::string& backend = "") {
   CampaignFile file;
   file.name = "bumped";
   file.backend = backend;
   file.seed = 5;
-  file.x_mm = {0.0, 20.0};
-  file.step_mm = 20.0;
+  file.x_mm = {0.0, 40.0};
+  file.step_mm = 40.0;
   file.tables = "[disturbance]\nkind = \"bump\"\n";
   return file.toml();
 }
