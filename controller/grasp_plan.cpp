@@ -416,10 +416,11 @@ class Planner {
     for (int f : form_.fingers)
       widest_tip = std::max(widest_tip, finger(f).tip_radius);
     const double high = std::max(object_.height - widest_tip, 0.5 * object_.height);
-    const double low = object_.own_grasp_height ? object_.grasp_height
-                                                : std::max(p_.least_grasp_fraction * object_.height,
-                                                           widest_tip + p_.clearance);
-    return {std::min(low, high), std::max(high, object_.own_grasp_height ? low : high)};
+    if (object_.own_grasp_height)
+      return {object_.grasp_height, std::max(object_.grasp_height, high)};
+    const double low =
+        std::max(p_.least_grasp_fraction * object_.height, widest_tip + p_.clearance);
+    return {std::min(low, high), high};
   }
 
   // from the top the hand rises with the grasp height, so its clearance never falls as the
@@ -656,6 +657,13 @@ class Planner {
       v.footprint_radius = finger(f).tip_radius;
       v.arrow_from = v.footprint;
       v.arrow_to = plan_.to_object(p.grasp_point).head<2>();
+      const FingerFrames frames = finger_frames(finger(f), p.q_open);
+      for (int l = 0; l < kLinksPerFinger; ++l) {
+        const auto ls = static_cast<std::size_t>(l);
+        v.chain[ls] = plan_.to_object(frames.link[ls].translation()).head<2>();
+        v.link_radius[ls] = finger(f).links[ls].radius;
+      }
+      v.chain.back() = v.footprint;
     }
   }
 
