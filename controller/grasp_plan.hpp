@@ -91,6 +91,10 @@ struct TopViewFinger {
   double footprint_radius = 0.0;                         //!< fingertip sphere radius [m]
   Eigen::Vector2d arrow_from = Eigen::Vector2d::Zero();  //!< planned trajectory, start
   Eigen::Vector2d arrow_to = Eigen::Vector2d::Zero();    //!< planned trajectory, grasp point
+  //! the whole finger at the open posture: where its links start (proximal, medial, distal) and
+  //! its fingertip centre, and the links' radii [m]
+  std::array<Eigen::Vector2d, kLinksPerFinger + 1> chain{};
+  std::array<double, kLinksPerFinger> link_radius{};
 };
 
 //! A grasp plan. Per-finger arrays are indexed by the hand model's finger index.

@@ -50,6 +50,8 @@ Extent map_extent(const SuccessMap& map) {
   e.add(Eigen::Vector2d::Zero(), map.object.half_size.maxCoeff() * kMm);
   for (const Footprint& f : map.footprints)
     e.add(f.centre * kMm, f.half_size.maxCoeff() * kMm);
+  for (const Footprint& f : map.links)
+    e.add(f.centre * kMm, f.half_size.maxCoeff() * kMm);
   for (const auto& t : map.trajectories) {
     for (const auto& p : t)
       e.add(p * kMm);
@@ -154,7 +156,9 @@ void draw_map_body(Canvas& canvas, const MapLayout& layout, const SuccessMap& ma
     canvas.stroke_rect({o.x() - r.x(), o.y() - r.y(), 2 * r.x(), 2 * r.y()}, kOutline,
                        std::max(2.0, px / 8.0));
   }
-  // the fingertips' initial footprints
+  // the whole fingers at the open posture, outlined, then the fingertips' footprints
+  for (const Footprint& f : map.links)
+    canvas.stroke_polygon(stadium(axes, f), kOutline.with_alpha(0.6f), 1);
   for (const Footprint& f : map.footprints) {
     const auto pts = stadium(axes, f);
     canvas.fill_polygon(pts, kFootprint);
@@ -178,12 +182,16 @@ void draw_map_body(Canvas& canvas, const MapLayout& layout, const SuccessMap& ma
 
 std::vector<LegendEntry> map_legend(const SuccessMap& map) {
   const SeriesNames& n = map.series;
-  return {{n.both + " succeed", kGreen, LegendEntry::Kind::kSwatch},
-          {"only " + n.first + " succeeds", kRed, LegendEntry::Kind::kSwatch},
-          {"only " + n.second + " succeeds", kBlue, LegendEntry::Kind::kSwatch},
-          {"expected object", kOutline, LegendEntry::Kind::kOutline},
-          {"fingertip footprints", kFootprint, LegendEntry::Kind::kSwatch},
-          {"planned trajectories", kOutline, LegendEntry::Kind::kArrow}};
+  std::vector<LegendEntry> out = {
+      {n.both + " succeed", kGreen, LegendEntry::Kind::kSwatch},
+      {"only " + n.first + " succeeds", kRed, LegendEntry::Kind::kSwatch},
+      {"only " + n.second + " succeeds", kBlue, LegendEntry::Kind::kSwatch},
+      {"expected object", kOutline, LegendEntry::Kind::kOutline}};
+  if (!map.links.empty())
+    out.push_back({"fingers (open)", kOutline.with_alpha(0.6f), LegendEntry::Kind::kOutline});
+  out.push_back({"fingertip footprints", kFootprint, LegendEntry::Kind::kSwatch});
+  out.push_back({"planned trajectories", kOutline, LegendEntry::Kind::kArrow});
+  return out;
 }
 
 CellClass classify(const MapCell& cell) noexcept {
@@ -228,10 +236,18 @@ Color cell_color(CellClass c) noexcept {
 void set_plan_geometry(SuccessMap& map, const GraspPlan& plan) {
   map.object = {true, {plan.object.radius, plan.object.radius}};
   map.footprints.clear();
+  map.links.clear();
   map.trajectories.clear();
   for (int f = 0; f < plan.finger_count && f < kMaxFingers; ++f) {
     const TopViewFinger& v = plan.top_view[static_cast<std::size_t>(f)];
     if (!v.in_form) continue;
+    for (std::size_t l = 0; l < v.link_radius.size(); ++l) {
+      const Eigen::Vector2d d = v.chain[l + 1] - v.chain[l];
+      if (!(v.link_radius[l] > 0.0)) continue;
+      map.links.push_back({0.5 * (v.chain[l] + v.chain[l + 1]),
+                           {0.5 * d.norm() + v.link_radius[l], v.link_radius[l]},
+                           std::atan2(d.y(), d.x())});
+    }
     map.footprints.push_back({v.footprint, {v.footprint_radius, v.footprint_radius}, 0.0});
     map.trajectories.push_back({v.arrow_from, v.arrow_to});
   }

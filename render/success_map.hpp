@@ -74,6 +74,9 @@ struct SuccessMap {
   std::vector<MapCell> cells;
   ObjectOutline object;
   std::vector<Footprint> footprints;
+  //! the links of the fingers of the form at the open posture, seen from above (the paper's
+  //! "rectangle-ellipse" shapes); drawn as outlines under the cells' colours stay visible
+  std::vector<Footprint> links;
   //! Each fingertip's planned trajectory projected on the table, from its initial position to
   //! its planned grasp point [m] (points x 2); drawn with an arrow head at the end.
   std::vector<std::vector<Eigen::Vector2d>> trajectories;

@@ -1,6 +1,6 @@
 graspctl_test(render_tests
   SOURCES image_test.cpp canvas_test.cpp success_map_test.cpp trace_plot_test.cpp snapshot_test.cpp
-  DEPENDS graspctl::render fmt::fmt)
+  DEPENDS graspctl::render graspctl::protocol fmt::fmt)
 
 # graspctl export map|panel through the real binary, on database files
 graspctl_test(render_export_tests

@@ -5,9 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "controller/grasp_plan.hpp"
+#include "protocol/data_files.hpp"
 #include "render/plot.hpp"
 
 namespace graspctl::render {
@@ -197,6 +200,29 @@ TEST(SuccessMap, BadDataIsRefusedNamingTheField) {
   EXPECT_THROW(render_map_panel({}, "none", 400, 400), RenderError);
 }
 
+std::vector<std::string> labels(const std::vector<LegendEntry>& entries) {
+  std::vector<std::string> out;
+  for (const LegendEntry& e : entries)
+    out.push_back(e.label);
+  return out;
+}
+
+// A real plan's top view draws the whole fingers of the form at the open posture: three links
+// each, from where each starts to the fingertip, and the legend names them.
+TEST(SuccessMap, TheFingersOfAPlanAreDrawnWhole) {
+  const GraspPlan plan =
+      plan_grasp(default_hand_model(), 2, Approach::kTop, ExpectedObject{0.015, 0.11, 0.073});
+  SuccessMap map = paper_like_map();
+  set_plan_geometry(map, plan);
+  ASSERT_EQ(map.links.size(), 6u);
+  for (const Footprint& l : map.links) {
+    EXPECT_GT(l.half_size.x(), l.half_size.y());  // longer than wide
+    EXPECT_DOUBLE_EQ(l.half_size.y(), 0.009);
+  }
+  const std::vector<std::string> legend = labels(map_legend(map));
+  EXPECT_NE(std::find(legend.begin(), legend.end(), "fingers (open)"), legend.end());
+}
+
 TEST(SuccessMap, GeometryComesFromThePlansTopView) {
   GraspPlan plan;
   plan.object.radius = 0.025;
@@ -245,13 +271,6 @@ TEST(SuccessMap, PanelShowsEveryMapSideBySide) {
   EXPECT_GT(count(500, 1000, green), 1000);
   EXPECT_EQ(count(1000, 1500, green), 0);
   EXPECT_GT(count(1000, 1500, red), 5000);
-}
-
-std::vector<std::string> labels(const std::vector<LegendEntry>& entries) {
-  std::vector<std::string> out;
-  for (const LegendEntry& e : entries)
-    out.push_back(e.label);
-  return out;
 }
 
 TEST(SuccessMap, SeriesNamesLabelTheLegend) {
