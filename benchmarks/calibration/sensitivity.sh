@@ -56,6 +56,18 @@ studied=(
   "trial.torque_noise 0 0.01"
   "trial.lift_time 0.5 2"
   "trial.hold_time 0.5 2"
+  # the plan's and the script's constants, registered with the approach-clearance rule
+  "controller.across_margin 0 0.02"
+  "controller.plan_clearance 0.002 0.01"
+  "controller.tip_gap 0 0.005"
+  "controller.depth_spread 0.01 0.04"
+  "controller.fan_angle 0.8 1.2"
+  "controller.least_grasp_fraction 0.3 0.8"
+  "trial.approach_time 0.5 2"
+  "trial.approach_distance 0.05 0.15"
+  "trial.rest_speed 0.005 0.1"
+  "trial.rest_duration 0.1 1"
+  "trial.lift_height 0.05 0.2"
 )
 
 campaign() {  # campaign NAME [SWEEP_LINE]
