@@ -166,6 +166,30 @@ void check_object(const ExpectedObject& object) {
                      object.height, object.grasp_height));
 }
 
+// The best of the depths offered: one where the approach clears before one where it does not;
+// among the clear, the one where the fingers can follow their lines farthest; among the others,
+// the one that clears most; the first of equals.
+class DepthChoice {
+ public:
+  // offers a depth; true when it is the best so far
+  bool offer(bool clear, double reserve, double clearance) noexcept {
+    const bool better = clear != clear_
+                            ? clear
+                            : (clear ? reserve > reserve_ + 1e-9 : clearance > clearance_ + 1e-9);
+    if (better) {
+      clear_ = clear;
+      reserve_ = reserve;
+      clearance_ = clearance;
+    }
+    return better;
+  }
+
+ private:
+  bool clear_ = false;
+  double reserve_ = -1.0;
+  double clearance_ = -std::numeric_limits<double>::infinity();
+};
+
 // The steps of plan_grasp, in the order they run, over the state they build up.
 class Planner {
  public:
@@ -451,23 +475,14 @@ class Planner {
     std::sort(middles.begin(), middles.end());
     double depth = middles[middles.size() / 2];
     grasp_height_ = height_range().second;
-    bool best_clear = false;
-    double best_reserve = -1.0;
-    double best_clearance = -std::numeric_limits<double>::infinity();
+    DepthChoice best;
     for (double d = kDepthMin; d <= kDepthMax + 1e-12; d += kDepthStep) {
       const std::vector<HandPart> parts = parts_at(d);
       const double gh = lowest_clear_height(parts, d);
       const double r = least_reserve(d, p_.depth_spread, gh);
       if (r < 0.0) continue;
       const double c = clearance_at(parts, d, gh).clearance;
-      const bool clear = c >= p_.clearance - 1e-9;
-      const bool better = clear != best_clear
-                              ? clear
-                              : (clear ? r > best_reserve + 1e-9 : c > best_clearance + 1e-9);
-      if (better) {
-        best_clear = clear;
-        best_reserve = r;
-        best_clearance = c;
+      if (best.offer(c >= p_.clearance - 1e-9, r, c)) {
         depth = d;
         grasp_height_ = gh;
       }
@@ -499,22 +514,10 @@ class Planner {
                       "depth from the palm (at least {:.1f} mm) is reachable by every finger",
                       object_.radius * 1e3, form_id_, min_depth_ * 1e3));
     double depth = common.front();
-    bool best_clear = false;
-    double best_reserve = -1.0;
-    double best_clearance = -std::numeric_limits<double>::infinity();
+    DepthChoice best;
     for (double d : common) {
       const double c = clearance_at(parts_at(d), d, grasp_height_).clearance;
-      const bool clear = c >= p_.clearance - 1e-9;
-      const double r = least_reserve(d, 0.0, grasp_height_);
-      const bool better = clear != best_clear
-                              ? clear
-                              : (clear ? r > best_reserve + 1e-9 : c > best_clearance + 1e-9);
-      if (better) {
-        best_clear = clear;
-        best_reserve = r;
-        best_clearance = c;
-        depth = d;
-      }
+      if (best.offer(c >= p_.clearance - 1e-9, least_reserve(d, 0.0, grasp_height_), c)) depth = d;
     }
     for (int f : form_.fingers) {
       const auto& o = options(f);
