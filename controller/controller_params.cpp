@@ -129,6 +129,13 @@ constexpr std::array kFields = {
     real("squeeze_time", &ControllerParams::squeeze_time, "s", "duration of the squeeze ramp",
          closed(0.0, 10.0),
          "0: at once; chosen bound: 10 s, far beyond the trial's 0.4 s squeeze wait"),
+    real("squeeze_torque_share", &ControllerParams::squeeze_torque_share, "-",
+         "the squeeze ramp holds while a joint of the form is asked more than this share of its "
+         "torque limit",
+         closed(0.1, 10.0),
+         "design choice: 0.8 keeps a fifth of each joint's limit for the lift (half the 250 g "
+         "bottle's weight on the thumb at its 0.1 m reach is 0.12 Nm, 12 % of the base joint's "
+         "1 Nm); 1: up to saturation; 10: the ramp never holds"),
     real("across_margin", &ControllerParams::across_margin, "m",
          "approach clearance: the error across the closing direction the descent must clear",
          closed(0.0, 0.03),

@@ -100,6 +100,10 @@ struct ControllerParams {
   //! once every finger is in contact, the rest lengths ramp down by this much more [m]
   double squeeze = 0.01;
   double squeeze_time = 0.3;  //!< duration of that ramp [s]
+  //! the squeeze ramp holds while any joint of the form is asked more than this share of its
+  //! torque limit, so that the thumb, which opposes every other finger, never saturates and the
+  //! springs' forces on the object stay balanced [-]
+  double squeeze_torque_share = 0.8;
 
   // the grasp plan (controller/grasp_plan.hpp, docs/controller.md, The grasp plan)
   //! the approach-clearance rule: the error across the closing direction that the descent must

@@ -341,6 +341,30 @@ Eigen::Vector3d GraspController::finger_law(int f, double prog, const HandState&
   return tau;
 }
 
+void GraspController::advance_squeeze(double t) noexcept {
+  // the ramp runs over squeeze_time, and holds while the last command asked any joint of the form
+  // more than squeeze_torque_share of its limit: a saturated thumb pushes less than the fingers
+  // it opposes, and the difference shoves the object (docs/controller.md, step 5)
+  const double dt = std::isnan(squeeze_time_) ? 0.0 : t - squeeze_time_;
+  squeeze_time_ = t;
+  if (demand_share_ > params_.squeeze_torque_share) return;
+  squeeze_progress_ = params_.squeeze_time > 0.0
+                          ? std::min(1.0, squeeze_progress_ + dt / params_.squeeze_time)
+                          : 1.0;
+}
+
+double GraspController::demand_share(const FingerMatrix& tau) const noexcept {
+  double share = 0.0;
+  for (int k = 0; k < plan_.form_size; ++k) {
+    const int f = plan_.form[static_cast<std::size_t>(k)];
+    const FingerModel& finger = model_->fingers()[static_cast<std::size_t>(f)];
+    for (int j = 0; j < kDofPerFinger; ++j)
+      share = std::max(share,
+                       std::abs(tau(j, f)) / finger.joints[static_cast<std::size_t>(j)].max_torque);
+  }
+  return share;
+}
+
 double GraspController::grasp_rest_lengths(double t, std::uint32_t grasp_mask,
                                            std::array<double, kMaxSprings>& rest) const noexcept {
   // the planned distances while closing; once fingers are drawn, shrinking at drawing_speed from
@@ -352,10 +376,7 @@ double GraspController::grasp_rest_lengths(double t, std::uint32_t grasp_mask,
   if (drawing) {
     rest_offset = params_.contact_preload;
     if (phase_ == GraspPhase::kGrasped) {
-      const double ramp = params_.squeeze_time > 0.0
-                              ? std::clamp((t - grasp_time_) / params_.squeeze_time, 0.0, 1.0)
-                              : 1.0;
-      squeezed = params_.squeeze * ramp;
+      squeezed = params_.squeeze * squeeze_progress_;
       rest_offset += squeezed;
     }
   }
@@ -425,6 +446,7 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
 
   // eq. (11): each finger's law and g(theta), then the springs' -dV/dtheta and damping, eq.
   // (13) and (16), added by the spring network
+  if (phase_ == GraspPhase::kGrasped && strategy_ == Strategy::kAdaptive) advance_squeeze(s.time);
   const double prog = progress(s.time);
   FingerMatrix tau_c = FingerMatrix::Zero();
   std::uint32_t grasp_mask = 0;
@@ -439,6 +461,7 @@ StepStatus GraspController::step(const HandState& s, TorqueCommand& out) noexcep
 
   apply_torque_feedback(tau_c, detector_.external_torque(), params_.torque_feedback_gain, n,
                         out.tau);
+  demand_share_ = demand_share(out.tau);
   const int clamped = clamp_to_limits(*model_, out);
   last_command_ = out.tau;
   record_cycle(out, clamped);

@@ -137,6 +137,10 @@ class GraspController {
   // along it, towards where the fingertip was when the grasp was declared
   void line_guide(int f, bool hold, Eigen::Vector3d& tau) const noexcept;
   CartesianGains impedance_gains() const noexcept;
+  // advances the squeeze ramp to time t unless the last command asked too much of a joint
+  void advance_squeeze(double t) noexcept;
+  // the largest |tau| / limit over the joints of the form [-]
+  double demand_share(const FingerMatrix& tau) const noexcept;
   double grasp_rest_lengths(double t, std::uint32_t grasp_mask,
                             std::array<double, kMaxSprings>& rest) const noexcept;
   void record_cycle(const TorqueCommand& out, int clamped) noexcept;
@@ -164,6 +168,9 @@ class GraspController {
   double longest_ = 0.0;  // longest trajectory of the form [m]
   double drawn_time_ = std::numeric_limits<double>::quiet_NaN();  // first contact (adaptive) [s]
   std::array<double, kMaxSprings> draw_start_{};  // grasp spring lengths at the first contact [m]
+  double squeeze_progress_ = 0.0;                 // 0 .. 1 along the squeeze ramp
+  double squeeze_time_ = std::numeric_limits<double>::quiet_NaN();  // ramp last advanced at [s]
+  double demand_share_ = 0.0;  // demand_share() of the last command
   double release_time_ = 0.0;
   FingerMatrix last_command_ = FingerMatrix::Zero();
   HandKinematics kin_{};

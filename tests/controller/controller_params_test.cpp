@@ -39,7 +39,7 @@ TEST(ControllerParams, DefaultsAreThePapersAndValid) {
 
 TEST(ControllerParams, EveryNameCanBeSetAndRead) {
   const auto names = ControllerParams::names();
-  EXPECT_EQ(names.size(), 32u);
+  EXPECT_EQ(names.size(), 33u);
   for (std::string_view name : names) {
     ControllerParams p;
     const double before = p.get(name);
@@ -126,6 +126,8 @@ TEST(ControllerParams, InvalidValuesAreRefusedNamingTheParameter) {
       {"squeeze", -0.01},
       {"squeeze", 0.2},
       {"squeeze_time", -1.0},
+      {"squeeze_torque_share", 0.05},
+      {"squeeze_torque_share", 11.0},
       {"drawing_speed", -0.1},
       {"drawing_speed", 5.0},
   };

@@ -162,6 +162,39 @@ TEST(GraspController, AdaptiveStopsTheTouchedFingerAndDrawsTheOthersToTheObject)
               plan.rest_lengths[0] - p.contact_preload - p.squeeze, 1e-12);
 }
 
+// the squeeze ramp holds while a joint of the form is asked more than squeeze_torque_share of its
+// limit: with a share the full squeeze would exceed, the rest lengths stop short of it, never
+// grow back, and stop only once the demand has reached the share
+TEST(GraspController, TheSqueezeHoldsAtTheJointsTorqueShare) {
+  const GraspPlan plan = glue_stick_plan();
+  ControllerParams p;
+  p.squeeze_torque_share = 0.25;
+  Loop loop(plan, Strategy::kAdaptive, p, 3);
+  loop.place(plan, -0.025, 0.0);
+  loop.run(2500);
+  ASSERT_EQ(loop.controller.phase(), GraspPhase::kGrasped);
+  double offset = loop.controller.diagnostics().rest_offset;
+  for (int i = 0; i < 600; ++i) {
+    loop.run(1, -1);
+    const double now = loop.controller.diagnostics().rest_offset;
+    ASSERT_GE(now, offset - 1e-15) << "the squeeze let go at cycle " << i;
+    offset = now;
+  }
+  EXPECT_GT(offset, p.contact_preload);
+  EXPECT_LT(offset, p.contact_preload + p.squeeze - 1e-3);
+  double share = 0.0;
+  for (int k = 0; k < plan.form_size; ++k) {
+    const int f = plan.form[static_cast<std::size_t>(k)];
+    const FingerModel& finger = default_hand_model().fingers()[static_cast<std::size_t>(f)];
+    for (int j = 0; j < kDofPerFinger; ++j)
+      share = std::max(
+          share,
+          std::abs(loop.controller.diagnostics().fingers[static_cast<std::size_t>(f)].command(j)) /
+              finger.joints[static_cast<std::size_t>(j)].max_torque);
+  }
+  EXPECT_GT(share, 0.9 * p.squeeze_torque_share);
+}
+
 // with drawing_speed = 0 the rest lengths take their targets at the first contact (the paper's
 // literal law), and the drawn finger moves much faster
 TEST(GraspController, WithoutDrawingSpeedTheRestLengthsJumpToTheirTargets) {
