@@ -109,9 +109,9 @@ void App::sync_run() {
       select_campaign(p->campaign);
       static_cast<CampaignsPane&>(pane(kCampaigns)).follow(p->campaign);
     }
-    message(single ? std::string("Single trial running.")
-                   : fmt::format("{} running: {} of {} trials stored so far.", run_label(*p),
-                                 p->done, p->total));
+    // the status line now shows the run as it goes (run_status), from the counts the title and
+    // the campaign's row show: no message holds a count that would go stale
+    message_.clear();
   }
 }
 

@@ -22,6 +22,14 @@ bool contains_nocase(std::string_view haystack, std::string_view needle) {
   return lower(haystack).find(lower(needle)) != std::string::npos;
 }
 
+// a whole value: the same text ignoring case, or the same number (10 is 10.0)
+bool same_value(std::string_view cell, std::string_view word) {
+  const auto a = parse_number(cell);
+  const auto b = parse_number(word);
+  if (a && b) return *a == *b;
+  return lower(cell) == lower(word);
+}
+
 // operators, longest first so that "<=" is not read as "<"
 struct OpText {
   std::string_view text;
@@ -69,7 +77,7 @@ Filter Filter::parse(std::string_view text, const std::vector<std::string>& colu
     }
     Bound bound;
     if (found == nullptr) {
-      bound.condition = Condition{"", Condition::Op::kAnyContains, std::string(word)};
+      bound.condition = Condition{"", Condition::Op::kAnyEquals, std::string(word)};
     } else {
       const std::string column(word.substr(0, at));
       const std::string value(word.substr(at + found->text.size()));
@@ -103,9 +111,9 @@ bool Filter::matches(const std::vector<std::string>& row) const {
   using Op = Condition::Op;
   for (const Bound& b : bound_) {
     const Condition& c = b.condition;
-    if (c.op == Op::kAnyContains) {
+    if (c.op == Op::kAnyEquals) {
       if (std::none_of(row.begin(), row.end(),
-                       [&](const std::string& v) { return contains_nocase(v, c.value); })) {
+                       [&](const std::string& v) { return same_value(v, c.value); })) {
         return false;
       }
       continue;

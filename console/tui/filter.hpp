@@ -3,7 +3,9 @@
 //! which must hold. A condition is COLUMN OP VALUE with OP one of = != < <= > >= ~ (~: the value
 //! contains the text, ignoring case); = and != compare numbers as numbers when both sides are
 //! numbers (so offset_x_mm=10 matches 10.0), text otherwise. A word without an operator matches
-//! rows where any column contains it. Example: "object=glue_stick form=2 outcome!=success".
+//! rows where some column's whole value is that word, ignoring case (or the same number), so that
+//! "adaptive" does not find "non_adaptive"; column~text finds a part of a value. Example:
+//! "object=glue_stick form=2 outcome!=success".
 
 #include <optional>
 #include <string>
@@ -13,8 +15,8 @@
 namespace graspctl::tui {
 
 struct Condition {
-  enum class Op { kEq, kNe, kLt, kLe, kGt, kGe, kContains, kAnyContains };
-  std::string column;  //!< empty for kAnyContains
+  enum class Op { kEq, kNe, kLt, kLe, kGt, kGe, kContains, kAnyEquals };
+  std::string column;  //!< empty for kAnyEquals
   Op op = Op::kEq;
   std::string value;
   bool operator==(const Condition&) const = default;
@@ -37,7 +39,7 @@ class Filter {
  private:
   struct Bound {
     Condition condition;
-    int index = -1;  // column index, -1 for kAnyContains
+    int index = -1;  // column index, -1 for kAnyEquals
   };
   std::string text_;
   std::vector<Condition> conditions_;

@@ -133,9 +133,16 @@ TEST_F(ConsoleTest, TabShiftTabAndHelp) {
 TEST_F(ConsoleTest, CampaignFilterNarrowsTheList) {
   TmuxConsole t(dir_.path(), 100, 30, console());
   ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
-  t.type("/side");
+  t.type("/side-mini");
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_all({"1 of 2 campaigns", "side-mini"}, {"fig5-mini"})) << t.screen();
+  // a part of a value is found with ~; a bare part finds nothing
+  t.type("/campaign~SIDE");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_all({"1 of 2 campaigns", "side-mini"}, {"fig5-mini"})) << t.screen();
+  t.type("/side");
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("No campaign matches the filter 'side'")) << t.screen();
 }
 
 TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
@@ -189,6 +196,9 @@ TEST_F(ConsoleTest, QueryFilterNarrowsTheResults) {
   ASSERT_TRUE(t.wait_for_all({"16 of 50 trials of fig5-mini"}, {"Filter: "})) << t.screen();
   t.keys({"Escape"});  // clears the filter
   ASSERT_TRUE(t.wait_for_text("50 of 50 trials of fig5-mini")) << t.screen();
+  // a bare word is a whole value: "adaptive" finds the adaptive trials, not the non_adaptive ones
+  ASSERT_NO_FATAL_FAILURE(filter_query(t, "adaptive", "25 of 50 trials of fig5-mini"));
+  EXPECT_EQ(t.last_screen().find("non_adaptive"), std::string::npos) << t.last_screen();
 }
 
 TEST_F(ConsoleTest, QueryTableExportsAsCsv) {

@@ -181,7 +181,7 @@ TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
   t->type("outcome=failure");
   t->keys({"Enter"});
   ASSERT_TRUE(t->wait_for_all({"20 of 50 trials"}, {"no column", "Filter: "})) << t->screen();
-  // a campaign that runs: the title bar and its row give the same count, labelled
+  // a campaign that runs: the title bar, its row and the status line give the same count
   t->keys({"1", "n"});
   ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
   t->type("long.toml");
@@ -191,8 +191,10 @@ TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
     const std::string s = t->screen();
     const int bar = number(s, R"(running long ([0-9]+)/400 stored)");
     const int listed = number(s, R"(long .* ([0-9]+)/400 )");
+    const int status = number(s, R"(Running campaign long: ([0-9]+) of 400 trials stored)");
     ASSERT_GE(bar, 0) << s;
     EXPECT_EQ(bar, listed) << s;
+    EXPECT_EQ(bar, status) << s;
     std::this_thread::sleep_for(100ms);
   }
   // the live header: the campaign's count, then this run's

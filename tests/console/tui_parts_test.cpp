@@ -50,8 +50,13 @@ TEST(Filter, NumbersCompareAsNumbers) {
 TEST(Filter, ContainsAndBareWords) {
   EXPECT_TRUE(Filter::parse("object~GLUE", kColumns).matches({"", "glue_stick", "", "", ""}));
   EXPECT_FALSE(Filter::parse("object~bottle", kColumns).matches({"", "glue_stick", "", "", ""}));
-  EXPECT_TRUE(Filter::parse("slid", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  // a bare word is a whole value of some column, ignoring case, numbers as numbers
+  EXPECT_TRUE(Filter::parse("SLID_OUT", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  EXPECT_FALSE(Filter::parse("slid", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
   EXPECT_FALSE(Filter::parse("tipped", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  EXPECT_TRUE(Filter::parse("2.0", kColumns).matches({"x", "y", "2", "0", "slid_out"}));
+  EXPECT_TRUE(Filter::parse("adaptive", kColumns).matches({"adaptive", "", "", "", ""}));
+  EXPECT_FALSE(Filter::parse("adaptive", kColumns).matches({"non_adaptive", "", "", "", ""}));
   EXPECT_TRUE(Filter::parse("   ", kColumns).empty());
 }
 

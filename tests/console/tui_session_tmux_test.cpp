@@ -76,7 +76,7 @@ TEST_P(Session, AnOperatorsSessionFromNewCampaignToQuit) {
   ASSERT_NO_FATAL_FAILURE(expect_screen("03-completed", {"session.toml_"}, {}, "F1Help"));
   t_->keys({"Enter"});
   ASSERT_NO_FATAL_FAILURE(expect_screen(
-      "04-running", {"running session", "Campaign session running"}, {}, "F1Help", 30s));
+      "04-running", {"running session", "Running campaign session: "}, {}, "F1Help", 30s));
   // stop it: said, then replaced by how it ended
   t_->keys({"s"});
   ASSERT_NO_FATAL_FAILURE(expect_screen("05-stopped", {"Campaign session stopped: "},
