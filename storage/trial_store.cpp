@@ -314,6 +314,18 @@ std::vector<CampaignProgress> TrialStore::list_campaigns() const {
   return out;
 }
 
+std::vector<TrialPace> TrialStore::trial_paces() const {
+  Statement s = db_.prepare(
+      "SELECT t.form, coalesce(t.engine, ''), avg(r.wall_time_s), count(*) FROM trials t JOIN "
+      "results r ON r.trial_id = t.id WHERE r.wall_time_s > 0 GROUP BY 1, 2 ORDER BY 1, 2");
+  std::vector<TrialPace> out;
+  while (s.step()) {
+    out.push_back(TrialPace{static_cast<int>(s.column_int(0)), s.column_text(1), s.column_double(2),
+                            static_cast<int>(s.column_int(3))});
+  }
+  return out;
+}
+
 CampaignProgress TrialStore::progress(std::int64_t campaign_id) const {
   CampaignProgress p;
   Statement c =

@@ -34,6 +34,15 @@ struct CampaignInfo {
   std::string created_at;              //!< ISO 8601, UTC
 };
 
+//! How long the finished trials of one form on one engine took, over every campaign of a database
+//! (for an estimate of how long a plan takes).
+struct TrialPace {
+  int form = 2;
+  std::string engine;        //!< "ode" or "mujoco"; empty for a real hand's trials
+  double mean_wall_s = 0.0;  //!< mean wall time of one trial on its worker [s]
+  int trials = 0;            //!< finished trials the mean is taken over
+};
+
 //! One planned trial (a row of trials).
 struct PlannedTrial {
   std::int64_t id = 0;  //!< 0 until stored
@@ -211,6 +220,8 @@ class TrialStore {
                                const std::atomic<bool>* stop = nullptr);
   //! Every campaign revision with its progress, by name and revision.
   std::vector<CampaignProgress> list_campaigns() const;
+  //! The pace of the finished trials, per form and engine (a real hand's: engine empty).
+  std::vector<TrialPace> trial_paces() const;
   CampaignProgress progress(std::int64_t campaign_id) const;
 
   // ---- trials

@@ -484,6 +484,15 @@ std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
   return lines;
 }
 
+// the words of text in lines of at most width columns
+std::vector<std::string> wrap_text(const std::string& text, int width) {
+  std::istringstream in(text);
+  std::vector<std::string> words;
+  for (std::string w; in >> w;)
+    words.push_back(w);
+  return wrap(words, width);
+}
+
 }  // namespace
 
 std::vector<std::string> App::banner_lines(int width) const {
@@ -497,11 +506,7 @@ std::vector<std::string> App::banner_lines(int width) const {
                              p->done, p->total);
   }
   std::vector<std::string> lines{"EMERGENCY STOP (F12)"};
-  std::istringstream in(what);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;)
-    words.push_back(w);
-  for (const std::string& l : wrap(words, width - 4))
+  for (const std::string& l : wrap_text(what, width - 4))
     lines.push_back(l);
   lines.emplace_back("Check the hand and the object, then press Enter.");
   return lines;
@@ -563,11 +568,7 @@ void App::draw_status(Canvas& c) {
     // an error longer than the line takes up to two lines above it: its reason must show
     std::vector<std::string> lines{message_};
     if (message_error_ && display_width(message_) > c.cols()) {
-      std::istringstream in(message_);
-      std::vector<std::string> words;
-      for (std::string w; in >> w;)
-        words.push_back(w);
-      lines = wrap(words, c.cols());
+      lines = wrap_text(message_, c.cols());
       if (lines.size() > 3) lines.erase(lines.begin() + 3, lines.end());
     }
     for (std::size_t i = 0; i < lines.size(); ++i) {
@@ -599,11 +600,7 @@ void App::draw_input(Canvas& c) {
     if (px + display_width(problem) <= c.cols()) {
       c.put(y, px, problem, kError);
     } else {
-      std::istringstream in(problem);
-      std::vector<std::string> words;
-      for (std::string w; in >> w;)
-        words.push_back(w);
-      const std::vector<std::string> lines = wrap(words, c.cols());
+      const std::vector<std::string> lines = wrap_text(problem, c.cols());
       for (auto it = lines.rbegin(); it != lines.rend(); ++it) {
         c.fill(--y, 0, c.cols(), kPlain);
         c.put(y, 0, *it, kError);
@@ -668,7 +665,17 @@ void App::draw_keys(Canvas& c) {
   c.fill(y, x, c.cols() - x, kKeyLabel);
 }
 
-void App::draw_dialog(Canvas& c, const std::vector<std::string>& lines) {
+void App::draw_dialog(Canvas& c, const std::vector<std::string>& text) {
+  // a line wider than the screen wraps at its words: a dialog's reason must show whole
+  std::vector<std::string> lines;
+  for (const std::string& l : text) {
+    if (display_width(l) <= c.cols() - 4) {
+      lines.push_back(l);
+      continue;
+    }
+    for (std::string& part : wrap_text(l, c.cols() - 4))
+      lines.push_back(std::move(part));
+  }
   int width = 0;
   for (const std::string& l : lines)
     width = std::max(width, display_width(l));

@@ -161,7 +161,7 @@ class App {
   void draw_keys(Canvas& c);
   void draw_help(Canvas& c);
   std::vector<std::string> help_lines() const;
-  void draw_dialog(Canvas& c, const std::vector<std::string>& lines);
+  void draw_dialog(Canvas& c, const std::vector<std::string>& text);
   void handle_input(const Key& key);
   void handle_choice(const Key& key);
   void draw_input(Canvas& c);

@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "console/tui/panes.hpp"
+#include "console/tui/run_estimate.hpp"
 #include "controller/errors.hpp"
 #include "trials/campaign.hpp"
 
@@ -266,7 +267,9 @@ void CampaignsPane::new_campaign(const std::string& text) {
   const auto stored = std::find_if(data->campaigns.begin(), data->campaigns.end(),
                                    [&](const CampaignInfo& c) { return c.name == campaign.name; });
   if (stored == data->campaigns.end()) {
-    start(request);
+    // nothing runs unseen: what it will run, and for how long, then r
+    app_.choose(run_summary(campaign, data->paces),
+                {{U'r', "run it", [this, request] { start(request); }}});
     return;
   }
   const CampaignInfo& info = *stored;

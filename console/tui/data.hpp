@@ -13,6 +13,7 @@
 
 #include "controller/hand_model.hpp"
 #include "protocol/trial_types.hpp"
+#include "storage/trial_store.hpp"
 
 namespace graspctl::tui {
 
@@ -95,6 +96,9 @@ class DataSource {
   //! Writes one map of a campaign as PNG (the picture of `graspctl export map`); returns a line
   //! saying what was written. Throws graspctl::Error when it cannot (by default: always).
   virtual std::string write_map(const MapImageRequest& request);
+  //! The pace of the stored trials per form and engine, for the estimate before a run (by
+  //! default: none known).
+  virtual std::vector<TrialPace> trial_paces();
 };
 
 //! Makes a DataSource; called in the worker thread that uses it.

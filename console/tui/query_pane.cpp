@@ -305,7 +305,9 @@ std::vector<KeyHint> QueryPane::hints() const {
 }
 
 std::vector<KeyHint> QueryPane::help() const {
-  return {{"/", "a new filter: column=value, != < <= > >=, column~text (a part), or a bare word (a whole value)"},
+  return {{"/",
+           "a new filter: column=value, != < <= > >=, column~text (a part), or a bare word (a "
+           "whole value)"},
           {"Esc", "clear the filter"},
           {"Left, Right", "move the column cursor (the key columns come first)"},
           {"Home, End", "the first, the last column"},

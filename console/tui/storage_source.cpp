@@ -64,6 +64,10 @@ std::vector<CampaignInfo> StorageSource::campaigns() {
   }
 }
 
+std::vector<TrialPace> StorageSource::trial_paces() {
+  return TrialStore(db()).trial_paces();
+}
+
 std::vector<SuccessMap> StorageSource::maps(const std::string& campaign) {
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(campaign);

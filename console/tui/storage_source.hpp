@@ -22,6 +22,7 @@ class StorageSource final : public DataSource {
   std::vector<SuccessMap> maps(const std::string& campaign) override;
   Table trials(const std::string& campaign) override;
   std::string write_map(const MapImageRequest& request) override;
+  std::vector<TrialPace> trial_paces() override;
 
  private:
   Database& db();

@@ -80,6 +80,7 @@ void DbWorker::loop() {
     try {
       if (!source) source = factory_();
       cs.campaigns = source->campaigns();
+      cs.paces = source->trial_paces();
     } catch (const std::exception& e) {
       cs.error = e.what();
     }
@@ -108,6 +109,10 @@ void DbWorker::loop() {
     maps.publish(std::move(ms));
     trials.publish(std::move(ts));
   }
+}
+
+std::vector<TrialPace> DataSource::trial_paces() {
+  return {};
 }
 
 std::string DataSource::write_map(const MapImageRequest& /*request*/) {

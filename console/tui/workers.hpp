@@ -21,8 +21,9 @@ namespace graspctl::tui {
 
 struct CampaignsData {
   std::vector<CampaignInfo> campaigns;
-  bool loaded = false;  //!< false until the first read finished
-  std::string error;    //!< the last read's error, if any
+  std::vector<TrialPace> paces;  //!< the stored trials' pace, for estimates
+  bool loaded = false;           //!< false until the first read finished
+  std::string error;             //!< the last read's error, if any
 };
 
 struct MapsData {

@@ -349,6 +349,8 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   ASSERT_TRUE(t.wait_for_text("New campaign from a preset name or a campaign file")) << t.screen();
   t.type(campaign_file().string());
   t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Run campaign tiny: 2 trials?")) << t.screen();
+  t.keys({"r"});
   // the plan is stored and the list shows it, then the trials run and the live pane shows one
   ASSERT_TRUE(t.wait_for_text("two trials from the console")) << t.screen();
   t.keys({"2"});
@@ -382,6 +384,8 @@ TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
   // the two trials of the tiny campaign could end between two keys, and q would quit at once
   t.type(long_campaign_file().string());
   t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Run campaign long: ")) << t.screen();
+  t.keys({"r"});
   ASSERT_TRUE(t.wait_for_text("running long")) << t.screen();
   t.keys({"q"});
   ASSERT_TRUE(t.wait_for_text("Quit and stop it after the trials in progress? (y/n)"))

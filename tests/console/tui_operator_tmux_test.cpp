@@ -95,6 +95,8 @@ TEST_P(Operator, BackgroundFailuresShowInRedWhereTheOperatorLooks) {
   ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
   t->type("canfail.toml");
   t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Run campaign ")) << t->screen();
+  t->keys({"r"});
   ASSERT_TRUE(t->wait_for_all({"Campaign canfail failed: ", "!canfail"}, {}, 30s)) << t->screen();
   EXPECT_TRUE(red(t->screen(true), "Campaign canfail failed")) << t->screen(true);
   // the message cleared, the row still says why
@@ -117,6 +119,8 @@ TEST_P(Operator, ATextFileAsDatabaseIsNamedOnTheStatusLine) {
   ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
   t->type("tiny.toml");
   t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Run campaign ")) << t->screen();
+  t->keys({"r"});
   ASSERT_TRUE(t->wait_for_text("File tiny.toml failed: ")) << t->screen();
   EXPECT_TRUE(red(t->screen(true), "File tiny.toml failed")) << t->screen(true);
   // a message longer than the line takes the lines above it, all of it on screen
@@ -186,6 +190,8 @@ TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
   ASSERT_TRUE(t->wait_for_text("New campaign")) << t->screen();
   t->type("long.toml");
   t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Run campaign ")) << t->screen();
+  t->keys({"r"});
   ASSERT_TRUE(t->wait_for_all({"running long ", "\n long "}, {}, 30s)) << t->screen();
   for (int i = 0; i < 5; ++i) {
     const std::string s = t->screen();
@@ -234,9 +240,26 @@ TEST_P(Operator, NewOffersPresetsAndFilesCompletesAndOffersARevision) {
   t->keys({"Tab"});
   ASSERT_TRUE(t->wait_for_text("one.toml_")) << t->screen();
   t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all({"Run campaign one: 1 trial?", "r: run it", "Esc: cancel"}))
+      << t->screen();
+  t->keys({"r"});
   ASSERT_TRUE(t->wait_for_text("Campaign one finished: 1 of 1 trials stored.", 60s)) << t->screen();
-  // again, from the prompt's history: stored and complete, so a new revision is offered
-  t->keys({"n", "Up"});
+  // nothing runs unseen: the two-hour preset says its size, and what its estimate lacks (no
+  // 3-finger trial is stored); Esc runs nothing
+  t->keys({"n", "C-u"});
+  t->type("paper-fig5");
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_all(
+      {"Run campaign paper-fig5: 26460 trials?", "no stored trial of a", "3-finger grasp"}))
+      << t->screen();
+  t->keys({"Escape"});
+  ASSERT_TRUE(t->wait_for([](const std::string& s) {
+    return s.find("Run campaign") == std::string::npos;
+  })) << t->screen();
+  EXPECT_EQ(t->last_screen().find("running paper-fig5"), std::string::npos) << t->last_screen();
+  // again, from the prompt's history (before paper-fig5): stored and complete, so a new revision
+  // is offered
+  t->keys({"n", "Up", "Up"});
   ASSERT_TRUE(t->wait_for_text("one.toml_")) << t->screen();
   t->keys({"Enter"});
   ASSERT_TRUE(t->wait_for_all({"Campaign one is stored already: 1 of 1 trials, complete.",
@@ -399,6 +422,8 @@ TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
   t.keys({"n"});
   t.type("row.toml");
   t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Run campaign ")) << t.screen();
+  t.keys({"r"});
   ASSERT_TRUE(t.wait_for_text("running row", 30s)) << t.screen();
   // the map opened while the first trials come in; the cursor ends on 0 mm once it has trials
   t.keys({"3"});
@@ -459,6 +484,8 @@ TEST_P(Operator, TheEmergencyBannerHasItsOwnKeysAndLeavesTheMapInView) {
   t->keys({"n"});
   t->type("long.toml");
   t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Run campaign ")) << t->screen();
+  t->keys({"r"});
   ASSERT_TRUE(t->wait_for_text("running long", 30s)) << t->screen();
   t->keys({"3"});
   ASSERT_TRUE(t->wait_for_text("cursor x +0 mm", 30s)) << t->screen();
@@ -506,7 +533,9 @@ TEST_P(Operator, TheSmallerPoints) {
   // a campaign of one trial: counts in the singular, the campaign's apart from this run's
   t->keys({"1", "n"});
   t->type("one.toml");
-  t->keys({"Enter", "2"});
+  t->keys({"Enter"});
+  ASSERT_TRUE(t->wait_for_text("Run campaign one: 1 trial?")) << t->screen();
+  t->keys({"r", "2"});
   ASSERT_TRUE(t->wait_for_text("Campaign one (finished): ", 60s)) << t->screen();
   const std::string live = t->last_screen();
   EXPECT_TRUE(std::regex_search(

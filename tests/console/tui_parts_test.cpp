@@ -14,6 +14,7 @@
 #include "console/tui/list_view.hpp"
 #include "console/tui/log.hpp"
 #include "console/tui/panes.hpp"
+#include "console/tui/run_estimate.hpp"
 #include "controller/errors.hpp"
 #include "storage/database.hpp"
 #include "tests/support/process.hpp"
@@ -58,6 +59,32 @@ TEST(Filter, ContainsAndBareWords) {
   EXPECT_TRUE(Filter::parse("adaptive", kColumns).matches({"adaptive", "", "", "", ""}));
   EXPECT_FALSE(Filter::parse("adaptive", kColumns).matches({"non_adaptive", "", "", "", ""}));
   EXPECT_TRUE(Filter::parse("   ", kColumns).empty());
+}
+
+// the estimate before a run: each trial at the mean pace of its form and engine, shared by the
+// workers; a form or engine with no stored trial gives no estimate and says which
+TEST(RunEstimate, EachTrialAtThePaceOfItsFormAndEngine) {
+  std::vector<PlannedTrial> trials(30);
+  for (std::size_t i = 0; i < trials.size(); ++i)
+    trials[i].form = i < 20 ? 2 : 5;
+  const std::vector<TrialPace> paces{
+      {2, "ode", 0.25, 100}, {5, "ode", 0.8, 40}, {5, "mujoco", 2.0, 3}};
+  const RunEstimate e = estimate_run(trials, paces, 2);
+  ASSERT_TRUE(e.seconds.has_value());
+  EXPECT_DOUBLE_EQ(*e.seconds, (20 * 0.25 + 10 * 0.8) / 2);
+  EXPECT_NE(e.basis.find("from 140 stored trials"), std::string::npos) << e.basis;
+  trials[0].engine = "mujoco";
+  trials[1].form = 3;
+  const RunEstimate none = estimate_run(trials, paces, 2);
+  EXPECT_FALSE(none.seconds.has_value());
+  EXPECT_NE(none.basis.find("no stored trial of a 2-finger grasp on mujoco"), std::string::npos)
+      << none.basis;
+  trials[0].engine = "ode";
+  EXPECT_NE(estimate_run(trials, paces, 2).basis.find("no stored trial of a 3-finger grasp on ode"),
+            std::string::npos);
+  EXPECT_EQ(format_duration(40.4), "40 s");
+  EXPECT_EQ(format_duration(250), "4 min 10 s");
+  EXPECT_EQ(format_duration(6660), "1 h 51 min");
 }
 
 TEST(Filter, MalformedConditionsAreRefusedByName) {

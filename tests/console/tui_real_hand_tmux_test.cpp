@@ -71,6 +71,8 @@ class RealHandConsole : public ::testing::Test {
     ASSERT_TRUE(t.wait_for_text("New campaign from a preset")) << t.screen();
     t.type((dir_ / "bench.toml").string());
     t.keys({"Enter"});
+    ASSERT_TRUE(t.wait_for_text("Run campaign ")) << t.screen();
+    t.keys({"r"});
   }
   // waits until the console's run has ended: the title says neither "running" nor "stopping"
   // (a q before that asks first, an r is refused)

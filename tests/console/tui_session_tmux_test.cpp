@@ -74,7 +74,12 @@ TEST_P(Session, AnOperatorsSessionFromNewCampaignToQuit) {
   t_->type("se");
   t_->keys({"Tab"});
   ASSERT_NO_FATAL_FAILURE(expect_screen("03-completed", {"session.toml_"}, {}, "F1Help"));
+  // Enter says what will run and how long it takes; r runs it
   t_->keys({"Enter"});
+  ASSERT_NO_FATAL_FAILURE(
+      expect_screen("03-confirm", {"Run campaign session: 10 trials?", "r: run it", "Esc: cancel"},
+                    {"running session"}, "F1Help"));
+  t_->keys({"r"});
   ASSERT_NO_FATAL_FAILURE(expect_screen(
       "04-running", {"running session", "Running campaign session: "}, {}, "F1Help", 30s));
   // stop it: said, then replaced by how it ended
