@@ -59,6 +59,19 @@ TEST(ApproachCli, TheThreeFingerGraspHoldsTheStick10mmAcross) {
   EXPECT_EQ(held, 4);
 }
 
+// The 5-finger adaptive grasp of the spray bottle 10 mm off: the squeeze stops before the
+// thumb, which every grasp spring pulls, saturates, so the bottle does not turn in the hand (with
+// the unbounded squeeze it turned to 90 deg and dropped here, and 11 deg at the other offsets).
+TEST(ApproachCli, TheFiveFingerAdaptiveGraspHoldsTheBottleUpright) {
+  for (const char* offset : {"--offset=10,0", "--offset=-20,0"}) {
+    const nlohmann::json j =
+        trial({"--object", "spray_bottle", "--form", "5", offset, "--seed", "1"});
+    SCOPED_TRACE(offset);
+    EXPECT_EQ(j["outcome"], "success") << j["failure_reason"];
+    EXPECT_LT(j["metrics"]["final_tilt_deg"].get<double>(), 5.0);
+  }
+}
+
 // An object of the catalogue beside the paper's two: the soda can from the top with 3 fingers,
 // grasped where the rule allows and held at 20 mm off.
 TEST(ApproachCli, TheSodaCanIsGraspedWhereTheRuleAllows) {
