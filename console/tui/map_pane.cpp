@@ -140,7 +140,7 @@ bool draw_no_map(Canvas& c, int top, const std::string& campaign, const MapsData
   } else if (!data.error.empty()) {
     c.put(top + 1, 1, fit(data.error, c.cols() - 2), Style{ColorPair::kBad, true});
   } else if (data.maps.empty()) {
-    c.put(top + 1, 1, "Campaign " + campaign + " has no finished trials yet.", kDimmed);
+    c.put(top + 1, 1, "Campaign " + campaign + " plans no trials.", kDimmed);
   } else {
     return false;
   }
@@ -249,6 +249,7 @@ std::string cursor_info(const Grid& g, int cx, int cy) {
   const auto it = g.cells.find({cx, cy});
   if (it == g.cells.end()) return info + "no trials";
   const MapCell& cell = *it->second;
+  if (classify(cell) == CellClass::kNotRun) return info + "not run yet";
   return info + fmt::format("adaptive {}/{}, non-adaptive {}/{}   Enter: its trials",
                             cell.adaptive_successes, cell.adaptive_attempts,
                             cell.non_adaptive_successes, cell.non_adaptive_attempts);
@@ -266,11 +267,15 @@ void MapPane::draw(Canvas& c, int top, int height) {
   const int cx = nearest(g.xs, cursor_x_mm_);
   const int cy = nearest(g.ys, cursor_y_mm_);
 
+  const bool none_run = std::all_of(m.cells.begin(), m.cells.end(), [](const MapCell& cell) {
+    return classify(cell) == CellClass::kNotRun;
+  });
   c.put(top, 1,
-        fit(fmt::format("{}: map {} of {}: {}, form {}, {}{}{}", app_.campaign(), map_ + 1,
+        fit(fmt::format("{}: map {} of {}: {}, form {}, {}{}{}{}", app_.campaign(), map_ + 1,
                         data->maps.size(), m.object, m.form, m.approach,
                         m.params_label.empty() ? "" : ", " + m.params_label,
-                        m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : ""),
+                        m.step_mm > 0 ? fmt::format(", step {:g} mm", m.step_mm) : "",
+                        none_run ? " (no finished trials yet)" : ""),
             c.cols() - 2),
         kHeading);
   draw_legend(c, top + 1);

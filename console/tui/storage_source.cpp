@@ -72,8 +72,9 @@ std::vector<SuccessMap> StorageSource::maps(const std::string& campaign) {
   const TrialStore store(db());
   const graspctl::CampaignInfo info = store.require_campaign(campaign);
   std::vector<SuccessMap> out;
+  // every planned cell, finished or not: the maps and their axes are the plan's from its start,
+  // so that nothing moves under the operator as trials come in
   for (const graspctl::MapCell& cell : store.success_map(info.id)) {
-    if (cell.adaptive.done() + cell.non_adaptive.done() == 0) continue;
     auto it = std::find_if(out.begin(), out.end(), [&](const SuccessMap& m) {
       return m.object == cell.setting.object && m.form == cell.setting.form &&
              m.approach == cell.setting.approach && m.params == cell.setting.params;

@@ -409,7 +409,7 @@ TEST_P(Operator, LayoutsFitTheScreen) {
 
 // a campaign that runs from -10 to +10 mm: the map's first cells are at -10 mm
 const GlueStickCampaign kRow{
-    .name = "row", .label = "five offsets", .x_min_mm = -10, .x_max_mm = 10};
+    .name = "row", .label = "five offsets", .repetitions = 3, .x_min_mm = -10, .x_max_mm = 10};
 
 TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
   TempDir dir;
@@ -425,8 +425,15 @@ TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
   ASSERT_TRUE(t.wait_for_text("Run campaign ")) << t.screen();
   t.keys({"r"});
   ASSERT_TRUE(t.wait_for_text("running row", 30s)) << t.screen();
-  // the map opened while the first trials come in; the cursor ends on 0 mm once it has trials
+  // the map opened while the first trials come in is the plan's: its axes run from -10 to +10 mm
+  // before the last cells have run, and the cursor ends on 0 mm once it has trials
   t.keys({"3"});
+  ASSERT_TRUE(t.wait_for([](const std::string& s) {
+    return s.find("running row") != std::string::npos &&
+           s.find("row: map 1 of 1") != std::string::npos;
+  })) << t.screen();
+  EXPECT_TRUE(std::regex_search(t.last_screen(), std::regex(R"(\n +-10 +\+10\s)")))
+      << t.last_screen();
   ASSERT_TRUE(t.wait_for_text("Campaign row finished", 120s)) << t.screen();
   ASSERT_TRUE(t.wait_for_text("cursor x +0 mm, y +0 mm: adaptive ")) << t.screen();
 }

@@ -138,7 +138,7 @@ TEST_F(RealHandConsole, EmergencyStopEndsTheTrialAsAnErrorFromTwoScreens) {
   // the first trial waits for its object; the operator looks at the map pane and stops the hand
   ASSERT_TRUE(t.wait_for_text("PLACE THE OBJECT", 30s)) << t.screen();
   t.keys({"3"});
-  ASSERT_TRUE(t.wait_for_text("has no finished trials yet")) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("(no finished trials yet)")) << t.screen();
   t.keys({"F12"});
   ASSERT_TRUE(t.wait_for_text("EMERGENCY STOP (F12)")) << t.screen();
   // the banner is red (white on red: 41)
