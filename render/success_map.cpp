@@ -17,6 +17,7 @@ constexpr double kMm = 1e3;  // metres to millimetres, at the picture's edge onl
 constexpr Color kGreen{0.13f, 0.62f, 0.22f, 1};
 constexpr Color kRed{0.86f, 0.12f, 0.10f, 1};
 constexpr Color kBlue{0.16f, 0.38f, 0.85f, 1};
+constexpr Color kNeitherGrey{0.88f, 0.88f, 0.88f, 1};  // lighter than the footprints
 constexpr Color kFootprint{0.55f, 0.55f, 0.55f, 0.75f};
 constexpr Color kOutline{0.05f, 0.05f, 0.05f, 1};
 
@@ -140,7 +141,7 @@ void draw_map_body(Canvas& canvas, const MapLayout& layout, const SuccessMap& ma
   const double half = map.step * kMm / 2;
   for (const MapCell& c : map.cells) {
     const CellClass k = classify(c);
-    if (k == CellClass::kNeither) continue;
+    if (k == CellClass::kNotRun) continue;
     const Eigen::Vector2d lo = axes.to_pixel(c.offset.x() * kMm - half, c.offset.y() * kMm - half);
     const Eigen::Vector2d hi = axes.to_pixel(c.offset.x() * kMm + half, c.offset.y() * kMm + half);
     canvas.fill_rect({lo.x(), hi.y(), hi.x() - lo.x(), lo.y() - hi.y()},
@@ -186,6 +187,8 @@ std::vector<LegendEntry> map_legend(const SuccessMap& map) {
       {n.both + " succeed", kGreen, LegendEntry::Kind::kSwatch},
       {"only " + n.first + " succeeds", kRed, LegendEntry::Kind::kSwatch},
       {"only " + n.second + " succeeds", kBlue, LegendEntry::Kind::kSwatch},
+      {"neither succeeds", kNeitherGrey, LegendEntry::Kind::kSwatch},
+      {"not run", palette::kWhite, LegendEntry::Kind::kSwatch},
       {"expected object", kOutline, LegendEntry::Kind::kOutline}};
   if (!map.links.empty())
     out.push_back({"fingers (open)", kOutline.with_alpha(0.6f), LegendEntry::Kind::kOutline});
@@ -195,6 +198,7 @@ std::vector<LegendEntry> map_legend(const SuccessMap& map) {
 }
 
 CellClass classify(const MapCell& cell) noexcept {
+  if (cell.adaptive_attempts + cell.non_adaptive_attempts == 0) return CellClass::kNotRun;
   const bool a = cell.adaptive_successes > 0;
   const bool n = cell.non_adaptive_successes > 0;
   if (a && n) return CellClass::kBoth;
@@ -214,6 +218,8 @@ float cell_opacity(const MapCell& cell) noexcept {
     case CellClass::kNonAdaptiveOnly:
       return static_cast<float>(rn);
     case CellClass::kNeither:
+      return 1.0f;  // every trial there failed: said outright, not faded
+    case CellClass::kNotRun:
       break;
   }
   return 0.0f;
@@ -228,6 +234,8 @@ Color cell_color(CellClass c) noexcept {
     case CellClass::kNonAdaptiveOnly:
       return kBlue;
     case CellClass::kNeither:
+      return kNeitherGrey;
+    case CellClass::kNotRun:
       break;
   }
   return palette::kWhite;

@@ -31,15 +31,17 @@ struct MapCell {
   int non_adaptive_attempts = 0;
 };
 
-//! Which strategies succeeded in a cell (at least once).
-enum class CellClass { kNeither, kBoth, kAdaptiveOnly, kNonAdaptiveOnly };
+//! Which strategies succeeded in a cell (at least once); kNotRun: no trial finished there.
+enum class CellClass { kNeither, kBoth, kAdaptiveOnly, kNonAdaptiveOnly, kNotRun };
 
-//! The class of a cell: both (green), only adaptive (red), only non-adaptive (blue), neither.
+//! The class of a cell: both (green), only adaptive (red), only non-adaptive (blue), neither
+//! (grey), not run (white: left blank). The console's map uses the same colours.
 CellClass classify(const MapCell& cell) noexcept;
 //! The opacity of a cell, 0 to 1: the success rate of what its colour says. Both: the smaller of
 //! the two rates; only adaptive: the adaptive rate; only non-adaptive: the non-adaptive rate.
 float cell_opacity(const MapCell& cell) noexcept;
-//! The colour of a class at full opacity (kNeither: white).
+//! The colour of a class at full opacity (kNeither: a light grey, drawn opaque; kNotRun:
+//! white).
 Color cell_color(CellClass c) noexcept;
 
 //! The expected object's outline seen from above, centred on the expected position.

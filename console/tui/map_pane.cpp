@@ -416,7 +416,10 @@ std::vector<KeyHint> MapPane::help() const {
           {"p", "write the map shown as PNG (the picture of graspctl export map)"},
           {"e",
            "write the grasp quality of the map's setting against the offset as PNG (the "
-           "picture of graspctl export quality)"}};
+           "picture of graspctl export quality)"},
+          {"colours",
+           "green █ both, red A only adaptive, blue N only non-adaptive, · neither, "
+           "blank not run (the PNG's)"}};
 }
 
 }  // namespace graspctl::tui

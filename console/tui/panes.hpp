@@ -22,7 +22,7 @@ enum class CellClass {
   kNotRun,           //!< no trial finished there yet
   kNeither,          //!< trials ran, neither strategy reached a 50% success rate
   kBoth,             //!< both strategies succeed (green)
-  kAdaptiveOnly,     //!< only the adaptive strategy succeeds (magenta, A)
+  kAdaptiveOnly,     //!< only the adaptive strategy succeeds (red, A, as in the PNG)
   kNonAdaptiveOnly,  //!< only the non-adaptive one succeeds (blue, N)
 };
 //! A strategy succeeds in a cell when at least half of its trials there succeed (the rule of the

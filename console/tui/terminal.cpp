@@ -87,7 +87,7 @@ Terminal::Terminal() {
     pair(ColorPair::kWarn, COLOR_YELLOW, -1);
     pair(ColorPair::kInfo, COLOR_CYAN, -1);
     pair(ColorPair::kCellBoth, COLOR_GREEN, -1);
-    pair(ColorPair::kCellAdaptive, COLOR_MAGENTA, -1);
+    pair(ColorPair::kCellAdaptive, COLOR_RED, -1);
     pair(ColorPair::kCellNonAdaptive, COLOR_BLUE, -1);
     pair(ColorPair::kCellNone, COLOR_WHITE, -1);
     pair(ColorPair::kAlert, COLOR_WHITE, COLOR_RED);

@@ -50,8 +50,9 @@ struct Key {
 
 //! The colour pairs the console uses; Terminal defines them, Canvas implementations map styles to
 //! them. One meaning per colour: green success, red failure, error and alarm, yellow work that
-//! runs, cyan the bars of the live view; the map's classes have colours of their own (green,
-//! magenta, blue) and shapes too, so that nothing is told by colour alone.
+//! runs, cyan the bars of the live view; the map's classes have the PNG maps' colours (green both,
+//! red only adaptive, blue only non-adaptive, the paper's legend) and shapes too, so that nothing
+//! is told by colour alone.
 enum class ColorPair : short {
   kDefault = 0,
   kHeader = 1,       //!< title bar and key names in the key bar
@@ -62,7 +63,7 @@ enum class ColorPair : short {
   kWarn,             //!< work running, yellow
   kInfo,             //!< cyan
   kCellBoth,         //!< map cell where both strategies succeed: green
-  kCellAdaptive,     //!< map cell where only the adaptive strategy succeeds: magenta
+  kCellAdaptive,     //!< map cell where only the adaptive strategy succeeds: red, as in the PNG
   kCellNonAdaptive,  //!< map cell where only the non-adaptive strategy succeeds: blue
   kCellNone,         //!< map cell where neither succeeds
   kAlert,            //!< dialogs and the emergency stop

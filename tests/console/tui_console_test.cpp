@@ -161,11 +161,11 @@ TEST_F(ConsoleTest, MapShowsColouredCellsAndOpensTheTrialsOfACell) {
   EXPECT_EQ(count(plain, "AAAAAAAA"), 12 * 4) << plain;
   EXPECT_EQ(count(plain, "········"), 4 * 4) << plain;
   const std::string sgr = t.screen(true);
-  // green (32) in front of the blocks, magenta (35) in front of the A cells
+  // green (32) in front of the blocks, red (31) in front of the A cells: the PNG's colours
   const std::regex green("\x1b\\[[0-9;]*32m[^\x1b]*██");
-  const std::regex magenta("\x1b\\[[0-9;]*35m[^\x1b]*AA");
+  const std::regex red("\x1b\\[[0-9;]*31m[^\x1b]*AA");
   EXPECT_TRUE(std::regex_search(sgr, green)) << sgr;
-  EXPECT_TRUE(std::regex_search(sgr, magenta)) << sgr;
+  EXPECT_TRUE(std::regex_search(sgr, red)) << sgr;
   // to x = +10 mm, y = 0: only the adaptive strategy succeeds there
   t.keys({"Right", "Right"});
   ASSERT_TRUE(t.wait_for_text("cursor x +10 mm, y +0 mm: adaptive 1/1, non-adaptive 0/1"))
@@ -367,9 +367,9 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   ASSERT_TRUE(
       t.wait_for_all({"map 1 of 1: glue_stick, form 2, top", "cursor x +0 mm, y +0 mm: adaptive "}))
       << t.screen();
-  // the one cell is drawn in a cell colour (green, magenta, blue or the dim neither)
+  // the one cell is drawn in a cell colour (green, red, blue or the dim neither)
   const std::regex cell(
-      "\x1b\\[[0-9;]*3[2457]m(\x1b\\[[0-9;]*m)*[^\x1b]*(██|▓▓|▒▒|AA|aa|NN|nn|··)");
+      "\x1b\\[[0-9;]*3[1247]m(\x1b\\[[0-9;]*m)*[^\x1b]*(██|▓▓|▒▒|AA|aa|NN|nn|··)");
   const std::string sgr = t.screen(true);
   EXPECT_TRUE(std::regex_search(sgr, cell)) << sgr;
   t.keys({"q"});

@@ -380,9 +380,9 @@ TEST_P(Operator, LayoutsFitTheScreen) {
     cursor += "█";
   cursor += "]";
   EXPECT_NE(t->last_screen().find(blocks + cursor + blocks), std::string::npos) << t->last_screen();
-  // adaptive-only cells by their letter, in magenta: red is for failures
+  // adaptive-only cells by their letter, in red, the PNG's colour for them
   EXPECT_NE(t->last_screen().find("AAAAAA"), std::string::npos) << t->last_screen();
-  EXPECT_FALSE(std::regex_search(t->screen(true), std::regex("\x1b\\[[0-9;]*31m[^\x1b]*A")))
+  EXPECT_TRUE(std::regex_search(t->screen(true), std::regex("\x1b\\[[0-9;]*31m[^\x1b]*A")))
       << t->screen(true);
   // a small terminal: F12 and q stay in the key bar; the help scrolls
   t->resize(60, 15);

@@ -124,9 +124,7 @@ TEST(ExportMap, KnownCellsHaveTheirColourAndOpacity) {
   expect_cell(image, map, -10, 10, CellClass::kAdaptiveOnly, 1.0f);
   expect_cell(image, map, 10, 10, CellClass::kAdaptiveOnly, 0.5f);
   expect_cell(image, map, -10, -10, CellClass::kNonAdaptiveOnly, 0.5f);
-  const Eigen::Vector2d p = render::map_pixel(map, 900, 900, {0.010, -0.010});
-  EXPECT_EQ(image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y())),
-            (render::Rgba8{255, 255, 255, 255}));
+  expect_cell(image, map, 10, -10, CellClass::kNeither, 1.0f);  // grey, not the white of not run
   // the title band holds text
   int dark = 0;
   for (int y = 0; y < 35; ++y) {
@@ -282,12 +280,8 @@ TEST(ExportEngines, CellsSayWhichEngineSucceeded) {
   expect_cell(image, map, 10, 10, CellClass::kBoth, 0.5f);
   expect_cell(image, map, 5, -5, CellClass::kAdaptiveOnly, 1.0f);       // only ODE: red
   expect_cell(image, map, 10, -10, CellClass::kNonAdaptiveOnly, 1.0f);  // only MuJoCo: blue
-  for (const Eigen::Vector2d& white :
-       {Eigen::Vector2d(-0.010, -0.010), Eigen::Vector2d(0.010, 0.005)}) {
-    const Eigen::Vector2d p = render::map_pixel(map, 900, 900, white);
-    EXPECT_EQ(image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y())),
-              (render::Rgba8{255, 255, 255, 255}));
-  }
+  // neither engine succeeds: grey, not the white of a cell not run
+  expect_cell(image, map, -10, -10, CellClass::kNeither, 1.0f);
   // the same database, the same bytes
   const auto again =
       run_graspctl({"export", "engines", "--db", db, "--campaign", "twin", "--strategy", "adaptive",

@@ -67,10 +67,12 @@ void expect_cell(const Image& image, const SuccessMap& map, int i, int j, CellCl
 
 TEST(SuccessMap, ClassesAndOpacityFollowTheTallies) {
   MapCell c;
+  EXPECT_EQ(classify(c), CellClass::kNotRun);
+  EXPECT_EQ(cell_opacity(c), 0.0f);
   c.adaptive_attempts = 10;
   c.non_adaptive_attempts = 10;
   EXPECT_EQ(classify(c), CellClass::kNeither);
-  EXPECT_EQ(cell_opacity(c), 0.0f);
+  EXPECT_EQ(cell_opacity(c), 1.0f);
   c.adaptive_successes = 7;
   EXPECT_EQ(classify(c), CellClass::kAdaptiveOnly);
   EXPECT_FLOAT_EQ(cell_opacity(c), 0.7f);
@@ -97,10 +99,8 @@ TEST(SuccessMap, PixelsAtKnownCellCentres) {
   expect_cell(image, map, -2, 2, CellClass::kBoth, 0.3f);
   expect_cell(image, map, 2, -9, CellClass::kNonAdaptiveOnly, 0.4f);
   expect_cell(image, map, 3, -3, CellClass::kBoth, 0.5f);
-  // outside 45 mm nothing succeeds: white
-  const Eigen::Vector2d p = map_pixel(map, 800, 800, {0.050, 0.050});
-  const Rgba8 w = image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y()));
-  EXPECT_EQ(w, (Rgba8{255, 255, 255, 255}));
+  // outside 45 mm nothing succeeds: grey, told apart from the white of a cell not run
+  expect_cell(image, map, 10, 10, CellClass::kNeither, 1.0f);
 }
 
 TEST(SuccessMap, RandomTalliesLandAtTheirCells) {
@@ -274,16 +274,26 @@ TEST(SuccessMap, PanelShowsEveryMapSideBySide) {
 }
 
 TEST(SuccessMap, SeriesNamesLabelTheLegend) {
-  const std::vector<std::string> strategies{"both strategies succeed",    "only adaptive succeeds",
-                                            "only non-adaptive succeeds", "expected object",
-                                            "fingertip footprints",       "planned trajectories"};
+  const std::vector<std::string> strategies{"both strategies succeed",
+                                            "only adaptive succeeds",
+                                            "only non-adaptive succeeds",
+                                            "neither succeeds",
+                                            "not run",
+                                            "expected object",
+                                            "fingertip footprints",
+                                            "planned trajectories"};
   EXPECT_EQ(labels(map_legend(paper_like_map())), strategies);
   SuccessMap engines = paper_like_map();
   engines.series = {"ODE", "MuJoCo", "both engines"};
   const auto entries = map_legend(engines);
-  const std::vector<std::string> expected{"both engines succeed", "only ODE succeeds",
-                                          "only MuJoCo succeeds", "expected object",
-                                          "fingertip footprints", "planned trajectories"};
+  const std::vector<std::string> expected{"both engines succeed",
+                                          "only ODE succeeds",
+                                          "only MuJoCo succeeds",
+                                          "neither succeeds",
+                                          "not run",
+                                          "expected object",
+                                          "fingertip footprints",
+                                          "planned trajectories"};
   EXPECT_EQ(labels(entries), expected);
   // the swatches keep the cells' colours: green, red for the first series, blue for the second
   const auto same = [](Color a, Color b) { return a.r == b.r && a.g == b.g && a.b == b.b; };
@@ -303,15 +313,17 @@ TEST(SuccessMap, EnginesCellsAtTheirPixels) {
   cell_at(map, 6, 6).adaptive_successes = 7;   // only ODE, 70%
   cell_at(map, 2, -9).adaptive_successes = 0;  // only MuJoCo, 40%
   cell_at(map, 2, -9).non_adaptive_successes = 4;
-  cell_at(map, -2, 2).non_adaptive_successes = 3;  // both, min(100%, 30%)
-  cell_at(map, -8, -8).adaptive_successes = 0;     // neither: white
+  cell_at(map, -2, 2).non_adaptive_successes = 3;                           // both, min(100%, 30%)
+  cell_at(map, -8, -8).adaptive_successes = 0;                              // neither: grey
+  cell_at(map, -6, -8) = MapCell{cell_at(map, -6, -8).offset, 0, 0, 0, 0};  // not run: white
   const Image image = render_success_map(map, 900, 800);
   expect_cell(image, map, -2, -2, CellClass::kBoth, 1.0f);
   expect_cell(image, map, 7, 6, CellClass::kAdaptiveOnly, 1.0f);
   expect_cell(image, map, 6, 6, CellClass::kAdaptiveOnly, 0.7f);
   expect_cell(image, map, 2, -9, CellClass::kNonAdaptiveOnly, 0.4f);
   expect_cell(image, map, -2, 2, CellClass::kBoth, 0.3f);
-  const Eigen::Vector2d p = map_pixel(map, 900, 800, {-8 * kStep, -8 * kStep});
+  expect_cell(image, map, -8, -8, CellClass::kNeither, 1.0f);
+  const Eigen::Vector2d p = map_pixel(map, 900, 800, {-6 * kStep, -8 * kStep});
   EXPECT_EQ(image.pixel(static_cast<int>(p.x()), static_cast<int>(p.y())),
             (Rgba8{255, 255, 255, 255}));
 }
