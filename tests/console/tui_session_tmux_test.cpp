@@ -42,7 +42,21 @@ class Session : public ::testing::TestWithParam<std::pair<int, int>> {
   void expect_screen(const std::string& name, const std::vector<std::string>& present,
                      const std::vector<std::string>& absent, const std::string& keys,
                      std::chrono::milliseconds deadline = 20s) {
-    ASSERT_TRUE(t_->wait_for_all(present, absent, deadline)) << name << ":\n" << t_->screen();
+    // the key bar is the last line drawn: waiting for it too keeps a capture taken halfway
+    // through a redraw (the new pane above, the old pane's keys below) from being judged
+    ASSERT_TRUE(t_->wait_for(
+        [&](const std::string& s) {
+          const std::vector<std::string> l = lines_of(s);
+          if (l.empty() || l.back().rfind(keys, 0) != 0) return false;
+          for (const std::string& p : present)
+            if (s.find(p) == std::string::npos) return false;
+          for (const std::string& a : absent)
+            if (s.find(a) != std::string::npos) return false;
+          return true;
+        },
+        deadline))
+        << name << ":\n"
+        << t_->screen();
     const std::vector<std::string> l = lines_of(t_->last_screen());
     ASSERT_EQ(static_cast<int>(l.size()), GetParam().second) << t_->last_screen();
     EXPECT_NE(l.front().find("1 Campaigns   2 Live   3 Map   4 Query"), std::string::npos)
