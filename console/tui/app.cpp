@@ -96,7 +96,7 @@ void App::sync_run() {
       if (!p->campaign.empty() && !single) failures_[p->campaign] = p->error;
       message(fmt::format("{} failed: {}", run_label(*p), p->error), true);
     } else if (single) {
-      message(fmt::format("Single trial {}.", p->stopped ? "stopped" : "finished"));
+      message(fmt::format("Single trial {} (not stored).", p->stopped ? "stopped" : "finished"));
     } else {
       failures_.erase(p->campaign);
       message(fmt::format("{} {}: {} of {} trials stored.", run_label(*p),
@@ -536,8 +536,12 @@ void App::draw_title(Canvas& c) {
   std::string running;
   if (runner_->running()) {
     const auto p = runner_->progress.get();
-    running = fmt::format("{} {} {}/{} stored", runner_->stopping() ? "stopping" : "running",
-                          p->campaign, p->done, p->total);
+    // a single trial is not stored (docs/console.md, Live): no count of stored trials for it
+    running = p->campaign == "single trial"
+                  ? fmt::format("{} single trial (not stored)",
+                                runner_->stopping() ? "stopping" : "running")
+                  : fmt::format("{} {} {}/{} stored", runner_->stopping() ? "stopping" : "running",
+                                p->campaign, p->done, p->total);
   }
   const std::string who = operator_.empty() ? "" : "operator " + operator_;
   const auto join = [](std::initializer_list<std::string> parts) {

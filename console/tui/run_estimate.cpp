@@ -52,8 +52,10 @@ RunEstimate estimate_run(const std::vector<PlannedTrial>& trials,
   double total = 0.0;
   int known = 0;
   std::vector<std::string> used;
-  for (const auto& [key, count] : planned) {
-    const auto pace = std::find_if(paces.begin(), paces.end(), [&](const TrialPace& p) {
+  for (const auto& entry : planned) {
+    const PaceKey& key = entry.first;
+    const int count = entry.second;
+    const auto pace = std::find_if(paces.begin(), paces.end(), [&key](const TrialPace& p) {
       return p.form == key.first && p.engine == key.second && p.trials > 0;
     });
     if (pace == paces.end()) {

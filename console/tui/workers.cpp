@@ -161,8 +161,11 @@ bool RunWorker::start(const RunRequest& request, const std::string& operator_nam
     last.finished = true;
     last.stopped = stop_.load();
     guide_.reset();  // no request is pending once the run has ended
-    log_.write(fmt::format("{}: run ended, {} of {} stored{}{}", request.describe(), last.done,
-                           last.total, last.stopped ? ", stopped by the operator" : "",
+    const std::string stored = request.single
+                                   ? std::string("not stored")
+                                   : fmt::format("{} of {} stored", last.done, last.total);
+    log_.write(fmt::format("{}: run ended, {}{}{}", request.describe(), stored,
+                           last.stopped ? ", stopped by the operator" : "",
                            last.error.empty() ? "" : ", error: " + last.error));
     progress.publish(last);
     running_ = false;

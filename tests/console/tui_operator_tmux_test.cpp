@@ -217,10 +217,16 @@ TEST_P(Operator, TheStatusLineTellsTheStateAsItIsNow) {
   t->keys({"t"});
   ASSERT_TRUE(t->wait_for_text("Trial (")) << t->screen();
   t->keys({"Enter"});
-  ASSERT_TRUE(t->wait_for_text("Single trial running")) << t->screen();
-  t->keys({"s"});
-  ASSERT_TRUE(t->wait_for_all({"Single trial stopped."}, {"after the trials in progress"}, 30s))
+  // not stored, and said so: the title holds no count of stored trials for it
+  ASSERT_TRUE(t->wait_for_all({"Single trial running", "running single trial (not stored)"}))
       << t->screen();
+  EXPECT_EQ(t->last_screen().find("0/1 stored"), std::string::npos) << t->last_screen();
+  t->keys({"s"});
+  ASSERT_TRUE(t->wait_for_all({"Single trial stopped (not stored)."},
+                              {"after the trials in progress"}, 30s))
+      << t->screen();
+  EXPECT_NE(read_file(log()).find("single trial: run ended, not stored"), std::string::npos)
+      << read_file(log());
 }
 
 TEST_P(Operator, NewOffersPresetsAndFilesCompletesAndOffersARevision) {
@@ -355,7 +361,7 @@ TEST_P(Operator, QueryPaneIsMadeForTriage) {
   ASSERT_TRUE(t->wait_for_all({"glue_stick 2 top adaptive 0,0 3_"}, {"expected", "catalogue"}))
       << t->screen();
   t->keys({"Enter"});
-  ASSERT_TRUE(t->wait_for_text("Single trial finished.", 60s)) << t->screen();
+  ASSERT_TRUE(t->wait_for_text("Single trial finished (not stored).", 60s)) << t->screen();
   t->keys({"t"});
   ASSERT_TRUE(t->wait_for_text("glue_stick 2 top adaptive 0,0 3_")) << t->screen();
 }
