@@ -97,13 +97,22 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     config.operator_name = opts->operator_name;
     config.read_only = read_only;
     config.export_dir = dir;
+    int signal = 0;
+    std::string report;
     {
       // the terminal outlives the app: its workers end (and the log says so) before curses does
       tui::Terminal terminal;
       tui::App console(std::move(config), log);
       console.run(terminal);
+      signal = console.ended_by_signal();
+      if (signal != 0) report = console.signal_report();
     }
-    ctx.status = kExitOk;
+    // once curses has given the screen back: a signal's end is said, and reported as shells do
+    if (signal != 0) {
+      fmt::print(stderr, "{}\n", report);
+      log.write(report);
+    }
+    ctx.status = signal != 0 ? 128 + signal : kExitOk;
   });
 }
 

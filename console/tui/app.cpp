@@ -7,6 +7,7 @@
 #include <climits>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <cwchar>
 #include <initializer_list>
 #include <sstream>
@@ -205,10 +206,24 @@ void App::ask_quit() {
 }
 
 void App::on_signal(int sig) {
+  ended_by_signal_ = sig;
   log_.write(
       fmt::format("signal {} received: stopping after the trials in progress and ending", sig));
   runner_->abandon();
   mode_ = Mode::kQuitting;
+}
+
+std::string App::signal_report() const {
+  const auto p = runner_->progress.get();
+  std::string work = "nothing was running";
+  if (p->campaign == "single trial") {
+    work = "the single trial was stopped (not stored)";
+  } else if (!p->campaign.empty()) {
+    work = fmt::format("campaign {}: {} of {} trials stored{}", p->campaign, p->done, p->total,
+                       p->done < p->total ? "; run it again to resume" : "");
+  }
+  return fmt::format("graspctl: the console ended by signal {} ({}); {}", ended_by_signal_,
+                     strsignal(ended_by_signal_), work);
 }
 
 void App::emergency_stop() {

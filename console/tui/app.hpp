@@ -106,6 +106,10 @@ class App {
   void handle(const Key& key);
   //! A termination signal arrived: stop the work after the trials in progress, then end.
   void on_signal(int sig);
+  //! The signal that ended the console (0: it was quit), once run() has returned.
+  int ended_by_signal() const noexcept { return ended_by_signal_; }
+  //! What to print when a signal ended it: the signal and what became of the work that ran.
+  std::string signal_report() const;
   //! The emergency stop (F12, in every mode): the running real-hand trial stops the hand in its
   //! next control cycle and ends as an error "emergency_stop", other work stops as a stop would;
   //! a red banner stays until the operator acknowledges it (Enter).
@@ -184,6 +188,7 @@ class App {
   std::vector<std::unique_ptr<Pane>> panes_;
   PaneId current_ = kCampaigns;
   Mode mode_ = Mode::kNormal;
+  int ended_by_signal_ = 0;
   std::string campaign_;
   std::string message_;
   bool message_error_ = false;

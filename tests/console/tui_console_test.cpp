@@ -263,7 +263,12 @@ TEST_F(ConsoleTest, CtrlCEndsTheConsoleCleanly) {
   TmuxConsole t(dir_.path(), 100, 30, wrapped());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   t.keys({"C-c"});
-  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=0"));
+  // exit 130 as shells report an interrupt, and a line that says so once the screen is back
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=130"));
+  EXPECT_NE(t.last_screen().find("graspctl: the console ended by signal 2 (Interrupt); nothing "
+                                 "was running"),
+            std::string::npos)
+      << t.last_screen();
   EXPECT_NE(read_file(log()).find("signal 2 received"), std::string::npos) << read_file(log());
 }
 
@@ -271,7 +276,9 @@ TEST_F(ConsoleTest, SigtermEndsTheConsoleCleanly) {
   TmuxConsole t(dir_.path(), 100, 30, wrapped());
   ASSERT_TRUE(t.wait_for_text("fig5-mini")) << t.screen();
   ASSERT_NO_FATAL_FAILURE(signal_console(SIGTERM));
-  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=0"));
+  ASSERT_NO_FATAL_FAILURE(expect_ended_and_restored(t, "EXIT=143"));
+  EXPECT_NE(t.last_screen().find("ended by signal 15 (Terminated)"), std::string::npos)
+      << t.last_screen();
 }
 
 TEST_F(ConsoleTest, CrashRestoresTheTerminalAndStillDiesOfTheSignal) {
@@ -374,6 +381,24 @@ TEST_F(ConsoleRun, CampaignStartedFromTheConsoleProgressesAndFillsTheMap) {
   EXPECT_TRUE(std::regex_search(sgr, cell)) << sgr;
   t.keys({"q"});
   ASSERT_TRUE(t.wait_for_end()) << t.screen();
+}
+
+// Ctrl-C while a campaign runs: it stops after the trials in progress, and once the screen is
+// back the shell sees exit 130 and a line that says what was stored
+TEST_F(ConsoleRun, CtrlCDuringARunSaysWhatWasStoredAndExits130) {
+  TmuxConsole t(dir_.path(), 200, 32, "trap : INT; " + console() + "; echo EXIT=$?; sleep 600");
+  ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();
+  t.keys({"n"});
+  t.type(long_campaign_file().string());
+  t.keys({"Enter"});
+  ASSERT_TRUE(t.wait_for_text("Run campaign long: ")) << t.screen();
+  t.keys({"r"});
+  ASSERT_TRUE(t.wait_for_text("running long")) << t.screen();
+  t.keys({"C-c"});
+  ASSERT_TRUE(t.wait_for_all({"EXIT=130", "ended by signal 2 (Interrupt); campaign long: ",
+                              "trials stored; run it again to resume"},
+                             {}, std::chrono::seconds(120)))
+      << t.screen();
 }
 
 TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
