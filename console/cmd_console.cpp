@@ -96,6 +96,10 @@ void add_console_commands(CLI::App& app, CliContext& ctx) {
     config.poll = std::chrono::milliseconds(opts->poll_ms);
     config.operator_name = opts->operator_name;
     config.read_only = read_only;
+    if (opts->log.empty() && log_path.parent_path() != dir) {
+      config.log_elsewhere = fmt::format("{} (the database's folder {} is not writable)",
+                                         log_path.string(), dir.string());
+    }
     config.export_dir = dir;
     int signal = 0;
     std::string report;

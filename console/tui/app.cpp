@@ -39,11 +39,14 @@ App::App(AppConfig config, Log& log)
   panes_.push_back(std::make_unique<LivePane>(*this));
   panes_.push_back(std::make_unique<MapPane>(*this));
   panes_.push_back(std::make_unique<QueryPane>(*this));
+  const std::string log_note =
+      config_.log_elsewhere.empty() ? "" : " The log is " + config_.log_elsewhere + ".";
   if (!config_.read_only.empty()) {
     message("Read-only database: " + config_.read_only +
-                ". Running and creating campaigns (r, n) "
-                "is disabled.",
+                ". Running and creating campaigns (r, n) is disabled." + log_note,
             true);
+  } else if (!log_note.empty()) {
+    message(log_note.substr(1));
   }
 }
 

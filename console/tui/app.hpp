@@ -86,6 +86,9 @@ struct AppConfig {
   std::string operator_name;
   //! why the database cannot be written (empty: it can): the keys that write are disabled
   std::string read_only;
+  //! where the log went when it could not go beside the database (empty: beside it), said at
+  //! start-up
+  std::string log_elsewhere;
   //! how long a message that is not an error stays on the status line (errors stay until they
   //! are replaced or Esc clears them)
   std::chrono::milliseconds message_life{8000};

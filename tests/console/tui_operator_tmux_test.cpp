@@ -417,6 +417,34 @@ TEST_P(Operator, LayoutsFitTheScreen) {
 const GlueStickCampaign kRow{
     .name = "row", .label = "five offsets", .repetitions = 3, .x_min_mm = -10, .x_max_mm = 10};
 
+// a database in a folder the console may not write: the log goes to the temporary folder, and
+// the start-up message says where
+TEST(OperatorLog, ALogThatCannotGoBesideTheDatabaseSaysWhereItWent) {
+  TempDir dir;
+  const auto ro = dir / "archive";
+  const auto tmp = dir / "tmp";
+  std::filesystem::create_directory(ro);
+  std::filesystem::create_directory(tmp);
+  write_fixture_db(ro / "trials.db");
+  chmod((ro / "trials.db").c_str(), 0444);
+  chmod(ro.c_str(), 0555);
+  chmod(tmp.c_str(), 0777);
+  chmod(dir.path().c_str(), 0755);
+  const std::string as =
+      geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+  TmuxConsole t(
+      dir.path(), 200, 30,
+      "cd '" + dir.path().string() + "' && TMPDIR='" + tmp.string() + "' " + as +
+          graspctl_command({"console", "--db", (ro / "trials.db").string(), "--poll-ms", "100"}));
+  // (the message wraps: its parts are looked for one by one)
+  ASSERT_TRUE(t.wait_for_all(
+      {"fig5-mini", "The log is", "tmp/graspctl-console.log (the database's", "is not writable)."}))
+      << t.screen();
+  EXPECT_TRUE(std::filesystem::exists(tmp / "graspctl-console.log"));
+  t.keys({"q"});
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
+}
+
 TEST(OperatorMap, TheCursorStartsAtZeroOffsetOnAPartlyRunCampaign) {
   TempDir dir;
   std::ofstream(dir / "row.toml") << campaign_file_text(kRow);
