@@ -389,9 +389,12 @@ void App::handle(const Key& key) {
     current_ = static_cast<PaneId>((current_ + kPaneCount - 1) % kPaneCount);
   } else if (key.kind == K::kChar && key.ch >= U'1' && key.ch < U'1' + kPaneCount) {
     current_ = static_cast<PaneId>(key.ch - U'1');
-  } else if (key.is(U'q')) {
+  } else if (key.is(U'q') || key.kind == K::kF10) {
     ask_quit();
-  } else if (key.is(U'/') && pane(current_).filterable()) {
+  } else if (key.kind == K::kF6) {
+    pane(current_).handle(Key::character(U'o'));
+  } else if ((key.is(U'/') || key.kind == K::kF3 || key.kind == K::kF4) &&
+             pane(current_).filterable()) {
     Pane& p = pane(current_);
     // a new filter each time; Up recalls the earlier ones
     prompt(
@@ -716,10 +719,11 @@ std::vector<std::string> App::help_lines() const {
   const std::vector<KeyHint> global{
       {"F1, ?", "this help (Up/Down scroll, any other key closes it)"},
       {"Tab, Shift-Tab", "next, previous pane; 1-4 a pane directly"},
-      {"arrows, PgUp, PgDn", "move and scroll"},
+      {"arrows, PgUp, PgDn", "move and scroll (j, k: down, up in the lists)"},
       {"/", "a new filter for the pane (Enter applies, Esc cancels, Up: earlier ones)"},
       {"Ctrl-U, Ctrl-W", "in a prompt: delete the line, the last word; Tab completes"},
-      {"q", "quit (asks first while a campaign runs)"},
+      {"q, F10", "quit (asks first while a campaign runs)"},
+      {"F3, F4, F6", "as in htop: search and filter (as /), sort (as o in the query pane)"},
       {"F12", "EMERGENCY STOP: stops the hand at once (every screen, every dialog)"}};
   const std::vector<KeyHint> local = const_cast<App*>(this)->pane(current_).help();
   // one column for the keys of both lists, as wide as the widest key

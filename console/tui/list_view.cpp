@@ -21,6 +21,9 @@ void ListCursor::select(int index) noexcept {
 
 bool ListCursor::handle(const Key& key) noexcept {
   using K = Key::Kind;
+  // j and k as in vi, htop and k9s
+  if (key.is(U'j')) return handle(Key::of(K::kDown));
+  if (key.is(U'k')) return handle(Key::of(K::kUp));
   switch (key.kind) {
     case K::kUp:
       selected_ -= 1;

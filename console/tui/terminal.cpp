@@ -163,6 +163,14 @@ Key Terminal::read_key(int timeout_ms) noexcept {
         return Key::of(K::kDelete);
       case KEY_F(1):
         return Key::of(K::kF1);
+      case KEY_F(3):
+        return Key::of(K::kF3);
+      case KEY_F(4):
+        return Key::of(K::kF4);
+      case KEY_F(6):
+        return Key::of(K::kF6);
+      case KEY_F(10):
+        return Key::of(K::kF10);
       case KEY_F(12):
         return Key::of(K::kF12);
       case KEY_RESIZE:

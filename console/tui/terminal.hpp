@@ -35,6 +35,10 @@ struct Key {
     kHome,
     kEnd,
     kF1,
+    kF3,      //!< search, as in htop: a new filter, like /
+    kF4,      //!< filter, as in htop: like /
+    kF6,      //!< sort, as in htop: like o where a pane sorts
+    kF10,     //!< quit, as in htop: like q
     kF12,     //!< the emergency stop
     kResize,  //!< the terminal changed size
     kOther,   //!< a key the console does not use

@@ -130,6 +130,20 @@ TEST_F(ConsoleTest, TabShiftTabAndHelp) {
   ASSERT_TRUE(t.wait_for_text("graspctl console: keys")) << t.screen();
 }
 
+// the keys htop and k9s users reach for: j and k move in the lists, F4 filters, F10 quits
+TEST_F(ConsoleTest, HtopKeysMoveFilterAndQuit) {
+  TmuxConsole t(dir_.path(), 100, 30, console());
+  ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();
+  t.keys({"j", "Enter"});  // the second campaign's map
+  ASSERT_TRUE(t.wait_for_text("side-mini: map 1 of 1")) << t.screen();
+  t.keys({"1", "k", "Enter"});  // back to the first
+  ASSERT_TRUE(t.wait_for_text("fig5-mini: map 1 of 1")) << t.screen();
+  t.keys({"1", "F4"});
+  ASSERT_TRUE(t.wait_for_text("Filter: _")) << t.screen();
+  t.keys({"Escape", "F10"});
+  ASSERT_TRUE(t.wait_for_end()) << t.screen();
+}
+
 TEST_F(ConsoleTest, CampaignFilterNarrowsTheList) {
   TmuxConsole t(dir_.path(), 100, 30, console());
   ASSERT_TRUE(t.wait_for_text("side-mini")) << t.screen();

@@ -569,7 +569,7 @@ TEST_P(Operator, TheSmallerPoints) {
   const std::string help = t->last_screen();
   EXPECT_NE(label_at(help, "F1, ?"), std::string::npos) << help;
   EXPECT_EQ(label_at(help, "F1, ?"), label_at(help, "Tab, Shift-Tab")) << help;
-  EXPECT_EQ(label_at(help, "q"), label_at(help, "t")) << help;
+  EXPECT_EQ(label_at(help, "q, F10"), label_at(help, "t")) << help;
   t->keys({"x"});
   // a campaign of one trial: counts in the singular, the campaign's apart from this run's
   t->keys({"1", "n"});
