@@ -10,7 +10,6 @@
 #include <cstring>
 #include <cwchar>
 #include <initializer_list>
-#include <sstream>
 
 #include <unistd.h>
 
@@ -503,15 +502,6 @@ std::vector<std::string> wrap(const std::vector<std::string>& words, int width,
   }
   if (!line.empty()) lines.push_back(line);
   return lines;
-}
-
-// the words of text in lines of at most width columns
-std::vector<std::string> wrap_text(const std::string& text, int width) {
-  std::istringstream in(text);
-  std::vector<std::string> words;
-  for (std::string w; in >> w;)
-    words.push_back(w);
-  return wrap(words, width);
 }
 
 }  // namespace

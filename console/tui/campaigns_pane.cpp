@@ -134,12 +134,13 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
     c.put(top + 2, 1, "Reading the database...", kDimmed);
     return;
   }
-  if (!data->error.empty()) {
-    // the whole reason, over as many lines as it takes
+  if (!data->error.empty() || !data->hint.empty()) {
+    // the whole reason, over as many lines as it takes; a database not made yet is no error
+    const bool error = !data->error.empty();
     int y = top + 2;
-    for (const std::string& line : wrap_text(data->error, c.cols() - 2)) {
+    for (const std::string& line : wrap_text(error ? data->error : data->hint, c.cols() - 2)) {
       if (y >= top + height) break;
-      c.put(y++, 1, line, Style{ColorPair::kBad, true});
+      c.put(y++, 1, line, error ? Style{ColorPair::kBad, true} : kPlain);
     }
     return;
   }

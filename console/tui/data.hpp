@@ -79,6 +79,13 @@ struct MapImageRequest {
   std::string params = "{}";   //!< the swept values, canonical JSON
 };
 
+//! Thrown by a DataSource whose database does not exist yet: a hint for the operator (press n),
+//! not an error.
+class NoDatabaseYet : public StorageError {
+ public:
+  using StorageError::StorageError;
+};
+
 //! The database as the console reads it. An instance lives in one worker thread; its calls may
 //! block on the database and throw graspctl::Error.
 class DataSource {

@@ -140,8 +140,8 @@ void draw_no_trial(Canvas& c, int y, bool guided) {
     return;
   }
   c.put(y + 1, 1, "No trial is running.", kDimmed);
-  c.put(y + 2, 1, "Start a campaign in the Campaigns pane (r) to watch its trials here,", kDimmed);
-  c.put(y + 3, 1, "or set up a single trial with t.", kDimmed);
+  c.put(y + 2, 1, "Start a campaign in the Campaigns pane (n a new one, r a stored one)", kDimmed);
+  c.put(y + 3, 1, "to watch its trials here, or set up a single trial with t.", kDimmed);
 }
 
 // the trial, its phase, time and energy, and how far the object is off its start

@@ -20,7 +20,7 @@ Database& StorageSource::db() {
   if (!db_) {
     std::error_code ec;
     if (!std::filesystem::exists(path_, ec)) {
-      throw StorageError(fmt::format(
+      throw NoDatabaseYet(fmt::format(
           "database {} does not exist yet: press n to create a campaign (the file is made then)",
           path_.string()));
     }

@@ -81,13 +81,15 @@ void DbWorker::loop() {
       if (!source) source = factory_();
       cs.campaigns = source->campaigns();
       cs.paces = source->trial_paces();
+    } catch (const NoDatabaseYet& e) {
+      cs.hint = e.what();
     } catch (const std::exception& e) {
       cs.error = e.what();
     }
     cs.loaded = true;
     if (cs.error != last_error && !cs.error.empty()) log_.write("database: " + cs.error);
     last_error = cs.error;
-    const bool ok = cs.error.empty();
+    const bool ok = cs.error.empty() && cs.hint.empty();
     campaigns.publish(std::move(cs));
     if (!ok || !focus_set) continue;
 

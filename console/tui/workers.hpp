@@ -24,6 +24,7 @@ struct CampaignsData {
   std::vector<TrialPace> paces;  //!< the stored trials' pace, for estimates
   bool loaded = false;           //!< false until the first read finished
   std::string error;             //!< the last read's error, if any
+  std::string hint;              //!< no error but no database yet: what to do (press n)
 };
 
 struct MapsData {

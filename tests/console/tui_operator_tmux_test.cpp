@@ -550,9 +550,12 @@ TEST_P(Operator, TheSmallerPoints) {
   write("one.toml", campaign_file_text(kOne));
   auto t = start(console(db()));
   ASSERT_TRUE(t->wait_for_text("does not exist yet")) << t->screen();
-  // the empty live pane says how to start a trial here
+  // a database not made yet is a hint, not an error: not in the error's red
+  EXPECT_FALSE(red(t->screen(true), "does not exist yet")) << t->screen(true);
+  // the empty live pane says how to start a trial here, with the key that starts a new one
   t->keys({"2"});
-  ASSERT_TRUE(t->wait_for_text("No trial is running.")) << t->screen();
+  ASSERT_TRUE(t->wait_for_all({"No trial is running.", "(n a new one, r a stored one)"}))
+      << t->screen();
   EXPECT_NE(t->last_screen().find("or set up a single trial with t."), std::string::npos)
       << t->last_screen();
   // the help's keys in one column
