@@ -295,8 +295,16 @@ void CampaignsPane::new_campaign(const std::string& text) {
 }
 
 std::vector<KeyHint> CampaignsPane::hints() const {
+  // only what works now is bright: the others dimmed (each says why when pressed)
   const bool ro = !app_.config().read_only.empty();
-  return {{"r", "Run", ro}, {"s", "Stop"}, {"n", "New", ro}, {"Enter", "Map"}};
+  const bool running = app_.runner().running();
+  const bool none = visible().empty();
+  std::vector<KeyHint> out{{"r", "Run", ro || running || none},
+                           {"s", "Stop", !running},
+                           {"n", "New", ro || running},
+                           {"Enter", "Map", none}};
+  if (!filter_.empty()) out.push_back({"Esc", "Clear"});
+  return out;
 }
 
 std::vector<KeyHint> CampaignsPane::help() const {

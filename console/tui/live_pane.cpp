@@ -388,7 +388,8 @@ std::vector<KeyHint> LivePane::hints() const {
   if (app_.runner().running() && app_.runner().progress.get()->real_hand) {
     return {{"Enter", "Placed/Judge"}, {"s", "Stop"}};
   }
-  return {{"t", "Trial"}, {"s", "Stop"}};
+  const bool running = app_.runner().running();
+  return {{"t", "Trial", running}, {"s", "Stop", !running}};
 }
 
 std::vector<KeyHint> LivePane::help() const {

@@ -401,11 +401,13 @@ void MapPane::export_png(MapImageRequest::Picture picture) {
 }
 
 std::vector<KeyHint> MapPane::hints() const {
-  return {{"arrows", "Cell"},
-          {"PgUp/PgDn", "Map"},
-          {"Enter", "Trials"},
-          {"p", "PNG"},
-          {"e", "Quality PNG"}};
+  const auto data = app_.db().maps.get();
+  const bool none = data->maps.empty() || data->campaign != app_.campaign();
+  return {{"arrows", "Cell", none},
+          {"PgUp/PgDn", "Map", none || data->maps.size() < 2},
+          {"Enter", "Trials", none},
+          {"p", "PNG", none},
+          {"e", "Quality PNG", none}};
 }
 
 std::vector<KeyHint> MapPane::help() const {

@@ -300,8 +300,15 @@ void QueryPane::export_csv(const std::string& path) {
 
 std::vector<KeyHint> QueryPane::hints() const {
   if (detail_) return {{"↑↓", "Scroll"}, {"Esc", "Close"}};
-  return {{"←→", "Column"}, {"o", "Sort"},    {"Enter", "Row"},
-          {"c", "CSV"},     {"p", "Map PNG"}, {"Esc", "Clear"}};
+  const auto data = app_.db().trials.get();
+  const bool none = !data->loaded || rows(data->table).empty();
+  std::vector<KeyHint> out{{"←→", "Column", none},
+                           {"o", "Sort", none},
+                           {"Enter", "Row", none},
+                           {"c", "CSV", none},
+                           {"p", "Map PNG", none}};
+  if (!filter_.empty()) out.push_back({"Esc", "Clear"});
+  return out;
 }
 
 std::vector<KeyHint> QueryPane::help() const {

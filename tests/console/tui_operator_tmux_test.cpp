@@ -552,6 +552,12 @@ TEST_P(Operator, TheSmallerPoints) {
   ASSERT_TRUE(t->wait_for_text("does not exist yet")) << t->screen();
   // a database not made yet is a hint, not an error: not in the error's red
   EXPECT_FALSE(red(t->screen(true), "does not exist yet")) << t->screen(true);
+  // with nothing running and no campaign, s (stop), r (run) and Enter (map) are dimmed
+  for (const char* key : {"s", "r", "E"}) {
+    EXPECT_TRUE(std::regex_search(row(t->screen(true), -1),
+                                  std::regex(std::string("\x1b\\[[0-9;]*2[;0-9]*m[^\x1b]*") + key)))
+        << key << ": " << t->screen(true);
+  }
   // the empty live pane says how to start a trial here, with the key that starts a new one
   t->keys({"2"});
   ASSERT_TRUE(t->wait_for_all({"No trial is running.", "(n a new one, r a stored one)"}))
