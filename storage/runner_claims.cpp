@@ -61,6 +61,13 @@ std::vector<RunnerRecord> runners(const Database& db, std::optional<std::int64_t
 
 }  // namespace
 
+std::vector<RunnerRecord> live_runners(const Database& db, std::int64_t campaign_id,
+                                       const ProcessIdentity& self) {
+  std::vector<RunnerRecord> out = runners(db, campaign_id, 0);
+  std::erase_if(out, [&](const RunnerRecord& r) { return !stale_reason(r, self).empty(); });
+  return out;
+}
+
 std::optional<std::int64_t> process_start_ticks(std::int64_t pid) {
   std::ifstream in(fmt::format("/proc/{}/stat", pid));
   std::string line;

@@ -58,6 +58,11 @@ inline constexpr double kRunnerHeartbeatS = 5.0;
 std::string stale_reason(const RunnerRecord& runner, const ProcessIdentity& self,
                          double stale_after_s = kRunnerStaleAfterS);
 
+//! The runners of a campaign that the evidence does not prove gone (stale_reason empty), as
+//! seen from self; reads only (a runner proves the others stale and deletes them itself).
+std::vector<RunnerRecord> live_runners(const Database& db, std::int64_t campaign_id,
+                                       const ProcessIdentity& self = this_process());
+
 //! A runner that was found gone, with its claims, and why.
 struct TakenOver {
   RunnerRecord runner;

@@ -170,7 +170,7 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
     // a run that failed marks its row with '!' (the reason under the list), in any colours
     if (failed) line[0] = '!';
     Style style = selected ? kCursor : kPlain;
-    if (!selected && ci.name == running) style = kRunningText;
+    if (!selected && (ci.name == running || !ci.runners.empty())) style = kRunningText;
     if (!selected && ci.name != running && ci.total > 0 && ci.done == ci.total) style = kGoodText;
     if (!selected && failed) style = kFailedText;
     c.put(y, 0, fit(line, c.cols()), style);
@@ -183,6 +183,13 @@ void CampaignsPane::draw(Canvas& c, int top, int height) {
   if (!why.empty() && ci.name != running) {
     c.put(top + height - 1, x + 3, fit("! " + ci.name + " failed: " + why, c.cols() - x - 4),
           kFailedText);
+  } else if (!ci.runners.empty()) {
+    // another process runs it: who, not only a bar that moves
+    std::string who;
+    for (const std::string& r : ci.runners)
+      who += (who.empty() ? "" : "; ") + r;
+    c.put(top + height - 1, x + 3, fit(ci.name + " is run by " + who, c.cols() - x - 4),
+          kRunningText);
   }
 }
 

@@ -32,6 +32,9 @@ struct CampaignInfo {
   int done = 0;         //!< trials stored
   int total = 0;        //!< trials planned
   std::vector<StrategyScore> scores;
+  //! who else runs it now (other processes' live runners), e.g. "graspctl pid 1234 on host
+  //! lab-3 since ..."
+  std::vector<std::string> runners;
 };
 
 //! One cell of a success map: the trials at one offset, per strategy.

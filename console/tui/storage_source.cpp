@@ -10,6 +10,7 @@
 #include "console/tui/map_image.hpp"
 #include "console/tui/quality_image.hpp"
 #include "storage/output_guard.hpp"
+#include "storage/runner_claims.hpp"
 #include "storage/trial_store.hpp"
 
 namespace graspctl::tui {
@@ -39,6 +40,22 @@ std::string to_text(const SqlValue& value) {
   return std::get<std::string>(value);
 }
 
+namespace {
+
+// another process's run of a campaign is said, not only seen as a bar that moves; a database of a
+// schema before the runners table (read-only here, so not migrated) has none to say
+std::vector<std::string> other_runners(const Database& db, std::int64_t campaign_id) {
+  std::vector<std::string> out;
+  if (db.schema_version() < 5) return out;  // the runners table came with version 5
+  const ProcessIdentity self = this_process();
+  for (const RunnerRecord& r : live_runners(db, campaign_id, self)) {
+    if (r.process.pid != self.pid || r.process.host != self.host) out.push_back(describe(r));
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<CampaignInfo> StorageSource::campaigns() {
   try {
     const TrialStore store(db());
@@ -55,6 +72,7 @@ std::vector<CampaignInfo> StorageSource::campaigns() {
       for (const StrategyTally& t : p.strategies) {
         c.scores.push_back(StrategyScore{t.strategy, t.successes, t.attempts()});
       }
+      c.runners = other_runners(db(), p.campaign.id);
       out.push_back(std::move(c));
     }
     return out;

@@ -415,6 +415,24 @@ TEST_F(ConsoleRun, CtrlCDuringARunSaysWhatWasStoredAndExits130) {
       << t.screen();
 }
 
+// a campaign that another process runs on the same database: the console says who runs it
+TEST_F(ConsoleRun, AnotherProcesssRunIsNamed) {
+  const std::string runner =
+      "timeout 60 " +
+      graspctl_command({"campaign", "run", long_campaign_file().string(), "--db", db().string()}) +
+      " >/dev/null 2>&1 &";
+  TmuxConsole t(dir_.path(), 200, 32, runner + " sleep 2; " + console() + "; sleep 600");
+  t.keys({"1"});
+  ASSERT_TRUE(t.wait_for_text("long is run by graspctl pid ", std::chrono::seconds(30)))
+      << t.screen();
+  const std::string screen = t.last_screen();
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(screen, m, std::regex(R"(long is run by graspctl pid ([0-9]+) on host )")))
+      << screen;
+  kill(static_cast<pid_t>(std::stol(m[1].str())), SIGTERM);
+}
+
 TEST_F(ConsoleRun, QuitWhileACampaignRunsAsksFirst) {
   TmuxConsole t(dir_.path(), 110, 32, console());
   ASSERT_TRUE(t.wait_for_text("does not exist yet")) << t.screen();

@@ -188,8 +188,8 @@ TEST(TextCanvas, ClipsAtTheEdgesByDisplayColumns) {
 class FakeSource final : public DataSource {
  public:
   std::vector<CampaignInfo> campaigns() override {
-    return {CampaignInfo{"alpha", "first", "sim", 3, 10, {{"adaptive", 2, 3}}},
-            CampaignInfo{"beta", "second", "can:can0", 0, 4, {}}};
+    return {CampaignInfo{"alpha", "first", "sim", 3, 10, {{"adaptive", 2, 3}}, {}},
+            CampaignInfo{"beta", "second", "can:can0", 0, 4, {}, {}}};
   }
   std::vector<SuccessMap> maps(const std::string&) override {
     return {SuccessMap{"glue_stick", 2, "top", 5.0, {MapCell{0, 0, 1, 1, 1, 1}}}};

@@ -256,7 +256,7 @@ TEST(VerdictForm, RandomKeysNeverLeaveAnInvalidVerdict) {
 class OneCampaign final : public DataSource {
  public:
   std::vector<CampaignInfo> campaigns() override {
-    return {CampaignInfo{"bench", "hand on the bench", "emulator", 0, 5, {}}};
+    return {CampaignInfo{"bench", "hand on the bench", "emulator", 0, 5, {}, {}}};
   }
   std::vector<SuccessMap> maps(const std::string&) override {
     return {SuccessMap{"glue_stick", 2, "top", 5.0, {MapCell{0, 0, 1, 1, 1, 1}}}};
