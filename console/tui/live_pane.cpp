@@ -260,10 +260,25 @@ void LivePane::draw(Canvas& c, int top, int height) {
 
 namespace {
 
+// whether word begins one of names (a word still being typed is not wrong yet)
+bool begins_one_of(const std::string& word, const std::vector<std::string>& names) {
+  return std::any_of(names.begin(), names.end(),
+                     [&](const std::string& n) { return n.rfind(word, 0) == 0; });
+}
+
 // checks the words given so far, in order, so that a prompt can name the first wrong one as it
-// is typed
-void check_trial_words(const std::vector<std::string>& w, RunRequest& r) {
+// is typed; with open, the last word may be unfinished, and one that begins a valid value passes
+void check_trial_words(const std::vector<std::string>& w, RunRequest& r, bool open = false) {
   const auto& catalogue = ObjectCatalogue::default_catalogue();
+  const auto typing = [&](std::size_t i, const std::vector<std::string>& names) {
+    return open && i + 1 == w.size() && begins_one_of(w[i], names);
+  };
+  std::vector<std::string> ids;
+  for (const auto& o : catalogue.objects())
+    ids.push_back(o.id);
+  if (w.size() == 1 && typing(0, ids)) return;
+  if (w.size() == 3 && typing(2, {"top", "side"})) return;
+  if (w.size() == 4 && typing(3, {"adaptive", "non_adaptive"})) return;
   if (!w.empty() && !catalogue.contains(w[0])) {
     std::string known;
     for (const auto& o : catalogue.objects())
@@ -356,6 +371,15 @@ bool LivePane::handle(const Key& key) {
       const std::string last = app_.last_entry("trial");
       PromptOptions options{"trial", {}, [](const std::string& text) -> std::string {
                               try {
+                                // the last word, not yet followed by a space, may be unfinished
+                                RunRequest r;
+                                std::istringstream in(text);
+                                std::vector<std::string> w;
+                                for (std::string word; in >> word;)
+                                  w.push_back(word);
+                                check_trial_words(w, r, !text.empty() && text.back() != ' ');
+                                // unfinished is not wrong: Enter says what is missing
+                                if (w.size() < 6) return {};
                                 parse_trial(text);
                                 return {};
                               } catch (const Error& e) {

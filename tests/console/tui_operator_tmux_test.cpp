@@ -349,8 +349,14 @@ TEST_P(Operator, QueryPaneIsMadeForTriage) {
   ASSERT_TRUE(t->wait_for_all({"1 of 2 campaigns", "side-mini"}, {"fig5-mini"})) << t->screen();
   t->keys({"Escape"});
   ASSERT_TRUE(t->wait_for_all({"2 of 2 campaigns", "fig5-mini"})) << t->screen();
-  // t checks each word as it is typed, and offers the last trial again
+  // t checks each word as it is typed, and offers the last trial again; a word that begins a
+  // valid name is not wrong yet
   t->keys({"2", "t", "C-u"});
+  t->type("g");
+  ASSERT_TRUE(t->wait_for_text("g_")) << t->screen();
+  std::this_thread::sleep_for(300ms);
+  EXPECT_EQ(t->screen().find("not in the catalogue"), std::string::npos) << t->last_screen();
+  t->keys({"C-u"});
   t->type("spoon");
   ASSERT_TRUE(t->wait_for_text("object 'spoon': not in the catalogue")) << t->screen();
   t->keys({"C-w"});
