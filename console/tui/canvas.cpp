@@ -43,17 +43,24 @@ int display_width(std::string_view utf8) {
 
 std::string fit(std::string_view utf8, int width) {
   const std::wstring wide = widen(utf8);
+  // a text that does not fit is never cut without saying so: its last column becomes an ellipsis
+  const bool cut = display_width(wide) > width && width > 1;
+  const int room = cut ? width - 1 : width;
   std::string out;
   int used = 0;
   std::mbstate_t state{};
   char buf[MB_LEN_MAX];
   for (wchar_t c : wide) {
     const int w = wcwidth(c) < 0 ? 1 : wcwidth(c);
-    if (used + w > width) break;
+    if (used + w > room) break;
     const std::size_t n = std::wcrtomb(buf, c, &state);
     if (n == static_cast<std::size_t>(-1)) continue;
     out.append(buf, n);
     used += w;
+  }
+  if (cut) {
+    out += "\u2026";
+    ++used;
   }
   out.append(static_cast<std::size_t>(width > used ? width - used : 0), ' ');
   return out;

@@ -34,7 +34,8 @@ std::string narrow(const std::wstring& wide);
 int display_width(std::wstring_view text) noexcept;
 //! Columns a UTF-8 string takes on the terminal.
 int display_width(std::string_view utf8);
-//! The text cut (or padded with spaces) to exactly width columns.
+//! The text cut (or padded with spaces) to exactly width columns; a text cut ends in an ellipsis
+//! (…) in its last column, so that nothing is cut without saying so.
 std::string fit(std::string_view utf8, int width);
 //! The text's words (split at spaces) in lines of at most width columns; a word longer than a line
 //! is cut.

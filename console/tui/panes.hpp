@@ -124,8 +124,6 @@ class QueryPane final : public Pane {
 //! at first (object, form, approach, strategy, offsets, outcome, failure reason), then the rest
 //! in the table's order. Indices into columns.
 std::vector<std::size_t> triage_order(const std::vector<std::string>& columns);
-//! The text cut to width columns with an ellipsis when it is longer (padded when shorter).
-std::string fit_ellipsis(std::string_view utf8, int width);
 //! Rows sorted by one column (numbers as numbers, text as text; empty cells last), stable.
 void sort_rows(std::vector<const std::vector<std::string>*>& rows, std::size_t column,
                bool descending);

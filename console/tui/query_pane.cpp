@@ -137,7 +137,7 @@ void QueryPane::draw(Canvas& c, int top, int height) {
       if (!header && k == outcome_col && style == kPlain) s = outcome_style(v);
       // the column cursor: its heading in reverse video
       if (header && i == column_) s.reverse = true;
-      x = c.put(y, x, fit_ellipsis(v, w(i)), s);
+      x = c.put(y, x, fit(v, w(i)), s);
       x = c.put(y, x, " ", style);
     }
     if (style == kCursor) c.fill(y, x, c.cols() - x, style);

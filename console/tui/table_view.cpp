@@ -23,12 +23,6 @@ std::vector<std::size_t> triage_order(const std::vector<std::string>& columns) {
   return out;
 }
 
-std::string fit_ellipsis(std::string_view utf8, int width) {
-  if (width <= 0) return {};
-  if (display_width(utf8) <= width) return fit(utf8, width);
-  return fit(utf8, width - 1) + "…";
-}
-
 void sort_rows(std::vector<const std::vector<std::string>*>& rows, std::size_t column,
                bool descending) {
   const auto cell = [column](const std::vector<std::string>* r) -> const std::string& {

@@ -180,7 +180,8 @@ TEST(TextCanvas, ClipsAtTheEdgesByDisplayColumns) {
   EXPECT_EQ(c.line(1), "█z");
   EXPECT_EQ(c.style_at(1, 0), kBold);
   EXPECT_EQ(c.put(5, 0, "gone", kPlain), 0);
-  EXPECT_EQ(fit("héllo", 3), "hél");
+  EXPECT_EQ(fit("héllo", 3), "hé…");  // a cut says so
+  EXPECT_EQ(fit("héllo", 5), "héllo");
   EXPECT_EQ(fit("ab", 4), "ab  ");
 }
 
@@ -268,7 +269,7 @@ TEST(LineEditor, EditsLikeAShellRecallsAndCompletes) {
 
 TEST(TextCanvas, WrapsWordsIntoLinesOfAWidth) {
   EXPECT_EQ(wrap_text("a bb  ccc dddd", 6), (std::vector<std::string>{"a bb", "ccc", "dddd"}));
-  EXPECT_EQ(wrap_text("abcdefgh", 4), (std::vector<std::string>{"abcd"}));
+  EXPECT_EQ(wrap_text("abcdefgh", 4), (std::vector<std::string>{"abc…"}));
   EXPECT_TRUE(wrap_text("   ", 4).empty());
 }
 
@@ -286,8 +287,10 @@ TEST(PromptHistory, KeepsEachEntryOnceLatestLast) {
 TEST(QueryTable, KeyColumnsFirstEllipsisAndSort) {
   const std::vector<std::string> cols{"campaign", "trial_id", "outcome", "object", "note", "form"};
   EXPECT_EQ(triage_order(cols), (std::vector<std::size_t>{3, 5, 2, 0, 1, 4}));
-  EXPECT_EQ(fit_ellipsis("approach_displacement_mm", 8), "approac…");
-  EXPECT_EQ(fit_ellipsis("abc", 5), "abc  ");
+  EXPECT_EQ(fit("approach_displacement_mm", 8), "approac…");
+  EXPECT_EQ(fit("abc", 5), "abc  ");
+  EXPECT_EQ(fit("abc", 3), "abc");
+  EXPECT_EQ(fit("abcd", 1), "a");  // no room for more than the cut
   const std::vector<std::vector<std::string>> table{{"10"}, {""}, {"-5"}, {"abc"}, {"2.5"}};
   std::vector<const std::vector<std::string>*> rows;
   for (const auto& r : table)

@@ -212,7 +212,7 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   // the default: beside the database, named after the campaign and the setting
   const auto png = dir / "fig5-mini-glue_stick-2f-top.png";
   ASSERT_TRUE(
-      t.wait_for_all({"Write the map glue_stick/2/top as PNG to:", png.filename().string()}))
+      t.wait_for_all({"Write the map glue_stick/2/top as PNG to", png.filename().string()}))
       << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_all({"Wrote ", "(1024x1024)"}, {}, 30s)) << t.screen();
@@ -232,7 +232,7 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   // e: the grasp quality of the same setting, the picture of export quality
   t.keys({"e"});
   const auto quality = dir / "fig5-mini-glue_stick-2f-top-quality.png";
-  ASSERT_TRUE(t.wait_for_all({"Write the grasp quality of glue_s", quality.filename().string()}))
+  ASSERT_TRUE(t.wait_for_all({"Write the grasp quality of glue_…", quality.filename().string()}))
       << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_all({"Wrote ", "quality.png (1200x800)"}, {}, 30s)) << t.screen();
@@ -244,7 +244,7 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
       << "the console's quality PNG differs from export quality's";
   // a file that cannot be written is an error on the status line, and the console goes on
   t.keys({"p"});
-  ASSERT_TRUE(t.wait_for_text("as PNG to:")) << t.screen();
+  ASSERT_TRUE(t.wait_for_text("as PNG to")) << t.screen();
   t.keys({"-N", "120", "BSpace"});
   t.type((dir / "no-such-dir" / "m.png").string());
   t.keys({"Enter"});
