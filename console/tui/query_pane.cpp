@@ -176,7 +176,8 @@ void QueryPane::draw_detail(Canvas& c, int top, int height, const Table& t,
   for (int i = 0; i < height; ++i)
     c.fill(top + i, 0, c.cols(), box);
   c.put(top, 2,
-        fit(fmt::format("Trial {} of {}: every column ({}-{} of {}; Up/Down scroll, Esc closes)",
+        fit(fmt::format("Trial {} of {}: every column ({}-{} of {}; Up/Down scroll, Left/Right "
+                        "trial, Esc closes)",
                         cursor_.selected() + 1, cursor_.count(), detail_top_ + 1,
                         std::min(n, detail_top_ + lines), n),
             c.cols() - 4),
@@ -204,6 +205,12 @@ bool QueryPane::handle_detail(const Key& key) {
       return true;
     case K::kPageDown:
       detail_top_ += 10;
+      return true;
+    case K::kLeft:  // the previous and the next trial of the table, in the same view
+      cursor_.handle(Key::of(K::kUp));
+      return true;
+    case K::kRight:
+      cursor_.handle(Key::of(K::kDown));
       return true;
     case K::kEscape:
     case K::kEnter:
@@ -299,7 +306,7 @@ void QueryPane::export_csv(const std::string& path) {
 }
 
 std::vector<KeyHint> QueryPane::hints() const {
-  if (detail_) return {{"↑↓", "Scroll"}, {"Esc", "Close"}};
+  if (detail_) return {{"↑↓", "Scroll"}, {"←→", "Trial"}, {"Esc", "Close"}};
   const auto data = app_.db().trials.get();
   const bool none = !data->loaded || rows(data->table).empty();
   std::vector<KeyHint> out{{"←→", "Column", none},

@@ -326,6 +326,11 @@ TEST_P(Operator, QueryPaneIsMadeForTriage) {
   t->keys({"Enter"});
   ASSERT_TRUE(t->wait_for_all({"Trial 1 of 50: every column", "failure_reason", "campaign "}))
       << t->screen();
+  // the next and the previous trial without leaving the view
+  t->keys({"Right"});
+  ASSERT_TRUE(t->wait_for_text("Trial 2 of 50: every column")) << t->screen();
+  t->keys({"Left"});
+  ASSERT_TRUE(t->wait_for_text("Trial 1 of 50: every column")) << t->screen();
   t->keys({"Escape"});
   ASSERT_TRUE(t->wait_for_all({"50 of 50 trials"}, {"every column"})) << t->screen();
   // Ctrl-U empties the prompt, Ctrl-W drops its last word; / starts a new filter
