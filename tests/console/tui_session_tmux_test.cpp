@@ -137,8 +137,9 @@ TEST_P(Session, AnOperatorsSessionFromNewCampaignToQuit) {
   t_->keys({"Right", "Right", "Right", "Right", "o"});
   ASSERT_NO_FATAL_FAILURE(expect_screen("11-sorted", {"offset_x_mm↑", "column 5/"}, {}, "F1Help"));
   t_->keys({"Enter"});
-  ASSERT_NO_FATAL_FAILURE(expect_screen("12-row", {"every column", "failure_reason", "engine"}, {},
-                                        "F1Help F12E-STOP TabPane ↑↓Scroll EscClose qQuit"));
+  ASSERT_NO_FATAL_FAILURE(
+      expect_screen("12-row", {"every column", "failure_reason", "engine"}, {},
+                    "F1Help F12E-STOP TabPane ↑↓Scroll ←→Trial EscClose qQuit"));
   t_->keys({"Escape", "c"});
   ASSERT_NO_FATAL_FAILURE(
       expect_screen("13-export", {"session-outcome_failure.csv_"}, {}, "F1Help"));
