@@ -211,8 +211,7 @@ TEST(ConsoleMapExport, PngKeyWritesTheMapOfGraspctlExportMap) {
   t.keys({"p"});
   // the default: beside the database, named after the campaign and the setting
   const auto png = dir / "fig5-mini-glue_stick-2f-top.png";
-  ASSERT_TRUE(
-      t.wait_for_all({"Write the map glue_stick/2/top as PNG to", png.filename().string()}))
+  ASSERT_TRUE(t.wait_for_all({"Write the map glue_stick/2/top as PNG to", png.filename().string()}))
       << t.screen();
   t.keys({"Enter"});
   ASSERT_TRUE(t.wait_for_all({"Wrote ", "(1024x1024)"}, {}, 30s)) << t.screen();
