@@ -102,8 +102,12 @@ TEST_F(Concurrency, ReadersInALoopBesideARunAlwaysSucceed) {
           std::vector<std::string>{"summary", "--db", db_.string(), "--campaign", "shared"},
           std::vector<std::string>{"campaign", "show", "shared", "--db", db_.string()}}) {
       const Timed t = run_with_deadline(args, 30.0);
-      // the campaign's plan may not be stored yet at the first reads
-      if (t.err.find("no campaign") != std::string::npos) continue;
+      // the campaign's plan may not be stored yet at the first reads, nor the schema: the runner's
+      // sqlite3_open makes the file before its first transaction writes a page (met once in four
+      // full runs of the suite: a reader came in that gap)
+      if (t.err.find("no campaign") != std::string::npos ||
+          (reads == 0 && t.err.find("(empty file)") != std::string::npos))
+        continue;
       ASSERT_EQ(t.status, 0) << fmt::format("{}\n{}", fmt::join(args, " "), t.err);
       EXPECT_EQ(t.err, "") << fmt::format("{}", fmt::join(args, " "));
       ++reads;
