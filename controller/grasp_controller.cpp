@@ -345,8 +345,8 @@ void GraspController::advance_squeeze(double t) noexcept {
   // the ramp runs over squeeze_time, and holds while the last command asked any joint of the form
   // more than squeeze_torque_share of its limit: a saturated thumb pushes less than the fingers
   // it opposes, and the difference shoves the object (docs/controller.md, step 5)
-  const double dt = std::isnan(squeeze_time_) ? 0.0 : t - squeeze_time_;
-  squeeze_time_ = t;
+  const double dt = std::isnan(squeeze_advanced_at_) ? 0.0 : t - squeeze_advanced_at_;
+  squeeze_advanced_at_ = t;
   if (demand_share_ > params_.squeeze_torque_share) return;
   squeeze_progress_ = params_.squeeze_time > 0.0
                           ? std::min(1.0, squeeze_progress_ + dt / params_.squeeze_time)

@@ -169,8 +169,9 @@ class GraspController {
   double drawn_time_ = std::numeric_limits<double>::quiet_NaN();  // first contact (adaptive) [s]
   std::array<double, kMaxSprings> draw_start_{};  // grasp spring lengths at the first contact [m]
   double squeeze_progress_ = 0.0;                 // 0 .. 1 along the squeeze ramp
-  double squeeze_time_ = std::numeric_limits<double>::quiet_NaN();  // ramp last advanced at [s]
-  double demand_share_ = 0.0;  // demand_share() of the last command
+  double squeeze_advanced_at_ =
+      std::numeric_limits<double>::quiet_NaN();  // ramp last advanced at [s]
+  double demand_share_ = 0.0;                    // demand_share() of the last command
   double release_time_ = 0.0;
   FingerMatrix last_command_ = FingerMatrix::Zero();
   HandKinematics kin_{};

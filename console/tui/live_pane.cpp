@@ -323,12 +323,18 @@ void check_trial_words(const std::vector<std::string>& w, RunRequest& r, bool op
   }
 }
 
-// "OBJECT FORM APPROACH STRATEGY X,Y SEED [rt]", offsets in mm
-RunRequest parse_trial(const std::string& text) {
+// the words of a trial line, split at blanks
+std::vector<std::string> words_of(const std::string& text) {
   std::istringstream in(text);
   std::vector<std::string> w;
   for (std::string word; in >> word;)
     w.push_back(word);
+  return w;
+}
+
+// "OBJECT FORM APPROACH STRATEGY X,Y SEED [rt]", offsets in mm
+RunRequest parse_trial(const std::string& text) {
+  const std::vector<std::string> w = words_of(text);
   RunRequest r;
   r.single = true;
   check_trial_words(w, r);
@@ -373,10 +379,7 @@ bool LivePane::handle(const Key& key) {
                               try {
                                 // the last word, not yet followed by a space, may be unfinished
                                 RunRequest r;
-                                std::istringstream in(text);
-                                std::vector<std::string> w;
-                                for (std::string word; in >> word;)
-                                  w.push_back(word);
+                                const std::vector<std::string> w = words_of(text);
                                 check_trial_words(w, r, !text.empty() && text.back() != ' ');
                                 // unfinished is not wrong: Enter says what is missing
                                 if (w.size() < 6) return {};
